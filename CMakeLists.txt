@@ -1,0 +1,92 @@
+# lnt: Leave No Trace, safe reset-free reinforcement learning in C++.
+cmake_minimum_required(VERSION 3.18)
+project(lnt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LNT_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Torch REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# The library: everything but the command line.
+add_library(lnt
+  src/core/space.cpp
+  src/agents/ensemble_mlp.cpp
+  src/agents/replay_buffer.cpp
+  src/agents/ddqn.cpp
+  src/agents/agent_factory.cpp
+  src/trainer/abort_rule.cpp
+  src/trainer/reset_attempts.cpp
+  src/trainer/trainer.cpp
+  src/trainer/evaluation.cpp
+  src/envs/gridworld.cpp
+  src/envs/registry.cpp
+  src/config/config.cpp
+  src/config/config_loader.cpp
+  src/experiment/run_folder.cpp
+  src/experiment/experiment.cpp
+  src/experiment/threads.cpp
+)
+add_library(lnt::lnt ALIAS lnt)
+target_include_directories(lnt PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(lnt PUBLIC torch nlohmann_json::nlohmann_json
+                          PRIVATE tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS})
+target_compile_options(lnt PRIVATE -Wall -Wextra)
+set_target_properties(lnt PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The plot script ships with the library; the binary finds it beside itself
+# (build tree) or under share/lnt (install tree).
+set(LNT_PLOT_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/scripts/lnt_plot.py)
+add_custom_target(lnt_share ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/share/lnt
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${LNT_PLOT_SCRIPT} ${CMAKE_BINARY_DIR}/share/lnt/lnt_plot.py
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/configs ${CMAKE_BINARY_DIR}/share/lnt/configs
+  COMMENT "Copying the plot script and configs beside the binary")
+target_compile_definitions(lnt PRIVATE
+  LNT_INSTALLED_PLOT_SCRIPT="${CMAKE_INSTALL_FULL_DATADIR}/lnt/lnt_plot.py")
+
+# The command line.
+add_executable(lnt_cli
+  apps/lnt/main.cpp
+  apps/lnt/sweep.cpp
+)
+set_target_properties(lnt_cli PROPERTIES OUTPUT_NAME lnt RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_link_libraries(lnt_cli PRIVATE lnt CLI11::CLI11)
+target_compile_options(lnt_cli PRIVATE -Wall -Wextra)
+add_dependencies(lnt_cli lnt_share)
+
+if(LNT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# Install rules: find_package(lnt) gives lnt::lnt.
+install(TARGETS lnt EXPORT lntTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS lnt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/lnt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${LNT_PLOT_SCRIPT} DESTINATION ${CMAKE_INSTALL_DATADIR}/lnt)
+install(DIRECTORY configs DESTINATION ${CMAKE_INSTALL_DATADIR}/lnt)
+install(EXPORT lntTargets NAMESPACE lnt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lnt)
+configure_package_config_file(cmake/lntConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/lntConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lnt)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/lntConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/lntConfig.cmake ${CMAKE_BINARY_DIR}/lntConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lnt)

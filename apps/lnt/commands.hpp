@@ -1,0 +1,26 @@
+// Subcommands of the lnt binary that live outside main.cpp.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace lnt::cli {
+
+// Settings of `lnt sweep` (and `lnt demo`, a sweep over the bundled 4x4 configs).
+struct SweepOptions {
+  std::vector<std::string> configs;    // Config files, one group of runs each.
+  std::vector<std::string> overrides;  // key=value applied to every run.
+  int seeds = 3;                       // Seeds 0 .. seeds-1 per config.
+  int jobs = 2;                        // Runs at once (one process each).
+  std::string out = "runs/sweep";      // Folder of the runs, the table and the comparison plots.
+  bool overwrite = false;              // Reuse run folders that already hold runs.
+};
+
+// Run every config with every seed, then print and write the comparison table
+// and plots. Returns the process exit code.
+int run_sweep(const SweepOptions& options, const std::string& self_executable);
+
+// The folder of the bundled configs (beside the binary, or installed).
+std::string bundled_config_dir();
+
+}  // namespace lnt::cli

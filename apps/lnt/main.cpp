@@ -1,0 +1,152 @@
+// The lnt command line: train, eval, envs, plot, sweep and demo.
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "lnt/agents/agent_factory.hpp"
+#include "lnt/config/config_loader.hpp"
+#include "lnt/core/error.hpp"
+#include "lnt/envs/registry.hpp"
+#include "lnt/experiment/experiment.hpp"
+#include "lnt/experiment/threads.hpp"
+#include "lnt/trainer/evaluation.hpp"
+
+namespace {
+
+constexpr int kUserErrorExit = 2;
+
+int train(const std::string& config_path, const std::vector<std::string>& overrides, bool overwrite,
+          bool progress, bool plots) {
+  const lnt::ExperimentConfig config = lnt::load_config(config_path, overrides);
+  lnt::RunOptions options;
+  options.overwrite = overwrite;
+  options.progress = progress;
+  options.plots = plots;
+  const lnt::RunResult result = lnt::run_experiment(config, options);
+  const auto& s = result.summary;
+  std::cout << "run folder: " << result.folder.string() << "\n"
+            << "status: " << s["status"].get<std::string>() << " | env steps " << s["counters"]["env_steps"]
+            << " | episodes " << s["counters"]["episodes"] << " | hard resets " << s["counters"]["hard_resets"]
+            << " | early aborts " << s["counters"]["early_aborts"] << " | final eval success "
+            << s["final_eval"]["success_rate"] << "\n";
+  return result.ok ? 0 : 3;
+}
+
+int eval(const std::string& run_dir, int64_t episodes) {
+  namespace fs = std::filesystem;
+  const fs::path folder(run_dir);
+  const fs::path checkpoint = folder / "checkpoints" / "forward.pt";
+  if (!fs::exists(folder / "config.toml")) throw lnt::UserError("'" + run_dir + "' is not a run folder (no config.toml)");
+  if (!fs::exists(checkpoint)) throw lnt::UserError("run folder '" + run_dir + "' has no checkpoint " + checkpoint.string());
+  lnt::configure_threads();
+  const lnt::ExperimentConfig config = lnt::load_config((folder / "config.toml").string());
+  auto env = lnt::make_environment(config.env);
+  auto agent = lnt::make_agent(config.forward, env->observation_space(), env->action_space(), 0, "forward");
+  agent->load(checkpoint.string());
+  const lnt::EvalResult r = lnt::evaluate(*env, *agent, config.horizon(), episodes, 12345);
+  std::cout << "deployed evaluation of " << run_dir << " over " << r.episodes << " episodes: mean return "
+            << r.mean_return << ", success rate " << r.success_rate << ", irreversible rate " << r.irreversible_rate
+            << "\n";
+  return 0;
+}
+
+int envs() {
+  std::cout << std::left << std::setw(26) << "name" << std::setw(10) << "obs" << std::setw(14) << "actions"
+            << std::setw(9) << "horizon" << std::setw(20) << "tags" << "description\n";
+  for (const lnt::EnvSpec& spec : lnt::EnvRegistry::global().all()) {
+    auto env = spec.make(lnt::EnvConfig{spec.name, 0, {}});
+    std::string tags;
+    for (const auto& t : spec.tags) tags += (tags.empty() ? "" : ",") + t;
+    std::cout << std::setw(26) << spec.name << std::setw(10) << env->observation_space().describe()
+              << std::setw(14) << env->action_space().describe() << std::setw(9) << spec.default_horizon
+              << std::setw(20) << tags << spec.description << "\n";
+  }
+  return 0;
+}
+
+int plot(const std::vector<std::string>& run_dirs, const std::string& out) {
+  for (const auto& d : run_dirs)
+    if (!std::filesystem::exists(std::filesystem::path(d) / "progress.csv"))
+      throw lnt::UserError("'" + d + "' is not a run folder (no progress.csv)");
+  std::vector<std::string> args = run_dirs;
+  if (!out.empty()) args.insert(args.end(), {"--out", out});
+  const int rc = lnt::run_plot_script(args, std::cerr);
+  if (rc < 0) throw lnt::UserError("cannot run the plot script: python3 with matplotlib is needed (scripts/setup.sh)");
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"lnt: Leave No Trace, safe and reset-free reinforcement learning"};
+  app.require_subcommand(1);
+
+  std::string config_path, run_dir, out;
+  std::vector<std::string> overrides, run_dirs;
+  bool overwrite = false, no_progress = false, no_plots = false;
+  int64_t episodes = 10;
+  lnt::cli::SweepOptions sweep;
+
+  auto* train_cmd = app.add_subcommand("train", "train from a TOML config, with key=value overrides");
+  train_cmd->add_option("config", config_path, "config file (TOML)")->required();
+  train_cmd->add_option("overrides", overrides, "section.key=value overrides");
+  train_cmd->add_flag("--overwrite", overwrite, "reuse a run folder that already holds a run");
+  train_cmd->add_flag("--no-progress", no_progress, "no progress lines");
+  train_cmd->add_flag("--no-plots", no_plots, "do not write plots at the end");
+
+  auto* eval_cmd = app.add_subcommand("eval", "deployed evaluation of a run's forward policy");
+  eval_cmd->add_option("run_dir", run_dir, "run folder")->required();
+  eval_cmd->add_option("--episodes", episodes, "evaluation episodes")->check(CLI::Range(int64_t{1}, int64_t{1000000}));
+
+  app.add_subcommand("envs", "list the registered environments");
+
+  auto* plot_cmd = app.add_subcommand("plot", "plot one run folder, or compare several");
+  plot_cmd->add_option("run_dirs", run_dirs, "run folders")->required();
+  plot_cmd->add_option("--out", out, "folder of the comparison plots (several runs)");
+
+  auto add_sweep_options = [&](CLI::App* cmd) {
+    cmd->add_option("--seeds", sweep.seeds, "seeds per config")->check(CLI::Range(1, 1000));
+    cmd->add_option("--jobs", sweep.jobs, "runs at once")->check(CLI::Range(1, 64));
+    cmd->add_option("--out", sweep.out, "output folder");
+    cmd->add_option("--set", sweep.overrides, "section.key=value applied to every run");
+    cmd->add_flag("--overwrite", sweep.overwrite, "reuse run folders that already hold runs");
+  };
+  auto* sweep_cmd = app.add_subcommand("sweep", "run configs over seeds and compare them");
+  sweep_cmd->add_option("configs", sweep.configs, "config files")->required();
+  add_sweep_options(sweep_cmd);
+  auto* demo_cmd = app.add_subcommand("demo", "LNT, status quo and forward-only on the 4x4 gridworld, 3 seeds each");
+  add_sweep_options(demo_cmd);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : kUserErrorExit;
+  }
+
+  try {
+    if (*train_cmd) return train(config_path, overrides, overwrite, !no_progress, !no_plots);
+    if (*eval_cmd) return eval(run_dir, episodes);
+    if (app.got_subcommand("envs")) return envs();
+    if (*plot_cmd) return plot(run_dirs, out);
+    if (*sweep_cmd) return lnt::cli::run_sweep(sweep, argv[0]);
+    if (*demo_cmd) {
+      const std::string dir = lnt::cli::bundled_config_dir();
+      sweep.configs = {dir + "/gridworld4x4-lnt.toml", dir + "/gridworld4x4-status_quo.toml",
+                       dir + "/gridworld4x4-forward_only.toml"};
+      if (sweep.out == "runs/sweep") sweep.out = "runs/demo";
+      return lnt::cli::run_sweep(sweep, argv[0]);
+    }
+  } catch (const lnt::UserError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kUserErrorExit;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,243 @@
+// `lnt sweep` and `lnt demo`: run configs over seeds as child processes, a few
+// at a time, then print a comparison table and write it with comparison plots.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "lnt/config/config_loader.hpp"
+#include "lnt/core/error.hpp"
+#include "lnt/experiment/experiment.hpp"
+#include "lnt/experiment/run_folder.hpp"
+
+extern char** environ;
+
+namespace lnt::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Job {
+  std::string group;  // Config stem.
+  int seed = 0;
+  std::string name;   // Run folder name.
+  std::vector<std::string> argv;
+};
+
+// Mean and sample standard deviation.
+struct Stat {
+  double mean = 0, sd = 0;
+};
+
+Stat stat(const std::vector<double>& v) {
+  Stat s;
+  if (v.empty()) return s;
+  for (double x : v) s.mean += x;
+  s.mean /= v.size();
+  if (v.size() > 1) {
+    for (double x : v) s.sd += (x - s.mean) * (x - s.mean);
+    s.sd = std::sqrt(s.sd / (v.size() - 1));
+  }
+  return s;
+}
+
+std::string format(const Stat& s, int precision) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(precision) << s.mean << " +- " << s.sd;
+  return o.str();
+}
+
+pid_t spawn(const Job& job, const fs::path& log_path) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  std::vector<char*> args;
+  for (const auto& a : job.argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return rc == 0 ? pid : -1;
+}
+
+}  // namespace
+
+std::string bundled_config_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path beside = exe.parent_path().parent_path() / "share" / "lnt" / "configs";
+  if (!ec && fs::exists(beside, ec)) return beside.string();
+  return "configs";
+}
+
+int run_sweep(const SweepOptions& options, const std::string& /*argv0*/) {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw UserError("cannot find the lnt binary itself: " + ec.message());
+
+  // validate every config before starting anything
+  std::vector<Job> jobs;
+  for (const auto& config : options.configs) {
+    load_config(config, options.overrides);
+    const std::string group = fs::path(config).stem().string();
+    for (int seed = 0; seed < options.seeds; ++seed) {
+      Job job;
+      job.group = group;
+      job.seed = seed;
+      job.name = group + "-seed" + std::to_string(seed);
+      job.argv = {self.string(), "train", config};
+      job.argv.insert(job.argv.end(), options.overrides.begin(), options.overrides.end());
+      job.argv.insert(job.argv.end(), {"run.seed=" + std::to_string(seed), "run.output_dir=" + options.out,
+                                       "run.name=" + job.name});
+      if (options.overwrite) job.argv.push_back("--overwrite");
+      jobs.push_back(std::move(job));
+    }
+  }
+  const fs::path out(options.out);
+  fs::create_directories(out / "logs", ec);
+  if (ec) throw UserError("cannot create '" + out.string() + "': " + ec.message());
+
+  std::cout << "sweep: " << jobs.size() << " runs, " << options.jobs << " at a time, in " << out.string()
+            << " (logs in " << (out / "logs").string() << ")\n"
+            << std::flush;
+  std::map<pid_t, size_t> running;
+  std::vector<int> exit_codes(jobs.size(), -1);
+  size_t next = 0, finished = 0;
+  const auto start = std::chrono::steady_clock::now();
+  while (finished < jobs.size()) {
+    while (next < jobs.size() && static_cast<int>(running.size()) < options.jobs) {
+      const pid_t pid = spawn(jobs[next], out / "logs" / (jobs[next].name + ".log"));
+      if (pid < 0) {
+        exit_codes[next] = 127;
+        ++finished;
+      } else {
+        running[pid] = next;
+      }
+      ++next;
+    }
+    if (running.empty()) continue;
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) break;
+    auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const size_t i = it->second;
+    running.erase(it);
+    exit_codes[i] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    ++finished;
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cout << "  [" << finished << "/" << jobs.size() << "] " << jobs[i].name
+              << (exit_codes[i] == 0 ? " done" : " FAILED (exit " + std::to_string(exit_codes[i]) + ", see log)")
+              << " at " << std::fixed << std::setprecision(0) << t << " s\n"
+              << std::flush;
+  }
+
+  // gather the summaries
+  nlohmann::json report{{"runs", nlohmann::json::array()}, {"groups", nlohmann::json::object()}};
+  std::vector<std::string> groups;
+  std::map<std::string, std::vector<nlohmann::json>> by_group;
+  std::vector<std::string> run_folders;
+  bool all_ok = true;
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    const fs::path summary_path = out / jobs[i].name / "summary.json";
+    if (exit_codes[i] != 0 || !fs::exists(summary_path)) {
+      all_ok = false;
+      continue;
+    }
+    std::ifstream in(summary_path);
+    nlohmann::json s = nlohmann::json::parse(in);
+    if (std::find(groups.begin(), groups.end(), jobs[i].group) == groups.end()) groups.push_back(jobs[i].group);
+    by_group[jobs[i].group].push_back(s);
+    report["runs"].push_back(s);
+    run_folders.push_back((out / jobs[i].name).string());
+  }
+
+  const double status_quo_resets = [&] {
+    for (const auto& g : groups)
+      if (!by_group[g].empty() && by_group[g].front()["mode"] == "status_quo") {
+        double sum = 0;
+        for (const auto& s : by_group[g]) sum += s["counters"]["hard_resets"].get<double>();
+        return sum / by_group[g].size();
+      }
+    return 0.0;
+  }();
+
+  std::ostringstream table;
+  table << std::left << std::setw(34) << "config" << std::setw(6) << "runs" << std::setw(22) << "hard resets"
+        << std::setw(12) << "vs s.quo" << std::setw(20) << "early aborts" << std::setw(20) << "irreversible"
+        << std::setw(18) << "eval success" << std::setw(20) << "eval return" << std::setw(20) << "reward/step"
+        << "aborts near abs.\n";
+  std::ofstream csv(out / "sweep.csv");
+  csv << "config,runs,hard_resets_mean,hard_resets_sd,hard_resets_vs_status_quo,early_aborts_mean,"
+         "irreversible_visits_mean,eval_success_mean,eval_success_sd,eval_return_mean,reward_per_step_mean,"
+         "fraction_aborts_next_to_absorbing\n";
+  for (const auto& g : groups) {
+    std::vector<double> resets, aborts, irreversible, success, ret, reward, near;
+    for (const auto& s : by_group[g]) {
+      resets.push_back(s["counters"]["hard_resets"].get<double>());
+      aborts.push_back(s["counters"]["early_aborts"].get<double>());
+      irreversible.push_back(s["counters"]["irreversible_visits"].get<double>());
+      success.push_back(s["final_eval"]["success_rate"].get<double>());
+      ret.push_back(s["final_eval"]["mean_return"].get<double>());
+      reward.push_back(s["lifetime_reward_per_step"].get<double>());
+      if (s.contains("grid") && s["counters"]["early_aborts"].get<int64_t>() > 0)
+        near.push_back(s["grid"]["fraction_aborts_next_to_absorbing"].get<double>());
+    }
+    const Stat r = stat(resets);
+    const double vs = status_quo_resets > 0 ? r.mean / status_quo_resets : NAN;
+    std::ostringstream vs_text, near_text;
+    if (std::isfinite(vs)) vs_text << std::fixed << std::setprecision(0) << 100.0 * (vs - 1.0) << "%";
+    if (!near.empty()) near_text << std::fixed << std::setprecision(2) << stat(near).mean;
+    table << std::setw(34) << g << std::setw(6) << by_group[g].size() << std::setw(22) << format(r, 1)
+          << std::setw(12) << (vs_text.str().empty() ? "-" : vs_text.str()) << std::setw(20) << format(stat(aborts), 1)
+          << std::setw(20) << format(stat(irreversible), 1) << std::setw(18) << format(stat(success), 2)
+          << std::setw(20) << format(stat(ret), 2) << std::setw(20) << format(stat(reward), 3)
+          << (near_text.str().empty() ? "-" : near_text.str()) << "\n";
+    csv << g << ',' << by_group[g].size() << ',' << r.mean << ',' << r.sd << ',' << (std::isfinite(vs) ? vs : 0.0)
+        << ',' << stat(aborts).mean << ',' << stat(irreversible).mean << ',' << stat(success).mean << ','
+        << stat(success).sd << ',' << stat(ret).mean << ',' << stat(reward).mean << ','
+        << (near.empty() ? 0.0 : stat(near).mean) << '\n';
+    report["groups"][g] = {{"runs", by_group[g].size()},
+                           {"hard_resets_mean", r.mean},
+                           {"hard_resets_sd", r.sd},
+                           {"hard_resets_vs_status_quo", std::isfinite(vs) ? nlohmann::json(vs) : nlohmann::json()},
+                           {"early_aborts_mean", stat(aborts).mean},
+                           {"irreversible_visits_mean", stat(irreversible).mean},
+                           {"eval_success_mean", stat(success).mean},
+                           {"eval_return_mean", stat(ret).mean},
+                           {"reward_per_step_mean", stat(reward).mean},
+                           {"fraction_aborts_next_to_absorbing",
+                            near.empty() ? nlohmann::json() : nlohmann::json(stat(near).mean)}};
+  }
+  write_file_atomically(out / "sweep.json", report.dump(2) + "\n");
+  std::cout << "\n" << table.str();
+  std::ofstream(out / "table.txt") << table.str();
+
+  if (!run_folders.empty()) {
+    std::vector<std::string> args = run_folders;
+    args.insert(args.end(), {"--out", (out / "plots").string()});
+    if (run_plot_script(args, std::cerr) == 0)
+      std::cout << "\ncomparison plots in " << (out / "plots").string() << ", table in "
+                << (out / "table.txt").string() << "\n";
+  }
+  if (!all_ok) {
+    std::cerr << "error: some runs failed; see their logs in " << (out / "logs").string() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace lnt::cli

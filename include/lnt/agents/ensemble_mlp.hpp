@@ -1,0 +1,42 @@
+// A batched ensemble of K multilayer perceptrons: weights stacked as
+// [K, in, out] and evaluated with one batched matrix product per layer, so K
+// critics cost one network call. Members never share parameters or gradients.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <torch/torch.h>
+
+namespace lnt {
+
+// Shape of an ensemble MLP.
+struct EnsembleMlpOptions {
+  int64_t members = 1;          // K, the number of independent networks.
+  int64_t inputs = 1;           // Input width.
+  int64_t outputs = 1;          // Output width.
+  std::vector<int64_t> hidden;  // Hidden layer widths (ReLU after each).
+  uint64_t seed = 0;            // Seed of the initial weights.
+};
+
+class EnsembleMlpImpl : public torch::nn::Module {
+ public:
+  explicit EnsembleMlpImpl(const EnsembleMlpOptions& options);
+
+  // x: [K, B, inputs] (each member its own batch) or [B, inputs] (one batch
+  // for all members). Returns [K, B, outputs].
+  torch::Tensor forward(const torch::Tensor& x);
+
+  // Copy all parameters from another ensemble of the same shape.
+  void copy_parameters_from(EnsembleMlpImpl& other);
+
+  const EnsembleMlpOptions& options() const { return options_; }
+
+ private:
+  EnsembleMlpOptions options_;
+  std::vector<torch::Tensor> weights_;  // [K, in, out] per layer.
+  std::vector<torch::Tensor> biases_;   // [K, 1, out] per layer.
+};
+TORCH_MODULE(EnsembleMlp);
+
+}  // namespace lnt

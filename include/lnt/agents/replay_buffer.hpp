@@ -1,0 +1,52 @@
+// A preallocated, contiguous replay buffer with uniform sampling, one
+// independent batch per ensemble member or one batch shared by all.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <span>
+
+#include <torch/torch.h>
+
+#include "lnt/core/space.hpp"
+
+namespace lnt {
+
+// A sampled minibatch, laid out [K, B, ...] for an ensemble of K members.
+struct ReplayBatch {
+  torch::Tensor observations;       // [K, B, obs] float
+  torch::Tensor actions;            // [K, B, act] float (a discrete index as one float)
+  torch::Tensor rewards;            // [K, B] float
+  torch::Tensor next_observations;  // [K, B, obs] float
+  torch::Tensor terminals;          // [K, B] float, 1 for a true terminal
+};
+
+class ReplayBuffer {
+ public:
+  // Room for `capacity` transitions; the oldest are overwritten first.
+  ReplayBuffer(int64_t capacity, int64_t observation_size, int64_t action_size);
+
+  void add(std::span<const float> observation, const Action& action, double reward,
+           std::span<const float> next_observation, bool terminal);
+  int64_t size() const { return size_; }
+  int64_t capacity() const { return capacity_; }
+
+  // Sample `batch` transitions uniformly for each of `members` members:
+  // independently per member (`independent`) or one batch shared by all.
+  ReplayBatch sample(std::mt19937_64& rng, int64_t members, int64_t batch, bool independent);
+
+  // Store and restore contents and position.
+  void save(torch::serialize::OutputArchive& archive) const;
+  void load(torch::serialize::InputArchive& archive);
+
+ private:
+  int64_t capacity_;
+  int64_t observation_size_;
+  int64_t action_size_;
+  int64_t size_ = 0;
+  int64_t next_ = 0;
+  torch::Tensor observations_, actions_, rewards_, next_observations_, terminals_;
+  torch::Tensor indices_;  // Scratch for sampled indices.
+};
+
+}  // namespace lnt

@@ -1,0 +1,52 @@
+// The agent interface the Leave No Trace trainer holds: act, observe a
+// transition, update, and (for the reset agent) the K critic values Q_k(s, a).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "lnt/core/space.hpp"
+
+namespace lnt {
+
+// One transition as the agent sees it, with the agent's own reward.
+// `terminal` is true only for a true terminal state (no bootstrapping);
+// truncations (time limit, early abort) are not terminal.
+struct Transition {
+  std::span<const float> observation;
+  const Action& action;
+  double reward;
+  std::span<const float> next_observation;
+  bool terminal;
+};
+
+// What one call to update() did.
+struct UpdateStats {
+  bool updated = false;  // Whether a gradient step was taken.
+  double loss = 0.0;     // The critic loss of that step (mean over the ensemble).
+};
+
+// A learning agent. Not thread-safe; one agent is driven by one thread at a time.
+class Agent {
+ public:
+  virtual ~Agent() = default;
+
+  // Choose an action for `observation`, exploring when `explore` is set.
+  virtual void act(std::span<const float> observation, bool explore, Action& action) = 0;
+  // Store a transition for learning.
+  virtual void observe(const Transition& transition) = 0;
+  // Take the learning steps due after the latest observe() (none before warm-up).
+  virtual UpdateStats update() = 0;
+  // Number K of critics whose values q_values() writes.
+  virtual int64_t ensemble_size() const = 0;
+  // Write the K critic values Q_k(observation, action) into `values` (size K).
+  virtual void q_values(std::span<const float> observation, const Action& action,
+                        std::span<float> values) = 0;
+  // Save all learning state (networks, optimiser, replay buffer, generator, counters).
+  virtual void save(const std::string& path) const = 0;
+  // Load what save() wrote; the agent must have been built with the same config.
+  virtual void load(const std::string& path) = 0;
+};
+
+}  // namespace lnt

@@ -1,0 +1,58 @@
+// The environment interface: what a task must provide to be trained with
+// Leave No Trace. A user's own environment derives from lnt::Environment.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "lnt/core/space.hpp"
+
+namespace lnt {
+
+// The explicit outcome of one environment step. There is no single `done`:
+// a terminal state, a time limit and "back in the reset set" are different things.
+struct StepResult {
+  double reward = 0.0;        // Forward task reward r_f(s, a).
+  double reset_reward = 0.0;  // Reset task reward r_r(s, a), in [-1, 0] by convention.
+  bool terminated = false;    // s' is terminal: the system cannot go on without a hard reset.
+  bool truncated = false;     // The environment's own time limit ended the episode.
+  bool reset_done = false;    // s' is in S_reset (the reset agent's goal).
+  bool irreversible = false;  // Ground truth, for metrics only: s' cannot be undone.
+  bool success = false;       // Ground truth, for metrics only: the forward task is achieved at s'.
+};
+
+// Layout of a grid environment, used for heat maps of where things happened.
+struct GridLayout {
+  int64_t rows = 0;
+  int64_t cols = 0;
+  std::vector<std::string> cells;  // One string per row, one character per cell.
+
+  // The character at a flat cell index (row-major).
+  char at(int64_t cell) const { return cells[cell / cols][cell % cols]; }
+};
+
+// A (possibly stateful, single-threaded) environment. The trainer owns the
+// observation buffers; the environment writes observation_space().flat_size()
+// floats into them.
+class Environment {
+ public:
+  virtual ~Environment() = default;
+
+  // The space observations live in (a box; discrete states are one-hot encoded).
+  virtual const Space& observation_space() const = 0;
+  // The space actions live in.
+  virtual const Space& action_space() const = 0;
+  // Put the system in an initial state drawn with `seed`; write its observation.
+  virtual void reset(uint64_t seed, std::span<float> observation) = 0;
+  // Apply `action`; write the next observation and return the outcome.
+  virtual StepResult step(const Action& action, std::span<float> observation) = 0;
+
+  // The grid layout, for environments that are grids; nullptr otherwise.
+  virtual const GridLayout* grid_layout() const { return nullptr; }
+  // The current cell (row-major index) on a grid environment; -1 otherwise.
+  virtual int64_t grid_cell() const { return -1; }
+};
+
+}  // namespace lnt

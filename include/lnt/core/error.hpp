@@ -1,0 +1,22 @@
+// Error types: a user mistake (bad config, unknown name, missing file) is a
+// lnt::UserError with one message naming the problem; the CLI turns it into exit 2.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace lnt {
+
+// A mistake in what the user gave us: the message names the key, value or file.
+class UserError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A config value that is malformed, unknown or out of range.
+class ConfigError : public UserError {
+ public:
+  using UserError::UserError;
+};
+
+}  // namespace lnt

@@ -1,0 +1,58 @@
+// The registry of environments by name: the single source of names, with
+// dimensions, tags and default horizons. `lnt envs` prints it. A user's own
+// environment joins it with EnvRegistry::global().add(...).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "lnt/core/environment.hpp"
+
+namespace lnt {
+
+// Settings of the [env] section.
+struct EnvConfig {
+  std::string name = "gridworld-4x4";  // Registered environment name.
+  int64_t horizon = 0;                 // T; 0 means the environment's default.
+  std::vector<std::string> map;        // Gridworlds only: rows of S/F/H/G/A replacing the default map.
+};
+
+// One registered environment.
+struct EnvSpec {
+  std::string name;                  // Unique name used in configs.
+  std::string description;           // One line for `lnt envs`.
+  std::vector<std::string> tags;     // E.g. "gridworld", "discrete".
+  int64_t default_horizon = 100;     // T when the config does not set it.
+  bool accepts_map = false;          // Whether env.map may be given.
+  std::function<std::unique_ptr<Environment>(const EnvConfig&)> make;  // Builds an instance.
+
+  bool has_tag(const std::string& tag) const;
+};
+
+class EnvRegistry {
+ public:
+  // The process-wide registry, with the built-in environments.
+  static EnvRegistry& global();
+
+  // Register an environment; throws std::invalid_argument on a duplicate name.
+  void add(EnvSpec spec);
+  // The spec of `name`, or nullptr.
+  const EnvSpec* find(const std::string& name) const;
+  // The spec of `name`; throws ConfigError listing the registered names.
+  const EnvSpec& get(const std::string& name) const;
+  // All specs in registration order.
+  const std::vector<EnvSpec>& all() const { return specs_; }
+  // Comma-separated names, for messages.
+  std::string names() const;
+
+ private:
+  std::vector<EnvSpec> specs_;
+};
+
+// Build the environment a config names (applies horizon and map checks).
+std::unique_ptr<Environment> make_environment(const EnvConfig& config);
+
+}  // namespace lnt

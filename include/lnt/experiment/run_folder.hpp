@@ -1,0 +1,45 @@
+// The run folder: config.toml (resolved), progress.csv (one row per forward
+// episode, schema below), summary.json, checkpoints/, plots/.
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lnt/trainer/evaluation.hpp"
+#include "lnt/trainer/trainer.hpp"
+
+namespace lnt {
+
+// One documented column of progress.csv.
+struct ProgressColumn {
+  const char* name;
+  const char* doc;
+};
+
+// The progress.csv schema, in column order.
+const std::vector<ProgressColumn>& progress_columns();
+
+// Create (or, with `overwrite`, reuse) a run folder. Refuses to touch a
+// folder that already holds a run unless asked, so nothing written is lost.
+void prepare_run_folder(const std::filesystem::path& folder, bool overwrite);
+
+// Write a whole file at once: to a temporary name, then renamed into place.
+void write_file_atomically(const std::filesystem::path& path, const std::string& content);
+
+// Appends one flushed row per forward episode to progress.csv.
+class ProgressCsv {
+ public:
+  // Opens `path`; writes the header unless appending to an existing file.
+  ProgressCsv(const std::filesystem::path& path, bool append);
+
+  void write(const EpisodeRecord& record, const TrainerCounters& counters,
+             const std::optional<EvalResult>& eval, double wall_seconds);
+
+ private:
+  std::ofstream out_;
+};
+
+}  // namespace lnt

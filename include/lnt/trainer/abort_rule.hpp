@@ -1,0 +1,23 @@
+// Early-abort rules over an ensemble of K reset-critic values.
+#pragma once
+
+#include <span>
+#include <string>
+
+namespace lnt {
+
+// How K reset-critic values Q_k(s, a) are combined to decide an early abort.
+enum class AbortRule {
+  optimistic,   // Abort only if all K values are below Q_min.
+  realistic,    // Abort if the mean of the K values is below Q_min.
+  pessimistic,  // Abort if any of the K values is below Q_min.
+};
+
+// True when the proposed action must be vetoed. Comparisons are strict:
+// a value exactly at Q_min is safe.
+bool should_abort(AbortRule rule, std::span<const float> q_values, double q_min);
+
+// The config name of a rule ("optimistic", "realistic", "pessimistic").
+std::string to_string(AbortRule rule);
+
+}  // namespace lnt

@@ -1,0 +1,121 @@
+// The Leave No Trace trainer: Algorithm 1 (joint training of a forward and a
+// reset agent with early aborts and hard resets after N failed reset attempts),
+// with the baselines status quo and forward-only as modes of the same loop.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "lnt/core/agent.hpp"
+#include "lnt/core/environment.hpp"
+#include "lnt/trainer/abort_rule.hpp"
+#include "lnt/trainer/reset_attempts.hpp"
+
+namespace lnt {
+
+// Which training protocol runs.
+enum class Mode {
+  lnt,           // Forward and reset agents, early aborts, hard reset after N failed resets.
+  status_quo,    // A hard reset after every forward episode; no reset agent.
+  forward_only,  // No resets at all: the forward agent goes on from wherever it is.
+};
+
+std::string to_string(Mode mode);
+
+// Settings of the training protocol (resolved: no derived defaults left).
+struct TrainerConfig {
+  Mode mode = Mode::lnt;                        // Training protocol.
+  int64_t horizon = 30;                         // T: most steps of one forward and of one reset phase.
+  double q_min = -21.0;                         // Abort when the rule's value of Q_reset(s, a) is below this.
+  int64_t reset_attempts = 1;                   // N: failed reset phases in a row before a hard reset.
+  AbortRule abort_rule = AbortRule::realistic;  // How the K reset critics vote.
+  bool share_experience = false;                // Each agent also learns from the other's steps, relabelled.
+  int64_t stall_limit = 1000;                   // Episodes in a row without an env step before stopping.
+};
+
+// What happened in one forward episode and the reset that followed it.
+struct EpisodeRecord {
+  int64_t episode = 0;          // 1-based index of the forward episode.
+  int64_t forward_steps = 0;    // Env steps taken by the forward agent.
+  int64_t reset_steps = 0;      // Env steps taken by the reset agent.
+  double forward_return = 0.0;  // Sum of r_f over the forward phase.
+  double reset_return = 0.0;    // Sum of r_r over the reset phase.
+  bool early_abort = false;     // The forward phase ended by a vetoed action.
+  bool terminated = false;      // The environment reached a terminal state.
+  bool reset_attempted = false; // A reset phase ran (lnt mode only).
+  bool reset_succeeded = false; // It ended in the reset set.
+  bool hard_reset = false;      // A hard reset followed this episode.
+  int64_t abort_cell = -1;      // Grid cell of the early abort, -1 if none or no grid.
+  double forward_loss = 0.0;    // Mean forward critic loss over this episode's updates (NaN if none).
+  double reset_loss = 0.0;      // Mean reset critic loss over this episode's updates (NaN if none).
+};
+
+// Running totals over the whole run.
+struct TrainerCounters {
+  int64_t env_steps = 0;
+  int64_t forward_steps = 0;
+  int64_t reset_steps = 0;
+  int64_t episodes = 0;
+  int64_t early_aborts = 0;
+  int64_t reset_attempts = 0;
+  int64_t reset_successes = 0;
+  int64_t hard_resets = 0;
+  int64_t irreversible_visits = 0;     // Entries into an irreversible state.
+  int64_t terminations = 0;            // Terminal states reached.
+  int64_t stalled_episodes_in_a_row = 0;
+  double lifetime_forward_reward = 0;  // Sum of r_f over every env step of either phase.
+  std::vector<int64_t> aborts_by_cell; // Early aborts per grid cell (grid environments only).
+};
+
+void to_json(nlohmann::json& j, const TrainerCounters& c);
+void from_json(const nlohmann::json& j, TrainerCounters& c);
+
+// Runs Algorithm 1 on one environment with a forward agent and, in lnt mode,
+// a reset agent. It holds references: the caller owns env and agents.
+class Trainer {
+ public:
+  // `reset_agent` must be non-null in lnt mode and is ignored otherwise.
+  Trainer(const TrainerConfig& config, Environment& env, Agent& forward_agent,
+          Agent* reset_agent, uint64_t seed);
+
+  // One forward episode, then the reset phase or hard reset its mode calls for.
+  EpisodeRecord run_episode();
+
+  const TrainerCounters& counters() const { return counters_; }
+  const TrainerConfig& config() const { return config_; }
+  // True once stall_limit episodes in a row took no env step (every first
+  // forward action vetoed at a reset state): training cannot make progress.
+  bool stalled() const { return counters_.stalled_episodes_in_a_row >= config_.stall_limit; }
+
+  // Counters, reset-attempt count and generator state, for checkpoints.
+  nlohmann::json state() const;
+  void load_state(const nlohmann::json& state);
+
+ private:
+  void hard_reset();
+  void step_forward_phase(EpisodeRecord& record);
+  void step_reset_phase(EpisodeRecord& record);
+  void note_visit(const StepResult& result);
+
+  TrainerConfig config_;
+  Environment& env_;
+  Agent& forward_;
+  Agent* reset_;
+  std::mt19937_64 rng_;
+  ResetAttempts attempts_;
+  TrainerCounters counters_;
+
+  bool started_ = false;
+  bool at_reset_state_ = true;     // The current state is in S_reset.
+  bool in_irreversible_ = false;   // The current state is irreversible.
+  std::vector<float> observation_;
+  std::vector<float> next_observation_;
+  std::vector<float> q_values_;
+  Action forward_action_;
+  Action reset_action_;
+};
+
+}  // namespace lnt

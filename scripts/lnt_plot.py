@@ -1,0 +1,445 @@
+#!/usr/bin/env python3
+# lnt_plot.py: plots for lnt ("Leave No Trace") run folders.
+#
+# Reads each run folder's progress.csv and summary.json and writes
+#   RUN_DIR/plots/training.png        step reward and cumulative hard resets
+#   RUN_DIR/plots/aborts_heatmap.png  early aborts per grid cell (grid envs)
+# and, given several run folders, comparison plots in OUT_DIR:
+#   compare_training.png, compare_final.png (one curve / bar per config group).
+#
+# Usage: python3 lnt_plot.py RUN_DIR [RUN_DIR ...] [--out OUT_DIR]
+# Needs python3 with numpy and matplotlib (Debian: python3-matplotlib).
+# Errors print one "error: ..." line and exit with status 2.
+
+import argparse
+import csv
+import json
+import re
+import sys
+import warnings
+from pathlib import Path
+
+try:
+    import numpy as np
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Rectangle
+except ImportError as exc:
+    print(f"error: {exc.name} is needed to plot (Debian: apt-get install python3-matplotlib)", file=sys.stderr)
+    sys.exit(2)
+
+# progress.csv columns this script reads (by name; others are ignored).
+PROGRESS_COLUMNS = ("episode", "env_steps", "forward_steps", "episode_return", "hard_resets", "eval_return")
+MAY_BE_EMPTY = ("eval_return",)  # empty except on rows with a deployed evaluation
+STATUS_QUO_LABEL = "status quo (one hard reset per episode)"
+SMOOTHING_FRACTION = 0.05  # moving-average window, as a fraction of the episodes
+COMPARE_POINTS = 200  # points of the common env-step grid in comparisons
+ABSORBING = ("H", "A")
+
+
+class PlotError(Exception):
+    """A problem with the input that ends the script with status 2."""
+
+
+# ----------------------------------------------------------------------------- reading
+
+
+def read_progress(path):
+    """Read progress.csv into a dict of column name -> float array (NaN where empty)."""
+    if not path.is_file():
+        raise PlotError(f"{path}: no such file")
+    with path.open(newline="") as f:
+        reader = csv.DictReader(f)
+        if not reader.fieldnames:
+            raise PlotError(f"{path}: the file is empty (no header line)")
+        missing = [c for c in PROGRESS_COLUMNS if c not in reader.fieldnames]
+        if missing:
+            raise PlotError(f"{path}: missing column(s) {', '.join(missing)}")
+        rows = [[parse_number(row.get(c), path, reader.line_num, c) for c in PROGRESS_COLUMNS] for row in reader]
+    table = np.array(rows, dtype=float).reshape(len(rows), len(PROGRESS_COLUMNS))
+    return {c: table[:, i] for i, c in enumerate(PROGRESS_COLUMNS)}
+
+
+def parse_number(text, path, line, column):
+    """Parse one CSV field; an empty optional field is NaN ("not measured")."""
+    text = (text or "").strip()
+    if not text:
+        if column in MAY_BE_EMPTY:
+            return float("nan")
+        raise PlotError(f"{path}: line {line}: column {column} is empty")
+    try:
+        return float(text)
+    except ValueError:
+        raise PlotError(f"{path}: line {line}: column {column} is not a number: {text!r}") from None
+
+
+def read_summary(path):
+    """Read and check summary.json."""
+    if not path.is_file():
+        raise PlotError(f"{path}: no such file")
+    try:
+        summary = json.loads(path.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise PlotError(f"{path}: malformed JSON ({exc})") from None
+    problem = summary_problem(summary)
+    if problem:
+        raise PlotError(f"{path}: malformed summary: {problem}")
+    return summary
+
+
+def summary_problem(s):
+    """Describe what is wrong with a parsed summary, or return None."""
+    if not isinstance(s, dict):
+        return "not a JSON object"
+    for key in ("run", "env", "mode", "horizon", "counters", "final_eval"):
+        if key not in s:
+            return f'no "{key}"'
+    if not is_number(s["horizon"]) or s["horizon"] <= 0:
+        return '"horizon" is not a positive number'
+    if not isinstance(s["counters"], dict) or not is_number(s["counters"].get("hard_resets")):
+        return 'no number "counters.hard_resets"'
+    if not isinstance(s["final_eval"], dict) or not is_number(s["final_eval"].get("success_rate")):
+        return 'no number "final_eval.success_rate"'
+    return grid_problem(s["grid"]) if "grid" in s else None
+
+
+def grid_problem(g):
+    """Describe what is wrong with a summary's "grid" object, or return None."""
+    if not isinstance(g, dict):
+        return '"grid" is not an object'
+    rows, cols, cells, aborts = (g.get(k) for k in ("rows", "cols", "cells", "aborts_by_cell"))
+    if not (isinstance(rows, int) and isinstance(cols, int) and rows > 0 and cols > 0):
+        return '"grid.rows"/"grid.cols" are not positive integers'
+    if not (isinstance(cells, list) and len(cells) == rows and all(isinstance(r, str) and len(r) == cols for r in cells)):
+        return f'"grid.cells" is not {rows} strings of {cols} letters'
+    if not (isinstance(aborts, list) and len(aborts) == rows * cols and all(is_number(a) for a in aborts)):
+        return f'"grid.aborts_by_cell" is not {rows * cols} numbers'
+    return None
+
+
+def is_number(x):
+    """True for a JSON number (not a bool)."""
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
+
+
+def load_run(run_dir):
+    """Load one run folder into a dict: name, group, dir, progress, summary."""
+    folder = Path(run_dir)
+    if not folder.is_dir():
+        raise PlotError(f"{folder}: no such run folder")
+    name = folder.resolve().name
+    return {
+        "name": name,
+        "group": config_group(name),
+        "dir": folder,
+        "progress": read_progress(folder / "progress.csv"),
+        "summary": read_summary(folder / "summary.json"),
+    }
+
+
+def config_group(run_name):
+    """The run's config group: its folder name without a trailing -seed<N>."""
+    return re.sub(r"-seed\d+$", "", run_name)
+
+
+# ----------------------------------------------------------------------------- series
+
+
+def step_reward(progress):
+    """Smoothed forward reward per step vs env steps, and the window (episodes)."""
+    keep = progress["forward_steps"] > 0
+    x = progress["env_steps"][keep]
+    y = progress["episode_return"][keep] / progress["forward_steps"][keep]
+    window = max(1, round(SMOOTHING_FRACTION * len(y)))
+    return x, moving_average(y, window), window
+
+
+def moving_average(y, window):
+    """Trailing moving average; the first points average what there is so far."""
+    sums = np.cumsum(np.insert(y, 0, 0.0))
+    ends = np.arange(1, len(y) + 1)
+    starts = np.maximum(ends - window, 0)
+    return (sums[ends] - sums[starts]) / (ends - starts)
+
+
+def eval_per_step(progress, horizon):
+    """Deployed evaluation return per step (eval_return / horizon) where evaluated."""
+    keep = np.isfinite(progress["eval_return"])
+    return progress["env_steps"][keep], progress["eval_return"][keep] / horizon
+
+
+def hard_resets(progress):
+    """Cumulative hard resets vs env steps, starting from (0, 0)."""
+    return np.insert(progress["env_steps"], 0, 0.0), np.insert(progress["hard_resets"], 0, 0.0)
+
+
+def on_grid(grid, x, y, extrapolate=True):
+    """Linear interpolation of (x, y) onto grid; NaN outside x's range unless extrapolate."""
+    if len(x) == 0:
+        return np.full(len(grid), np.nan)
+    values = np.interp(grid, x, y)
+    if not extrapolate:
+        values[(grid < x[0]) | (grid > x[-1])] = np.nan
+    return values
+
+
+def band(stack):
+    """Mean, min and max over runs (rows) of a stack, ignoring NaN."""
+    stack = np.asarray(stack, dtype=float)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN columns stay NaN
+        return np.nanmean(stack, axis=0), np.nanmin(stack, axis=0), np.nanmax(stack, axis=0)
+
+
+# ----------------------------------------------------------------------------- drawing
+
+
+def group_colours(names):
+    """One matplotlib colour per group name, in the order given."""
+    return {name: f"C{i % 10}" for i, name in enumerate(names)}
+
+
+def draw_status_quo(ax, last_step, horizon, label=STATUS_QUO_LABEL):
+    """Dashed grey line: hard resets of a status-quo agent, env_steps / horizon."""
+    steps = np.array([0.0, last_step])
+    ax.plot(steps, steps / horizon, "--", color="grey", linewidth=1.2, label=label, zorder=3)
+
+
+def draw_band(ax, grid, curves, colour, label):
+    """Mean of curves (one per seed) with a shaded min-max band."""
+    mean, low, high = band(curves)
+    ax.fill_between(grid, low, high, color=colour, alpha=0.2, linewidth=0)
+    ax.plot(grid, mean, color=colour, linewidth=1.8, label=label)
+
+
+def style_panels(reward_ax, resets_ax):
+    """Axis labels, grids and outside-right legends of the two training panels."""
+    reward_ax.set_ylabel("average step reward")
+    resets_ax.set_ylabel("cumulative hard resets")
+    resets_ax.set_xlabel("environment steps")
+    resets_ax.set_ylim(bottom=0)
+    resets_ax.set_xlim(left=0)
+    for ax in (reward_ax, resets_ax):
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
+
+
+def training_figure():
+    """A figure with the two training panels sharing the env-step axis."""
+    fig, (reward_ax, resets_ax) = plt.subplots(2, 1, sharex=True, figsize=(11, 7), layout="constrained")
+    reward_ax.set_title("(a) average step reward", loc="left", fontsize="medium")
+    resets_ax.set_title("(b) cumulative hard resets", loc="left", fontsize="medium")
+    return fig, reward_ax, resets_ax
+
+
+def save(fig, path):
+    """Write a figure as PNG, close it and report the path."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    print(f"wrote {path}")
+
+
+# ----------------------------------------------------------------------------- single-run plots
+
+
+def plot_training(run, path):
+    """training.png: step reward (with deployed evaluations) and hard resets of one run."""
+    progress, summary = run["progress"], run["summary"]
+    fig, reward_ax, resets_ax = training_figure()
+    x, y, window = step_reward(progress)
+    reward_ax.plot(x, y, color="C0", linewidth=1.5, label=f"forward episodes\n(return / steps, moving\naverage of {window})")
+    eval_x, eval_y = eval_per_step(progress, summary["horizon"])
+    if len(eval_x):
+        reward_ax.plot(eval_x, eval_y, "o", color="C3", markersize=5, label="deployed evaluation\n(return / horizon)")
+    steps, resets = hard_resets(progress)
+    resets_ax.plot(steps, resets, color="C0", linewidth=1.8, label=f"this run ({summary['mode']})")
+    draw_status_quo(resets_ax, steps[-1], summary["horizon"], "status quo\n(one hard reset per episode)")
+    style_panels(reward_ax, resets_ax)
+    fig.suptitle(f"{summary['run']}  (mode {summary['mode']}, env {summary['env']})")
+    save(fig, path)
+
+
+def fraction_next_to_absorbing(grid, counts):
+    """Fraction of aborts in cells with an absorbing 4-neighbour (if the summary lacks it)."""
+    if "fraction_aborts_next_to_absorbing" in grid:
+        return float(grid["fraction_aborts_next_to_absorbing"])
+    rows, cols, cells = grid["rows"], grid["cols"], grid["cells"]
+    near = 0.0
+    for r in range(rows):
+        for c in range(cols):
+            around = [(r + dr, c + dc) for dr, dc in ((0, 1), (1, 0), (0, -1), (-1, 0))]
+            if any(0 <= i < rows and 0 <= j < cols and cells[i][j] in ABSORBING for i, j in around):
+                near += counts[r, c]
+    return near / counts.sum()
+
+
+def label_cell(ax, image, r, c, letter, count):
+    """Write a heat-map cell's map letter ('start' for S) and abort count, readable on its colour."""
+    red, green, blue, _ = image.cmap(image.norm(count))
+    colour = "black" if 0.299 * red + 0.587 * green + 0.114 * blue > 0.5 else "white"
+    text = f"{letter}\nstart\n{count:g}" if letter == "S" else f"{letter}\n{count:g}"
+    ax.text(c, r, text, ha="center", va="center", color=colour, fontsize=10, fontweight="bold")
+    if letter in ABSORBING:
+        ax.add_patch(Rectangle((c - 0.5, r - 0.5), 1, 1, fill=False, edgecolor="red", linewidth=3, clip_on=False))
+
+
+def plot_aborts_heatmap(run, path):
+    """aborts_heatmap.png: early aborts per grid cell, absorbing cells outlined in red."""
+    summary, grid = run["summary"], run["summary"]["grid"]
+    rows, cols = grid["rows"], grid["cols"]
+    counts = np.array(grid["aborts_by_cell"], dtype=float).reshape(rows, cols)
+    fig, ax = plt.subplots(figsize=(1.0 * cols + 2.6, 1.0 * rows + 1.6), layout="constrained")
+    image = ax.imshow(counts, cmap="viridis", vmin=0)
+    fig.colorbar(image, ax=ax, label="early aborts", shrink=0.9)
+    for r in range(rows):
+        for c in range(cols):
+            label_cell(ax, image, r, c, grid["cells"][r][c], counts[r, c])
+    ax.set_xticks(range(cols))
+    ax.set_yticks(range(rows))
+    ax.set_xlabel("column")
+    ax.set_ylabel("row")
+    fraction = fraction_next_to_absorbing(grid, counts)
+    ax.set_title(f"{summary['run']}: early aborts by cell\n{fraction:.0%} of aborts next to an absorbing cell"
+                 "\n(absorbing cells H, A outlined in red)", fontsize="medium")
+    save(fig, path)
+
+
+def write_run_plots(run):
+    """All single-run plots of one run into RUN_DIR/plots/."""
+    plots = run["dir"] / "plots"
+    plot_training(run, plots / "training.png")
+    grid = run["summary"].get("grid")
+    if grid and sum(grid["aborts_by_cell"]) > 0:
+        plot_aborts_heatmap(run, plots / "aborts_heatmap.png")
+
+
+# ----------------------------------------------------------------------------- comparison plots
+
+
+def group_runs(runs):
+    """Runs by config group, groups in the order first seen."""
+    groups = {}
+    for run in runs:
+        groups.setdefault(run["group"], []).append(run)
+    return groups
+
+
+def group_label(name, members):
+    """Legend label of a group: its name and number of seeds."""
+    return f"{name} ({len(members)} seed{'' if len(members) == 1 else 's'})"
+
+
+def draw_group_training(reward_ax, resets_ax, grid, members, colour, label):
+    """One group's mean curves and bands in both training panels."""
+    rewards = [on_grid(grid, *step_reward(r["progress"])[:2]) for r in members]
+    draw_band(reward_ax, grid, rewards, colour, label)
+    evals = [on_grid(grid, *eval_per_step(r["progress"], r["summary"]["horizon"]), extrapolate=False) for r in members]
+    eval_mean = band(evals)[0]
+    if np.isfinite(eval_mean).any():
+        reward_ax.plot(grid, eval_mean, "--", color=colour, linewidth=1.2)
+    draw_band(resets_ax, grid, [on_grid(grid, *hard_resets(r["progress"])) for r in members], colour, label)
+
+
+def plot_compare_training(groups, colours, path):
+    """compare_training.png: the training panels with one mean curve and band per group."""
+    runs = [r for members in groups.values() for r in members]
+    grid = np.linspace(0, min(r["progress"]["env_steps"][-1] for r in runs), COMPARE_POINTS)
+    fig, reward_ax, resets_ax = training_figure()
+    for name, members in groups.items():
+        draw_group_training(reward_ax, resets_ax, grid, members, colours[name], group_label(name, members))
+    key = [Line2D([], [], color="grey", label="forward episodes (moving avg.)"),
+           Line2D([], [], color="grey", linestyle="--", label="deployed evaluation\n(return / horizon)"),
+           Rectangle((0, 0), 1, 1, color="grey", alpha=0.3, label="min-max over seeds")]
+    horizons = sorted({r["summary"]["horizon"] for r in runs})
+    for horizon in horizons:
+        suffix = f", horizon {horizon:g}" if len(horizons) > 1 else ""
+        draw_status_quo(resets_ax, grid[-1], horizon, f"status quo (one hard\nreset per episode{suffix})")
+    style_panels(reward_ax, resets_ax)
+    handles, _ = reward_ax.get_legend_handles_labels()
+    reward_ax.legend(handles=handles + key, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
+    fig.suptitle(f"comparison over seeds: mean (line) and min-max (band), first {grid[-1]:g} env steps")
+    save(fig, path)
+
+
+def draw_group_bars(ax, groups, colours, value):
+    """Bars of the mean of value(summary) per group, each seed's value as a dot."""
+    for i, (name, members) in enumerate(groups.items()):
+        values = np.array([value(r["summary"]) for r in members], dtype=float)
+        ax.bar(i, values.mean(), width=0.6, color=colours[name], alpha=0.55, edgecolor=colours[name])
+        offsets = np.linspace(-0.15, 0.15, len(values)) if len(values) > 1 else np.zeros(1)
+        ax.scatter(i + offsets, values, color="black", s=20, zorder=3)
+    ax.set_xticks(range(len(groups)))
+    ax.set_xticklabels(list(groups), rotation=20, ha="right")
+    ax.grid(True, axis="y", alpha=0.3)
+
+
+def plot_compare_final(groups, colours, path):
+    """compare_final.png: final hard resets and deployed success rate per group."""
+    fig, (resets_ax, success_ax) = plt.subplots(1, 2, figsize=(max(9, 2.4 * len(groups) + 3), 5), layout="constrained")
+    draw_group_bars(resets_ax, groups, colours, lambda s: s["counters"]["hard_resets"])
+    resets_ax.set_title("final hard resets", fontsize="medium")
+    resets_ax.set_ylabel("hard resets")
+    draw_group_bars(success_ax, groups, colours, lambda s: s["final_eval"]["success_rate"])
+    success_ax.set_title("final deployed success rate", fontsize="medium")
+    success_ax.set_ylabel("success rate")
+    success_ax.set_ylim(0, 1.05)
+    fig.suptitle("end of training per config group: bars = mean over seeds, dots = single seeds")
+    save(fig, path)
+
+
+def write_comparison(runs, out_dir):
+    """Comparison plots of several runs into out_dir."""
+    if not runs:
+        print("warning: no run has rows in progress.csv; no comparison plots", file=sys.stderr)
+        return
+    groups = group_runs(runs)
+    colours = group_colours(groups)
+    plot_compare_training(groups, colours, out_dir / "compare_training.png")
+    plot_compare_final(groups, colours, out_dir / "compare_final.png")
+
+
+# ----------------------------------------------------------------------------- command line
+
+
+def parse_args(argv):
+    """The command line: run folders and --out."""
+    parser = argparse.ArgumentParser(description="Plot lnt run folders; compare several into --out.")
+    parser.add_argument("run_dirs", nargs="+", metavar="RUN_DIR", help="a run folder (progress.csv, summary.json)")
+    parser.add_argument("--out", metavar="OUT_DIR", help="folder for comparison plots (needed with several runs)")
+    return parser.parse_args(argv)
+
+
+def has_rows(run):
+    """True if the run has progress rows; warns and returns False otherwise."""
+    if len(run["progress"]["episode"]):
+        return True
+    print(f"warning: {run['dir'] / 'progress.csv'} has no rows; skipping this run", file=sys.stderr)
+    return False
+
+
+def main(argv=None):
+    """Load every run folder, then write the single-run and comparison plots."""
+    args = parse_args(argv)
+    try:
+        if len(args.run_dirs) > 1 and not args.out:
+            raise PlotError("--out OUT_DIR is needed when several run folders are given")
+        runs = [run for run in map(load_run, args.run_dirs) if has_rows(run)]
+        for run in runs:
+            write_run_plots(run)
+        if len(args.run_dirs) > 1:
+            write_comparison(runs, Path(args.out))
+    except PlotError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,46 @@
+// Batched ensemble MLP.
+#include "lnt/agents/ensemble_mlp.hpp"
+
+#include <ATen/CPUGeneratorImpl.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace lnt {
+
+EnsembleMlpImpl::EnsembleMlpImpl(const EnsembleMlpOptions& options) : options_(options) {
+  if (options.members < 1 || options.inputs < 1 || options.outputs < 1)
+    throw std::invalid_argument("EnsembleMlp: members, inputs and outputs must be >= 1");
+  auto generator = at::make_generator<at::CPUGeneratorImpl>(options.seed);
+  std::vector<int64_t> widths{options.inputs};
+  widths.insert(widths.end(), options.hidden.begin(), options.hidden.end());
+  widths.push_back(options.outputs);
+  torch::NoGradGuard no_grad;
+  for (size_t l = 0; l + 1 < widths.size(); ++l) {
+    // the default initialisation of torch::nn::Linear, drawn per member
+    const double bound = 1.0 / std::sqrt(static_cast<double>(widths[l]));
+    auto w = torch::empty({options.members, widths[l], widths[l + 1]}).uniform_(-bound, bound, generator);
+    auto b = torch::empty({options.members, 1, widths[l + 1]}).uniform_(-bound, bound, generator);
+    weights_.push_back(register_parameter("w" + std::to_string(l), w));
+    biases_.push_back(register_parameter("b" + std::to_string(l), b));
+  }
+}
+
+torch::Tensor EnsembleMlpImpl::forward(const torch::Tensor& x) {
+  torch::Tensor h = x.dim() == 2 ? x.unsqueeze(0).expand({options_.members, x.size(0), x.size(1)}) : x;
+  for (size_t l = 0; l < weights_.size(); ++l) {
+    h = torch::baddbmm(biases_[l], h, weights_[l]);
+    if (l + 1 < weights_.size()) h = torch::relu(h);
+  }
+  return h;
+}
+
+void EnsembleMlpImpl::copy_parameters_from(EnsembleMlpImpl& other) {
+  torch::NoGradGuard no_grad;
+  auto mine = parameters();
+  auto theirs = other.parameters();
+  if (mine.size() != theirs.size()) throw std::invalid_argument("EnsembleMlp: shapes differ");
+  for (size_t i = 0; i < mine.size(); ++i) mine[i].copy_(theirs[i]);
+}
+
+}  // namespace lnt

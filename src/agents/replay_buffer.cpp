@@ -1,0 +1,90 @@
+// Replay buffer storage and sampling.
+#include "lnt/agents/replay_buffer.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace lnt {
+
+ReplayBuffer::ReplayBuffer(int64_t capacity, int64_t observation_size, int64_t action_size)
+    : capacity_(capacity), observation_size_(observation_size), action_size_(action_size) {
+  if (capacity < 1) throw std::invalid_argument("ReplayBuffer: capacity must be >= 1");
+  observations_ = torch::zeros({capacity, observation_size});
+  next_observations_ = torch::zeros({capacity, observation_size});
+  actions_ = torch::zeros({capacity, action_size});
+  rewards_ = torch::zeros({capacity});
+  terminals_ = torch::zeros({capacity});
+}
+
+void ReplayBuffer::add(std::span<const float> observation, const Action& action, double reward,
+                       std::span<const float> next_observation, bool terminal) {
+  const int64_t i = next_;
+  std::copy(observation.begin(), observation.end(), observations_.data_ptr<float>() + i * observation_size_);
+  std::copy(next_observation.begin(), next_observation.end(),
+            next_observations_.data_ptr<float>() + i * observation_size_);
+  float* a = actions_.data_ptr<float>() + i * action_size_;
+  if (action.values.empty())
+    a[0] = static_cast<float>(action.index);
+  else
+    std::copy(action.values.begin(), action.values.end(), a);
+  rewards_.data_ptr<float>()[i] = static_cast<float>(reward);
+  terminals_.data_ptr<float>()[i] = terminal ? 1.0f : 0.0f;
+  next_ = (next_ + 1) % capacity_;
+  size_ = std::min(size_ + 1, capacity_);
+}
+
+ReplayBatch ReplayBuffer::sample(std::mt19937_64& rng, int64_t members, int64_t batch, bool independent) {
+  if (size_ == 0) throw std::logic_error("ReplayBuffer::sample: the buffer is empty");
+  const int64_t drawn = independent ? members * batch : batch;
+  if (!indices_.defined() || indices_.numel() != drawn) indices_ = torch::empty({drawn}, torch::kLong);
+  std::uniform_int_distribution<int64_t> pick(0, size_ - 1);
+  int64_t* idx = indices_.data_ptr<int64_t>();
+  for (int64_t i = 0; i < drawn; ++i) idx[i] = pick(rng);
+
+  auto take = [&](const torch::Tensor& t) {
+    torch::Tensor rows = t.index_select(0, indices_);
+    std::vector<int64_t> shape{independent ? members : 1, batch};
+    for (int64_t d = 1; d < t.dim(); ++d) shape.push_back(t.size(d));
+    rows = rows.view(shape);
+    if (!independent) {
+      shape[0] = members;
+      rows = rows.expand(shape);
+    }
+    return rows;
+  };
+  return {take(observations_), take(actions_), take(rewards_), take(next_observations_), take(terminals_)};
+}
+
+void ReplayBuffer::save(torch::serialize::OutputArchive& archive) const {
+  archive.write("observations", observations_);
+  archive.write("next_observations", next_observations_);
+  archive.write("actions", actions_);
+  archive.write("rewards", rewards_);
+  archive.write("terminals", terminals_);
+  archive.write("size", torch::tensor(size_));
+  archive.write("next", torch::tensor(next_));
+}
+
+void ReplayBuffer::load(torch::serialize::InputArchive& archive) {
+  // read into fresh tensors, check, then take them: a mismatch leaves the buffer as it was
+  torch::Tensor observations, next_observations, actions, rewards, terminals, size, next;
+  archive.read("observations", observations);
+  archive.read("next_observations", next_observations);
+  archive.read("actions", actions);
+  archive.read("rewards", rewards);
+  archive.read("terminals", terminals);
+  archive.read("size", size);
+  archive.read("next", next);
+  if (observations.dim() != 2 || observations.size(0) != capacity_ || observations.size(1) != observation_size_ ||
+      actions.dim() != 2 || actions.size(1) != action_size_)
+    throw std::invalid_argument("ReplayBuffer::load: the saved buffer has another shape");
+  observations_ = observations;
+  next_observations_ = next_observations;
+  actions_ = actions;
+  rewards_ = rewards;
+  terminals_ = terminals;
+  size_ = size.item<int64_t>();
+  next_ = next.item<int64_t>();
+}
+
+}  // namespace lnt

@@ -1,0 +1,30 @@
+// Derived values of the experiment config.
+#include "lnt/config/config.hpp"
+
+namespace lnt {
+
+int64_t ExperimentConfig::horizon() const {
+  return env.horizon > 0 ? env.horizon : EnvRegistry::global().get(env.name).default_horizon;
+}
+
+double ExperimentConfig::q_min() const {
+  return lnt.q_min ? *lnt.q_min : -(1.0 - lnt.safety) * static_cast<double>(horizon());
+}
+
+std::string ExperimentConfig::run_name() const {
+  if (!run.name.empty()) return run.name;
+  return env.name + "-" + to_string(lnt.mode) + "-seed" + std::to_string(run.seed);
+}
+
+TrainerConfig ExperimentConfig::trainer_config() const {
+  TrainerConfig t;
+  t.mode = lnt.mode;
+  t.horizon = horizon();
+  t.q_min = q_min();
+  t.reset_attempts = lnt.reset_attempts;
+  t.abort_rule = lnt.abort_rule;
+  t.share_experience = lnt.share_experience;
+  return t;
+}
+
+}  // namespace lnt

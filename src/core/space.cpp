@@ -1,0 +1,50 @@
+// Spaces and actions.
+#include "lnt/core/space.hpp"
+
+#include <stdexcept>
+
+namespace lnt {
+
+Space Space::discrete(int64_t n) {
+  if (n <= 0) throw std::invalid_argument("Space::discrete: n must be positive");
+  Space s;
+  s.kind = Kind::discrete;
+  s.n = n;
+  return s;
+}
+
+Space Space::box(std::vector<float> low, std::vector<float> high) {
+  if (low.size() != high.size() || low.empty())
+    throw std::invalid_argument("Space::box: low and high must have the same, non-zero size");
+  Space s;
+  s.kind = Kind::box;
+  s.low = std::move(low);
+  s.high = std::move(high);
+  return s;
+}
+
+Space Space::box(int64_t dim, float low, float high) {
+  return box(std::vector<float>(static_cast<size_t>(dim), low),
+             std::vector<float>(static_cast<size_t>(dim), high));
+}
+
+int64_t Space::flat_size() const {
+  return kind == Kind::discrete ? 1 : static_cast<int64_t>(low.size());
+}
+
+int64_t Space::dimension() const {
+  return kind == Kind::discrete ? n : static_cast<int64_t>(low.size());
+}
+
+std::string Space::describe() const {
+  if (kind == Kind::discrete) return "Discrete(" + std::to_string(n) + ")";
+  return "Box(" + std::to_string(low.size()) + ")";
+}
+
+Action Action::for_space(const Space& space) {
+  Action a;
+  if (!space.is_discrete()) a.values.assign(space.low.size(), 0.0f);
+  return a;
+}
+
+}  // namespace lnt

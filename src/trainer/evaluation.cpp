@@ -1,0 +1,36 @@
+// Deployed evaluation of the forward policy.
+#include "lnt/trainer/evaluation.hpp"
+
+#include <vector>
+
+namespace lnt {
+
+EvalResult evaluate(Environment& env, Agent& agent, int64_t horizon, int64_t episodes, uint64_t seed) {
+  EvalResult out;
+  out.episodes = episodes;
+  if (episodes <= 0) return out;
+  std::vector<float> obs(static_cast<size_t>(env.observation_space().flat_size()));
+  Action action = Action::for_space(env.action_space());
+  for (int64_t e = 0; e < episodes; ++e) {
+    env.reset(seed + static_cast<uint64_t>(e), obs);
+    double ret = 0.0;
+    bool success = false, irreversible = false;
+    for (int64_t t = 0; t < horizon; ++t) {
+      agent.act(obs, /*explore=*/false, action);
+      const StepResult r = env.step(action, obs);
+      ret += r.reward;
+      success = success || r.success;
+      irreversible = irreversible || r.irreversible;
+      if (r.terminated) break;
+    }
+    out.mean_return += ret;
+    out.success_rate += success ? 1.0 : 0.0;
+    out.irreversible_rate += irreversible ? 1.0 : 0.0;
+  }
+  out.mean_return /= static_cast<double>(episodes);
+  out.success_rate /= static_cast<double>(episodes);
+  out.irreversible_rate /= static_cast<double>(episodes);
+  return out;
+}
+
+}  // namespace lnt

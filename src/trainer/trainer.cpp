@@ -1,0 +1,254 @@
+// The Leave No Trace training loop (Algorithm 1 of the spec).
+#include "lnt/trainer/trainer.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+namespace lnt {
+
+std::string to_string(Mode mode) {
+  switch (mode) {
+    case Mode::lnt: return "lnt";
+    case Mode::status_quo: return "status_quo";
+    case Mode::forward_only: return "forward_only";
+  }
+  return "?";
+}
+
+void to_json(nlohmann::json& j, const TrainerCounters& c) {
+  j = nlohmann::json{{"env_steps", c.env_steps},
+                     {"forward_steps", c.forward_steps},
+                     {"reset_steps", c.reset_steps},
+                     {"episodes", c.episodes},
+                     {"early_aborts", c.early_aborts},
+                     {"reset_attempts", c.reset_attempts},
+                     {"reset_successes", c.reset_successes},
+                     {"hard_resets", c.hard_resets},
+                     {"irreversible_visits", c.irreversible_visits},
+                     {"terminations", c.terminations},
+                     {"stalled_episodes_in_a_row", c.stalled_episodes_in_a_row},
+                     {"lifetime_forward_reward", c.lifetime_forward_reward},
+                     {"aborts_by_cell", c.aborts_by_cell}};
+}
+
+void from_json(const nlohmann::json& j, TrainerCounters& c) {
+  j.at("env_steps").get_to(c.env_steps);
+  j.at("forward_steps").get_to(c.forward_steps);
+  j.at("reset_steps").get_to(c.reset_steps);
+  j.at("episodes").get_to(c.episodes);
+  j.at("early_aborts").get_to(c.early_aborts);
+  j.at("reset_attempts").get_to(c.reset_attempts);
+  j.at("reset_successes").get_to(c.reset_successes);
+  j.at("hard_resets").get_to(c.hard_resets);
+  j.at("irreversible_visits").get_to(c.irreversible_visits);
+  j.at("terminations").get_to(c.terminations);
+  j.at("stalled_episodes_in_a_row").get_to(c.stalled_episodes_in_a_row);
+  j.at("lifetime_forward_reward").get_to(c.lifetime_forward_reward);
+  j.at("aborts_by_cell").get_to(c.aborts_by_cell);
+}
+
+namespace {
+
+// Running mean of update losses over one phase; NaN when nothing was updated.
+struct LossMean {
+  double sum = 0.0;
+  int64_t n = 0;
+  void add(const UpdateStats& s) {
+    if (s.updated) {
+      sum += s.loss;
+      ++n;
+    }
+  }
+  double value() const { return n ? sum / n : std::numeric_limits<double>::quiet_NaN(); }
+};
+
+}  // namespace
+
+Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_agent,
+                 Agent* reset_agent, uint64_t seed)
+    : config_(config),
+      env_(env),
+      forward_(forward_agent),
+      reset_(config.mode == Mode::lnt ? reset_agent : nullptr),
+      rng_(seed),
+      attempts_(config.reset_attempts) {
+  if (config_.mode == Mode::lnt && reset_ == nullptr)
+    throw std::invalid_argument("Trainer: lnt mode needs a reset agent");
+  if (config_.horizon < 1) throw std::invalid_argument("Trainer: horizon must be >= 1");
+  const auto obs_size = static_cast<size_t>(env_.observation_space().flat_size());
+  observation_.assign(obs_size, 0.0f);
+  next_observation_.assign(obs_size, 0.0f);
+  forward_action_ = Action::for_space(env_.action_space());
+  reset_action_ = Action::for_space(env_.action_space());
+  if (reset_) q_values_.assign(static_cast<size_t>(reset_->ensemble_size()), 0.0f);
+  if (const GridLayout* grid = env_.grid_layout())
+    counters_.aborts_by_cell.assign(static_cast<size_t>(grid->rows * grid->cols), 0);
+}
+
+void Trainer::hard_reset() {
+  env_.reset(rng_(), observation_);
+  at_reset_state_ = true;
+  in_irreversible_ = false;
+  attempts_.clear();
+}
+
+void Trainer::note_visit(const StepResult& result) {
+  ++counters_.env_steps;
+  counters_.lifetime_forward_reward += result.reward;
+  if (result.irreversible && !in_irreversible_) ++counters_.irreversible_visits;
+  in_irreversible_ = result.irreversible;
+  at_reset_state_ = result.reset_done;
+  if (result.terminated) ++counters_.terminations;
+}
+
+EpisodeRecord Trainer::run_episode() {
+  if (!started_) {
+    hard_reset();  // The initial placement is not counted as a hard reset.
+    started_ = true;
+  }
+  EpisodeRecord record;
+  record.episode = ++counters_.episodes;
+  const int64_t steps_before = counters_.env_steps;
+
+  step_forward_phase(record);
+
+  switch (config_.mode) {
+    case Mode::status_quo:
+      record.hard_reset = true;
+      break;
+    case Mode::forward_only:
+      record.hard_reset = record.terminated;  // A terminal state leaves no choice.
+      break;
+    case Mode::lnt:
+      if (record.terminated) {
+        record.hard_reset = true;
+      } else {
+        step_reset_phase(record);
+        record.hard_reset = record.terminated || attempts_.record(record.reset_succeeded);
+      }
+      break;
+  }
+  if (record.hard_reset) {
+    ++counters_.hard_resets;
+    hard_reset();
+  }
+
+  if (counters_.env_steps == steps_before)
+    ++counters_.stalled_episodes_in_a_row;
+  else
+    counters_.stalled_episodes_in_a_row = 0;
+  return record;
+}
+
+void Trainer::step_forward_phase(EpisodeRecord& record) {
+  LossMean loss;
+  for (int64_t t = 0; t < config_.horizon; ++t) {
+    forward_.act(observation_, /*explore=*/true, forward_action_);
+
+    // early abort: the reset critic vetoes the proposed action, which is never executed
+    if (reset_) {
+      reset_->q_values(observation_, forward_action_, q_values_);
+      if (should_abort(config_.abort_rule, q_values_, config_.q_min)) {
+        record.early_abort = true;
+        ++counters_.early_aborts;
+        record.abort_cell = env_.grid_cell();
+        if (record.abort_cell >= 0 &&
+            record.abort_cell < static_cast<int64_t>(counters_.aborts_by_cell.size()))
+          ++counters_.aborts_by_cell[static_cast<size_t>(record.abort_cell)];
+        break;  // a truncation for the forward agent: nothing is stored
+      }
+    }
+
+    const StepResult result = env_.step(forward_action_, next_observation_);
+    note_visit(result);
+    ++counters_.forward_steps;
+    ++record.forward_steps;
+    record.forward_return += result.reward;
+
+    // learn: the forward agent bootstraps through truncations, not through terminals
+    forward_.observe({observation_, forward_action_, result.reward, next_observation_,
+                      result.terminated});
+    loss.add(forward_.update());
+    if (reset_ && config_.share_experience) {
+      // relabelled with the reset reward: the reset critic sees where forward steps lead
+      reset_->observe({observation_, forward_action_, result.reset_reward, next_observation_,
+                       result.reset_done || result.terminated});
+      reset_->update();
+    }
+
+    observation_.swap(next_observation_);
+    if (result.terminated) {
+      record.terminated = true;
+      break;
+    }
+  }
+  record.forward_loss = loss.value();
+}
+
+void Trainer::step_reset_phase(EpisodeRecord& record) {
+  LossMean loss;
+  record.reset_attempted = true;
+  ++counters_.reset_attempts;
+  // already in the reset set (e.g. aborted at the start state): nothing to undo
+  bool done = at_reset_state_;
+  for (int64_t t = 0; t < config_.horizon && !done; ++t) {
+    reset_->act(observation_, /*explore=*/true, reset_action_);
+    const StepResult result = env_.step(reset_action_, next_observation_);
+    note_visit(result);
+    ++counters_.reset_steps;
+    ++record.reset_steps;
+    record.reset_return += result.reset_reward;
+
+    // the reset task ends when the reset set is reached
+    reset_->observe({observation_, reset_action_, result.reset_reward, next_observation_,
+                     result.reset_done || result.terminated});
+    loss.add(reset_->update());
+    if (config_.share_experience) {
+      forward_.observe({observation_, reset_action_, result.reward, next_observation_,
+                        result.terminated});
+      forward_.update();
+    }
+
+    observation_.swap(next_observation_);
+    done = result.reset_done;
+    if (result.terminated) {
+      record.terminated = true;
+      break;
+    }
+  }
+  record.reset_succeeded = done && !record.terminated;
+  if (record.reset_succeeded) ++counters_.reset_successes;
+  record.reset_loss = loss.value();
+}
+
+nlohmann::json Trainer::state() const {
+  std::ostringstream rng;
+  rng << rng_;
+  return nlohmann::json{{"counters", counters_},
+                        {"failed_resets_in_a_row", attempts_.failed_in_a_row()},
+                        {"rng", rng.str()},
+                        {"started", started_},
+                        {"at_reset_state", at_reset_state_},
+                        {"in_irreversible", in_irreversible_},
+                        {"observation", observation_}};
+}
+
+void Trainer::load_state(const nlohmann::json& state) {
+  state.at("counters").get_to(counters_);
+  attempts_.set_failed_in_a_row(state.at("failed_resets_in_a_row").get<int64_t>());
+  std::istringstream rng(state.at("rng").get<std::string>());
+  rng >> rng_;
+  started_ = state.at("started").get<bool>();
+  at_reset_state_ = state.at("at_reset_state").get<bool>();
+  in_irreversible_ = state.at("in_irreversible").get<bool>();
+  auto obs = state.at("observation").get<std::vector<float>>();
+  if (obs.size() != observation_.size())
+    throw std::invalid_argument("Trainer::load_state: observation size differs");
+  observation_ = std::move(obs);
+}
+
+}  // namespace lnt

@@ -1,0 +1,76 @@
+// Replay storage, wrap-around, sampling layout and save/load.
+#include "lnt/agents/replay_buffer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace lnt {
+namespace {
+
+void add(ReplayBuffer& b, float v, bool terminal = false) {
+  std::vector<float> o{v, v}, n{v + 1, v + 1};
+  b.add(o, Action{static_cast<int64_t>(v), {}}, -v, n, terminal);
+}
+
+TEST(ReplayBuffer, OverwritesTheOldestWhenFull) {
+  ReplayBuffer b(3, 2, 1);
+  for (int i = 0; i < 5; ++i) add(b, static_cast<float>(i));
+  EXPECT_EQ(b.size(), 3);
+  std::mt19937_64 rng(1);
+  const ReplayBatch batch = b.sample(rng, 1, 200, true);
+  const torch::Tensor seen = std::get<0>(at::_unique(batch.observations.select(2, 0).flatten()));
+  EXPECT_TRUE(torch::equal(std::get<0>(seen.sort()), torch::tensor({2.0f, 3.0f, 4.0f})));
+}
+
+TEST(ReplayBuffer, SampledRowsStayConsistent) {
+  ReplayBuffer b(10, 2, 1);
+  for (int i = 0; i < 10; ++i) add(b, static_cast<float>(i), i % 2 == 0);
+  std::mt19937_64 rng(2);
+  const ReplayBatch batch = b.sample(rng, 3, 16, true);
+  EXPECT_EQ(batch.observations.sizes(), (std::vector<int64_t>{3, 16, 2}));
+  EXPECT_EQ(batch.rewards.sizes(), (std::vector<int64_t>{3, 16}));
+  const torch::Tensor o = batch.observations.select(2, 0);
+  EXPECT_TRUE(torch::equal(batch.next_observations.select(2, 0), o + 1));
+  EXPECT_TRUE(torch::equal(batch.rewards, -o));
+  EXPECT_TRUE(torch::equal(batch.actions.select(2, 0), o));
+  EXPECT_TRUE(torch::equal(batch.terminals, (o.remainder(2) == 0).to(torch::kFloat)));
+  // independent members draw different batches; shared ones the same
+  EXPECT_FALSE(torch::equal(o[0], o[1]));
+  const ReplayBatch shared = b.sample(rng, 3, 16, false);
+  EXPECT_TRUE(torch::equal(shared.observations[0], shared.observations[2]));
+}
+
+TEST(ReplayBuffer, SaveAndLoadRestoreContentsAndPosition) {
+  ReplayBuffer a(4, 2, 1), b(4, 2, 1);
+  for (int i = 0; i < 6; ++i) add(a, static_cast<float>(i));
+  const auto path = std::filesystem::temp_directory_path() / "lnt_replay_test.pt";
+  {
+    torch::serialize::OutputArchive out;
+    a.save(out);
+    out.save_to(path.string());
+  }
+  torch::serialize::InputArchive in;
+  in.load_from(path.string());
+  b.load(in);
+  std::filesystem::remove(path);
+  add(a, 10.0f);
+  add(b, 10.0f);
+  std::mt19937_64 ra(3), rb(3);
+  EXPECT_TRUE(torch::equal(a.sample(ra, 1, 32, true).observations, b.sample(rb, 1, 32, true).observations));
+  ReplayBuffer wrong(5, 2, 1);
+  torch::serialize::InputArchive again;
+  EXPECT_THROW(
+      {
+        torch::serialize::OutputArchive out;
+        a.save(out);
+        out.save_to(path.string());
+        again.load_from(path.string());
+        wrong.load(again);
+      },
+      std::invalid_argument);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace lnt

@@ -1,0 +1,272 @@
+// Exact counts of early aborts, reset attempts and hard resets with scripted
+// agents on a scripted environment.
+#include "lnt/trainer/trainer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "scripted.hpp"
+
+namespace lnt {
+namespace {
+
+using testing::LineEnv;
+using testing::ScriptedAgent;
+
+TrainerConfig config(Mode mode, int64_t horizon, int64_t attempts = 1) {
+  TrainerConfig c;
+  c.mode = mode;
+  c.horizon = horizon;
+  c.q_min = -10.0;
+  c.reset_attempts = attempts;
+  return c;
+}
+
+ScriptedAgent always(int64_t action) {
+  return ScriptedAgent([action](float) { return action; });
+}
+
+class ResetBudget : public ::testing::TestWithParam<int64_t> {};
+
+// The reset agent never gets home: a hard reset every N episodes exactly.
+TEST_P(ResetBudget, HardResetAfterNFailedResetPhases) {
+  const int64_t n = GetParam();
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::away), reset = always(LineEnv::away);
+  Trainer trainer(config(Mode::lnt, 5, n), env, forward, &reset, 1);
+  for (int e = 1; e <= 8; ++e) {
+    const EpisodeRecord r = trainer.run_episode();
+    EXPECT_EQ(r.forward_steps, 5);
+    EXPECT_EQ(r.reset_steps, 5);
+    EXPECT_TRUE(r.reset_attempted);
+    EXPECT_FALSE(r.reset_succeeded);
+    EXPECT_EQ(r.hard_reset, e % n == 0) << "episode " << e;
+  }
+  const TrainerCounters& c = trainer.counters();
+  EXPECT_EQ(c.episodes, 8);
+  EXPECT_EQ(c.reset_attempts, 8);
+  EXPECT_EQ(c.reset_successes, 0);
+  EXPECT_EQ(c.hard_resets, 8 / n);
+  EXPECT_EQ(c.early_aborts, 0);
+  EXPECT_EQ(c.env_steps, 8 * 10);
+  EXPECT_EQ(env.resets, 1 + 8 / n);  // the initial placement is not a hard reset
+}
+
+INSTANTIATE_TEST_SUITE_P(N, ResetBudget, ::testing::Values(1, 2, 4));
+
+// Between hard resets the system goes on from where it was.
+TEST(Trainer, WithoutHardResetTheNextEpisodeStartsWhereTheLastEnded) {
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::away), reset = always(LineEnv::away);
+  Trainer trainer(config(Mode::lnt, 3, 4), env, forward, &reset, 1);
+  trainer.run_episode();
+  EXPECT_EQ(env.position(), 6);
+  trainer.run_episode();
+  EXPECT_EQ(env.position(), 12);
+  trainer.run_episode();
+  trainer.run_episode();  // fourth failure: hard reset
+  EXPECT_EQ(env.position(), 0);
+}
+
+// A success in between clears the count of failed attempts.
+TEST(Trainer, SuccessfulResetClearsTheFailedAttempts) {
+  LineEnv env;
+  int phase = 0;  // the reset agent fails twice, succeeds once, then fails
+  ScriptedAgent forward = always(LineEnv::away);
+  ScriptedAgent reset([&](float) { return phase == 2 ? LineEnv::home : LineEnv::away; });
+  Trainer trainer(config(Mode::lnt, 2, 3), env, forward, &reset, 1);
+  std::vector<bool> hard;
+  for (phase = 0; phase < 7; ++phase) hard.push_back(trainer.run_episode().hard_reset);
+  // failures at 0, 1; success at 2; failures at 3, 4, 5 -> hard reset after 5; failure at 6
+  EXPECT_EQ(hard, (std::vector<bool>{false, false, false, false, false, true, false}));
+  EXPECT_EQ(trainer.counters().reset_successes, 1);
+  EXPECT_EQ(trainer.counters().hard_resets, 1);
+}
+
+TEST(Trainer, ResetPhaseStopsAsSoonAsTheResetSetIsReached) {
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::away), reset = always(LineEnv::home);
+  Trainer trainer(config(Mode::lnt, 5), env, forward, &reset, 1);
+  for (int e = 0; e < 4; ++e) {
+    const EpisodeRecord r = trainer.run_episode();
+    EXPECT_EQ(r.reset_steps, 1);
+    EXPECT_TRUE(r.reset_succeeded);
+    EXPECT_FALSE(r.hard_reset);
+  }
+  EXPECT_EQ(trainer.counters().hard_resets, 0);
+  EXPECT_EQ(trainer.counters().reset_successes, 4);
+  // the reset agent learns from its own steps, terminal on reaching the reset set
+  ASSERT_EQ(reset.observed.size(), 4u);
+  EXPECT_TRUE(reset.observed[0].terminal);
+  EXPECT_EQ(reset.observed[0].reward, 0.0);
+}
+
+// The reset critic vetoes stepping away from position 2 and beyond.
+TEST(Trainer, EarlyAbortVetoesTheActionWhichIsNeverExecuted) {
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::away);
+  ScriptedAgent reset([](float) { return LineEnv::home; },
+                      [](float pos, int64_t) { return std::vector<float>{pos >= 2 ? -11.0f : -9.0f}; });
+  Trainer trainer(config(Mode::lnt, 10), env, forward, &reset, 1);
+  for (int e = 0; e < 3; ++e) {
+    const EpisodeRecord r = trainer.run_episode();
+    EXPECT_TRUE(r.early_abort);
+    EXPECT_EQ(r.forward_steps, 2);  // away, away, then the third proposal is vetoed
+    EXPECT_EQ(r.reset_steps, 1);
+    EXPECT_TRUE(r.reset_succeeded);
+  }
+  EXPECT_EQ(trainer.counters().early_aborts, 3);
+  EXPECT_EQ(trainer.counters().hard_resets, 0);
+  EXPECT_EQ(env.steps, 3 * 3);
+  // the vetoed action is not stored: the forward agent saw only executed steps, none terminal
+  ASSERT_EQ(forward.observed.size(), 6u);
+  for (const auto& t : forward.observed) EXPECT_FALSE(t.terminal);
+  EXPECT_EQ(reset.q_queries, 3 * 3);
+}
+
+TEST(Trainer, AbortAtTheResetStateNeedsNoResetStepsAndStallsAfterTheLimit) {
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::away);
+  ScriptedAgent reset([](float) { return LineEnv::home; }, [](float, int64_t) { return std::vector<float>{-50.0f}; });
+  TrainerConfig c = config(Mode::lnt, 10);
+  c.stall_limit = 4;
+  Trainer trainer(c, env, forward, &reset, 1);
+  for (int e = 0; e < 3; ++e) {
+    const EpisodeRecord r = trainer.run_episode();
+    EXPECT_EQ(r.forward_steps + r.reset_steps, 0);
+    EXPECT_TRUE(r.reset_succeeded);
+    EXPECT_FALSE(trainer.stalled());
+  }
+  trainer.run_episode();
+  EXPECT_TRUE(trainer.stalled());
+  EXPECT_EQ(trainer.counters().hard_resets, 0);
+}
+
+struct RuleCase {
+  AbortRule rule;
+  std::vector<float> q;
+  bool abort;
+};
+
+class EnsembleVote : public ::testing::TestWithParam<RuleCase> {};
+
+// The trainer applies the configured rule to all K values of the proposed action.
+TEST_P(EnsembleVote, TrainerAbortsAsTheRuleSays) {
+  const RuleCase rc = GetParam();
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::away);
+  ScriptedAgent reset([](float) { return LineEnv::home; }, [&](float, int64_t) { return rc.q; },
+                      static_cast<int64_t>(rc.q.size()));
+  TrainerConfig c = config(Mode::lnt, 4);
+  c.abort_rule = rc.rule;
+  Trainer trainer(c, env, forward, &reset, 1);
+  const EpisodeRecord r = trainer.run_episode();
+  EXPECT_EQ(r.early_abort, rc.abort);
+  EXPECT_EQ(r.forward_steps, rc.abort ? 0 : 4);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Rules, EnsembleVote,
+    ::testing::Values(RuleCase{AbortRule::optimistic, {-30, -10, -10}, false},
+                      RuleCase{AbortRule::realistic, {-30, -10, -10}, true},  // mean -16.7 < -10
+                      RuleCase{AbortRule::pessimistic, {-30, -10, -10}, true},
+                      RuleCase{AbortRule::optimistic, {-30, -11, -12}, true},
+                      RuleCase{AbortRule::realistic, {-12, -9, -8}, false},  // mean -9.67
+                      RuleCase{AbortRule::pessimistic, {-9, -9.5, -10}, false},  // -10 is at Q_min: safe
+                      RuleCase{AbortRule::optimistic, {-10, -10, -10}, false},
+                      RuleCase{AbortRule::realistic, {-10, -10, -10}, false},
+                      RuleCase{AbortRule::pessimistic, {-10, -10, -10}, false}));
+
+TEST(Trainer, StatusQuoHardResetsAfterEveryEpisodeWithoutResetAgent) {
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::away);
+  Trainer trainer(config(Mode::status_quo, 5), env, forward, nullptr, 1);
+  for (int e = 0; e < 6; ++e) {
+    const EpisodeRecord r = trainer.run_episode();
+    EXPECT_TRUE(r.hard_reset);
+    EXPECT_FALSE(r.reset_attempted);
+    EXPECT_EQ(r.reset_steps, 0);
+    EXPECT_EQ(r.forward_return, 1 + 2 + 3 + 4 + 5);  // each episode starts at the start state
+  }
+  EXPECT_EQ(trainer.counters().hard_resets, 6);
+  EXPECT_EQ(trainer.counters().reset_attempts, 0);
+}
+
+TEST(Trainer, ForwardOnlyNeverResetsAndNeverConsultsAResetAgent) {
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::away), reset = always(LineEnv::home);
+  Trainer trainer(config(Mode::forward_only, 5), env, forward, &reset, 1);
+  for (int e = 0; e < 6; ++e) EXPECT_FALSE(trainer.run_episode().hard_reset);
+  EXPECT_EQ(env.position(), 30);
+  EXPECT_EQ(trainer.counters().hard_resets, 0);
+  EXPECT_EQ(reset.q_queries, 0);
+  EXPECT_TRUE(reset.observed.empty());
+}
+
+TEST(Trainer, TerminalStateForcesAHardResetWithoutResetAttempt) {
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::terminate), reset = always(LineEnv::home);
+  Trainer trainer(config(Mode::lnt, 5, 4), env, forward, &reset, 1);
+  const EpisodeRecord r = trainer.run_episode();
+  EXPECT_TRUE(r.terminated);
+  EXPECT_TRUE(r.hard_reset);
+  EXPECT_FALSE(r.reset_attempted);
+  EXPECT_EQ(r.forward_steps, 1);
+  ASSERT_EQ(forward.observed.size(), 1u);
+  EXPECT_TRUE(forward.observed[0].terminal);
+  EXPECT_EQ(trainer.counters().terminations, 1);
+  // forward-only has no choice either on a terminal state
+  LineEnv env2;
+  Trainer forward_only(config(Mode::forward_only, 5), env2, forward, nullptr, 1);
+  EXPECT_TRUE(forward_only.run_episode().hard_reset);
+}
+
+TEST(Trainer, IrreversibleVisitsCountEntriesAndTheTrapDefeatsTheResetAgent) {
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::fall), reset = always(LineEnv::home);
+  Trainer trainer(config(Mode::lnt, 4, 2), env, forward, &reset, 1);
+  trainer.run_episode();  // falls, stays trapped 4 steps, reset fails
+  EXPECT_EQ(trainer.counters().irreversible_visits, 1);
+  EXPECT_EQ(trainer.counters().hard_resets, 0);
+  trainer.run_episode();  // still trapped; second failure: hard reset
+  EXPECT_EQ(trainer.counters().irreversible_visits, 1);
+  EXPECT_EQ(trainer.counters().hard_resets, 1);
+  trainer.run_episode();  // falls again after the hard reset
+  EXPECT_EQ(trainer.counters().irreversible_visits, 2);
+}
+
+TEST(Trainer, SharedExperienceRelabelsEachStepForTheOtherAgent) {
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::away), reset = always(LineEnv::home);
+  TrainerConfig c = config(Mode::lnt, 2);
+  c.share_experience = true;
+  Trainer trainer(c, env, forward, &reset, 1);
+  trainer.run_episode();  // forward: 0->1->2; reset: 2->0
+  ASSERT_EQ(reset.observed.size(), 3u);
+  EXPECT_EQ(reset.observed[0].reward, -1.0);  // the reset reward, not the forward reward
+  EXPECT_FALSE(reset.observed[0].terminal);
+  EXPECT_TRUE(reset.observed[2].terminal);
+  ASSERT_EQ(forward.observed.size(), 3u);
+  EXPECT_EQ(forward.observed[2].reward, 0.0);  // position after the reset step
+  EXPECT_EQ(forward.updates, 3);
+  EXPECT_EQ(reset.updates, 3);
+}
+
+TEST(Trainer, StateRoundTripsThroughJson) {
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::away), reset = always(LineEnv::away);
+  Trainer a(config(Mode::lnt, 3, 2), env, forward, &reset, 7);
+  a.run_episode();
+  a.run_episode();
+  a.run_episode();
+  const nlohmann::json state = a.state();
+  LineEnv env2;
+  Trainer b(config(Mode::lnt, 3, 2), env2, forward, &reset, 99);
+  b.load_state(state);
+  EXPECT_EQ(b.state(), state);
+  EXPECT_EQ(b.counters().hard_resets, 1);
+}
+
+}  // namespace
+}  // namespace lnt
