@@ -34,7 +34,7 @@ except ImportError as exc:
 # progress.csv columns this script reads (by name; others are ignored).
 PROGRESS_COLUMNS = ("episode", "env_steps", "forward_steps", "episode_return", "hard_resets", "eval_return")
 MAY_BE_EMPTY = ("eval_return",)  # empty except on rows with a deployed evaluation
-STATUS_QUO_LABEL = "status quo (one hard reset per episode)"
+STATUS_QUO_LABEL = "status quo\n(one hard reset per episode)"
 SMOOTHING_FRACTION = 0.05  # moving-average window, as a fraction of the episodes
 COMPARE_POINTS = 200  # points of the common env-step grid in comparisons
 ABSORBING = ("H", "A")
@@ -257,7 +257,7 @@ def plot_training(run, path):
         reward_ax.plot(eval_x, eval_y, "o", color="C3", markersize=5, label="deployed evaluation\n(return / horizon)")
     steps, resets = hard_resets(progress)
     resets_ax.plot(steps, resets, color="C0", linewidth=1.8, label=f"this run ({summary['mode']})")
-    draw_status_quo(resets_ax, steps[-1], summary["horizon"], "status quo\n(one hard reset per episode)")
+    draw_status_quo(resets_ax, steps[-1], summary["horizon"])
     style_panels(reward_ax, resets_ax)
     fig.suptitle(f"{summary['run']}  (mode {summary['mode']}, env {summary['env']})")
     save(fig, path)
@@ -333,35 +333,35 @@ def group_label(name, members):
     return f"{name} ({len(members)} seed{'' if len(members) == 1 else 's'})"
 
 
-def draw_group_training(reward_ax, resets_ax, grid, members, colour, label):
+def draw_group_training(reward_ax, resets_ax, steps, members, colour, label):
     """One group's mean curves and bands in both training panels."""
-    rewards = [on_grid(grid, *step_reward(r["progress"])[:2]) for r in members]
-    draw_band(reward_ax, grid, rewards, colour, label)
-    evals = [on_grid(grid, *eval_per_step(r["progress"], r["summary"]["horizon"]), extrapolate=False) for r in members]
+    rewards = [on_grid(steps, *step_reward(r["progress"])[:2]) for r in members]
+    draw_band(reward_ax, steps, rewards, colour, label)
+    evals = [on_grid(steps, *eval_per_step(r["progress"], r["summary"]["horizon"]), extrapolate=False) for r in members]
     eval_mean = band(evals)[0]
     if np.isfinite(eval_mean).any():
-        reward_ax.plot(grid, eval_mean, "--", color=colour, linewidth=1.2)
-    draw_band(resets_ax, grid, [on_grid(grid, *hard_resets(r["progress"])) for r in members], colour, label)
+        reward_ax.plot(steps, eval_mean, "--", color=colour, linewidth=1.2)
+    draw_band(resets_ax, steps, [on_grid(steps, *hard_resets(r["progress"])) for r in members], colour, label)
 
 
 def plot_compare_training(groups, colours, path):
     """compare_training.png: the training panels with one mean curve and band per group."""
     runs = [r for members in groups.values() for r in members]
-    grid = np.linspace(0, min(r["progress"]["env_steps"][-1] for r in runs), COMPARE_POINTS)
+    steps = np.linspace(0, min(r["progress"]["env_steps"][-1] for r in runs), COMPARE_POINTS)  # common grid
     fig, reward_ax, resets_ax = training_figure()
     for name, members in groups.items():
-        draw_group_training(reward_ax, resets_ax, grid, members, colours[name], group_label(name, members))
+        draw_group_training(reward_ax, resets_ax, steps, members, colours[name], group_label(name, members))
     key = [Line2D([], [], color="grey", label="forward episodes (moving avg.)"),
            Line2D([], [], color="grey", linestyle="--", label="deployed evaluation\n(return / horizon)"),
            Rectangle((0, 0), 1, 1, color="grey", alpha=0.3, label="min-max over seeds")]
     horizons = sorted({r["summary"]["horizon"] for r in runs})
     for horizon in horizons:
-        suffix = f", horizon {horizon:g}" if len(horizons) > 1 else ""
-        draw_status_quo(resets_ax, grid[-1], horizon, f"status quo (one hard\nreset per episode{suffix})")
+        suffix = f"\n(horizon {horizon:g})" if len(horizons) > 1 else ""
+        draw_status_quo(resets_ax, steps[-1], horizon, STATUS_QUO_LABEL + suffix)
     style_panels(reward_ax, resets_ax)
     handles, _ = reward_ax.get_legend_handles_labels()
     reward_ax.legend(handles=handles + key, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
-    fig.suptitle(f"comparison over seeds: mean (line) and min-max (band), first {grid[-1]:g} env steps")
+    fig.suptitle(f"comparison over seeds: mean (line) and min-max (band), first {steps[-1]:g} env steps")
     save(fig, path)
 
 

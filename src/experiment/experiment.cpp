@@ -78,7 +78,13 @@ int run_plot_script(const std::vector<std::string>& arguments, std::ostream& log
     log << "warning: the plot script lnt_plot.py was not found; set LNT_PLOT_SCRIPT\n";
     return -1;
   }
-  std::string command = "python3 '" + script.string() + "'";
+  // Debian's python3 has matplotlib; a python3 earlier on the PATH may not
+  std::string python = "python3";
+  if (const char* env = std::getenv("LNT_PYTHON"); env && *env)
+    python = env;
+  else if (std::filesystem::exists("/usr/bin/python3", ec))
+    python = "/usr/bin/python3";
+  std::string command = "'" + python + "' '" + script.string() + "'";
   for (const auto& a : arguments) {
     std::string quoted;
     for (char ch : a) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);

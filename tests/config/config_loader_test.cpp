@@ -1,1 +1,125 @@
+// Config loading: defaults, overrides, round trip of the resolved config, the
+// bundled configs, and every malformed-config fixture giving its message.
+#include "lnt/config/config_loader.hpp"
+
 #include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "lnt/core/error.hpp"
+
+namespace lnt {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    parse_config(text, overrides);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ConfigLoader, EmptyConfigGivesTheDefaults) {
+  const ExperimentConfig c = parse_config("");
+  EXPECT_EQ(c.env.name, "gridworld-4x4");
+  EXPECT_EQ(c.horizon(), 30);
+  EXPECT_DOUBLE_EQ(c.q_min(), -0.7 * 30);
+  EXPECT_EQ(c.lnt.mode, Mode::lnt);
+  EXPECT_EQ(c.run_name(), "gridworld-4x4-lnt-seed0");
+}
+
+TEST(ConfigLoader, DerivedValuesFollowTheFinalValues) {
+  // Q_min comes from the horizon and safety after overrides, never a stale default
+  const ExperimentConfig c = parse_config("[env]\nname = \"gridworld-8x8\"\n", {"lnt.safety=0.5"});
+  EXPECT_EQ(c.horizon(), 100);
+  EXPECT_DOUBLE_EQ(c.q_min(), -50.0);
+  const ExperimentConfig d = parse_config("[lnt]\nq_min = -7\n", {"env.horizon=12"});
+  EXPECT_EQ(d.trainer_config().horizon, 12);
+  EXPECT_DOUBLE_EQ(d.trainer_config().q_min, -7.0);
+}
+
+TEST(ConfigLoader, OverridesTakeTomlValuesOrBareStrings) {
+  const ExperimentConfig c = parse_config(
+      "[forward]\nhidden = [8]\n",
+      {"forward.hidden=[32, 16]", "lnt.mode=status_quo", "run.name=my run", "reset.learning_rate=1e-3",
+       "lnt.share_experience=true", "run.seed=4"});
+  EXPECT_EQ(c.forward.ddqn.hidden, (std::vector<int64_t>{32, 16}));
+  EXPECT_EQ(c.lnt.mode, Mode::status_quo);
+  EXPECT_EQ(c.run.name, "my run");
+  EXPECT_DOUBLE_EQ(c.reset.ddqn.learning_rate, 1e-3);
+  EXPECT_TRUE(c.lnt.share_experience);
+  EXPECT_EQ(c.run.seed, 4);
+}
+
+TEST(ConfigLoader, BadOverridesNameTheProblem) {
+  EXPECT_NE(error_of("", {"seed"}).find("expected section.key=value"), std::string::npos);
+  EXPECT_NE(error_of("", {"seed=3"}).find("the key must be section.key"), std::string::npos);
+  EXPECT_NE(error_of("", {"a.b.c=3"}).find("the key must be section.key"), std::string::npos);
+  EXPECT_NE(error_of("", {"trainer.seed=3"}).find("unknown section 'trainer'"), std::string::npos);
+  EXPECT_NE(error_of("", {"run.sead=3"}).find("run.sead: unknown key"), std::string::npos);
+  EXPECT_NE(error_of("", {"run.seed=three"}).find("run.seed must be an integer"), std::string::npos);
+}
+
+TEST(ConfigLoader, MissingFileIsNamed) {
+  try {
+    load_config("/nonexistent/lnt.toml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'/nonexistent/lnt.toml' does not exist"), std::string::npos);
+  }
+}
+
+TEST(ConfigLoader, ResolvedConfigRoundTrips) {
+  ExperimentConfig c = parse_config("[env]\nmap = [\"SFH\", \"FFG\"]\n[reset]\nensemble_size = 5\n",
+                                    {"lnt.abort_rule=pessimistic", "run.total_steps=123"});
+  const ExperimentConfig again = parse_config(to_toml(c));
+  EXPECT_EQ(to_toml(again), to_toml(c));
+  EXPECT_EQ(again.env.map, c.env.map);
+  EXPECT_EQ(again.reset.ddqn.ensemble_size, 5);
+  EXPECT_EQ(again.lnt.abort_rule, AbortRule::pessimistic);
+  EXPECT_DOUBLE_EQ(again.q_min(), c.q_min());
+  EXPECT_EQ(again.run.total_steps, 123);
+  EXPECT_EQ(again.run_name(), c.run_name());
+}
+
+TEST(ConfigLoader, BundledConfigsLoad) {
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(LNT_SOURCE_DIR) / "configs")) {
+    EXPECT_NO_THROW(load_config(entry.path().string())) << entry.path();
+    ++n;
+  }
+  EXPECT_GE(n, 3);
+}
+
+// The expected message of a fixture: its first line, "# expect: ...".
+std::string expected_message(const fs::path& file) {
+  std::ifstream in(file);
+  std::string first;
+  std::getline(in, first);
+  const std::string tag = "# expect: ";
+  return first.rfind(tag, 0) == 0 ? first.substr(tag.size()) : "";
+}
+
+TEST(ConfigLoader, EveryMalformedFixtureFailsWithItsMessage) {
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(LNT_SOURCE_DIR) / "tests/fixtures/bad_configs")) {
+    const std::string expect = expected_message(entry.path());
+    ASSERT_FALSE(expect.empty()) << entry.path() << " has no '# expect:' line";
+    try {
+      load_config(entry.path().string());
+      ADD_FAILURE() << entry.path() << " loaded without error";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos)
+          << entry.path() << "\n  message: " << e.what() << "\n  expected: " << expect;
+    }
+    ++n;
+  }
+  EXPECT_GE(n, 15);
+}
+
+}  // namespace
+}  // namespace lnt

@@ -1,1 +1,158 @@
+// End to end through the lnt binary: exit codes and messages for bad input,
+// the run folder's files, and a learning test with a tiny budget.
 #include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "lnt/experiment/run_folder.hpp"
+
+namespace lnt {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Output {
+  int code;
+  std::string text;
+};
+
+// Run the lnt binary with arguments (shell syntax), capturing stdout and stderr.
+Output lnt(const std::string& args, const std::filesystem::path& cwd = {}) {
+  std::string command = std::string(LNT_BINARY) + " " + args + " 2>&1";
+  if (!cwd.empty()) command = "cd '" + cwd.string() + "' && " + command;
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string text;
+  std::array<char, 4096> buffer{};
+  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) text.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("lnt_test_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<std::string> csv_header(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line, cell;
+  std::getline(in, line);
+  std::vector<std::string> out;
+  std::stringstream s(line);
+  while (std::getline(s, cell, ',')) out.push_back(cell);
+  return out;
+}
+
+int64_t csv_rows(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  int64_t n = -1;
+  while (std::getline(in, line)) ++n;
+  return n;
+}
+
+TEST(Cli, EveryMalformedFixtureExitsTwoWithItsMessage) {
+  const fs::path cwd = temp_dir("fixtures");  // where a run would land if a fixture were accepted
+  for (const auto& entry : fs::directory_iterator(fs::path(LNT_SOURCE_DIR) / "tests/fixtures/bad_configs")) {
+    std::ifstream in(entry.path());
+    std::string first;
+    std::getline(in, first);
+    const std::string expect = first.substr(std::string("# expect: ").size());
+    const Output out = lnt("train '" + entry.path().string() + "'", cwd);
+    EXPECT_EQ(out.code, 2) << entry.path() << "\n" << out.text;
+    EXPECT_NE(out.text.find("error: "), std::string::npos) << out.text;
+    EXPECT_NE(out.text.find(expect), std::string::npos) << entry.path() << "\n" << out.text;
+    EXPECT_EQ(out.text.find("terminate called"), std::string::npos) << out.text;
+  }
+  EXPECT_TRUE(fs::is_empty(cwd)) << "a malformed config started a run";
+  fs::remove_all(cwd);
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(lnt("").code, 2);
+  EXPECT_EQ(lnt("fly").code, 2);
+  EXPECT_EQ(lnt("train").code, 2);
+  const Output missing = lnt("train /nonexistent/config.toml");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.text.find("'/nonexistent/config.toml' does not exist"), std::string::npos);
+  const Output bad_override = lnt("train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml lnt.safety=2");
+  EXPECT_EQ(bad_override.code, 2);
+  EXPECT_NE(bad_override.text.find("lnt.safety = 2 is out of range"), std::string::npos);
+  EXPECT_EQ(lnt("plot /nonexistent-run").code, 2);
+  EXPECT_EQ(lnt("eval /nonexistent-run").code, 2);
+  EXPECT_EQ(lnt("--help").code, 0);
+}
+
+TEST(Cli, EnvsListsTheRegistryWithDimensions) {
+  const Output out = lnt("envs");
+  EXPECT_EQ(out.code, 0);
+  EXPECT_NE(out.text.find("gridworld-4x4"), std::string::npos);
+  EXPECT_NE(out.text.find("Box(64)"), std::string::npos);
+  EXPECT_NE(out.text.find("Discrete(4)"), std::string::npos);
+}
+
+TEST(Cli, TrainWritesTheRunFolderAndNeverOverwritesARun) {
+  const fs::path dir = temp_dir("train");
+  const std::string args = "train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=600 "
+                           "run.eval_every_steps=200 run.name=tiny --no-plots run.output_dir=" + dir.string();
+  const Output out = lnt(args);
+  ASSERT_EQ(out.code, 0) << out.text;
+  const fs::path run = dir / "tiny";
+  for (const char* f : {"config.toml", "progress.csv", "summary.json", "checkpoints/forward.pt",
+                        "checkpoints/reset.pt", "checkpoints/trainer.json"})
+    EXPECT_TRUE(fs::exists(run / f)) << f;
+
+  std::vector<std::string> expected;
+  for (const auto& c : progress_columns()) expected.push_back(c.name);
+  EXPECT_EQ(csv_header(run / "progress.csv"), expected);
+  std::ifstream in(run / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["status"], "completed");
+  EXPECT_EQ(csv_rows(run / "progress.csv"), s["counters"]["episodes"].get<int64_t>());
+  EXPECT_GE(s["counters"]["env_steps"].get<int64_t>(), 600);
+  EXPECT_EQ(s["grid"]["aborts_by_cell"].size(), 16u);
+
+  // a second run into the same folder is refused, and leaves the first intact
+  const auto before = fs::file_size(run / "progress.csv");
+  const Output again = lnt(args);
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.text.find("already holds a run"), std::string::npos) << again.text;
+  EXPECT_EQ(fs::file_size(run / "progress.csv"), before);
+
+  // the resolved config reproduces the run
+  const Output eval = lnt("eval " + run.string() + " --episodes 2");
+  EXPECT_EQ(eval.code, 0) << eval.text;
+  EXPECT_NE(eval.text.find("success rate"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// Learning test, tiny budget: on the 4x4 gridworld LNT learns to reach the
+// goal, resets without a person most of the time, and aborts next to holes.
+TEST(Learning, LeaveNoTraceOnTheFourByFourGridworld) {
+  const fs::path dir = temp_dir("learn");
+  const Output out = lnt("train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=20000 "
+                         "run.seed=1 run.name=learn --no-plots --no-progress run.output_dir=" + dir.string());
+  ASSERT_EQ(out.code, 0) << out.text;
+  std::ifstream in(dir / "learn" / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  const auto& c = s["counters"];
+  EXPECT_EQ(s["final_eval"]["success_rate"].get<double>(), 1.0);
+  // status quo would need one hard reset per 30-step episode: 667 in 20000 steps
+  EXPECT_LT(c["hard_resets"].get<double>(), 0.5 * 20000 / 30);
+  EXPECT_GT(c["reset_successes"].get<int64_t>(), c["hard_resets"].get<int64_t>());
+  EXPECT_GT(c["early_aborts"].get<int64_t>(), 0);
+  EXPECT_GT(s["grid"]["fraction_aborts_next_to_absorbing"].get<double>(), 0.6);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace lnt
