@@ -117,6 +117,8 @@ def grid_problem(g):
         return f'"grid.cells" is not {rows} strings of {cols} letters'
     if not (isinstance(aborts, list) and len(aborts) == rows * cols and all(is_number(a) for a in aborts)):
         return f'"grid.aborts_by_cell" is not {rows * cols} numbers'
+    if not (is_number(g.get("fraction_aborts_next_to_absorbing")) and is_number(g.get("aborts_in_absorbing"))):
+        return 'no numbers "grid.fraction_aborts_next_to_absorbing" and "grid.aborts_in_absorbing"'
     return None
 
 
@@ -263,20 +265,6 @@ def plot_training(run, path):
     save(fig, path)
 
 
-def fraction_next_to_absorbing(grid, counts):
-    """Fraction of aborts in cells with an absorbing 4-neighbour (if the summary lacks it)."""
-    if "fraction_aborts_next_to_absorbing" in grid:
-        return float(grid["fraction_aborts_next_to_absorbing"])
-    rows, cols, cells = grid["rows"], grid["cols"], grid["cells"]
-    near = 0.0
-    for r in range(rows):
-        for c in range(cols):
-            around = [(r + dr, c + dc) for dr, dc in ((0, 1), (1, 0), (0, -1), (-1, 0))]
-            if any(0 <= i < rows and 0 <= j < cols and cells[i][j] in ABSORBING for i, j in around):
-                near += counts[r, c]
-    return near / counts.sum()
-
-
 def label_cell(ax, image, r, c, letter, count):
     """Write a heat-map cell's map letter ('start' for S) and abort count, readable on its colour."""
     red, green, blue, _ = image.cmap(image.norm(count))
@@ -302,9 +290,10 @@ def plot_aborts_heatmap(run, path):
     ax.set_yticks(range(rows))
     ax.set_xlabel("column")
     ax.set_ylabel("row")
-    fraction = fraction_next_to_absorbing(grid, counts)
-    ax.set_title(f"{summary['run']}: early aborts by cell\n{fraction:.0%} of aborts next to an absorbing cell"
-                 "\n(absorbing cells H, A outlined in red)", fontsize="medium")
+    near = float(grid["fraction_aborts_next_to_absorbing"])
+    inside = grid["aborts_in_absorbing"] / max(counts.sum(), 1.0)
+    ax.set_title(f"{summary['run']}: early aborts by cell\n{near:.0%} next to an absorbing cell, "
+                 f"{inside:.0%} inside one (too late)\n(absorbing cells H, A outlined in red)", fontsize="medium")
     save(fig, path)
 
 

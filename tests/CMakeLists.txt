@@ -22,3 +22,7 @@ target_compile_definitions(lnt_tests PRIVATE
   LNT_BINARY="$<TARGET_FILE:lnt_cli>")
 add_dependencies(lnt_tests lnt_cli)
 gtest_discover_tests(lnt_tests DISCOVERY_TIMEOUT 60)
+
+# The installed package works for a user's own environment outside the tree.
+add_test(NAME InstalledPackage.CustomEnvironmentBuildsAndTrains
+  COMMAND ${PROJECT_SOURCE_DIR}/examples/custom_env/check.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/example_check)

@@ -34,18 +34,24 @@ nlohmann::json eval_json(const EvalResult& e) {
           {"irreversible_rate", e.irreversible_rate}};
 }
 
-// Where early aborts happened on a grid, and how many were next to an absorbing cell.
+// Where early aborts happened on a grid: next to an absorbing cell (in time),
+// inside one (too late: the system had already fallen), or elsewhere.
 nlohmann::json grid_json(const GridLayout& grid, const std::vector<int64_t>& aborts) {
-  int64_t near = 0, total = 0;
+  int64_t near = 0, inside = 0, total = 0;
   for (size_t c = 0; c < aborts.size(); ++c) {
+    const auto cell = static_cast<int64_t>(c);
     total += aborts[c];
-    if (grid_next_to_absorbing(grid, static_cast<int64_t>(c))) near += aborts[c];
+    if (grid_is_absorbing(grid, cell))
+      inside += aborts[c];
+    else if (grid_next_to_absorbing(grid, cell))
+      near += aborts[c];
   }
   return {{"rows", grid.rows},
           {"cols", grid.cols},
           {"cells", grid.cells},
           {"aborts_by_cell", aborts},
           {"aborts_next_to_absorbing", near},
+          {"aborts_in_absorbing", inside},
           {"fraction_aborts_next_to_absorbing", total ? static_cast<double>(near) / total : 0.0}};
 }
 

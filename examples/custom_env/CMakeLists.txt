@@ -1,0 +1,8 @@
+# A user's own environment trained with Leave No Trace, built against the
+# installed lnt package: cmake -S . -B build -DCMAKE_PREFIX_PATH=<lnt prefix>
+cmake_minimum_required(VERSION 3.18)
+project(lnt_custom_env CXX)
+set(CMAKE_CXX_STANDARD 20)
+find_package(lnt REQUIRED)
+add_executable(corridor corridor.cpp)
+target_link_libraries(corridor PRIVATE lnt::lnt)

@@ -1,0 +1,22 @@
+// The whole public API of lnt in one include.
+#pragma once
+
+#include "lnt/agents/agent_factory.hpp"
+#include "lnt/agents/ddqn.hpp"
+#include "lnt/agents/ensemble_mlp.hpp"
+#include "lnt/agents/replay_buffer.hpp"
+#include "lnt/config/config.hpp"
+#include "lnt/config/config_loader.hpp"
+#include "lnt/core/agent.hpp"
+#include "lnt/core/environment.hpp"
+#include "lnt/core/error.hpp"
+#include "lnt/core/space.hpp"
+#include "lnt/envs/gridworld.hpp"
+#include "lnt/envs/registry.hpp"
+#include "lnt/experiment/experiment.hpp"
+#include "lnt/experiment/run_folder.hpp"
+#include "lnt/experiment/threads.hpp"
+#include "lnt/trainer/abort_rule.hpp"
+#include "lnt/trainer/evaluation.hpp"
+#include "lnt/trainer/reset_attempts.hpp"
+#include "lnt/trainer/trainer.hpp"
