@@ -18,7 +18,7 @@ struct SweepOptions {
 
 // Run every config with every seed, then print and write the comparison table
 // and plots. Returns the process exit code.
-int run_sweep(const SweepOptions& options, const std::string& self_executable);
+int run_sweep(const SweepOptions& options);
 
 // The folder of the bundled configs (beside the binary, or installed).
 std::string bundled_config_dir();

@@ -1,6 +1,5 @@
 // The lnt command line: train, eval, envs, plot, sweep and demo.
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 
@@ -20,14 +19,21 @@ namespace {
 
 constexpr int kUserErrorExit = 2;
 
-int train(const std::string& config_path, const std::vector<std::string>& overrides, bool overwrite,
-          bool progress, bool plots) {
-  const lnt::ExperimentConfig config = lnt::load_config(config_path, overrides);
+int train(const std::string& config_path, std::vector<std::string> overrides, const std::string& resume,
+          bool overwrite, bool progress, bool plots) {
   lnt::RunOptions options;
   options.overwrite = overwrite;
   options.progress = progress;
   options.plots = plots;
-  const lnt::RunResult result = lnt::run_experiment(config, options);
+  lnt::RunResult result;
+  if (!resume.empty()) {
+    // with --resume every positional argument is an override
+    if (!config_path.empty()) overrides.insert(overrides.begin(), config_path);
+    result = lnt::resume_experiment(resume, overrides, options);
+  } else {
+    if (config_path.empty()) throw lnt::UserError("train needs a config file, or --resume RUN_DIR");
+    result = lnt::run_experiment(lnt::load_config(config_path, overrides), options);
+  }
   const auto& s = result.summary;
   std::cout << "run folder: " << result.folder.string() << "\n"
             << "status: " << s["status"].get<std::string>() << " | env steps " << s["counters"]["env_steps"]
@@ -90,10 +96,13 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides, run_dirs;
   bool overwrite = false, no_progress = false, no_plots = false;
   int64_t episodes = 10;
-  lnt::cli::SweepOptions sweep;
+  lnt::cli::SweepOptions sweep, demo;
+  demo.out = "runs/demo";
 
   auto* train_cmd = app.add_subcommand("train", "train from a TOML config, with key=value overrides");
-  train_cmd->add_option("config", config_path, "config file (TOML)")->required();
+  std::string resume;
+  train_cmd->add_option("config", config_path, "config file (TOML)");
+  train_cmd->add_option("--resume", resume, "continue the run in this folder from its last checkpoint");
   train_cmd->add_option("overrides", overrides, "section.key=value overrides");
   train_cmd->add_flag("--overwrite", overwrite, "reuse a run folder that already holds a run");
   train_cmd->add_flag("--no-progress", no_progress, "no progress lines");
@@ -109,18 +118,18 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("run_dirs", run_dirs, "run folders")->required();
   plot_cmd->add_option("--out", out, "folder of the comparison plots (several runs)");
 
-  auto add_sweep_options = [&](CLI::App* cmd) {
-    cmd->add_option("--seeds", sweep.seeds, "seeds per config")->check(CLI::Range(1, 1000));
-    cmd->add_option("--jobs", sweep.jobs, "runs at once")->check(CLI::Range(1, 64));
-    cmd->add_option("--out", sweep.out, "output folder");
-    cmd->add_option("--set", sweep.overrides, "section.key=value applied to every run");
-    cmd->add_flag("--overwrite", sweep.overwrite, "reuse run folders that already hold runs");
+  auto add_sweep_options = [](CLI::App* cmd, lnt::cli::SweepOptions& o) {
+    cmd->add_option("--seeds", o.seeds, "seeds per config")->check(CLI::Range(1, 1000));
+    cmd->add_option("--jobs", o.jobs, "runs at once")->check(CLI::Range(1, 64));
+    cmd->add_option("--out", o.out, "output folder")->capture_default_str();
+    cmd->add_option("--set", o.overrides, "section.key=value applied to every run");
+    cmd->add_flag("--overwrite", o.overwrite, "reuse run folders that already hold runs");
   };
   auto* sweep_cmd = app.add_subcommand("sweep", "run configs over seeds and compare them");
   sweep_cmd->add_option("configs", sweep.configs, "config files")->required();
-  add_sweep_options(sweep_cmd);
+  add_sweep_options(sweep_cmd, sweep);
   auto* demo_cmd = app.add_subcommand("demo", "LNT, status quo and forward-only on the 4x4 gridworld, 3 seeds each");
-  add_sweep_options(demo_cmd);
+  add_sweep_options(demo_cmd, demo);
 
   try {
     app.parse(argc, argv);
@@ -129,17 +138,16 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*train_cmd) return train(config_path, overrides, overwrite, !no_progress, !no_plots);
+    if (*train_cmd) return train(config_path, overrides, resume, overwrite, !no_progress, !no_plots);
     if (*eval_cmd) return eval(run_dir, episodes);
     if (app.got_subcommand("envs")) return envs();
     if (*plot_cmd) return plot(run_dirs, out);
-    if (*sweep_cmd) return lnt::cli::run_sweep(sweep, argv[0]);
+    if (*sweep_cmd) return lnt::cli::run_sweep(sweep);
     if (*demo_cmd) {
       const std::string dir = lnt::cli::bundled_config_dir();
-      sweep.configs = {dir + "/gridworld4x4-lnt.toml", dir + "/gridworld4x4-status_quo.toml",
-                       dir + "/gridworld4x4-forward_only.toml"};
-      if (sweep.out == "runs/sweep") sweep.out = "runs/demo";
-      return lnt::cli::run_sweep(sweep, argv[0]);
+      demo.configs = {dir + "/gridworld4x4-lnt.toml", dir + "/gridworld4x4-status_quo.toml",
+                      dir + "/gridworld4x4-forward_only.toml"};
+      return lnt::cli::run_sweep(demo);
     }
   } catch (const lnt::UserError& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -58,6 +60,47 @@ std::string format(const Stat& s, int precision) {
   return o.str();
 }
 
+// A per-run figure the comparison table reports; nullopt where it does not apply.
+struct Metric {
+  std::string name;    // Key in sweep.json and sweep.csv.
+  std::string header;  // Column title of the table.
+  int precision;
+  int width;
+  std::function<std::optional<double>(const nlohmann::json& summary)> value;
+};
+
+std::optional<double> hard_resets(const nlohmann::json& s) { return s["counters"]["hard_resets"].get<double>(); }
+
+const std::vector<Metric>& metrics() {
+  static const std::vector<Metric> list{
+      {"hard_resets", "hard resets", 1, 18, hard_resets},
+      {"hard_resets_per_episode", "per episode", 2, 14,
+       [](const nlohmann::json& s) {
+         return s["counters"]["hard_resets"].get<double>() / std::max(1.0, s["counters"]["episodes"].get<double>());
+       }},
+      {"early_aborts", "early aborts", 1, 18, [](const nlohmann::json& s) { return s["counters"]["early_aborts"].get<double>(); }},
+      {"irreversible_visits", "irreversible", 1, 16,
+       [](const nlohmann::json& s) { return s["counters"]["irreversible_visits"].get<double>(); }},
+      {"eval_success", "eval success", 2, 14, [](const nlohmann::json& s) { return s["final_eval"]["success_rate"].get<double>(); }},
+      {"eval_return", "eval return", 1, 16, [](const nlohmann::json& s) { return s["final_eval"]["mean_return"].get<double>(); }},
+      {"reward_per_step", "reward/step", 3, 16, [](const nlohmann::json& s) { return s["lifetime_reward_per_step"].get<double>(); }},
+      {"fraction_aborts_next_to_absorbing", "aborts near abs.", 2, 16,
+       [](const nlohmann::json& s) -> std::optional<double> {
+         if (!s.contains("grid") || s["counters"]["early_aborts"].get<int64_t>() == 0) return std::nullopt;
+         return s["grid"]["fraction_aborts_next_to_absorbing"].get<double>();
+       }},
+  };
+  return list;
+}
+
+std::vector<double> values_of(const std::vector<nlohmann::json>& summaries,
+                              const std::function<std::optional<double>(const nlohmann::json&)>& value) {
+  std::vector<double> out;
+  for (const auto& s : summaries)
+    if (const auto v = value(s)) out.push_back(*v);
+  return out;
+}
+
 pid_t spawn(const Job& job, const fs::path& log_path) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -83,7 +126,7 @@ std::string bundled_config_dir() {
   return "configs";
 }
 
-int run_sweep(const SweepOptions& options, const std::string& /*argv0*/) {
+int run_sweep(const SweepOptions& options) {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw UserError("cannot find the lnt binary itself: " + ec.message());
@@ -165,62 +208,43 @@ int run_sweep(const SweepOptions& options, const std::string& /*argv0*/) {
     run_folders.push_back((out / jobs[i].name).string());
   }
 
+  // one line per config: mean +- sd over seeds of each metric
   const double status_quo_resets = [&] {
     for (const auto& g : groups)
-      if (!by_group[g].empty() && by_group[g].front()["mode"] == "status_quo") {
-        double sum = 0;
-        for (const auto& s : by_group[g]) sum += s["counters"]["hard_resets"].get<double>();
-        return sum / by_group[g].size();
-      }
+      if (by_group[g].front()["mode"] == "status_quo") return stat(values_of(by_group[g], hard_resets)).mean;
     return 0.0;
   }();
-
   std::ostringstream table;
-  table << std::left << std::setw(34) << "config" << std::setw(6) << "runs" << std::setw(22) << "hard resets"
-        << std::setw(12) << "vs s.quo" << std::setw(20) << "early aborts" << std::setw(20) << "irreversible"
-        << std::setw(18) << "eval success" << std::setw(20) << "eval return" << std::setw(20) << "reward/step"
-        << "aborts near abs.\n";
   std::ofstream csv(out / "sweep.csv");
-  csv << "config,runs,hard_resets_mean,hard_resets_sd,hard_resets_vs_status_quo,early_aborts_mean,"
-         "irreversible_visits_mean,eval_success_mean,eval_success_sd,eval_return_mean,reward_per_step_mean,"
-         "fraction_aborts_next_to_absorbing\n";
+  table << std::left << std::setw(30) << "config" << std::setw(6) << "runs" << std::setw(10) << "vs s.quo";
+  csv << "config,runs,hard_resets_vs_status_quo";
+  for (const Metric& m : metrics()) {
+    table << std::setw(m.width) << m.header;
+    csv << ',' << m.name << "_mean," << m.name << "_sd";
+  }
+  table << '\n';
+  csv << '\n';
   for (const auto& g : groups) {
-    std::vector<double> resets, aborts, irreversible, success, ret, reward, near;
-    for (const auto& s : by_group[g]) {
-      resets.push_back(s["counters"]["hard_resets"].get<double>());
-      aborts.push_back(s["counters"]["early_aborts"].get<double>());
-      irreversible.push_back(s["counters"]["irreversible_visits"].get<double>());
-      success.push_back(s["final_eval"]["success_rate"].get<double>());
-      ret.push_back(s["final_eval"]["mean_return"].get<double>());
-      reward.push_back(s["lifetime_reward_per_step"].get<double>());
-      if (s.contains("grid") && s["counters"]["early_aborts"].get<int64_t>() > 0)
-        near.push_back(s["grid"]["fraction_aborts_next_to_absorbing"].get<double>());
+    const double resets = stat(values_of(by_group[g], hard_resets)).mean;
+    const double vs = status_quo_resets > 0 ? resets / status_quo_resets - 1.0 : NAN;
+    std::ostringstream vs_text;
+    if (std::isfinite(vs)) vs_text << std::fixed << std::setprecision(0) << 100.0 * vs << "%";
+    table << std::setw(30) << g << std::setw(6) << by_group[g].size() << std::setw(10)
+          << (std::isfinite(vs) ? vs_text.str() : "-");
+    csv << g << ',' << by_group[g].size() << ',' << (std::isfinite(vs) ? std::to_string(vs) : "");
+    nlohmann::json group{{"runs", by_group[g].size()},
+                         {"hard_resets_vs_status_quo", std::isfinite(vs) ? nlohmann::json(vs) : nlohmann::json()}};
+    for (const Metric& m : metrics()) {
+      const std::vector<double> v = values_of(by_group[g], m.value);
+      const Stat st = stat(v);
+      table << std::setw(m.width) << (v.empty() ? "-" : format(st, m.precision));
+      csv << ',' << (v.empty() ? "" : std::to_string(st.mean)) << ',' << (v.empty() ? "" : std::to_string(st.sd));
+      group[m.name + "_mean"] = v.empty() ? nlohmann::json() : nlohmann::json(st.mean);
+      group[m.name + "_sd"] = v.empty() ? nlohmann::json() : nlohmann::json(st.sd);
     }
-    const Stat r = stat(resets);
-    const double vs = status_quo_resets > 0 ? r.mean / status_quo_resets : NAN;
-    std::ostringstream vs_text, near_text;
-    if (std::isfinite(vs)) vs_text << std::fixed << std::setprecision(0) << 100.0 * (vs - 1.0) << "%";
-    if (!near.empty()) near_text << std::fixed << std::setprecision(2) << stat(near).mean;
-    table << std::setw(34) << g << std::setw(6) << by_group[g].size() << std::setw(22) << format(r, 1)
-          << std::setw(12) << (vs_text.str().empty() ? "-" : vs_text.str()) << std::setw(20) << format(stat(aborts), 1)
-          << std::setw(20) << format(stat(irreversible), 1) << std::setw(18) << format(stat(success), 2)
-          << std::setw(20) << format(stat(ret), 2) << std::setw(20) << format(stat(reward), 3)
-          << (near_text.str().empty() ? "-" : near_text.str()) << "\n";
-    csv << g << ',' << by_group[g].size() << ',' << r.mean << ',' << r.sd << ',' << (std::isfinite(vs) ? vs : 0.0)
-        << ',' << stat(aborts).mean << ',' << stat(irreversible).mean << ',' << stat(success).mean << ','
-        << stat(success).sd << ',' << stat(ret).mean << ',' << stat(reward).mean << ','
-        << (near.empty() ? 0.0 : stat(near).mean) << '\n';
-    report["groups"][g] = {{"runs", by_group[g].size()},
-                           {"hard_resets_mean", r.mean},
-                           {"hard_resets_sd", r.sd},
-                           {"hard_resets_vs_status_quo", std::isfinite(vs) ? nlohmann::json(vs) : nlohmann::json()},
-                           {"early_aborts_mean", stat(aborts).mean},
-                           {"irreversible_visits_mean", stat(irreversible).mean},
-                           {"eval_success_mean", stat(success).mean},
-                           {"eval_return_mean", stat(ret).mean},
-                           {"reward_per_step_mean", stat(reward).mean},
-                           {"fraction_aborts_next_to_absorbing",
-                            near.empty() ? nlohmann::json() : nlohmann::json(stat(near).mean)}};
+    table << '\n';
+    csv << '\n';
+    report["groups"][g] = group;
   }
   write_file_atomically(out / "sweep.json", report.dump(2) + "\n");
   std::cout << "\n" << table.str();

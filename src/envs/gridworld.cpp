@@ -2,6 +2,7 @@
 #include "lnt/envs/gridworld.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "lnt/core/error.hpp"
 
@@ -96,6 +97,13 @@ void GridWorld::reset(uint64_t /*seed: the start cell is fixed*/, std::span<floa
 void GridWorld::set_cell(int64_t cell, std::span<float> observation) {
   cell_ = cell;
   write_observation(observation);
+}
+
+void GridWorld::load_state(const std::vector<double>& state) {
+  const int64_t cells = layout_.rows * layout_.cols;
+  if (state.size() != 1 || state[0] < 0 || state[0] >= static_cast<double>(cells))
+    throw std::invalid_argument("GridWorld::load_state: not a cell of this map");
+  cell_ = static_cast<int64_t>(state[0]);
 }
 
 StepResult GridWorld::step(const Action& action, std::span<float> observation) {

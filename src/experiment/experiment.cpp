@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -55,14 +56,6 @@ nlohmann::json grid_json(const GridLayout& grid, const std::vector<int64_t>& abo
           {"fraction_aborts_next_to_absorbing", total ? static_cast<double>(near) / total : 0.0}};
 }
 
-void write_checkpoint(const std::filesystem::path& folder, const Trainer& trainer, const Agent& forward,
-                      const Agent* reset) {
-  const auto dir = folder / "checkpoints";
-  forward.save((dir / "forward.pt").string());
-  if (reset) reset->save((dir / "reset.pt").string());
-  write_file_atomically(dir / "trainer.json", trainer.state().dump(1) + "\n");
-}
-
 }  // namespace
 
 std::filesystem::path plot_script_path() {
@@ -101,64 +94,121 @@ int run_plot_script(const std::vector<std::string>& arguments, std::ostream& log
   return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
 }
 
-RunResult run_experiment(const ExperimentConfig& config, const RunOptions& options) {
+namespace {
+
+// Everything one run holds: environments, agents and the trainer, built from
+// the config before the run folder is touched, so bad input leaves no trace.
+struct Session {
+  ExperimentConfig config;
+  TrainerConfig trainer_config;
+  std::unique_ptr<Environment> env, eval_env;
+  std::unique_ptr<Agent> forward, reset;
+  std::unique_ptr<Trainer> trainer;
+
+  explicit Session(const ExperimentConfig& c) : config(c), trainer_config(c.trainer_config()) {
+    env = make_environment(c.env);
+    eval_env = make_environment(c.env);
+    const auto seed = static_cast<uint64_t>(c.run.seed);
+    forward = make_agent(c.forward, env->observation_space(), env->action_space(), seed * 1000 + 1, "forward");
+    if (c.lnt.mode == Mode::lnt)
+      reset = make_agent(c.reset, env->observation_space(), env->action_space(), seed * 1000 + 2, "reset");
+    trainer = std::make_unique<Trainer>(trainer_config, *env, *forward, reset.get(), seed * 1000 + 3);
+  }
+
+  void save_checkpoint(const std::filesystem::path& folder, double wall_seconds) const {
+    const auto dir = folder / "checkpoints";
+    forward->save((dir / "forward.pt").string());
+    if (reset) reset->save((dir / "reset.pt").string());
+    const std::vector<double> env_state = env->save_state();
+    nlohmann::json state{{"trainer", trainer->state()},
+                         {"env_state", env_state.empty() ? nlohmann::json() : nlohmann::json(env_state)},
+                         {"wall_seconds", wall_seconds}};
+    write_file_atomically(dir / "trainer.json", state.dump(1) + "\n");
+  }
+
+  // Restore a checkpoint; returns the wall seconds the run had used.
+  double load_checkpoint(const std::filesystem::path& folder) {
+    const auto dir = folder / "checkpoints";
+    std::ifstream in(dir / "trainer.json");
+    if (!in) throw UserError("run folder '" + folder.string() + "' has no checkpoint (checkpoints/trainer.json)");
+    const nlohmann::json state = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (state.is_discarded() || !state.contains("trainer"))
+      throw UserError("'" + (dir / "trainer.json").string() + "' is not a checkpoint lnt wrote");
+    if (state["env_state"].is_null())
+      throw UserError("environment '" + config.env.name +
+                      "' does not save its state (Environment::save_state), so this run cannot be resumed");
+    forward->load((dir / "forward.pt").string());
+    if (reset) reset->load((dir / "reset.pt").string());
+    trainer->load_state(state["trainer"]);
+    env->load_state(state["env_state"].get<std::vector<double>>());
+    return state.value("wall_seconds", 0.0);
+  }
+};
+
+// The smallest multiple of `period` above `steps` (0 when periodic work is off).
+int64_t next_multiple(int64_t steps, int64_t period) { return period > 0 ? (steps / period + 1) * period : 0; }
+
+// Keep the header and the rows of the episodes a checkpoint covers.
+void truncate_progress(const std::filesystem::path& path, int64_t episodes) {
+  std::ifstream in(path);
+  std::string line, kept;
+  int64_t row = -1;
+  while (std::getline(in, line) && row < episodes) {
+    kept += line + "\n";
+    ++row;
+  }
+  in.close();
+  write_file_atomically(path, kept);
+}
+
+RunResult train(Session& session, const std::filesystem::path& folder, bool resumed, double wall_offset,
+                const RunOptions& options) {
   std::ostream& log = options.log ? *options.log : std::cerr;
-  if (const std::string warning = configure_threads(); !warning.empty()) log << warning << "\n";
-
-  // build everything before touching the run folder, so bad input leaves no trace
-  const TrainerConfig trainer_config = config.trainer_config();
-  auto env = make_environment(config.env);
-  auto eval_env = make_environment(config.env);
-  const auto seed = static_cast<uint64_t>(config.run.seed);
-  auto forward = make_agent(config.forward, env->observation_space(), env->action_space(), seed * 1000 + 1, "forward");
-  std::unique_ptr<Agent> reset;
-  if (config.lnt.mode == Mode::lnt)
-    reset = make_agent(config.reset, env->observation_space(), env->action_space(), seed * 1000 + 2, "reset");
-  Trainer trainer(trainer_config, *env, *forward, reset.get(), seed * 1000 + 3);
-
+  const ExperimentConfig& config = session.config;
+  const TrainerConfig& trainer_config = session.trainer_config;
+  Trainer& trainer = *session.trainer;
+  Agent& forward = *session.forward;
   RunResult result;
-  result.folder = std::filesystem::path(config.run.output_dir) / config.run_name();
-  prepare_run_folder(result.folder, options.overwrite);
-  write_file_atomically(result.folder / "config.toml", to_toml(config));
-  ProgressCsv csv(result.folder / "progress.csv", /*append=*/false);
+  result.folder = folder;
+  ProgressCsv csv(folder / "progress.csv", /*append=*/resumed);
 
   const auto start = Clock::now();
-  auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  auto seconds = [&] { return wall_offset + std::chrono::duration<double>(Clock::now() - start).count(); };
   auto last_progress = Clock::now();
   const int64_t eval_horizon = trainer_config.horizon;
-  const uint64_t eval_seed = seed * 1000 + 4;
-  int64_t next_eval = config.run.eval_every_steps;
-  int64_t next_checkpoint = config.run.checkpoint_every_steps;
+  const uint64_t eval_seed = static_cast<uint64_t>(config.run.seed) * 1000 + 4;
+  const TrainerCounters& c = trainer.counters();
+  int64_t next_eval = next_multiple(c.env_steps, config.run.eval_every_steps);
+  int64_t next_checkpoint = next_multiple(c.env_steps, config.run.checkpoint_every_steps);
   std::optional<EvalResult> last_eval;
   std::string status = "completed", message;
 
-  auto print_progress = [&](bool final_line) {
-    const TrainerCounters& c = trainer.counters();
+  auto print_progress = [&] {
     std::ostringstream line;
     line << "[" << config.run_name() << "] step " << c.env_steps << "/" << config.run.total_steps << " | ep "
          << c.episodes << " | hard resets " << c.hard_resets << " | aborts " << c.early_aborts;
     if (last_eval)
       line << " | eval success " << std::fixed << std::setprecision(2) << last_eval->success_rate << " return "
            << std::setprecision(1) << last_eval->mean_return;
-    line << " | " << std::setprecision(0) << std::fixed << c.env_steps / std::max(seconds(), 1e-9) << " steps/s";
-    log << line.str() << (final_line ? "\n" : "\n") << std::flush;
+    line << " | " << std::setprecision(0) << std::fixed
+         << c.env_steps / std::max(seconds(), 1e-9) << " steps/s";
+    log << line.str() << std::endl;
   };
 
   try {
-    const TrainerCounters& c = trainer.counters();
     while (c.env_steps < config.run.total_steps &&
            (config.run.max_episodes == 0 || c.episodes < config.run.max_episodes)) {
       const EpisodeRecord record = trainer.run_episode();
       std::optional<EvalResult> eval;
       if (next_eval > 0 && c.env_steps >= next_eval) {
-        eval = evaluate(*eval_env, *forward, eval_horizon, config.run.eval_episodes, eval_seed);
+        eval = evaluate(*session.eval_env, forward, eval_horizon, config.run.eval_episodes, eval_seed);
         last_eval = eval;
-        while (next_eval <= c.env_steps) next_eval += config.run.eval_every_steps;
+        next_eval = next_multiple(c.env_steps, config.run.eval_every_steps);
       }
       csv.write(record, c, eval, seconds());
       if (next_checkpoint > 0 && c.env_steps >= next_checkpoint) {
-        write_checkpoint(result.folder, trainer, *forward, reset.get());
-        while (next_checkpoint <= c.env_steps) next_checkpoint += config.run.checkpoint_every_steps;
+        session.save_checkpoint(folder, seconds());
+        next_checkpoint = next_multiple(c.env_steps, config.run.checkpoint_every_steps);
       }
       if (trainer.stalled()) {
         status = "stalled";
@@ -169,7 +219,7 @@ RunResult run_experiment(const ExperimentConfig& config, const RunOptions& optio
       }
       if (options.progress &&
           std::chrono::duration<double>(Clock::now() - last_progress).count() >= config.run.progress_every_seconds) {
-        print_progress(false);
+        print_progress();
         last_progress = Clock::now();
       }
     }
@@ -182,12 +232,11 @@ RunResult run_experiment(const ExperimentConfig& config, const RunOptions& optio
 
   // final deployed evaluation, checkpoint and summary: written whatever happened above
   const EvalResult final_eval =
-      evaluate(*eval_env, *forward, eval_horizon, std::max<int64_t>(config.run.eval_episodes, 1), eval_seed);
+      evaluate(*session.eval_env, forward, eval_horizon, std::max<int64_t>(config.run.eval_episodes, 1), eval_seed);
   last_eval = final_eval;
-  if (result.ok) write_checkpoint(result.folder, trainer, *forward, reset.get());
-  if (options.progress) print_progress(true);
+  if (result.ok) session.save_checkpoint(folder, seconds());
+  if (options.progress) print_progress();
 
-  const TrainerCounters& c = trainer.counters();
   const double wall = seconds();
   nlohmann::json s{{"status", status},
                    {"message", message},
@@ -199,21 +248,61 @@ RunResult run_experiment(const ExperimentConfig& config, const RunOptions& optio
                    {"q_min", trainer_config.q_min},
                    {"reset_attempts_budget", trainer_config.reset_attempts},
                    {"abort_rule", to_string(trainer_config.abort_rule)},
-                   {"reset_ensemble_size", reset ? reset->ensemble_size() : 0},
+                   {"reset_ensemble_size", session.reset ? session.reset->ensemble_size() : 0},
                    {"counters", c},
                    {"lifetime_reward_per_step", c.env_steps ? c.lifetime_forward_reward / c.env_steps : 0.0},
                    {"final_eval", eval_json(final_eval)},
+                   {"resumed", resumed},
                    {"wall_seconds", wall},
                    {"env_steps_per_second", c.env_steps / std::max(wall, 1e-9)}};
-  if (const GridLayout* grid = env->grid_layout()) s["grid"] = grid_json(*grid, c.aborts_by_cell);
-  write_file_atomically(result.folder / "summary.json", s.dump(2) + "\n");
+  if (const GridLayout* grid = session.env->grid_layout()) s["grid"] = grid_json(*grid, c.aborts_by_cell);
+  write_file_atomically(folder / "summary.json", s.dump(2) + "\n");
   result.summary = std::move(s);
 
   if (options.plots) {
-    const int rc = run_plot_script({result.folder.string()}, log);
+    const int rc = run_plot_script({folder.string()}, log);
     if (rc > 0) log << "warning: the plot script failed (exit " << rc << "); the run's data is complete\n";
   }
   return result;
+}
+
+}  // namespace
+
+RunResult run_experiment(const ExperimentConfig& config, const RunOptions& options) {
+  std::ostream& log = options.log ? *options.log : std::cerr;
+  if (const std::string warning = configure_threads(); !warning.empty()) log << warning << "\n";
+  Session session(config);
+  const std::filesystem::path folder = std::filesystem::path(config.run.output_dir) / config.run_name();
+  prepare_run_folder(folder, options.overwrite);
+  write_file_atomically(folder / "config.toml", to_toml(config));
+  return train(session, folder, /*resumed=*/false, 0.0, options);
+}
+
+RunResult resume_experiment(const std::filesystem::path& folder, const std::vector<std::string>& overrides,
+                            const RunOptions& options) {
+  std::ostream& log = options.log ? *options.log : std::cerr;
+  const auto config_path = folder / "config.toml";
+  if (!std::filesystem::exists(config_path))
+    throw UserError("'" + folder.string() + "' is not a run folder (no config.toml)");
+  const ExperimentConfig saved = load_config(config_path.string());
+  const ExperimentConfig config = load_config(config_path.string(), overrides);
+  // only the budget and the bookkeeping may change: anything else would not be the same run
+  ExperimentConfig same = config;
+  same.run.total_steps = saved.run.total_steps;
+  same.run.max_episodes = saved.run.max_episodes;
+  same.run.eval_every_steps = saved.run.eval_every_steps;
+  same.run.checkpoint_every_steps = saved.run.checkpoint_every_steps;
+  same.run.progress_every_seconds = saved.run.progress_every_seconds;
+  if (to_toml(same) != to_toml(saved))
+    throw ConfigError("a resumed run may change only run.total_steps, run.max_episodes, run.eval_every_steps, "
+                      "run.checkpoint_every_steps and run.progress_every_seconds");
+
+  if (const std::string warning = configure_threads(); !warning.empty()) log << warning << "\n";
+  Session session(config);
+  const double wall = session.load_checkpoint(folder);
+  truncate_progress(folder / "progress.csv", session.trainer->counters().episodes);
+  write_file_atomically(config_path, to_toml(config));
+  return train(session, folder, /*resumed=*/true, wall, options);
 }
 
 }  // namespace lnt

@@ -135,6 +135,40 @@ TEST(Cli, TrainWritesTheRunFolderAndNeverOverwritesARun) {
   fs::remove_all(dir);
 }
 
+// The rows of progress.csv without the wall-clock column.
+std::vector<std::string> rows_without_time(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> rows;
+  std::string line;
+  while (std::getline(in, line)) rows.push_back(line.substr(0, line.rfind(',')));
+  return rows;
+}
+
+// Stop a run, resume it with a larger budget: the same numbers as never stopping.
+TEST(Cli, ResumedRunEqualsAnUninterruptedOne) {
+  const fs::path dir = temp_dir("resume");
+  const std::string common = "train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.eval_every_steps=300 "
+                             "reset.learning_starts=100 forward.learning_starts=100 --no-plots --no-progress "
+                             "run.output_dir=" + dir.string();
+  ASSERT_EQ(lnt(common + " run.name=straight run.total_steps=1500").code, 0);
+  ASSERT_EQ(lnt(common + " run.name=stopped run.total_steps=700").code, 0);
+  const Output resumed = lnt("train --resume " + (dir / "stopped").string() + " run.total_steps=1500 --no-plots");
+  ASSERT_EQ(resumed.code, 0) << resumed.text;
+  EXPECT_EQ(rows_without_time(dir / "stopped" / "progress.csv"), rows_without_time(dir / "straight" / "progress.csv"));
+  std::ifstream a(dir / "straight" / "summary.json"), b(dir / "stopped" / "summary.json");
+  const nlohmann::json sa = nlohmann::json::parse(a), sb = nlohmann::json::parse(b);
+  EXPECT_EQ(sa["counters"], sb["counters"]);
+  EXPECT_EQ(sa["final_eval"], sb["final_eval"]);
+  EXPECT_TRUE(sb["resumed"].get<bool>());
+
+  // anything but the budget and bookkeeping would make it another run
+  const Output changed = lnt("train --resume " + (dir / "stopped").string() + " lnt.safety=0.5");
+  EXPECT_EQ(changed.code, 2);
+  EXPECT_NE(changed.text.find("a resumed run may change only"), std::string::npos) << changed.text;
+  EXPECT_EQ(lnt("train --resume " + (dir / "nothing").string()).code, 2);
+  fs::remove_all(dir);
+}
+
 // Learning test, tiny budget: on the 4x4 gridworld LNT learns to reach the
 // goal, resets without a person most of the time, and aborts next to holes.
 TEST(Learning, LeaveNoTraceOnTheFourByFourGridworld) {

@@ -49,6 +49,12 @@ class Environment {
   // Apply `action`; write the next observation and return the outcome.
   virtual StepResult step(const Action& action, std::span<float> observation) = 0;
 
+  // The complete state of the system, for checkpoints; empty when the
+  // environment cannot save it (its runs then cannot be resumed).
+  virtual std::vector<double> save_state() const { return {}; }
+  // Restore what save_state() returned.
+  virtual void load_state(const std::vector<double>& /*state*/) {}
+
   // The grid layout, for environments that are grids; nullptr otherwise.
   virtual const GridLayout* grid_layout() const { return nullptr; }
   // The current cell (row-major index) on a grid environment; -1 otherwise.

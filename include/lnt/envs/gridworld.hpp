@@ -50,6 +50,8 @@ class GridWorld : public Environment {
   const Space& action_space() const override { return action_space_; }
   void reset(uint64_t seed, std::span<float> observation) override;
   StepResult step(const Action& action, std::span<float> observation) override;
+  std::vector<double> save_state() const override { return {static_cast<double>(cell_)}; }
+  void load_state(const std::vector<double>& state) override;
   const GridLayout* grid_layout() const override { return &layout_; }
   int64_t grid_cell() const override { return cell_; }
 

@@ -34,6 +34,12 @@ struct RunResult {
 // Throws ConfigError/UserError for bad input found before training starts.
 RunResult run_experiment(const ExperimentConfig& config, const RunOptions& options = {});
 
+// Continue a run from its last checkpoint (config.toml and checkpoints/ in
+// `folder`), e.g. with a larger run.total_steps; progress.csv is appended to.
+// With one thread and a fixed seed the numbers equal those of a run never stopped.
+RunResult resume_experiment(const std::filesystem::path& folder, const std::vector<std::string>& overrides,
+                            const RunOptions& options = {});
+
 // Run the plot script with the given arguments (run folders, --out ...).
 // Returns its exit code; -1 when python3 or the script cannot be found.
 int run_plot_script(const std::vector<std::string>& arguments, std::ostream& log);
