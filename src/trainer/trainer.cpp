@@ -6,8 +6,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
-
 namespace lnt {
 
 std::string to_string(Mode mode) {
@@ -17,38 +15,6 @@ std::string to_string(Mode mode) {
     case Mode::forward_only: return "forward_only";
   }
   return "?";
-}
-
-void to_json(nlohmann::json& j, const TrainerCounters& c) {
-  j = nlohmann::json{{"env_steps", c.env_steps},
-                     {"forward_steps", c.forward_steps},
-                     {"reset_steps", c.reset_steps},
-                     {"episodes", c.episodes},
-                     {"early_aborts", c.early_aborts},
-                     {"reset_attempts", c.reset_attempts},
-                     {"reset_successes", c.reset_successes},
-                     {"hard_resets", c.hard_resets},
-                     {"irreversible_visits", c.irreversible_visits},
-                     {"terminations", c.terminations},
-                     {"stalled_episodes_in_a_row", c.stalled_episodes_in_a_row},
-                     {"lifetime_forward_reward", c.lifetime_forward_reward},
-                     {"aborts_by_cell", c.aborts_by_cell}};
-}
-
-void from_json(const nlohmann::json& j, TrainerCounters& c) {
-  j.at("env_steps").get_to(c.env_steps);
-  j.at("forward_steps").get_to(c.forward_steps);
-  j.at("reset_steps").get_to(c.reset_steps);
-  j.at("episodes").get_to(c.episodes);
-  j.at("early_aborts").get_to(c.early_aborts);
-  j.at("reset_attempts").get_to(c.reset_attempts);
-  j.at("reset_successes").get_to(c.reset_successes);
-  j.at("hard_resets").get_to(c.hard_resets);
-  j.at("irreversible_visits").get_to(c.irreversible_visits);
-  j.at("terminations").get_to(c.terminations);
-  j.at("stalled_episodes_in_a_row").get_to(c.stalled_episodes_in_a_row);
-  j.at("lifetime_forward_reward").get_to(c.lifetime_forward_reward);
-  j.at("aborts_by_cell").get_to(c.aborts_by_cell);
 }
 
 namespace {

@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
+#include <nlohmann/json.hpp>
 
 #include "lnt/core/agent.hpp"
 #include "lnt/core/environment.hpp"
@@ -70,8 +70,9 @@ struct TrainerCounters {
   std::vector<int64_t> aborts_by_cell; // Early aborts per grid cell (grid environments only).
 };
 
-void to_json(nlohmann::json& j, const TrainerCounters& c);
-void from_json(const nlohmann::json& j, TrainerCounters& c);
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrainerCounters, env_steps, forward_steps, reset_steps, episodes, early_aborts,
+                                   reset_attempts, reset_successes, hard_resets, irreversible_visits, terminations,
+                                   stalled_episodes_in_a_row, lifetime_forward_reward, aborts_by_cell)
 
 // Runs Algorithm 1 on one environment with a forward agent and, in lnt mode,
 // a reset agent. It holds references: the caller owns env and agents.
