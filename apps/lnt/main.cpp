@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include <CLI/CLI.hpp>
+#include <c10/util/Exception.h>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -151,6 +152,14 @@ int main(int argc, char** argv) {
     }
   } catch (const lnt::UserError& e) {
     std::cerr << "error: " << e.what() << "\n";
+    return kUserErrorExit;
+  } catch (const c10::Error& e) {
+    // libtorch's own message, without its backtrace
+    const std::string what = e.what_without_backtrace();
+    std::cerr << "error: " << what.substr(0, what.find('\n')) << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "error: out of memory; are buffer_size, hidden or ensemble_size too large for this machine?\n";
     return kUserErrorExit;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -97,6 +97,17 @@ TEST(Ddqn, NonFiniteLossIsReportedWithTheAgentName) {
   }
 }
 
+TEST(Ddqn, RejectsAReplayBufferLargerThanTheMachine) {
+  DdqnConfig c = small();
+  c.buffer_size = int64_t{1} << 40;
+  try {
+    DdqnAgent agent(c, kObs, kAct, 1, "reset");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("reset.buffer_size = 1099511627776 needs"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Ddqn, RejectsBoxActions) {
   EXPECT_THROW(DdqnAgent(small(), kObs, Space::box(2, -1, 1), 1, "forward"), ConfigError);
 }

@@ -87,6 +87,9 @@ TEST(Cli, UsageErrorsExitTwo) {
   const Output bad_override = lnt("train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml lnt.safety=2");
   EXPECT_EQ(bad_override.code, 2);
   EXPECT_NE(bad_override.text.find("lnt.safety = 2 is out of range"), std::string::npos);
+  const Output huge = lnt("train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml forward.buffer_size=4294967296");
+  EXPECT_EQ(huge.code, 2);
+  EXPECT_NE(huge.text.find("forward.buffer_size = 4294967296 needs"), std::string::npos) << huge.text;
   EXPECT_EQ(lnt("plot /nonexistent-run").code, 2);
   EXPECT_EQ(lnt("eval /nonexistent-run").code, 2);
   EXPECT_EQ(lnt("--help").code, 0);
