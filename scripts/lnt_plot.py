@@ -399,6 +399,7 @@ def parse_args(argv):
     parser = argparse.ArgumentParser(description="Plot lnt run folders; compare several into --out.")
     parser.add_argument("run_dirs", nargs="+", metavar="RUN_DIR", help="a run folder (progress.csv, summary.json)")
     parser.add_argument("--out", metavar="OUT_DIR", help="folder for comparison plots (needed with several runs)")
+    parser.add_argument("--compare-only", action="store_true", help="write the comparison plots only")
     return parser.parse_args(argv)
 
 
@@ -417,8 +418,9 @@ def main(argv=None):
         if len(args.run_dirs) > 1 and not args.out:
             raise PlotError("--out OUT_DIR is needed when several run folders are given")
         runs = [run for run in map(load_run, args.run_dirs) if has_rows(run)]
-        for run in runs:
-            write_run_plots(run)
+        if not args.compare_only:
+            for run in runs:
+                write_run_plots(run)
         if len(args.run_dirs) > 1:
             write_comparison(runs, Path(args.out))
     except PlotError as exc:

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -58,6 +59,17 @@ std::string format(const Stat& s, int precision) {
   std::ostringstream o;
   o << std::fixed << std::setprecision(precision) << s.mean << " +- " << s.sd;
   return o.str();
+}
+
+// A value as a TOML basic string, so that an override keeps it a string
+// whatever it looks like ("2024-06-01", "10", "true").
+std::string toml_string(const std::string& value) {
+  std::string out = "\"";
+  for (char c : value) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
 }
 
 // A per-run figure the comparison table reports; nullopt where it does not apply.
@@ -131,20 +143,25 @@ int run_sweep(const SweepOptions& options) {
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw UserError("cannot find the lnt binary itself: " + ec.message());
 
-  // validate every config before starting anything
+  // validate every run's exact config before starting anything
   std::vector<Job> jobs;
+  std::vector<std::string> groups_seen;
   for (const auto& config : options.configs) {
-    load_config(config, options.overrides);
     const std::string group = fs::path(config).stem().string();
+    if (std::find(groups_seen.begin(), groups_seen.end(), group) != groups_seen.end())
+      throw UserError("two configs are named '" + group + "'; their runs would share folders: rename one");
+    groups_seen.push_back(group);
     for (int seed = 0; seed < options.seeds; ++seed) {
       Job job;
       job.group = group;
       job.seed = seed;
       job.name = group + "-seed" + std::to_string(seed);
+      std::vector<std::string> overrides = options.overrides;
+      overrides.insert(overrides.end(), {"run.seed=" + std::to_string(seed), "run.output_dir=" + toml_string(options.out),
+                                         "run.name=" + toml_string(job.name)});
+      load_config(config, overrides);
       job.argv = {self.string(), "train", config};
-      job.argv.insert(job.argv.end(), options.overrides.begin(), options.overrides.end());
-      job.argv.insert(job.argv.end(), {"run.seed=" + std::to_string(seed), "run.output_dir=" + options.out,
-                                       "run.name=" + job.name});
+      job.argv.insert(job.argv.end(), overrides.begin(), overrides.end());
       if (options.overwrite) job.argv.push_back("--overwrite");
       jobs.push_back(std::move(job));
     }
@@ -174,6 +191,7 @@ int run_sweep(const SweepOptions& options) {
     if (running.empty()) continue;
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0 && errno == EINTR) continue;
     if (pid < 0) break;
     auto it = running.find(pid);
     if (it == running.end()) continue;
@@ -208,12 +226,18 @@ int run_sweep(const SweepOptions& options) {
     run_folders.push_back((out / jobs[i].name).string());
   }
 
-  // one line per config: mean +- sd over seeds of each metric
-  const double status_quo_resets = [&] {
+  // one line per config: mean +- sd over seeds of each metric; "vs s.quo"
+  // against the status-quo group of the same task and budget, if there is one
+  auto task_of = [](const nlohmann::json& s) {
+    return s["env"].dump() + s["horizon"].dump() + s["total_steps"].dump() +
+           (s.contains("grid") ? s["grid"]["cells"].dump() : "");
+  };
+  auto status_quo_resets = [&](const std::string& task) {
     for (const auto& g : groups)
-      if (by_group[g].front()["mode"] == "status_quo") return stat(values_of(by_group[g], hard_resets)).mean;
+      if (by_group[g].front()["mode"] == "status_quo" && task_of(by_group[g].front()) == task)
+        return stat(values_of(by_group[g], hard_resets)).mean;
     return 0.0;
-  }();
+  };
   std::ostringstream table;
   std::ofstream csv(out / "sweep.csv");
   table << std::left << std::setw(30) << "config" << std::setw(6) << "runs" << std::setw(10) << "vs s.quo";
@@ -226,7 +250,8 @@ int run_sweep(const SweepOptions& options) {
   csv << '\n';
   for (const auto& g : groups) {
     const double resets = stat(values_of(by_group[g], hard_resets)).mean;
-    const double vs = status_quo_resets > 0 ? resets / status_quo_resets - 1.0 : NAN;
+    const double reference = status_quo_resets(task_of(by_group[g].front()));
+    const double vs = reference > 0 ? resets / reference - 1.0 : NAN;
     std::ostringstream vs_text;
     if (std::isfinite(vs)) vs_text << std::fixed << std::setprecision(0) << 100.0 * vs << "%";
     table << std::setw(30) << g << std::setw(6) << by_group[g].size() << std::setw(10)
@@ -252,7 +277,7 @@ int run_sweep(const SweepOptions& options) {
 
   if (!run_folders.empty()) {
     std::vector<std::string> args = run_folders;
-    args.insert(args.end(), {"--out", (out / "plots").string()});
+    args.insert(args.end(), {"--out", (out / "plots").string(), "--compare-only"});
     if (run_plot_script(args, std::cerr) == 0)
       std::cout << "\ncomparison plots in " << (out / "plots").string() << ", table in "
                 << (out / "table.txt").string() << "\n";

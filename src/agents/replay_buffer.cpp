@@ -75,16 +75,22 @@ void ReplayBuffer::load(torch::serialize::InputArchive& archive) {
   archive.read("terminals", terminals);
   archive.read("size", size);
   archive.read("next", next);
-  if (observations.dim() != 2 || observations.size(0) != capacity_ || observations.size(1) != observation_size_ ||
-      actions.dim() != 2 || actions.size(1) != action_size_)
+  const auto is = [](const torch::Tensor& t, std::vector<int64_t> shape) {
+    return t.scalar_type() == torch::kFloat && t.sizes() == c10::IntArrayRef(shape);
+  };
+  if (!is(observations, {capacity_, observation_size_}) || !is(next_observations, {capacity_, observation_size_}) ||
+      !is(actions, {capacity_, action_size_}) || !is(rewards, {capacity_}) || !is(terminals, {capacity_}))
     throw std::invalid_argument("ReplayBuffer::load: the saved buffer has another shape");
+  const int64_t saved_size = size.item<int64_t>(), saved_next = next.item<int64_t>();
+  if (saved_size < 0 || saved_size > capacity_ || saved_next < 0 || saved_next >= capacity_)
+    throw std::invalid_argument("ReplayBuffer::load: the saved position is out of range");
   observations_ = observations;
   next_observations_ = next_observations;
   actions_ = actions;
   rewards_ = rewards;
   terminals_ = terminals;
-  size_ = size.item<int64_t>();
-  next_ = next.item<int64_t>();
+  size_ = saved_size;
+  next_ = saved_next;
 }
 
 }  // namespace lnt

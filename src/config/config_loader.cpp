@@ -213,6 +213,9 @@ void read_agent(const toml::table* table, const std::string& name, AgentConfig& 
   s.choice<EnsembleBatches>("ensemble_batches", d.ensemble_batches,
                             {{"independent", EnsembleBatches::independent}, {"shared", EnsembleBatches::shared}});
   s.finish();
+  if (d.learning_starts > d.buffer_size)
+    s.fail("learning_starts", "= " + std::to_string(d.learning_starts) + " is more than buffer_size = " +
+                                  std::to_string(d.buffer_size) + ": the agent would never learn");
 }
 
 ExperimentConfig from_table(const toml::table& root) {
@@ -231,11 +234,12 @@ ExperimentConfig from_table(const toml::table& root) {
     s.integer("total_steps", c.run.total_steps, 1);
     s.integer("max_episodes", c.run.max_episodes, 0);
     s.integer("eval_every_steps", c.run.eval_every_steps, 0);
-    s.integer("eval_episodes", c.run.eval_episodes, 0, 100000);
+    s.integer("eval_episodes", c.run.eval_episodes, 1, 100000);
     s.integer("checkpoint_every_steps", c.run.checkpoint_every_steps, 0);
     s.number("progress_every_seconds", c.run.progress_every_seconds, 0.0, 1e6, /*open_min=*/true);
     s.finish();
     if (c.run.name.find('/') != std::string::npos) s.fail("name", "must not contain '/'");
+    if (c.run.name == "." || c.run.name == "..") s.fail("name", "must name a folder, not '" + c.run.name + "'");
   }
   {
     Section s(section_table(root, "env"), "env");

@@ -32,10 +32,6 @@ int64_t Space::flat_size() const {
   return kind == Kind::discrete ? 1 : static_cast<int64_t>(low.size());
 }
 
-int64_t Space::dimension() const {
-  return kind == Kind::discrete ? n : static_cast<int64_t>(low.size());
-}
-
 std::string Space::describe() const {
   if (kind == Kind::discrete) return "Discrete(" + std::to_string(n) + ")";
   return "Box(" + std::to_string(low.size()) + ")";

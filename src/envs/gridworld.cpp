@@ -94,11 +94,6 @@ void GridWorld::reset(uint64_t /*seed: the start cell is fixed*/, std::span<floa
   write_observation(observation);
 }
 
-void GridWorld::set_cell(int64_t cell, std::span<float> observation) {
-  cell_ = cell;
-  write_observation(observation);
-}
-
 void GridWorld::load_state(const std::vector<double>& state) {
   const int64_t cells = layout_.rows * layout_.cols;
   if (state.size() != 1 || state[0] < 0 || state[0] >= static_cast<double>(cells))

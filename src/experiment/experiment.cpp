@@ -115,15 +115,24 @@ struct Session {
     trainer = std::make_unique<Trainer>(trainer_config, *env, *forward, reset.get(), seed * 1000 + 3);
   }
 
+  // Write checkpoints/ whole: into a fresh folder, then swapped in, so that a
+  // run killed while saving keeps its previous checkpoint (in checkpoints.old).
   void save_checkpoint(const std::filesystem::path& folder, double wall_seconds) const {
-    const auto dir = folder / "checkpoints";
-    forward->save((dir / "forward.pt").string());
-    if (reset) reset->save((dir / "reset.pt").string());
+    namespace fs = std::filesystem;
+    const fs::path dir = folder / "checkpoints", fresh = folder / "checkpoints.tmp", old = folder / "checkpoints.old";
+    fs::remove_all(fresh);
+    fs::create_directories(fresh);
+    forward->save((fresh / "forward.pt").string());
+    if (reset) reset->save((fresh / "reset.pt").string());
     const std::vector<double> env_state = env->save_state();
     nlohmann::json state{{"trainer", trainer->state()},
                          {"env_state", env_state.empty() ? nlohmann::json() : nlohmann::json(env_state)},
                          {"wall_seconds", wall_seconds}};
-    write_file_atomically(dir / "trainer.json", state.dump(1) + "\n");
+    write_file_atomically(fresh / "trainer.json", state.dump(1) + "\n");
+    fs::remove_all(old);
+    if (fs::exists(dir)) fs::rename(dir, old);
+    fs::rename(fresh, dir);
+    fs::remove_all(old);
   }
 
   // Restore a checkpoint; returns the wall seconds the run had used.
@@ -244,6 +253,7 @@ RunResult train(Session& session, const std::filesystem::path& folder, bool resu
                    {"env", config.env.name},
                    {"mode", to_string(config.lnt.mode)},
                    {"seed", config.run.seed},
+                   {"total_steps", config.run.total_steps},
                    {"horizon", trainer_config.horizon},
                    {"q_min", trainer_config.q_min},
                    {"reset_attempts_budget", trainer_config.reset_attempts},

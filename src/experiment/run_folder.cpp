@@ -25,8 +25,8 @@ const std::vector<ProgressColumn>& progress_columns() {
       {"lifetime_reward_per_step", "mean forward reward over every env step so far (continuing evaluation)"},
       {"eval_return", "mean return of the deployed forward policy, if evaluated after this episode"},
       {"eval_success", "fraction of deployed episodes reaching task success, if evaluated"},
-      {"forward_loss", "mean forward critic loss over this episode's updates"},
-      {"reset_loss", "mean reset critic loss over this episode's updates"},
+      {"forward_loss", "mean forward critic loss over the forward phase's updates"},
+      {"reset_loss", "mean reset critic loss over the reset phase's updates"},
       {"wall_seconds", "seconds since the run started"},
   };
   return columns;

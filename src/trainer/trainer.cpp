@@ -167,7 +167,6 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
     note_visit(result);
     ++counters_.reset_steps;
     ++record.reset_steps;
-    record.reset_return += result.reset_reward;
 
     // the reset task ends when the reset set is reached
     reset_->observe({observation_, reset_action_, result.reset_reward, next_observation_,

@@ -58,8 +58,9 @@ TEST(Ddqn, QValuesReportAllKMembers) {
   EXPECT_NE(q[0], q[1]);  // members start apart
 }
 
-// Two states: in state A, action 0 ends the episode with reward 0 and action 1
-// costs -1 and stays in A; with gamma 0.5, Q(A,0) = 0 and Q(A,1) = -1 + 0.5 * 0 = -1.
+// Two states: in state A, action 0 ends the episode with reward -1 (a terminal
+// back to A: without terminal masking it would be worth -2) and action 1 costs
+// -1.5 and stays in A; with gamma 0.5, Q(A,0) = -1 and Q(A,1) = -1.5 + 0.5 * -1 = -2.
 // State B loops forever at -1: Q(B, .) = -1 / (1 - 0.5) = -2.
 TEST(Ddqn, LearnsKnownValuesWithTerminalsAndBootstrapping) {
   DdqnAgent agent(small(2), kObs, kAct, 5, "forward");
@@ -68,15 +69,15 @@ TEST(Ddqn, LearnsKnownValuesWithTerminalsAndBootstrapping) {
   for (int i = 0; i < 3000; ++i) {
     const int64_t act = static_cast<int64_t>(rng() % 2);
     if (i % 2 == 0)
-      agent.observe({a, Action{act, {}}, act == 0 ? 0.0 : -1.0, a, act == 0});
+      agent.observe({a, Action{act, {}}, act == 0 ? -1.0 : -1.5, a, act == 0});
     else
       agent.observe({b, Action{act, {}}, -1.0, b, false});
     agent.update();
   }
   const torch::Tensor qa = agent.all_q_values(a), qb = agent.all_q_values(b);
   for (int k = 0; k < 2; ++k) {
-    EXPECT_NEAR(qa[k][0].item<float>(), 0.0f, 0.1f);
-    EXPECT_NEAR(qa[k][1].item<float>(), -1.0f, 0.1f);
+    EXPECT_NEAR(qa[k][0].item<float>(), -1.0f, 0.1f);
+    EXPECT_NEAR(qa[k][1].item<float>(), -2.0f, 0.1f);
     EXPECT_NEAR(qb[k][0].item<float>(), -2.0f, 0.15f);
     EXPECT_NEAR(qb[k][1].item<float>(), -2.0f, 0.15f);
   }
@@ -136,7 +137,6 @@ TEST(Ddqn, SaveLoadContinueIsBitIdentical) {
 
   DdqnAgent resumed(small(3), kObs, kAct, 999, "forward");  // other seed: everything comes from the file
   resumed.load(path);
-  std::mt19937_64 data_b(4);
   std::mt19937_64 skip(4);
   {
     DdqnAgent scratch(small(3), kObs, kAct, 11, "forward");

@@ -10,7 +10,6 @@ TEST(Space, DiscreteAndBoxSizes) {
   const Space d = Space::discrete(4);
   EXPECT_TRUE(d.is_discrete());
   EXPECT_EQ(d.flat_size(), 1);
-  EXPECT_EQ(d.dimension(), 4);
   EXPECT_EQ(d.describe(), "Discrete(4)");
   const Space b = Space::box(3, -1.0f, 1.0f);
   EXPECT_FALSE(b.is_discrete());

@@ -172,6 +172,43 @@ TEST(Cli, ResumedRunEqualsAnUninterruptedOne) {
   fs::remove_all(dir);
 }
 
+TEST(Cli, SweepComparesEachConfigWithTheStatusQuoOfTheSameTask) {
+  const fs::path dir = temp_dir("sweep");
+  const fs::path out = dir / "2024-06-01";  // would be a TOML date if passed unquoted
+  const Output sweep = lnt("sweep " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml " LNT_SOURCE_DIR
+                           "/configs/gridworld4x4-status_quo.toml --seeds 2 --jobs 2 --set run.total_steps=300 "
+                           "--out " + out.string());
+  ASSERT_EQ(sweep.code, 0) << sweep.text;
+  std::ifstream in(out / "sweep.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  ASSERT_EQ(report["runs"].size(), 4u);
+  const auto& lnt_group = report["groups"]["gridworld4x4-lnt"];
+  const auto& sq_group = report["groups"]["gridworld4x4-status_quo"];
+  EXPECT_EQ(lnt_group["runs"], 2);
+  EXPECT_DOUBLE_EQ(sq_group["hard_resets_per_episode_mean"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(sq_group["hard_resets_vs_status_quo"].get<double>(), 0.0);
+  EXPECT_NEAR(lnt_group["hard_resets_vs_status_quo"].get<double>(),
+              lnt_group["hard_resets_mean"].get<double>() / sq_group["hard_resets_mean"].get<double>() - 1.0, 1e-9);
+  EXPECT_TRUE(fs::exists(out / "table.txt"));
+  EXPECT_TRUE(fs::exists(out / "gridworld4x4-lnt-seed1" / "summary.json"));
+
+  // the status quo of another map is no reference
+  const Output other = lnt("sweep " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml " LNT_SOURCE_DIR
+                           "/configs/gridworld8x8-status_quo.toml --seeds 1 --set run.total_steps=200 --out " +
+                           (dir / "other").string());
+  ASSERT_EQ(other.code, 0) << other.text;
+  std::ifstream in2(dir / "other" / "sweep.json");
+  const nlohmann::json other_report = nlohmann::json::parse(in2);
+  EXPECT_TRUE(other_report["groups"]["gridworld4x4-lnt"]["hard_resets_vs_status_quo"].is_null());
+  EXPECT_FALSE(other_report["groups"]["gridworld8x8-status_quo"]["hard_resets_vs_status_quo"].is_null());
+
+  const Output twice = lnt("sweep " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml " LNT_SOURCE_DIR
+                           "/configs/gridworld4x4-lnt.toml --out " + (dir / "twice").string());
+  EXPECT_EQ(twice.code, 2);
+  EXPECT_NE(twice.text.find("two configs are named 'gridworld4x4-lnt'"), std::string::npos) << twice.text;
+  fs::remove_all(dir);
+}
+
 // Learning test, tiny budget: on the 4x4 gridworld LNT learns to reach the
 // goal, resets without a person most of the time, and aborts next to holes.
 TEST(Learning, LeaveNoTraceOnTheFourByFourGridworld) {

@@ -30,8 +30,6 @@ class EnsembleMlpImpl : public torch::nn::Module {
   // Copy all parameters from another ensemble of the same shape.
   void copy_parameters_from(EnsembleMlpImpl& other);
 
-  const EnsembleMlpOptions& options() const { return options_; }
-
  private:
   EnsembleMlpOptions options_;
   std::vector<torch::Tensor> weights_;  // [K, in, out] per layer.

@@ -12,12 +12,12 @@
 namespace lnt {
 
 // The explicit outcome of one environment step. There is no single `done`:
-// a terminal state, a time limit and "back in the reset set" are different things.
+// a terminal state and "back in the reset set" are different things, and time
+// limits (truncations) belong to the trainer, which ends phases after T steps.
 struct StepResult {
   double reward = 0.0;        // Forward task reward r_f(s, a).
   double reset_reward = 0.0;  // Reset task reward r_r(s, a), in [-1, 0] by convention.
   bool terminated = false;    // s' is terminal: the system cannot go on without a hard reset.
-  bool truncated = false;     // The environment's own time limit ended the episode.
   bool reset_done = false;    // s' is in S_reset (the reset agent's goal).
   bool irreversible = false;  // Ground truth, for metrics only: s' cannot be undone.
   bool success = false;       // Ground truth, for metrics only: the forward task is achieved at s'.

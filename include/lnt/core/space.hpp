@@ -26,8 +26,6 @@ struct Space {
 
   // Number of floats an element of the space occupies (1 for discrete).
   int64_t flat_size() const;
-  // Size a network sees: n for discrete (one output per choice), dim for box.
-  int64_t dimension() const;
   bool is_discrete() const { return kind == Kind::discrete; }
   // Short human description, e.g. "Discrete(4)" or "Box(16)".
   std::string describe() const;

@@ -55,9 +55,6 @@ class GridWorld : public Environment {
   const GridLayout* grid_layout() const override { return &layout_; }
   int64_t grid_cell() const override { return cell_; }
 
-  // Jump to a cell (tests and scripted scenarios).
-  void set_cell(int64_t cell, std::span<float> observation);
-  int64_t start_cell() const { return start_; }
 
  private:
   void write_observation(std::span<float> observation) const;

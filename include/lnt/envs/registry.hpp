@@ -52,7 +52,7 @@ class EnvRegistry {
   std::vector<EnvSpec> specs_;
 };
 
-// Build the environment a config names (applies horizon and map checks).
+// Build the environment a config names; throws ConfigError for an unknown name or a bad map.
 std::unique_ptr<Environment> make_environment(const EnvConfig& config);
 
 }  // namespace lnt

@@ -19,7 +19,6 @@ class ResetAttempts {
   void clear() { failed_in_a_row_ = 0; }
   // Failed reset phases since the last success or hard reset.
   int64_t failed_in_a_row() const { return failed_in_a_row_; }
-  int64_t budget() const { return budget_; }
   // Restore the count (checkpoints).
   void set_failed_in_a_row(int64_t n) { failed_in_a_row_ = n; }
 

@@ -42,15 +42,14 @@ struct EpisodeRecord {
   int64_t forward_steps = 0;    // Env steps taken by the forward agent.
   int64_t reset_steps = 0;      // Env steps taken by the reset agent.
   double forward_return = 0.0;  // Sum of r_f over the forward phase.
-  double reset_return = 0.0;    // Sum of r_r over the reset phase.
   bool early_abort = false;     // The forward phase ended by a vetoed action.
   bool terminated = false;      // The environment reached a terminal state.
   bool reset_attempted = false; // A reset phase ran (lnt mode only).
   bool reset_succeeded = false; // It ended in the reset set.
   bool hard_reset = false;      // A hard reset followed this episode.
   int64_t abort_cell = -1;      // Grid cell of the early abort, -1 if none or no grid.
-  double forward_loss = 0.0;    // Mean forward critic loss over this episode's updates (NaN if none).
-  double reset_loss = 0.0;      // Mean reset critic loss over this episode's updates (NaN if none).
+  double forward_loss = 0.0;    // Mean forward critic loss over the forward phase (NaN if no update).
+  double reset_loss = 0.0;      // Mean reset critic loss over the reset phase (NaN if no update).
 };
 
 // Running totals over the whole run.
