@@ -31,6 +31,7 @@ add_library(lnt
   src/trainer/trainer.cpp
   src/trainer/evaluation.cpp
   src/envs/gridworld.cpp
+  src/envs/pendulum.cpp
   src/envs/registry.cpp
   src/config/config.cpp
   src/config/config_loader.cpp

@@ -10,6 +10,7 @@ add_executable(lnt_tests
   trainer/trainer_test.cpp
   envs/gridworld_test.cpp
   envs/registry_test.cpp
+  envs/pendulum_test.cpp
   agents/ensemble_mlp_test.cpp
   agents/replay_buffer_test.cpp
   agents/ddqn_test.cpp

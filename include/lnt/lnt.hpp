@@ -12,6 +12,7 @@
 #include "lnt/core/error.hpp"
 #include "lnt/core/space.hpp"
 #include "lnt/envs/gridworld.hpp"
+#include "lnt/envs/pendulum.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/experiment/experiment.hpp"
 #include "lnt/experiment/run_folder.hpp"

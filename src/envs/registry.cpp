@@ -6,6 +6,7 @@
 
 #include "lnt/core/error.hpp"
 #include "lnt/envs/gridworld.hpp"
+#include "lnt/envs/pendulum.hpp"
 
 namespace lnt {
 
@@ -37,6 +38,13 @@ void register_builtins(EnvRegistry& r) {
   r.add(gridworld_spec("gridworld-absorbing-goal",
                        "the paper's didactic 4x4 map: two goals of equal reward, one absorbing", 30,
                        absorbing_goal_4x4));
+  EnvSpec pendulum;
+  pendulum.name = "pendulum";
+  pendulum.description = "classic swing-up (Pendulum-v1); the reset task comes to rest hanging down";
+  pendulum.tags = {"classic", "continuous"};
+  pendulum.default_horizon = 200;
+  pendulum.make = [](const EnvConfig&) { return std::make_unique<Pendulum>(); };
+  r.add(std::move(pendulum));
 }
 
 }  // namespace

@@ -48,8 +48,8 @@ TEST(EnvRegistry, MapOnlyWhereAccepted) {
 
 class Conformance : public ::testing::TestWithParam<std::string> {};
 
-// Determinism, observation shape and finiteness, reward ranges, and the reset
-// reward at its highest on the start state, for every registered environment.
+// Determinism, observation shape, bounds and finiteness, reward ranges, and the
+// reset reward near its best in the reset set, for every registered environment.
 TEST_P(Conformance, EveryRegisteredEnvironment) {
   const EnvSpec& spec = EnvRegistry::global().get(GetParam());
   auto a = spec.make(EnvConfig{spec.name, 0, {}});
@@ -65,17 +65,27 @@ TEST_P(Conformance, EveryRegisteredEnvironment) {
   b->step(Action{0, act.values}, ob);
   EXPECT_LE(first.reset_reward, 0.0);
   for (int t = 0; t < 10000; ++t) {
-    if (a->action_space().is_discrete())
-      act.index = std::uniform_int_distribution<int64_t>(0, a->action_space().n - 1)(rng);
+    const Space& space = a->action_space();
+    if (space.is_discrete())
+      act.index = std::uniform_int_distribution<int64_t>(0, space.n - 1)(rng);
+    else
+      for (size_t i = 0; i < act.values.size(); ++i)
+        act.values[i] = std::uniform_real_distribution<float>(space.low[i], space.high[i])(rng);
     const StepResult ra = a->step(act, oa);
     const StepResult rb = b->step(act, ob);
     ASSERT_EQ(oa, ob) << "step " << t;
     ASSERT_EQ(ra.reward, rb.reward);
-    for (float v : oa) ASSERT_TRUE(std::isfinite(v));
+    const Space& obs_space = a->observation_space();
+    for (size_t i = 0; i < oa.size(); ++i) {
+      ASSERT_TRUE(std::isfinite(oa[i]));
+      ASSERT_GE(oa[i], obs_space.low[i]);
+      ASSERT_LE(oa[i], obs_space.high[i]);
+    }
     ASSERT_GE(ra.reset_reward, -1.0);
     ASSERT_LE(ra.reset_reward, 0.0);
     ASSERT_TRUE(std::isfinite(ra.reward));
-    if (ra.reset_done) EXPECT_EQ(ra.reset_reward, 0.0);
+    // the reset set is where the reset reward is near its best (shifted reward above -0.3)
+    if (ra.reset_done) ASSERT_GT(ra.reset_reward, -0.3);
     if (ra.terminated || t % 100 == 99) {
       a->reset(t, oa);
       b->reset(t, ob);
