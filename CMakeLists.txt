@@ -25,6 +25,11 @@ add_library(lnt
   src/agents/ensemble_mlp.cpp
   src/agents/replay_buffer.cpp
   src/agents/ddqn.cpp
+  src/agents/actor_critic.cpp
+  src/agents/deterministic_actor.cpp
+  src/agents/sac.cpp
+  src/agents/td3.cpp
+  src/agents/ddpg.cpp
   src/agents/agent_factory.cpp
   src/trainer/abort_rule.cpp
   src/trainer/reset_attempts.cpp
@@ -37,7 +42,7 @@ add_library(lnt
   src/config/config_loader.cpp
   src/experiment/run_folder.cpp
   src/experiment/experiment.cpp
-  src/experiment/threads.cpp
+  src/experiment/runtime.cpp
 )
 add_library(lnt::lnt ALIAS lnt)
 target_include_directories(lnt PUBLIC

@@ -14,6 +14,7 @@ add_executable(lnt_tests
   agents/ensemble_mlp_test.cpp
   agents/replay_buffer_test.cpp
   agents/ddqn_test.cpp
+  agents/actor_critic_test.cpp
   config/config_loader_test.cpp
   experiment/experiment_test.cpp
 )

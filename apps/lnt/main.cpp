@@ -13,7 +13,7 @@
 #include "lnt/core/error.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/experiment/experiment.hpp"
-#include "lnt/experiment/threads.hpp"
+#include "lnt/experiment/runtime.hpp"
 #include "lnt/trainer/evaluation.hpp"
 
 namespace {
@@ -50,7 +50,7 @@ int eval(const std::string& run_dir, int64_t episodes) {
   const fs::path checkpoint = folder / "checkpoints" / "forward.pt";
   if (!fs::exists(folder / "config.toml")) throw lnt::UserError("'" + run_dir + "' is not a run folder (no config.toml)");
   if (!fs::exists(checkpoint)) throw lnt::UserError("run folder '" + run_dir + "' has no checkpoint " + checkpoint.string());
-  lnt::configure_threads();
+  lnt::configure_runtime();
   const lnt::ExperimentConfig config = lnt::load_config((folder / "config.toml").string());
   auto env = lnt::make_environment(config.env);
   auto agent = lnt::make_agent(config.forward, env->observation_space(), env->action_space(), 0, "forward");

@@ -2,7 +2,12 @@
 #pragma once
 
 #include "lnt/agents/agent_factory.hpp"
+#include "lnt/agents/actor_critic.hpp"
+#include "lnt/agents/ddpg.hpp"
 #include "lnt/agents/ddqn.hpp"
+#include "lnt/agents/deterministic_actor.hpp"
+#include "lnt/agents/sac.hpp"
+#include "lnt/agents/td3.hpp"
 #include "lnt/agents/ensemble_mlp.hpp"
 #include "lnt/agents/replay_buffer.hpp"
 #include "lnt/config/config.hpp"
@@ -16,7 +21,7 @@
 #include "lnt/envs/registry.hpp"
 #include "lnt/experiment/experiment.hpp"
 #include "lnt/experiment/run_folder.hpp"
-#include "lnt/experiment/threads.hpp"
+#include "lnt/experiment/runtime.hpp"
 #include "lnt/trainer/abort_rule.hpp"
 #include "lnt/trainer/evaluation.hpp"
 #include "lnt/trainer/reset_attempts.hpp"

@@ -6,6 +6,9 @@ namespace lnt {
 std::string to_string(Algo algo) {
   switch (algo) {
     case Algo::ddqn: return "ddqn";
+    case Algo::sac: return "sac";
+    case Algo::td3: return "td3";
+    case Algo::ddpg: return "ddpg";
   }
   return "?";
 }
@@ -15,6 +18,12 @@ std::unique_ptr<Agent> make_agent(const AgentConfig& config, const Space& observ
   switch (config.algo) {
     case Algo::ddqn:
       return std::make_unique<DdqnAgent>(config.ddqn, observation_space, action_space, seed, name);
+    case Algo::sac:
+      return std::make_unique<SacAgent>(config.sac, observation_space, action_space, seed, name);
+    case Algo::td3:
+      return std::make_unique<Td3Agent>(config.td3, observation_space, action_space, seed, name);
+    case Algo::ddpg:
+      return std::make_unique<DdpgAgent>(config.ddpg, observation_space, action_space, seed, name);
   }
   return nullptr;
 }

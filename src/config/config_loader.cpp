@@ -194,28 +194,117 @@ const toml::table* section_table(const toml::table& root, const std::string& nam
   return n->as_table();
 }
 
+// Writes fields into a TOML table; the same visitor calls as Section, so that
+// one list of fields per config struct serves both reading and writing.
+class TableWriter {
+ public:
+  void integer(const char* key, const int64_t& v, int64_t, int64_t = INT64_MAX) { table.insert(key, v); }
+  void number(const char* key, const double& v, double, double, bool = false, bool = false) { table.insert(key, v); }
+  void optional_number(const char* key, const std::optional<double>& v) {
+    if (v) table.insert(key, *v);
+  }
+  void boolean(const char* key, const bool& v) { table.insert(key, v); }
+  void integer_list(const char* key, const std::vector<int64_t>& v, int64_t, int64_t) {
+    toml::array a;
+    for (auto x : v) a.push_back(x);
+    table.insert(key, a);
+  }
+  template <class E>
+  void choice(const char* key, const E& v, const std::vector<std::pair<std::string, E>>& choices) {
+    for (const auto& [name, value] : choices)
+      if (value == v) table.insert(key, name);
+  }
+  toml::table table;
+};
+
+const std::vector<std::pair<std::string, EnsembleBatches>> kEnsembleBatches{
+    {"independent", EnsembleBatches::independent}, {"shared", EnsembleBatches::shared}};
+const std::vector<std::pair<std::string, Algo>> kAlgos{
+    {"ddqn", Algo::ddqn}, {"sac", Algo::sac}, {"td3", Algo::td3}, {"ddpg", Algo::ddpg}};
+const std::vector<std::pair<std::string, DdpgNoise>> kDdpgNoises{
+    {"gaussian", DdpgNoise::gaussian}, {"ornstein_uhlenbeck", DdpgNoise::ornstein_uhlenbeck}};
+
+// The keys of each agent config, with their ranges: one list for reading and writing.
+template <class V, class C>
+void replay_fields(V& v, C& c) {
+  v.number("gamma", c.gamma, 0.0, 1.0, false, /*open_max=*/true);
+  v.integer("batch_size", c.batch_size, 1, 1 << 20);
+  v.integer("buffer_size", c.buffer_size, 1, int64_t{1} << 32);
+  v.integer("learning_starts", c.learning_starts, 0);
+  v.integer("train_every", c.train_every, 1);
+  v.integer("ensemble_size", c.ensemble_size, 1, 64);
+  v.choice("ensemble_batches", c.ensemble_batches, kEnsembleBatches);
+}
+
+template <class V, class D>
+void ddqn_fields(V& v, D& d) {
+  v.integer_list("hidden", d.hidden, 1, 8192);
+  v.number("learning_rate", d.learning_rate, 0.0, 1.0, /*open_min=*/true);
+  replay_fields(v, d);
+  v.integer("target_update_period", d.target_update_period, 1);
+  v.number("epsilon_start", d.epsilon_start, 0.0, 1.0);
+  v.number("epsilon_end", d.epsilon_end, 0.0, 1.0);
+  v.integer("epsilon_decay_steps", d.epsilon_decay_steps, 0);
+}
+
+template <class V, class B>
+void actor_critic_fields(V& v, B& b) {
+  v.integer_list("hidden", b.hidden, 1, 8192);
+  v.number("actor_learning_rate", b.actor_learning_rate, 0.0, 1.0, /*open_min=*/true);
+  v.number("critic_learning_rate", b.critic_learning_rate, 0.0, 1.0, /*open_min=*/true);
+  v.number("tau", b.tau, 0.0, 1.0, /*open_min=*/true);
+  replay_fields(v, b);
+}
+
+template <class V, class A>
+void algorithm_fields(V& v, A& a) {
+  switch (a.algo) {
+    case Algo::ddqn:
+      ddqn_fields(v, a.ddqn);
+      break;
+    case Algo::sac:
+      actor_critic_fields(v, a.sac.base);
+      v.number("alpha_learning_rate", a.sac.alpha_learning_rate, 0.0, 1.0, /*open_min=*/true);
+      v.number("initial_alpha", a.sac.initial_alpha, 0.0, 1e6, /*open_min=*/true);
+      v.boolean("autotune", a.sac.autotune);
+      v.optional_number("target_entropy", a.sac.target_entropy);
+      break;
+    case Algo::td3:
+      actor_critic_fields(v, a.td3.base);
+      v.number("exploration_noise", a.td3.exploration_noise, 0.0, 10.0);
+      v.number("target_noise", a.td3.target_noise, 0.0, 10.0);
+      v.number("noise_clip", a.td3.noise_clip, 0.0, 10.0);
+      v.integer("policy_delay", a.td3.policy_delay, 1, 1000);
+      break;
+    case Algo::ddpg:
+      actor_critic_fields(v, a.ddpg.base);
+      v.choice("noise", a.ddpg.noise, kDdpgNoises);
+      v.number("noise_sigma", a.ddpg.noise_sigma, 0.0, 10.0);
+      v.number("ou_theta", a.ddpg.ou_theta, 0.0, 1e3);
+      v.number("ou_dt", a.ddpg.ou_dt, 0.0, 1.0, /*open_min=*/true);
+      break;
+  }
+}
+
 void read_agent(const toml::table* table, const std::string& name, AgentConfig& agent) {
   Section s(table, name);
-  s.choice<Algo>("algo", agent.algo, {{"ddqn", Algo::ddqn}});
-  DdqnConfig& d = agent.ddqn;
-  s.integer_list("hidden", d.hidden, 1, 8192);
-  s.number("learning_rate", d.learning_rate, 0.0, 1.0, /*open_min=*/true);
-  s.number("gamma", d.gamma, 0.0, 1.0, false, /*open_max=*/true);
-  s.integer("batch_size", d.batch_size, 1, 1 << 20);
-  s.integer("buffer_size", d.buffer_size, 1, int64_t{1} << 32);
-  s.integer("learning_starts", d.learning_starts, 0);
-  s.integer("train_every", d.train_every, 1);
-  s.integer("target_update_period", d.target_update_period, 1);
-  s.number("epsilon_start", d.epsilon_start, 0.0, 1.0);
-  s.number("epsilon_end", d.epsilon_end, 0.0, 1.0);
-  s.integer("epsilon_decay_steps", d.epsilon_decay_steps, 0);
-  s.integer("ensemble_size", d.ensemble_size, 1, 64);
-  s.choice<EnsembleBatches>("ensemble_batches", d.ensemble_batches,
-                            {{"independent", EnsembleBatches::independent}, {"shared", EnsembleBatches::shared}});
+  s.choice<Algo>("algo", agent.algo, kAlgos);
+  algorithm_fields(s, agent);
   s.finish();
-  if (d.learning_starts > d.buffer_size)
-    s.fail("learning_starts", "= " + std::to_string(d.learning_starts) + " is more than buffer_size = " +
-                                  std::to_string(d.buffer_size) + ": the agent would never learn");
+  TableWriter resolved;  // the replay settings of whichever algorithm was chosen
+  algorithm_fields(resolved, agent);
+  const int64_t starts = resolved.table["learning_starts"].value_or(int64_t{0});
+  const int64_t buffer = resolved.table["buffer_size"].value_or(int64_t{0});
+  if (starts > buffer)
+    s.fail("learning_starts", "= " + std::to_string(starts) + " is more than buffer_size = " + std::to_string(buffer) +
+                                  ": the agent would never learn");
+}
+
+toml::table agent_table(const AgentConfig& a) {
+  TableWriter w;
+  w.choice("algo", a.algo, kAlgos);
+  algorithm_fields(w, a);
+  return w.table;
 }
 
 ExperimentConfig from_table(const toml::table& root) {
@@ -308,30 +397,6 @@ void apply_override(toml::table& root, const std::string& text) {
 ExperimentConfig parse_root(toml::table root, const std::vector<std::string>& overrides) {
   for (const auto& o : overrides) apply_override(root, o);
   return from_table(root);
-}
-
-toml::array to_array(const std::vector<int64_t>& v) {
-  toml::array a;
-  for (auto x : v) a.push_back(x);
-  return a;
-}
-
-toml::table agent_table(const AgentConfig& a) {
-  const DdqnConfig& d = a.ddqn;
-  return toml::table{{"algo", to_string(a.algo)},
-                     {"hidden", to_array(d.hidden)},
-                     {"learning_rate", d.learning_rate},
-                     {"gamma", d.gamma},
-                     {"batch_size", d.batch_size},
-                     {"buffer_size", d.buffer_size},
-                     {"learning_starts", d.learning_starts},
-                     {"train_every", d.train_every},
-                     {"target_update_period", d.target_update_period},
-                     {"epsilon_start", d.epsilon_start},
-                     {"epsilon_end", d.epsilon_end},
-                     {"epsilon_decay_steps", d.epsilon_decay_steps},
-                     {"ensemble_size", d.ensemble_size},
-                     {"ensemble_batches", to_string(d.ensemble_batches)}};
 }
 
 }  // namespace

@@ -16,7 +16,7 @@
 #include "lnt/core/error.hpp"
 #include "lnt/envs/gridworld.hpp"
 #include "lnt/experiment/run_folder.hpp"
-#include "lnt/experiment/threads.hpp"
+#include "lnt/experiment/runtime.hpp"
 #include "lnt/trainer/evaluation.hpp"
 
 #ifndef LNT_INSTALLED_PLOT_SCRIPT
@@ -280,7 +280,7 @@ RunResult train(Session& session, const std::filesystem::path& folder, bool resu
 
 RunResult run_experiment(const ExperimentConfig& config, const RunOptions& options) {
   std::ostream& log = options.log ? *options.log : std::cerr;
-  if (const std::string warning = configure_threads(); !warning.empty()) log << warning << "\n";
+  if (const std::string warning = configure_runtime(); !warning.empty()) log << warning << "\n";
   Session session(config);
   const std::filesystem::path folder = std::filesystem::path(config.run.output_dir) / config.run_name();
   prepare_run_folder(folder, options.overwrite);
@@ -307,7 +307,7 @@ RunResult resume_experiment(const std::filesystem::path& folder, const std::vect
     throw ConfigError("a resumed run may change only run.total_steps, run.max_episodes, run.eval_every_steps, "
                       "run.checkpoint_every_steps and run.progress_every_seconds");
 
-  if (const std::string warning = configure_threads(); !warning.empty()) log << warning << "\n";
+  if (const std::string warning = configure_runtime(); !warning.empty()) log << warning << "\n";
   Session session(config);
   const double wall = session.load_checkpoint(folder);
   truncate_progress(folder / "progress.csv", session.trainer->counters().episodes);

@@ -90,6 +90,13 @@ TEST(Cli, UsageErrorsExitTwo) {
   const Output huge = lnt("train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml forward.buffer_size=4294967296");
   EXPECT_EQ(huge.code, 2);
   EXPECT_NE(huge.text.find("forward.buffer_size = 4294967296 needs"), std::string::npos) << huge.text;
+  const Output ddqn_on_box = lnt("train " LNT_SOURCE_DIR "/configs/pendulum-sac.toml forward.algo=ddqn");
+  EXPECT_EQ(ddqn_on_box.code, 2);
+  EXPECT_NE(ddqn_on_box.text.find("forward.algo = \"ddqn\" needs a discrete action space"), std::string::npos)
+      << ddqn_on_box.text;
+  const Output sac_on_grid = lnt("train " LNT_SOURCE_DIR "/configs/pendulum-sac.toml env.name=gridworld-4x4");
+  EXPECT_EQ(sac_on_grid.code, 2);
+  EXPECT_NE(sac_on_grid.text.find("needs a box action space"), std::string::npos) << sac_on_grid.text;
   EXPECT_EQ(lnt("plot /nonexistent-run").code, 2);
   EXPECT_EQ(lnt("eval /nonexistent-run").code, 2);
   EXPECT_EQ(lnt("--help").code, 0);

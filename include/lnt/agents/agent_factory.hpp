@@ -4,7 +4,10 @@
 #include <memory>
 #include <string>
 
+#include "lnt/agents/ddpg.hpp"
 #include "lnt/agents/ddqn.hpp"
+#include "lnt/agents/sac.hpp"
+#include "lnt/agents/td3.hpp"
 #include "lnt/core/agent.hpp"
 
 namespace lnt {
@@ -12,6 +15,9 @@ namespace lnt {
 // Learning algorithms an agent section may name.
 enum class Algo {
   ddqn,  // Double DQN (discrete actions).
+  sac,   // Soft Actor-Critic (box actions).
+  td3,   // TD3 (box actions).
+  ddpg,  // DDPG (box actions).
 };
 
 std::string to_string(Algo algo);
@@ -20,6 +26,9 @@ std::string to_string(Algo algo);
 struct AgentConfig {
   Algo algo = Algo::ddqn;  // Learning algorithm.
   DdqnConfig ddqn;         // Used when algo is ddqn.
+  SacConfig sac;           // Used when algo is sac.
+  Td3Config td3;           // Used when algo is td3.
+  DdpgConfig ddpg;         // Used when algo is ddpg.
 };
 
 // Build an agent for the given spaces; `name` ("forward", "reset") names it in messages.

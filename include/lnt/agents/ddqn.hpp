@@ -12,6 +12,7 @@
 #include "lnt/agents/ensemble_mlp.hpp"
 #include "lnt/agents/replay_buffer.hpp"
 #include "lnt/core/agent.hpp"
+#include "lnt/core/error.hpp"
 
 namespace lnt {
 
@@ -38,12 +39,6 @@ struct DdqnConfig {
   int64_t epsilon_decay_steps = 10000;   // Exploring actions over which epsilon decays linearly.
   int64_t ensemble_size = 1;             // K, the number of critics.
   EnsembleBatches ensemble_batches = EnsembleBatches::independent;  // Minibatches per member.
-};
-
-// Thrown when a loss or value stops being finite; names the agent and update.
-class NumericalError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 class DdqnAgent : public Agent {

@@ -1,5 +1,6 @@
 // Error types: a user mistake (bad config, unknown name, missing file) is a
 // lnt::UserError with one message naming the problem; the CLI turns it into exit 2.
+// A diverging learner is a NumericalError: the run stops, its files kept.
 #pragma once
 
 #include <stdexcept>
@@ -17,6 +18,12 @@ class UserError : public std::runtime_error {
 class ConfigError : public UserError {
  public:
   using UserError::UserError;
+};
+
+// A loss or value that stopped being finite; the message names the agent and update.
+class NumericalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 }  // namespace lnt

@@ -1,7 +1,8 @@
-// One intra-op thread, and the BLAS check.
-#include "lnt/experiment/threads.hpp"
+// One intra-op thread, malloc settings, and the BLAS check.
+#include "lnt/experiment/runtime.hpp"
 
 #include <dlfcn.h>
+#include <malloc.h>
 
 #include <torch/torch.h>
 
@@ -15,8 +16,14 @@ std::string blas_backend() {
   return "reference";
 }
 
-std::string configure_threads() {
+std::string configure_runtime() {
   torch::set_num_threads(1);
+  // tensors of a few hundred KiB are freed and allocated again at every update:
+  // served from the heap instead of fresh mmap pages, an update costs a third
+  // (SAC 256-256, batch 256, measured: 47 s -> 16 s for 2,000 updates)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  mallopt(M_TOP_PAD, 64 << 20);
   if (auto set = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(1);
   if (blas_backend() == "reference")
     return "warning: libtorch is using the reference BLAS, which is about 13x slower; "

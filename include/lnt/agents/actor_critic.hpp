@@ -1,0 +1,98 @@
+// The machinery SAC, TD3 and DDPG share: box actions scaled to [-1, 1], a
+// replay buffer, an ensemble of K critics as one batched network with its
+// target copy, Polyak averaging, readiness and NaN checks, save and load.
+// Each algorithm supplies its policy and its update in a file of its own.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <torch/torch.h>
+
+#include "lnt/agents/ddqn.hpp"
+#include "lnt/agents/ensemble_mlp.hpp"
+#include "lnt/agents/replay_buffer.hpp"
+#include "lnt/core/agent.hpp"
+
+namespace lnt {
+
+// Hyperparameters every off-policy actor-critic here has.
+struct ActorCriticConfig {
+  std::vector<int64_t> hidden{256, 256};  // Hidden widths of the actor and of each critic.
+  double actor_learning_rate = 3e-4;      // Adam step size of the actor.
+  double critic_learning_rate = 3e-4;     // Adam step size of the critics.
+  double gamma = 0.99;                    // Discount factor.
+  double tau = 0.005;                     // Polyak factor of the target networks.
+  int64_t batch_size = 256;               // Transitions per member per update.
+  int64_t buffer_size = 1000000;          // Replay capacity.
+  int64_t learning_starts = 5000;         // Transitions stored (acting uniformly at random) before learning.
+  int64_t train_every = 1;                // Stored transitions between updates.
+  int64_t ensemble_size = 2;              // K critics; targets take their minimum.
+  EnsembleBatches ensemble_batches = EnsembleBatches::shared;  // One batch for all critics, or one each.
+};
+
+// target <- tau * online + (1 - tau) * target, parameter by parameter.
+void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double tau);
+
+class ActorCriticAgent : public Agent {
+ public:
+  void act(std::span<const float> observation, bool explore, Action& action) final;
+  void observe(const Transition& transition) final;
+  UpdateStats update() final;
+  int64_t ensemble_size() const final { return config_.ensemble_size; }
+  void q_values(std::span<const float> observation, const Action& action, std::span<float> values) final;
+  void save(const std::string& path) const final;
+  void load(const std::string& path) final;
+
+  int64_t updates() const { return updates_; }
+
+ protected:
+  ActorCriticAgent(const ActorCriticConfig& config, const Space& observation_space, const Space& action_space,
+                   uint64_t seed, std::string name);
+
+  // The policy's action for observations [N, obs], in [-1, 1]^act: [N, act].
+  virtual torch::Tensor policy(const torch::Tensor& observations, bool explore) = 0;
+  // One learning step on a batch; returns the mean critic loss.
+  virtual double learn(const ReplayBatch& batch) = 0;
+  // The algorithm's own state (actor, its optimiser, noise...), for checkpoints.
+  virtual void save_algorithm(torch::serialize::OutputArchive& archive) const = 0;
+  virtual void load_algorithm(torch::serialize::InputArchive& archive) = 0;
+
+  // Q_k(s, a) of every critic on [M, B, obs] and [M, B, act] (M = 1 or K): [K, B] or [K, M*B].
+  torch::Tensor critic_values(EnsembleMlp& critics, const torch::Tensor& observations, const torch::Tensor& actions);
+  // min_k of the target critics at (s', a'), laid out like the batch: [K, B].
+  torch::Tensor target_minimum(const torch::Tensor& next_observations, const torch::Tensor& next_actions);
+  // A gradient step of the critics towards `target` [K, B]; returns the mean loss per member.
+  double step_critics(const ReplayBatch& batch, const torch::Tensor& target);
+  // target <- tau * online + (1 - tau) * target, with this agent's tau.
+  void soft_update(torch::nn::Module& target, torch::nn::Module& online) const {
+    polyak_average(target, online, config_.tau);
+  }
+  // The batch's observations as [N, obs] (member 0 for shared batches, all members otherwise).
+  torch::Tensor flat(const torch::Tensor& per_member) const;
+
+  ActorCriticConfig config_;
+  std::string name_;
+  int64_t observation_size_;
+  int64_t action_size_;
+  std::mt19937_64 rng_;
+  EnsembleMlp critics_;
+  EnsembleMlp target_critics_;
+  std::unique_ptr<torch::optim::Adam> critic_optimizer_;
+
+ private:
+  void to_unit(std::span<const float> env_action, float* unit) const;
+
+  torch::Tensor action_low_, action_scale_;  // env action = low + (unit + 1) * scale
+  ReplayBuffer buffer_;
+  torch::Tensor input_;             // [1, obs] scratch for acting.
+  Action unit_action_;              // Scratch: an action in [-1, 1].
+  int64_t observed_ = 0;
+  int64_t updates_ = 0;
+};
+
+}  // namespace lnt

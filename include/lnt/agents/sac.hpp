@@ -1,0 +1,59 @@
+// Soft Actor-Critic: a tanh-squashed Gaussian policy, K critics whose minimum
+// forms the target, and automatic tuning of the entropy coefficient.
+#pragma once
+
+#include <optional>
+
+#include "lnt/agents/actor_critic.hpp"
+
+namespace lnt {
+
+// SAC hyperparameters (defaults: the usual 256-256, lr 3e-4, batch 256, tau 0.005).
+struct SacConfig {
+  ActorCriticConfig base;                // Networks, learning rates, replay, ensemble.
+  double alpha_learning_rate = 3e-4;     // Adam step size of log alpha.
+  double initial_alpha = 1.0;            // Entropy coefficient at the start.
+  bool autotune = true;                  // Tune alpha towards the target entropy.
+  std::optional<double> target_entropy;  // Target entropy; unset: minus the number of action dimensions.
+};
+
+// log N(u; mean, std) - log(1 - tanh(u)^2), summed over the last dimension:
+// the log-probability of a = tanh(u) (numerically stable form).
+torch::Tensor squashed_gaussian_log_prob(const torch::Tensor& u, const torch::Tensor& mean,
+                                         const torch::Tensor& log_std);
+
+class SacAgent : public ActorCriticAgent {
+ public:
+  SacAgent(const SacConfig& config, const Space& observation_space, const Space& action_space, uint64_t seed,
+           std::string name);
+
+  // The entropy coefficient alpha.
+  double alpha() const { return log_alpha_.exp().item<double>(); }
+
+  // A reparameterised action and its log-probability for observations [N, obs].
+  struct Sample {
+    torch::Tensor action;    // [N, act] in (-1, 1)
+    torch::Tensor log_prob;  // [N]
+  };
+  Sample sample(const torch::Tensor& observations);
+
+ protected:
+  torch::Tensor policy(const torch::Tensor& observations, bool explore) override;
+  double learn(const ReplayBatch& batch) override;
+  void save_algorithm(torch::serialize::OutputArchive& archive) const override;
+  void load_algorithm(torch::serialize::InputArchive& archive) override;
+
+ private:
+  // Mean and log std of the Gaussian before squashing, [N, act] each.
+  std::pair<torch::Tensor, torch::Tensor> gaussian(const torch::Tensor& observations);
+
+  SacConfig sac_;
+  double target_entropy_;
+  EnsembleMlp actor_;
+  std::unique_ptr<torch::optim::Adam> actor_optimizer_;
+  torch::Tensor log_alpha_;
+  std::unique_ptr<torch::optim::Adam> alpha_optimizer_;
+  at::Generator generator_;  // Noise of the policy's samples.
+};
+
+}  // namespace lnt

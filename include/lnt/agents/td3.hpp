@@ -1,0 +1,37 @@
+// TD3: a deterministic actor updated every `policy_delay` critic steps, target
+// policy smoothing with clipped noise, and the minimum of K critics as target.
+#pragma once
+
+#include "lnt/agents/actor_critic.hpp"
+#include "lnt/agents/deterministic_actor.hpp"
+
+namespace lnt {
+
+// TD3 hyperparameters (defaults: Fujimoto et al. 2018 with 256-256 networks).
+struct Td3Config {
+  ActorCriticConfig base;          // Networks, learning rates, replay, ensemble.
+  double exploration_noise = 0.1;  // Std of the Gaussian added to actions while training (unit scale).
+  double target_noise = 0.2;       // Std of the smoothing noise on target actions.
+  double noise_clip = 0.5;         // Bound of that smoothing noise.
+  int64_t policy_delay = 2;        // Critic steps per actor and target step.
+};
+
+class Td3Agent : public ActorCriticAgent {
+ public:
+  Td3Agent(const Td3Config& config, const Space& observation_space, const Space& action_space, uint64_t seed,
+           std::string name);
+
+ protected:
+  torch::Tensor policy(const torch::Tensor& observations, bool explore) override;
+  double learn(const ReplayBatch& batch) override;
+  void save_algorithm(torch::serialize::OutputArchive& archive) const override;
+  void load_algorithm(torch::serialize::InputArchive& archive) override;
+
+ private:
+  Td3Config td3_;
+  DeterministicActor actor_;
+  at::Generator generator_;
+  int64_t critic_steps_ = 0;
+};
+
+}  // namespace lnt

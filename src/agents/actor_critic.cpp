@@ -1,0 +1,175 @@
+// Shared machinery of the off-policy actor-critics.
+#include "lnt/agents/actor_critic.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "lnt/core/error.hpp"
+
+namespace lnt {
+
+ActorCriticAgent::ActorCriticAgent(const ActorCriticConfig& config, const Space& observation_space,
+                                   const Space& action_space, uint64_t seed, std::string name)
+    : config_(config),
+      name_(std::move(name)),
+      observation_size_(observation_space.flat_size()),
+      action_size_(action_space.flat_size()),
+      rng_(seed),
+      critics_(nullptr),
+      target_critics_(nullptr),
+      buffer_(config.buffer_size, observation_space.flat_size(), action_space.flat_size()) {
+  if (action_space.is_discrete())
+    throw ConfigError(name_ + ".algo needs a box action space; this environment's actions are " +
+                      action_space.describe() + " (use algo = \"ddqn\")");
+  std::vector<float> low = action_space.low, scale(action_space.low.size());
+  for (size_t i = 0; i < low.size(); ++i) scale[i] = 0.5f * (action_space.high[i] - action_space.low[i]);
+  action_low_ = torch::tensor(low);
+  action_scale_ = torch::tensor(scale);
+
+  EnsembleMlpOptions critic{config.ensemble_size, observation_size_ + action_size_, 1, config.hidden, seed + 1};
+  critics_ = EnsembleMlp(critic);
+  target_critics_ = EnsembleMlp(critic);
+  target_critics_->copy_parameters_from(*critics_);
+  for (auto& p : target_critics_->parameters()) p.set_requires_grad(false);
+  critic_optimizer_ = std::make_unique<torch::optim::Adam>(critics_->parameters(),
+                                                           torch::optim::AdamOptions(config.critic_learning_rate));
+  input_ = torch::zeros({1, observation_size_});
+  unit_action_.values.assign(static_cast<size_t>(action_size_), 0.0f);
+}
+
+void ActorCriticAgent::to_unit(std::span<const float> env_action, float* unit) const {
+  const float* low = action_low_.data_ptr<float>();
+  const float* scale = action_scale_.data_ptr<float>();
+  for (int64_t i = 0; i < action_size_; ++i)
+    unit[i] = std::clamp((env_action[i] - low[i]) / scale[i] - 1.0f, -1.0f, 1.0f);
+}
+
+void ActorCriticAgent::act(std::span<const float> observation, bool explore, Action& action) {
+  float* unit = unit_action_.values.data();
+  if (explore && buffer_.size() < config_.learning_starts) {
+    // warm-up: uniform random actions fill the buffer
+    std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
+    for (int64_t i = 0; i < action_size_; ++i) unit[i] = uniform(rng_);
+  } else {
+    torch::NoGradGuard no_grad;
+    std::copy(observation.begin(), observation.end(), input_.data_ptr<float>());
+    const torch::Tensor a = policy(input_, explore).contiguous();
+    std::copy_n(a.data_ptr<float>(), action_size_, unit);
+  }
+  const float* low = action_low_.data_ptr<float>();
+  const float* scale = action_scale_.data_ptr<float>();
+  for (int64_t i = 0; i < action_size_; ++i) action.values[i] = low[i] + (unit[i] + 1.0f) * scale[i];
+}
+
+void ActorCriticAgent::observe(const Transition& t) {
+  // critics see actions in [-1, 1], whoever chose them
+  to_unit(t.action.values, unit_action_.values.data());
+  buffer_.add(t.observation, unit_action_, t.reward, t.next_observation, t.terminal);
+  ++observed_;
+}
+
+void ActorCriticAgent::q_values(std::span<const float> observation, const Action& action, std::span<float> values) {
+  torch::NoGradGuard no_grad;
+  to_unit(action.values, unit_action_.values.data());
+  std::copy(observation.begin(), observation.end(), input_.data_ptr<float>());
+  const torch::Tensor a = torch::from_blob(unit_action_.values.data(), {1, action_size_});
+  const torch::Tensor q = critics_->forward(torch::cat({input_, a}, 1)).reshape({-1}).contiguous();
+  std::copy_n(q.data_ptr<float>(), values.size(), values.begin());
+}
+
+torch::Tensor ActorCriticAgent::flat(const torch::Tensor& per_member) const {
+  if (config_.ensemble_batches == EnsembleBatches::shared) return per_member[0];
+  return per_member.reshape({-1, per_member.size(2)});
+}
+
+torch::Tensor ActorCriticAgent::critic_values(EnsembleMlp& critics, const torch::Tensor& observations,
+                                              const torch::Tensor& actions) {
+  return critics->forward(torch::cat({observations, actions}, -1)).squeeze(-1);
+}
+
+torch::Tensor ActorCriticAgent::target_minimum(const torch::Tensor& next_observations,
+                                               const torch::Tensor& next_actions) {
+  // every target critic on every member's batch, then the minimum over critics
+  const int64_t k = config_.ensemble_size, b = config_.batch_size;
+  const torch::Tensor q = critic_values(target_critics_, next_observations, next_actions);  // [K, M*B]
+  const torch::Tensor lowest = std::get<0>(q.min(0));                                     // [M*B]
+  if (config_.ensemble_batches == EnsembleBatches::shared) return lowest.unsqueeze(0).expand({k, b});
+  return lowest.view({k, b});
+}
+
+double ActorCriticAgent::step_critics(const ReplayBatch& batch, const torch::Tensor& target) {
+  const torch::Tensor q = critic_values(critics_, batch.observations, batch.actions);  // [K, B]
+  // mean over the batch, summed over members: each member's gradient is its own loss's
+  const torch::Tensor loss = (q - target).pow(2).mean(1).sum();
+  critic_optimizer_->zero_grad();
+  loss.backward();
+  critic_optimizer_->step();
+  return loss.item<double>() / static_cast<double>(config_.ensemble_size);
+}
+
+void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double tau) {
+  torch::NoGradGuard no_grad;
+  auto t = target.parameters();
+  auto o = online.parameters();
+  for (size_t i = 0; i < t.size(); ++i) t[i].mul_(1.0 - tau).add_(o[i], tau);
+}
+
+UpdateStats ActorCriticAgent::update() {
+  UpdateStats stats;
+  if (buffer_.size() < std::max(config_.learning_starts, int64_t{1}) || observed_ % config_.train_every != 0)
+    return stats;
+  const ReplayBatch batch = buffer_.sample(rng_, config_.ensemble_size, config_.batch_size,
+                                           config_.ensemble_batches == EnsembleBatches::independent);
+  stats.loss = learn(batch);
+  stats.updated = true;
+  ++updates_;
+  if (!std::isfinite(stats.loss))
+    throw NumericalError(name_ + " agent: the critic loss is not finite at update " + std::to_string(updates_) +
+                         " (try smaller learning rates)");
+  return stats;
+}
+
+void ActorCriticAgent::save(const std::string& path) const {
+  torch::serialize::OutputArchive archive, critics, target, optimizer, buffer, algorithm;
+  critics_->save(critics);
+  target_critics_->save(target);
+  critic_optimizer_->save(optimizer);
+  buffer_.save(buffer);
+  save_algorithm(algorithm);
+  archive.write("critics", critics);
+  archive.write("target_critics", target);
+  archive.write("critic_optimizer", optimizer);
+  archive.write("buffer", buffer);
+  archive.write("algorithm", algorithm);
+  std::ostringstream rng;
+  rng << rng_;
+  archive.write("rng", c10::IValue(rng.str()));
+  archive.write("counters", torch::tensor({observed_, updates_}, torch::kLong));
+  archive.save_to(path);
+}
+
+void ActorCriticAgent::load(const std::string& path) {
+  torch::serialize::InputArchive archive, critics, target, optimizer, buffer, algorithm;
+  archive.load_from(path);
+  archive.read("critics", critics);
+  archive.read("target_critics", target);
+  archive.read("critic_optimizer", optimizer);
+  archive.read("buffer", buffer);
+  archive.read("algorithm", algorithm);
+  critics_->load(critics);
+  target_critics_->load(target);
+  critic_optimizer_->load(optimizer);
+  buffer_.load(buffer);
+  load_algorithm(algorithm);
+  c10::IValue rng;
+  archive.read("rng", rng);
+  std::istringstream in(rng.toStringRef());
+  in >> rng_;
+  torch::Tensor counters;
+  archive.read("counters", counters);
+  observed_ = counters[0].item<int64_t>();
+  updates_ = counters[1].item<int64_t>();
+}
+
+}  // namespace lnt

@@ -1,0 +1,149 @@
+// SAC, TD3 and DDPG: the tanh log-probability, Polyak averaging, K critic
+// values, action scaling, NaN detection and save-load-continue.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "lnt/agents/agent_factory.hpp"
+#include "lnt/core/error.hpp"
+
+namespace lnt {
+namespace {
+
+const Space kObs = Space::box(3, -10.0f, 10.0f);
+const Space kAct = Space::box({-2.0f, 0.0f}, {2.0f, 1.0f});
+
+// log p(a) for a = tanh(u), u ~ N(mean, std), in double precision by the textbook formula.
+double reference_log_prob(double u, double mean, double log_std) {
+  const double z = (u - mean) / std::exp(log_std);
+  const double gaussian = -0.5 * z * z - log_std - 0.5 * std::log(2.0 * std::numbers::pi);
+  return gaussian - std::log(1.0 - std::tanh(u) * std::tanh(u));
+}
+
+TEST(Sac, SquashedLogProbMatchesTheChangeOfVariables) {
+  for (double u : {-3.0, -0.7, 0.0, 0.4, 2.5}) {
+    const double got = squashed_gaussian_log_prob(torch::tensor({{u}}, torch::kDouble), torch::tensor({{0.2}}, torch::kDouble),
+                                                  torch::tensor({{-0.5}}, torch::kDouble))
+                           .item<double>();
+    EXPECT_NEAR(got, reference_log_prob(u, 0.2, -0.5), 1e-9) << "u = " << u;
+  }
+  // the density of a integrates to one over (-1, 1)
+  double total = 0.0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const double a = -1.0 + (i + 0.5) * 2.0 / n;
+    total += std::exp(reference_log_prob(std::atanh(a), 0.2, -0.5)) * 2.0 / n;
+  }
+  EXPECT_NEAR(total, 1.0, 1e-3);
+  // dimensions add up
+  const torch::Tensor two = squashed_gaussian_log_prob(torch::tensor({{0.3, -1.0}}), torch::zeros({1, 2}),
+                                                       torch::zeros({1, 2}));
+  EXPECT_NEAR(two.item<float>(), reference_log_prob(0.3, 0, 0) + reference_log_prob(-1.0, 0, 0), 1e-5);
+}
+
+TEST(ActorCritic, TargetsFollowTau) {
+  torch::nn::Linear online(2, 2), target(2, 2);
+  const torch::Tensor before = target->weight.clone();
+  polyak_average(*target, *online, 0.25);
+  EXPECT_TRUE(torch::allclose(target->weight, 0.75 * before + 0.25 * online->weight));
+  polyak_average(*target, *online, 1.0);
+  EXPECT_TRUE(torch::allclose(target->weight, online->weight));
+}
+
+AgentConfig config_for(Algo algo, int64_t k) {
+  AgentConfig c;
+  c.algo = algo;
+  for (ActorCriticConfig* b : {&c.sac.base, &c.td3.base, &c.ddpg.base}) {
+    b->hidden = {16, 16};
+    b->batch_size = 8;
+    b->buffer_size = 500;
+    b->learning_starts = 20;
+    b->ensemble_size = k;
+  }
+  return c;
+}
+
+class EveryAlgorithm : public ::testing::TestWithParam<Algo> {};
+
+TEST_P(EveryAlgorithm, ActsInsideTheBoxAndReportsKCriticValues) {
+  auto agent = make_agent(config_for(GetParam(), 3), kObs, kAct, 1, "reset");
+  EXPECT_EQ(agent->ensemble_size(), 3);
+  std::vector<float> obs{0.5f, -1.0f, 2.0f}, q(3);
+  Action a = Action::for_space(kAct);
+  for (bool explore : {true, false}) {
+    agent->act(obs, explore, a);
+    EXPECT_GE(a.values[0], -2.0f);
+    EXPECT_LE(a.values[0], 2.0f);
+    EXPECT_GE(a.values[1], 0.0f);
+    EXPECT_LE(a.values[1], 1.0f);
+  }
+  agent->q_values(obs, a, q);
+  EXPECT_NE(q[0], q[1]);
+  for (float v : q) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST_P(EveryAlgorithm, RejectsDiscreteActions) {
+  EXPECT_THROW(make_agent(config_for(GetParam(), 2), kObs, Space::discrete(3), 1, "forward"), ConfigError);
+}
+
+TEST_P(EveryAlgorithm, NonFiniteLossIsReported) {
+  auto agent = make_agent(config_for(GetParam(), 2), kObs, kAct, 1, "forward");
+  std::vector<float> o{0, 0, 0};
+  Action a = Action::for_space(kAct);
+  for (int i = 0; i < 20; ++i) agent->observe({o, a, std::nan(""), o, false});
+  EXPECT_THROW(agent->update(), NumericalError);
+}
+
+// Stream of transitions from a fixed generator, acting and learning as training does.
+void feed(Agent& agent, std::mt19937_64& rng, int n) {
+  std::vector<float> o(3), next(3);
+  Action a = Action::for_space(kAct);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int i = 0; i < n; ++i) {
+    for (auto& x : o) x = u(rng);
+    for (auto& x : next) x = u(rng);
+    agent.act(o, true, a);
+    agent.observe({o, a, static_cast<double>(a.values[0] - o[0]), next, i % 9 == 0});
+    agent.update();
+  }
+}
+
+TEST_P(EveryAlgorithm, SaveLoadContinueIsBitIdentical) {
+  torch::set_num_threads(1);
+  const auto path = (std::filesystem::temp_directory_path() / ("lnt_ac_" + std::to_string(int(GetParam())) + ".pt")).string();
+  auto straight = make_agent(config_for(GetParam(), 2), kObs, kAct, 5, "forward");
+  std::mt19937_64 data(9);
+  feed(*straight, data, 60);
+  straight->save(path);
+  feed(*straight, data, 60);
+
+  auto resumed = make_agent(config_for(GetParam(), 2), kObs, kAct, 77, "forward");
+  resumed->load(path);
+  std::filesystem::remove(path);
+  std::mt19937_64 replay(9);
+  {
+    auto scratch = make_agent(config_for(GetParam(), 2), kObs, kAct, 5, "forward");
+    feed(*scratch, replay, 60);  // the same data stream position as at the save
+  }
+  feed(*resumed, replay, 60);
+
+  std::vector<float> obs{0.1f, 0.2f, -0.3f}, qa(2), qb(2);
+  Action aa = Action::for_space(kAct), ab = Action::for_space(kAct);
+  straight->act(obs, false, aa);
+  resumed->act(obs, false, ab);
+  EXPECT_EQ(aa.values, ab.values);
+  straight->q_values(obs, aa, qa);
+  resumed->q_values(obs, ab, qb);
+  EXPECT_EQ(qa, qb);
+  straight->act(obs, true, aa);  // the exploration noise continues identically too
+  resumed->act(obs, true, ab);
+  EXPECT_EQ(aa.values, ab.values);
+}
+
+INSTANTIATE_TEST_SUITE_P(Algorithms, EveryAlgorithm, ::testing::Values(Algo::sac, Algo::td3, Algo::ddpg),
+                         [](const auto& info) { return to_string(info.param); });
+
+}  // namespace
+}  // namespace lnt
