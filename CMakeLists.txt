@@ -34,6 +34,7 @@ add_library(lnt
   src/trainer/abort_rule.cpp
   src/trainer/reset_attempts.cpp
   src/trainer/trainer.cpp
+  src/trainer/update_worker.cpp
   src/trainer/evaluation.cpp
   src/envs/gridworld.cpp
   src/envs/pendulum.cpp

@@ -24,6 +24,7 @@ TrainerConfig ExperimentConfig::trainer_config() const {
   t.reset_attempts = lnt.reset_attempts;
   t.abort_rule = lnt.abort_rule;
   t.share_experience = lnt.share_experience;
+  t.parallel_updates = lnt.parallel_updates;
   return t;
 }
 

@@ -354,6 +354,7 @@ ExperimentConfig from_table(const toml::table& root) {
                          {"realistic", AbortRule::realistic},
                          {"pessimistic", AbortRule::pessimistic}});
     s.boolean("share_experience", c.lnt.share_experience);
+    s.boolean("parallel_updates", c.lnt.parallel_updates);
     s.finish();
   }
   read_agent(section_table(root, "forward"), "forward", c.forward);
@@ -444,7 +445,8 @@ std::string to_toml(const ExperimentConfig& c) {
                           {"q_min", c.q_min()},
                           {"reset_attempts", c.lnt.reset_attempts},
                           {"abort_rule", to_string(c.lnt.abort_rule)},
-                          {"share_experience", c.lnt.share_experience}}},
+                          {"share_experience", c.lnt.share_experience},
+                          {"parallel_updates", c.lnt.parallel_updates}}},
       {"forward", agent_table(c.forward)},
       {"reset", agent_table(c.reset)},
   };

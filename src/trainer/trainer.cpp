@@ -51,6 +51,7 @@ Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_a
   forward_action_ = Action::for_space(env_.action_space());
   reset_action_ = Action::for_space(env_.action_space());
   if (reset_) q_values_.assign(static_cast<size_t>(reset_->ensemble_size()), 0.0f);
+  if (reset_ && config_.share_experience && config_.parallel_updates) worker_ = std::make_unique<UpdateWorker>();
   if (const GridLayout* grid = env_.grid_layout())
     counters_.aborts_by_cell.assign(static_cast<size_t>(grid->rows * grid->cols), 0);
 }
@@ -138,13 +139,10 @@ void Trainer::step_forward_phase(EpisodeRecord& record) {
     // learn: the forward agent bootstraps through truncations, not through terminals
     forward_.observe({observation_, forward_action_, result.reward, next_observation_,
                       result.terminated});
-    loss.add(forward_.update());
-    if (reset_ && config_.share_experience) {
-      // relabelled with the reset reward: the reset critic sees where forward steps lead
+    if (reset_ && config_.share_experience)  // relabelled: the reset critic sees where forward steps lead
       reset_->observe({observation_, forward_action_, result.reset_reward, next_observation_,
                        result.reset_done || result.terminated});
-      reset_->update();
-    }
+    loss.add(update_agents(forward_, config_.share_experience ? reset_ : nullptr));
 
     observation_.swap(next_observation_);
     if (result.terminated) {
@@ -171,12 +169,9 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
     // the reset task ends when the reset set is reached
     reset_->observe({observation_, reset_action_, result.reset_reward, next_observation_,
                      result.reset_done || result.terminated});
-    loss.add(reset_->update());
-    if (config_.share_experience) {
-      forward_.observe({observation_, reset_action_, result.reward, next_observation_,
-                        result.terminated});
-      forward_.update();
-    }
+    if (config_.share_experience)
+      forward_.observe({observation_, reset_action_, result.reward, next_observation_, result.terminated});
+    loss.add(update_agents(*reset_, config_.share_experience ? &forward_ : nullptr));
 
     observation_.swap(next_observation_);
     done = result.reset_done;
@@ -188,6 +183,25 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
   record.reset_succeeded = done && !record.terminated;
   if (record.reset_succeeded) ++counters_.reset_successes;
   record.reset_loss = loss.value();
+}
+
+UpdateStats Trainer::update_agents(Agent& mine, Agent* other) {
+  if (!other) return mine.update();
+  if (!worker_) {
+    const UpdateStats stats = mine.update();
+    other->update();
+    return stats;
+  }
+  worker_->start(*other);
+  UpdateStats stats;
+  try {
+    stats = mine.update();
+  } catch (...) {
+    worker_->wait();  // never leave the worker running on an agent
+    throw;
+  }
+  worker_->wait();
+  return stats;
 }
 
 nlohmann::json Trainer::state() const {

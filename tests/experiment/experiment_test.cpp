@@ -216,6 +216,18 @@ TEST(Cli, SweepComparesEachConfigWithTheStatusQuoOfTheSameTask) {
   fs::remove_all(dir);
 }
 
+// The two agents updating on two threads give the numbers of one thread.
+TEST(Cli, ParallelUpdatesEqualSequentialOnes) {
+  const fs::path dir = temp_dir("parallel");
+  const std::string common = "train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=1500 "
+                             "reset.learning_starts=100 forward.learning_starts=100 --no-plots --no-progress "
+                             "run.output_dir=" + dir.string();
+  ASSERT_EQ(lnt(common + " run.name=two lnt.parallel_updates=true").code, 0);
+  ASSERT_EQ(lnt(common + " run.name=one lnt.parallel_updates=false").code, 0);
+  EXPECT_EQ(rows_without_time(dir / "two" / "progress.csv"), rows_without_time(dir / "one" / "progress.csv"));
+  fs::remove_all(dir);
+}
+
 // Learning test, tiny budget: on the 4x4 gridworld LNT learns to reach the
 // goal, resets without a person most of the time, and aborts next to holes.
 TEST(Learning, LeaveNoTraceOnTheFourByFourGridworld) {
@@ -234,6 +246,34 @@ TEST(Learning, LeaveNoTraceOnTheFourByFourGridworld) {
   EXPECT_GT(s["grid"]["fraction_aborts_next_to_absorbing"].get<double>(), 0.6);
   fs::remove_all(dir);
 }
+
+struct PendulumCase {
+  std::string algo;
+  int steps;  // TD3's delayed actor needs a little longer
+};
+
+class PendulumLearning : public ::testing::TestWithParam<PendulumCase> {};
+
+// Learning test, reduced budget: SAC and TD3 swing the pendulum up. (The full
+// check, 15,000 steps and a bar of -200 over 3 seeds, is a run reported in the
+// README.) Fixed seed and one thread: the same numbers at every run.
+TEST_P(PendulumLearning, SwingsUpWithinAReducedBudget) {
+  const PendulumCase c = GetParam();
+  const fs::path dir = temp_dir("pendulum_" + c.algo);
+  const Output out = lnt("train " LNT_SOURCE_DIR "/configs/pendulum-" + c.algo + ".toml run.total_steps=" +
+                         std::to_string(c.steps) + " run.eval_every_steps=0 run.name=p --no-plots --no-progress "
+                         "run.output_dir=" + dir.string());
+  ASSERT_EQ(out.code, 0) << out.text;
+  std::ifstream in(dir / "p" / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["final_eval"]["episodes"], 10);
+  EXPECT_GT(s["final_eval"]["mean_return"].get<double>(), -300.0) << s["final_eval"];
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Algorithms, PendulumLearning,
+                         ::testing::Values(PendulumCase{"sac", 6000}, PendulumCase{"td3", 8000}),
+                         [](const auto& info) { return info.param.algo; });
 
 }  // namespace
 }  // namespace lnt

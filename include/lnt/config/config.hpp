@@ -34,6 +34,7 @@ struct LntConfig {
   int64_t reset_attempts = 1;                   // N: failed reset phases in a row before a hard reset.
   AbortRule abort_rule = AbortRule::realistic;  // optimistic, realistic or pessimistic over K critics.
   bool share_experience = false;                // Each agent also learns from the other's steps, relabelled.
+  bool parallel_updates = true;                 // With shared experience, update both agents on two threads.
 };
 
 // The whole experiment.

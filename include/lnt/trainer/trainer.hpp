@@ -13,6 +13,7 @@
 #include "lnt/core/environment.hpp"
 #include "lnt/trainer/abort_rule.hpp"
 #include "lnt/trainer/reset_attempts.hpp"
+#include "lnt/trainer/update_worker.hpp"
 
 namespace lnt {
 
@@ -33,6 +34,7 @@ struct TrainerConfig {
   int64_t reset_attempts = 1;                   // N: failed reset phases in a row before a hard reset.
   AbortRule abort_rule = AbortRule::realistic;  // How the K reset critics vote.
   bool share_experience = false;                // Each agent also learns from the other's steps, relabelled.
+  bool parallel_updates = true;                 // With shared experience, update both agents on two threads.
   int64_t stall_limit = 1000;                   // Episodes in a row without an env step before stopping.
 };
 
@@ -99,6 +101,8 @@ class Trainer {
   void step_forward_phase(EpisodeRecord& record);
   void step_reset_phase(EpisodeRecord& record);
   void note_visit(const StepResult& result);
+  // Update `mine` (the agent in control) and, with shared experience, `other` too.
+  UpdateStats update_agents(Agent& mine, Agent* other);
 
   TrainerConfig config_;
   Environment& env_;
@@ -116,6 +120,7 @@ class Trainer {
   std::vector<float> q_values_;
   Action forward_action_;
   Action reset_action_;
+  std::unique_ptr<UpdateWorker> worker_;  // Set when both agents learn at every step.
 };
 
 }  // namespace lnt
