@@ -60,6 +60,8 @@ set(LNT_PLOT_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/scripts/lnt_plot.py)
 add_custom_target(lnt_share ALL
   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/share/lnt
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${LNT_PLOT_SCRIPT} ${CMAKE_BINARY_DIR}/share/lnt/lnt_plot.py
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/bench/sac_reference.py
+          ${CMAKE_BINARY_DIR}/share/lnt/sac_reference.py
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/configs ${CMAKE_BINARY_DIR}/share/lnt/configs
   COMMENT "Copying the plot script and configs beside the binary")
 target_compile_definitions(lnt PRIVATE
@@ -69,6 +71,7 @@ target_compile_definitions(lnt PRIVATE
 add_executable(lnt_cli
   apps/lnt/main.cpp
   apps/lnt/sweep.cpp
+  apps/lnt/bench.cpp
 )
 set_target_properties(lnt_cli PROPERTIES OUTPUT_NAME lnt RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(lnt_cli PRIVATE lnt CLI11::CLI11)
@@ -87,7 +90,7 @@ install(TARGETS lnt EXPORT lntTargets
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS lnt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/lnt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES ${LNT_PLOT_SCRIPT} DESTINATION ${CMAKE_INSTALL_DATADIR}/lnt)
+install(FILES ${LNT_PLOT_SCRIPT} bench/sac_reference.py DESTINATION ${CMAKE_INSTALL_DATADIR}/lnt)
 install(DIRECTORY configs DESTINATION ${CMAKE_INSTALL_DATADIR}/lnt)
 install(EXPORT lntTargets NAMESPACE lnt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lnt)
 configure_package_config_file(cmake/lntConfig.cmake.in

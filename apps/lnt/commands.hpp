@@ -20,6 +20,19 @@ struct SweepOptions {
 // and plots. Returns the process exit code.
 int run_sweep(const SweepOptions& options);
 
+// Settings of `lnt bench`.
+struct BenchOptions {
+  int64_t observations = 17;             // Observation size of the synthetic transitions.
+  int64_t actions = 6;                   // Action size.
+  std::vector<int64_t> hidden{256, 256}; // Hidden widths of actor and critics.
+  double seconds = 3.0;                  // Measuring time per figure.
+  bool python = false;                   // Also run the PyTorch reference (bench/sac_reference.py).
+  std::string json_out;                  // Also write the figures to this JSON file.
+};
+
+// Measure and print learner throughput. Returns the process exit code.
+int run_bench(const BenchOptions& options);
+
 // The folder of the bundled configs (beside the binary, or installed).
 std::string bundled_config_dir();
 

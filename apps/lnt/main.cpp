@@ -126,6 +126,13 @@ int main(int argc, char** argv) {
     cmd->add_option("--set", o.overrides, "section.key=value applied to every run");
     cmd->add_flag("--overwrite", o.overwrite, "reuse run folders that already hold runs");
   };
+  lnt::cli::BenchOptions bench;
+  auto* bench_cmd = app.add_subcommand("bench", "learner throughput: SAC and TD3 updates/s, both agents at once, GEMM");
+  bench_cmd->add_option("--obs", bench.observations, "observation size")->check(CLI::Range(int64_t{1}, int64_t{4096}));
+  bench_cmd->add_option("--act", bench.actions, "action size")->check(CLI::Range(int64_t{1}, int64_t{256}));
+  bench_cmd->add_option("--seconds", bench.seconds, "seconds per figure")->check(CLI::Range(0.1, 600.0));
+  bench_cmd->add_flag("--python", bench.python, "also time the PyTorch reference (needs python3-torch)");
+  bench_cmd->add_option("--json", bench.json_out, "write the figures to this file");
   auto* sweep_cmd = app.add_subcommand("sweep", "run configs over seeds and compare them");
   sweep_cmd->add_option("configs", sweep.configs, "config files")->required();
   add_sweep_options(sweep_cmd, sweep);
@@ -144,6 +151,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("envs")) return envs();
     if (*plot_cmd) return plot(run_dirs, out);
     if (*sweep_cmd) return lnt::cli::run_sweep(sweep);
+    if (*bench_cmd) return lnt::cli::run_bench(bench);
     if (*demo_cmd) {
       const std::string dir = lnt::cli::bundled_config_dir();
       demo.configs = {dir + "/gridworld4x4-lnt.toml", dir + "/gridworld4x4-status_quo.toml",

@@ -1,0 +1,160 @@
+// `lnt bench`: learner throughput on synthetic transitions of a fixed shape
+// (obs 17, act 6 by default), one agent and two agents learning at once, the
+// machine's single-thread matrix-multiply ceiling, and, with --python, the
+// PyTorch reference of the same SAC update measured in the same run.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <random>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "lnt/agents/agent_factory.hpp"
+#include "lnt/core/error.hpp"
+#include "lnt/experiment/experiment.hpp"
+#include "lnt/experiment/runtime.hpp"
+#include "lnt/trainer/update_worker.hpp"
+
+namespace lnt::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// An agent of `algo` with its replay buffer filled with random transitions.
+std::unique_ptr<Agent> filled_agent(Algo algo, const BenchOptions& o, int64_t batch, uint64_t seed) {
+  AgentConfig config;
+  config.algo = algo;
+  for (ActorCriticConfig* b : {&config.sac.base, &config.td3.base}) {
+    b->hidden = o.hidden;
+    b->batch_size = batch;
+    b->buffer_size = 10000;
+    b->learning_starts = batch;
+  }
+  const Space obs = Space::box(o.observations, -1.0f, 1.0f), act = Space::box(o.actions, -1.0f, 1.0f);
+  auto agent = make_agent(config, obs, act, seed, "bench");
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<float> normal;
+  std::vector<float> s(o.observations), next(o.observations);
+  Action a = Action::for_space(act);
+  for (int i = 0; i < 10000; ++i) {
+    for (auto& x : s) x = normal(rng);
+    for (auto& x : next) x = normal(rng);
+    for (auto& x : a.values) x = std::tanh(normal(rng));
+    agent->observe({s, a, normal(rng), next, false});
+  }
+  return agent;
+}
+
+// Calls of `step` per second over about `seconds`, after a warm-up.
+template <class F>
+double rate(F&& step, double seconds) {
+  for (int i = 0; i < 10; ++i) step();
+  int64_t n = 0;
+  const auto start = Clock::now();
+  while (seconds_since(start) < seconds) {
+    step();
+    ++n;
+  }
+  return n / seconds_since(start);
+}
+
+// Multiply-adds of a forward pass of an MLP, times two: its FLOPs per sample.
+double mlp_flops(int64_t in, const std::vector<int64_t>& hidden, int64_t out) {
+  double flops = 0;
+  int64_t width = in;
+  for (int64_t h : hidden) {
+    flops += 2.0 * width * h;
+    width = h;
+  }
+  return flops + 2.0 * width * out;
+}
+
+}  // namespace
+
+int run_bench(const BenchOptions& o) {
+  if (const std::string warning = configure_runtime(); !warning.empty()) std::cerr << warning << "\n";
+  std::cout << std::fixed << std::setprecision(1) << "lnt bench: obs " << o.observations << ", act " << o.actions
+            << ", hidden";
+  for (auto h : o.hidden) std::cout << " " << h;
+  std::cout << ", one intra-op thread, BLAS " << blas_backend() << ", " << o.seconds << " s per figure\n\n";
+
+  // the single-thread matrix-multiply ceiling, measured as the update is: through libtorch
+  const torch::Tensor x = torch::randn({256, 256}), w = torch::randn({256, 256});
+  torch::Tensor y = torch::empty({256, 256});
+  const double gemm_per_s = rate([&] { torch::mm_out(y, x, w); }, o.seconds) * 2.0 * 256 * 256 * 256;
+  std::cout << "GEMM 256x256x256: " << gemm_per_s / 1e9 << " GFLOP/s\n\n";
+
+  nlohmann::json report{{"gemm_flops_per_second", gemm_per_s}, {"batches", nlohmann::json::array()}};
+  for (int64_t batch : {int64_t{256}, int64_t{64}}) {
+    nlohmann::json row{{"batch", batch}};
+    for (Algo algo : {Algo::sac, Algo::td3}) {
+      const std::string name = to_string(algo);
+      auto forward = filled_agent(algo, o, batch, 1);
+      auto reset = filled_agent(algo, o, batch, 2);
+      const double one = rate([&] { forward->update(); }, o.seconds);
+      UpdateWorker worker;
+      const double two = rate(
+          [&] {
+            worker.start(*reset);
+            forward->update();
+            worker.wait();
+          },
+          o.seconds);
+      row[name + "_updates_per_second"] = one;
+      row["lnt_" + name + "_steps_per_second"] = two;
+      std::cout << "batch " << std::setw(3) << batch << "  " << name << ": " << std::setw(7) << one
+                << " updates/s (one agent) | LNT, both agents updating every step on two threads: " << std::setw(7)
+                << two << " steps/s\n";
+    }
+    // share of the GEMM ceiling one SAC update reaches: 4 actor and 7 K critic passes (forward = 1, backward = 2)
+    const double critic = mlp_flops(o.observations + o.actions, o.hidden, 1);
+    const double actor = mlp_flops(o.observations, o.hidden, 2 * o.actions);
+    const double sac_flops = batch * (4.0 * actor + 7.0 * 2.0 * critic);
+    const double fraction = row["sac_updates_per_second"].get<double>() * sac_flops / gemm_per_s;
+    row["sac_fraction_of_gemm_ceiling"] = fraction;
+    std::cout << "           SAC update: " << sac_flops / 1e6 << " MFLOP, " << 100.0 * fraction
+              << "% of the GEMM ceiling\n";
+
+    if (o.python) {
+      const auto script = plot_script_path().parent_path() / "sac_reference.py";
+      const std::string command = "/usr/bin/python3 '" + script.string() + "' --batch " + std::to_string(batch) +
+                                  " --obs " + std::to_string(o.observations) + " --act " +
+                                  std::to_string(o.actions) + " --seconds " + std::to_string(o.seconds);
+      FILE* pipe = popen(command.c_str(), "r");
+      std::string out;
+      char buffer[512];
+      while (pipe && fgets(buffer, sizeof buffer, pipe)) out += buffer;
+      const int status = pipe ? pclose(pipe) : -1;
+      const auto parsed = nlohmann::json::parse(out, nullptr, false);
+      if (status != 0 || parsed.is_discarded()) {
+        std::cout << "           PyTorch reference: failed to run " << script.string()
+                  << " (Debian's python3-torch is needed)\n";
+      } else {
+        const double ref = parsed["sac_updates_per_second"].get<double>();
+        row["python_sac_updates_per_second"] = ref;
+        std::cout << "           PyTorch reference SAC: " << ref << " updates/s -> lnt " << std::setprecision(2)
+                  << row["sac_updates_per_second"].get<double>() / ref << "x; LNT steps/s vs the reference's "
+                  << "sequential " << std::setprecision(1) << ref / 2 << " (two updates per step): "
+                  << std::setprecision(2) << row["lnt_sac_steps_per_second"].get<double>() / (ref / 2) << "x\n"
+                  << std::setprecision(1);
+      }
+    }
+    std::cout << "\n";
+    report["batches"].push_back(row);
+  }
+  if (!o.json_out.empty()) {
+    std::ofstream(o.json_out) << report.dump(2) << "\n";
+    std::cout << "wrote " << o.json_out << "\n";
+  }
+  return 0;
+}
+
+}  // namespace lnt::cli
