@@ -105,7 +105,7 @@ TEST(Cli, UsageErrorsExitTwo) {
 // Not a speed check (those are runs reported in the README): the bench runs and reports its figures.
 TEST(Cli, BenchReportsItsFigures) {
   const fs::path json = fs::temp_directory_path() / ("lnt_bench_" + std::to_string(getpid()) + ".json");
-  const Output out = lnt("bench --seconds 0.05 --obs 3 --act 1 --json " + json.string());
+  const Output out = lnt("bench --seconds 0.1 --obs 3 --act 1 --json " + json.string());
   ASSERT_EQ(out.code, 0) << out.text;
   EXPECT_NE(out.text.find("GFLOP/s"), std::string::npos) << out.text;
   std::ifstream in(json);
