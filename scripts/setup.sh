@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages that lnt needs to build, test and plot.
 # Works as root or through sudo; does nothing when everything is there.
+# --with-reference also installs python3-torch, for `lnt bench --python`.
 set -euo pipefail
 
 packages=(
@@ -12,6 +13,9 @@ packages=(
   libgtest-dev                   # tests
   python3-matplotlib             # plots
 )
+if [ "${1:-}" = "--with-reference" ]; then
+  packages+=(python3-torch)       # the PyTorch reference of lnt bench
+fi
 
 missing=()
 for p in "${packages[@]}"; do
