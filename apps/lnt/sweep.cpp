@@ -11,6 +11,7 @@
 #include <fstream>
 #include <functional>
 #include <optional>
+#include <thread>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -143,6 +144,18 @@ int run_sweep(const SweepOptions& options) {
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw UserError("cannot find the lnt binary itself: " + ec.message());
 
+  // two threads per run pay only while a core is free for each: with more runs
+  // at once, every hand-off between them waits for the scheduler
+  std::vector<std::string> common = options.overrides;
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const bool user_chose = std::any_of(common.begin(), common.end(),
+                                      [](const std::string& o) { return o.rfind("lnt.parallel_updates=", 0) == 0; });
+  if (!user_chose && static_cast<unsigned>(options.jobs) * 2 > cores) {
+    common.push_back("lnt.parallel_updates=false");
+    std::cout << "sweep: " << options.jobs << " runs at once on " << cores
+              << " cores: each run updates its agents on one thread\n";
+  }
+
   // validate every run's exact config before starting anything
   std::vector<Job> jobs;
   std::vector<std::string> groups_seen;
@@ -156,7 +169,7 @@ int run_sweep(const SweepOptions& options) {
       job.group = group;
       job.seed = seed;
       job.name = group + "-seed" + std::to_string(seed);
-      std::vector<std::string> overrides = options.overrides;
+      std::vector<std::string> overrides = common;
       overrides.insert(overrides.end(), {"run.seed=" + std::to_string(seed), "run.output_dir=" + toml_string(options.out),
                                          "run.name=" + toml_string(job.name)});
       load_config(config, overrides);

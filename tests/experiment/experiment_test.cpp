@@ -249,7 +249,8 @@ TEST(Cli, ParallelUpdatesEqualSequentialOnes) {
 TEST(Learning, LeaveNoTraceOnTheFourByFourGridworld) {
   const fs::path dir = temp_dir("learn");
   const Output out = lnt("train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=20000 "
-                         "run.seed=1 run.name=learn --no-plots --no-progress run.output_dir=" + dir.string());
+                         "run.seed=1 run.name=learn lnt.parallel_updates=false --no-plots --no-progress "
+                         "run.output_dir=" + dir.string());
   ASSERT_EQ(out.code, 0) << out.text;
   std::ifstream in(dir / "learn" / "summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);
