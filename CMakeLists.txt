@@ -24,6 +24,7 @@ add_library(lnt
   src/core/space.cpp
   src/agents/ensemble_mlp.cpp
   src/agents/replay_buffer.cpp
+  src/agents/archive.cpp
   src/agents/ddqn.cpp
   src/agents/actor_critic.cpp
   src/agents/deterministic_actor.cpp

@@ -3,6 +3,7 @@
 
 #include "lnt/agents/agent_factory.hpp"
 #include "lnt/agents/actor_critic.hpp"
+#include "lnt/agents/archive.hpp"
 #include "lnt/agents/ddpg.hpp"
 #include "lnt/agents/ddqn.hpp"
 #include "lnt/agents/deterministic_actor.hpp"

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
+#include "lnt/agents/archive.hpp"
 #include "lnt/core/error.hpp"
 
 namespace lnt {
@@ -131,43 +131,30 @@ UpdateStats ActorCriticAgent::update() {
 }
 
 void ActorCriticAgent::save(const std::string& path) const {
-  torch::serialize::OutputArchive archive, critics, target, optimizer, buffer, algorithm;
-  critics_->save(critics);
-  target_critics_->save(target);
-  critic_optimizer_->save(optimizer);
-  buffer_.save(buffer);
+  torch::serialize::OutputArchive out, algorithm;
+  archive::write(out, "critics", *critics_);
+  archive::write(out, "target_critics", *target_critics_);
+  archive::write(out, "critic_optimizer", *critic_optimizer_);
+  archive::write(out, "buffer", buffer_);
   save_algorithm(algorithm);
-  archive.write("critics", critics);
-  archive.write("target_critics", target);
-  archive.write("critic_optimizer", optimizer);
-  archive.write("buffer", buffer);
-  archive.write("algorithm", algorithm);
-  std::ostringstream rng;
-  rng << rng_;
-  archive.write("rng", c10::IValue(rng.str()));
-  archive.write("counters", torch::tensor({observed_, updates_}, torch::kLong));
-  archive.save_to(path);
+  out.write("algorithm", algorithm);
+  archive::write_rng(out, "rng", rng_);
+  out.write("counters", torch::tensor({observed_, updates_}, torch::kLong));
+  out.save_to(path);
 }
 
 void ActorCriticAgent::load(const std::string& path) {
-  torch::serialize::InputArchive archive, critics, target, optimizer, buffer, algorithm;
-  archive.load_from(path);
-  archive.read("critics", critics);
-  archive.read("target_critics", target);
-  archive.read("critic_optimizer", optimizer);
-  archive.read("buffer", buffer);
-  archive.read("algorithm", algorithm);
-  critics_->load(critics);
-  target_critics_->load(target);
-  critic_optimizer_->load(optimizer);
-  buffer_.load(buffer);
+  torch::serialize::InputArchive in, algorithm;
+  in.load_from(path);
+  archive::read(in, "critics", *critics_);
+  archive::read(in, "target_critics", *target_critics_);
+  archive::read(in, "critic_optimizer", *critic_optimizer_);
+  archive::read(in, "buffer", buffer_);
+  in.read("algorithm", algorithm);
   load_algorithm(algorithm);
-  c10::IValue rng;
-  archive.read("rng", rng);
-  std::istringstream in(rng.toStringRef());
-  in >> rng_;
+  archive::read_rng(in, "rng", rng_);
   torch::Tensor counters;
-  archive.read("counters", counters);
+  in.read("counters", counters);
   observed_ = counters[0].item<int64_t>();
   updates_ = counters[1].item<int64_t>();
 }

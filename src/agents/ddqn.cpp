@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "lnt/agents/archive.hpp"
 #include "lnt/core/error.hpp"
 
 namespace lnt {
@@ -133,41 +134,26 @@ UpdateStats DdqnAgent::update() {
 }
 
 void DdqnAgent::save(const std::string& path) const {
-  torch::serialize::OutputArchive archive;
-  torch::serialize::OutputArchive online, target, optimizer, buffer;
-  online_->save(online);
-  target_->save(target);
-  optimizer_->save(optimizer);
-  buffer_.save(buffer);
-  archive.write("online", online);
-  archive.write("target", target);
-  archive.write("optimizer", optimizer);
-  archive.write("buffer", buffer);
-  std::ostringstream rng;
-  rng << rng_;
-  archive.write("rng", c10::IValue(rng.str()));
-  archive.write("counters", torch::tensor({explore_steps_, observed_, updates_}, torch::kLong));
-  archive.save_to(path);
+  torch::serialize::OutputArchive out;
+  archive::write(out, "online", *online_);
+  archive::write(out, "target", *target_);
+  archive::write(out, "optimizer", *optimizer_);
+  archive::write(out, "buffer", buffer_);
+  archive::write_rng(out, "rng", rng_);
+  out.write("counters", torch::tensor({explore_steps_, observed_, updates_}, torch::kLong));
+  out.save_to(path);
 }
 
 void DdqnAgent::load(const std::string& path) {
-  torch::serialize::InputArchive archive;
-  archive.load_from(path);
-  torch::serialize::InputArchive online, target, optimizer, buffer;
-  archive.read("online", online);
-  archive.read("target", target);
-  archive.read("optimizer", optimizer);
-  archive.read("buffer", buffer);
-  online_->load(online);
-  target_->load(target);
-  optimizer_->load(optimizer);
-  buffer_.load(buffer);
-  c10::IValue rng;
-  archive.read("rng", rng);
-  std::istringstream rng_in(rng.toStringRef());
-  rng_in >> rng_;
+  torch::serialize::InputArchive in;
+  in.load_from(path);
+  archive::read(in, "online", *online_);
+  archive::read(in, "target", *target_);
+  archive::read(in, "optimizer", *optimizer_);
+  archive::read(in, "buffer", buffer_);
+  archive::read_rng(in, "rng", rng_);
   torch::Tensor counters;
-  archive.read("counters", counters);
+  in.read("counters", counters);
   explore_steps_ = counters[0].item<int64_t>();
   observed_ = counters[1].item<int64_t>();
   updates_ = counters[2].item<int64_t>();

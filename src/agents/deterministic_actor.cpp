@@ -1,6 +1,8 @@
 // The deterministic actor of TD3 and DDPG.
 #include "lnt/agents/deterministic_actor.hpp"
 
+#include "lnt/agents/archive.hpp"
+
 namespace lnt {
 
 DeterministicActor::DeterministicActor(int64_t observation_size, int64_t action_size,
@@ -18,24 +20,16 @@ void DeterministicActor::step(const torch::Tensor& loss) {
   optimizer->step();
 }
 
-void DeterministicActor::save(torch::serialize::OutputArchive& archive) const {
-  torch::serialize::OutputArchive a, t, o;
-  online->save(a);
-  target->save(t);
-  optimizer->save(o);
-  archive.write("actor", a);
-  archive.write("target_actor", t);
-  archive.write("actor_optimizer", o);
+void DeterministicActor::save(torch::serialize::OutputArchive& out) const {
+  archive::write(out, "actor", *online);
+  archive::write(out, "target_actor", *target);
+  archive::write(out, "actor_optimizer", *optimizer);
 }
 
-void DeterministicActor::load(torch::serialize::InputArchive& archive) {
-  torch::serialize::InputArchive a, t, o;
-  archive.read("actor", a);
-  archive.read("target_actor", t);
-  archive.read("actor_optimizer", o);
-  online->load(a);
-  target->load(t);
-  optimizer->load(o);
+void DeterministicActor::load(torch::serialize::InputArchive& in) {
+  archive::read(in, "actor", *online);
+  archive::read(in, "target_actor", *target);
+  archive::read(in, "actor_optimizer", *optimizer);
 }
 
 }  // namespace lnt

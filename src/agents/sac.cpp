@@ -4,6 +4,8 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
+#include "lnt/agents/archive.hpp"
+
 #include <cmath>
 
 namespace lnt {
@@ -95,29 +97,21 @@ double SacAgent::learn(const ReplayBatch& batch) {
   return critic_loss;
 }
 
-void SacAgent::save_algorithm(torch::serialize::OutputArchive& archive) const {
-  torch::serialize::OutputArchive actor, actor_optimizer, alpha_optimizer;
-  actor_->save(actor);
-  actor_optimizer_->save(actor_optimizer);
-  alpha_optimizer_->save(alpha_optimizer);
-  archive.write("actor", actor);
-  archive.write("actor_optimizer", actor_optimizer);
-  archive.write("alpha_optimizer", alpha_optimizer);
-  archive.write("log_alpha", log_alpha_.detach());
-  archive.write("generator", generator_.get_state());
+void SacAgent::save_algorithm(torch::serialize::OutputArchive& out) const {
+  archive::write(out, "actor", *actor_);
+  archive::write(out, "actor_optimizer", *actor_optimizer_);
+  archive::write(out, "alpha_optimizer", *alpha_optimizer_);
+  out.write("log_alpha", log_alpha_.detach());
+  out.write("generator", generator_.get_state());
 }
 
-void SacAgent::load_algorithm(torch::serialize::InputArchive& archive) {
-  torch::serialize::InputArchive actor, actor_optimizer, alpha_optimizer;
-  archive.read("actor", actor);
-  archive.read("actor_optimizer", actor_optimizer);
-  archive.read("alpha_optimizer", alpha_optimizer);
-  actor_->load(actor);
-  actor_optimizer_->load(actor_optimizer);
-  alpha_optimizer_->load(alpha_optimizer);
+void SacAgent::load_algorithm(torch::serialize::InputArchive& in) {
+  archive::read(in, "actor", *actor_);
+  archive::read(in, "actor_optimizer", *actor_optimizer_);
+  archive::read(in, "alpha_optimizer", *alpha_optimizer_);
   torch::Tensor log_alpha, generator;
-  archive.read("log_alpha", log_alpha);
-  archive.read("generator", generator);
+  in.read("log_alpha", log_alpha);
+  in.read("generator", generator);
   {
     torch::NoGradGuard no_grad;
     log_alpha_.copy_(log_alpha);

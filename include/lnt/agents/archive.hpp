@@ -1,0 +1,30 @@
+// Helpers for the checkpoint archives agents write: a module, an optimiser,
+// a replay buffer or a random generator under one key each.
+#pragma once
+
+#include <random>
+#include <string>
+
+#include <torch/torch.h>
+
+namespace lnt::archive {
+
+// Anything with save(OutputArchive&) and load(InputArchive&): modules, optimisers, buffers.
+template <class T>
+void write(torch::serialize::OutputArchive& archive, const std::string& key, const T& item) {
+  torch::serialize::OutputArchive sub;
+  item.save(sub);
+  archive.write(key, sub);
+}
+
+template <class T>
+void read(torch::serialize::InputArchive& archive, const std::string& key, T& item) {
+  torch::serialize::InputArchive sub;
+  archive.read(key, sub);
+  item.load(sub);
+}
+
+void write_rng(torch::serialize::OutputArchive& archive, const std::string& key, const std::mt19937_64& rng);
+void read_rng(torch::serialize::InputArchive& archive, const std::string& key, std::mt19937_64& rng);
+
+}  // namespace lnt::archive
