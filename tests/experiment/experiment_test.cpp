@@ -269,6 +269,8 @@ struct PendulumCase {
   int steps;  // TD3's delayed actor needs a little longer
 };
 
+void PrintTo(const PendulumCase& c, std::ostream* os) { *os << c.algo << ", " << c.steps << " steps"; }
+
 class PendulumLearning : public ::testing::TestWithParam<PendulumCase> {};
 
 // Learning test, reduced budget: SAC and TD3 swing the pendulum up. (The full
