@@ -18,7 +18,9 @@ ActorCriticAgent::ActorCriticAgent(const ActorCriticConfig& config, const Space&
       rng_(seed),
       critics_(nullptr),
       target_critics_(nullptr),
-      buffer_(config.buffer_size, observation_space.flat_size(), action_space.flat_size()) {
+      buffer_(checked_replay_capacity(config.buffer_size, observation_space.flat_size(), action_space.flat_size(),
+                                      name_),
+              observation_space.flat_size(), action_space.flat_size()) {
   if (action_space.is_discrete())
     throw ConfigError(name_ + ".algo needs a box action space; this environment's actions are " +
                       action_space.describe() + " (use algo = \"ddqn\")");

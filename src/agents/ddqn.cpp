@@ -1,8 +1,6 @@
 // Double DQN with a batched critic ensemble.
 #include "lnt/agents/ddqn.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -11,24 +9,6 @@
 #include "lnt/core/error.hpp"
 
 namespace lnt {
-
-namespace {
-
-// The replay capacity, after checking that it fits in this machine's memory.
-int64_t checked_capacity(const DdqnConfig& config, int64_t observation_size, const std::string& name) {
-  // observation and next observation, action, reward, terminal: floats
-  const double bytes = static_cast<double>(config.buffer_size) * static_cast<double>(2 * observation_size + 3) * 4.0;
-  const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
-  if (memory > 0 && bytes > 0.8 * memory) {
-    std::ostringstream m;
-    m << name << ".buffer_size = " << config.buffer_size << " needs " << bytes / (1 << 30)
-      << " GiB for this environment's observations; this machine has " << memory / (1 << 30) << " GiB";
-    throw ConfigError(m.str());
-  }
-  return config.buffer_size;
-}
-
-}  // namespace
 
 std::string to_string(EnsembleBatches batches) {
   return batches == EnsembleBatches::independent ? "independent" : "shared";
@@ -42,7 +22,8 @@ DdqnAgent::DdqnAgent(const DdqnConfig& config, const Space& observation_space,
       num_actions_(action_space.n),
       online_(nullptr),
       target_(nullptr),
-      buffer_(checked_capacity(config, observation_space.flat_size(), name_), observation_space.flat_size(), 1),
+      buffer_(checked_replay_capacity(config.buffer_size, observation_space.flat_size(), 1, name_),
+              observation_space.flat_size(), 1),
       rng_(seed) {
   if (!action_space.is_discrete())
     throw ConfigError(name_ + ".algo = \"ddqn\" needs a discrete action space; this environment's actions are " +

@@ -88,6 +88,17 @@ TEST_P(EveryAlgorithm, RejectsDiscreteActions) {
   EXPECT_THROW(make_agent(config_for(GetParam(), 2), kObs, Space::discrete(3), 1, "forward"), ConfigError);
 }
 
+TEST_P(EveryAlgorithm, RejectsAReplayBufferLargerThanTheMachine) {
+  AgentConfig c = config_for(GetParam(), 2);
+  for (ActorCriticConfig* b : {&c.sac.base, &c.td3.base, &c.ddpg.base}) b->buffer_size = int64_t{1} << 40;
+  try {
+    make_agent(c, kObs, kAct, 1, "reset");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("reset.buffer_size = 1099511627776 needs"), std::string::npos) << e.what();
+  }
+}
+
 TEST_P(EveryAlgorithm, NonFiniteLossIsReported) {
   auto agent = make_agent(config_for(GetParam(), 2), kObs, kAct, 1, "forward");
   std::vector<float> o{0, 0, 0};

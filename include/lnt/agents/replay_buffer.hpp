@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <random>
 #include <span>
+#include <string>
 
 #include <torch/torch.h>
 
@@ -20,6 +21,11 @@ struct ReplayBatch {
   torch::Tensor next_observations;  // [K, B, obs] float
   torch::Tensor terminals;          // [K, B] float, 1 for a true terminal
 };
+
+// `capacity`, after checking that such a buffer fits in this machine's memory;
+// throws ConfigError naming `<agent>.buffer_size` otherwise.
+int64_t checked_replay_capacity(int64_t capacity, int64_t observation_size, int64_t action_size,
+                                const std::string& agent);
 
 class ReplayBuffer {
  public:
