@@ -18,6 +18,9 @@ find_package(Torch REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(mujoco REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS EGL)
+include(cmake/embed_model.cmake)
 
 # The library: everything but the command line.
 add_library(lnt
@@ -40,6 +43,15 @@ add_library(lnt
   src/envs/gridworld.cpp
   src/envs/pendulum.cpp
   src/envs/registry.cpp
+  src/envs/rewards.cpp
+  src/envs/mujoco/physics.cpp
+  src/envs/mujoco/mujoco_task.cpp
+  src/envs/mujoco/cliff_cheetah.cpp
+  src/envs/mujoco/cliff_walker.cpp
+  src/envs/mujoco/pusher.cpp
+  src/envs/mujoco/peg_insertion.cpp
+  src/envs/mujoco/ball_in_cup.cpp
+  src/render/offscreen_renderer.cpp
   src/config/config.cpp
   src/config/config_loader.cpp
   src/experiment/run_folder.cpp
@@ -47,11 +59,14 @@ add_library(lnt
   src/experiment/runtime.cpp
 )
 add_library(lnt::lnt ALIAS lnt)
+foreach(model cliff_cheetah cliff_walker pusher peg_insertion ball_in_cup)
+  lnt_embed_model(lnt ${model} ${CMAKE_CURRENT_SOURCE_DIR}/src/envs/mujoco/${model}.xml)
+endforeach()
 target_include_directories(lnt PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(lnt PUBLIC torch nlohmann_json::nlohmann_json
-                          PRIVATE tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS})
+target_link_libraries(lnt PUBLIC torch nlohmann_json::nlohmann_json mujoco::mujoco
+                          PRIVATE tomlplusplus::tomlplusplus OpenGL::EGL ${CMAKE_DL_LIBS})
 target_compile_options(lnt PRIVATE -Wall -Wextra)
 set_target_properties(lnt PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -73,6 +88,7 @@ add_executable(lnt_cli
   apps/lnt/main.cpp
   apps/lnt/sweep.cpp
   apps/lnt/bench.cpp
+  apps/lnt/render.cpp
 )
 set_target_properties(lnt_cli PROPERTIES OUTPUT_NAME lnt RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(lnt_cli PRIVATE lnt CLI11::CLI11)

@@ -11,6 +11,10 @@ packages=(
   libcli11-dev                   # command line
   nlohmann-json3-dev             # summaries, checkpoints
   libgtest-dev                   # tests
+  libmujoco-dev libqhull-dev     # MuJoCo physics
+  libegl-dev libegl-mesa0 libgl1-mesa-dri  # offscreen rendering (EGL, Mesa's software renderer)
+  ffmpeg                         # videos and images of rollouts
+  libmujoco-samples              # mujoco-testspeed, for lnt bench --mujoco
   python3-matplotlib             # plots
 )
 if [ "${1:-}" = "--with-reference" ]; then

@@ -8,9 +8,12 @@ add_executable(lnt_tests
   trainer/abort_rule_test.cpp
   trainer/reset_attempts_test.cpp
   trainer/trainer_test.cpp
+  trainer/simulation_failure_test.cpp
   envs/gridworld_test.cpp
   envs/registry_test.cpp
   envs/pendulum_test.cpp
+  envs/rewards_test.cpp
+  envs/mujoco_test.cpp
   agents/ensemble_mlp_test.cpp
   agents/replay_buffer_test.cpp
   agents/ddqn_test.cpp

@@ -33,6 +33,21 @@ struct BenchOptions {
 // Measure and print learner throughput. Returns the process exit code.
 int run_bench(const BenchOptions& options);
 
+// Settings of `lnt render`.
+struct RenderOptions {
+  std::string run_dir;     // Run folder whose policies to roll out (or empty with env).
+  std::string env;         // Or: a registered MuJoCo task, drawn at its initial state.
+  std::string checkpoint;  // Checkpoint folder; empty: RUN_DIR/checkpoints.
+  std::string out;         // .mp4 (every step) or .png (a strip of `frames` steps).
+  int frames = 6;          // Moments in a PNG strip.
+  int width = 640, height = 480;
+  int64_t steps = 0;       // Steps per phase; 0: the run's horizon T.
+  int64_t seed = 0;        // Seed of the initial state.
+};
+
+// Draw a rollout (forward, then reset policy) or an initial state offscreen.
+int run_render(const RenderOptions& options);
+
 // The folder of the bundled configs (beside the binary, or installed).
 std::string bundled_config_dir();
 

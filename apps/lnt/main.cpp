@@ -1,4 +1,5 @@
 // The lnt command line: train, eval, envs, plot, sweep and demo.
+#include <algorithm>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -63,15 +64,22 @@ int eval(const std::string& run_dir, int64_t episodes) {
 }
 
 int envs() {
-  std::cout << std::left << std::setw(26) << "name" << std::setw(10) << "obs" << std::setw(14) << "actions"
-            << std::setw(9) << "horizon" << std::setw(20) << "tags" << "description\n";
-  for (const lnt::EnvSpec& spec : lnt::EnvRegistry::global().all()) {
-    auto env = spec.make(lnt::EnvConfig{spec.name, 0, {}});
+  auto joined = [](const lnt::EnvSpec& spec) {
     std::string tags;
     for (const auto& t : spec.tags) tags += (tags.empty() ? "" : ",") + t;
+    return tags;
+  };
+  size_t tags_width = 6;
+  for (const lnt::EnvSpec& spec : lnt::EnvRegistry::global().all())
+    tags_width = std::max(tags_width, joined(spec).size() + 2);
+  const int tw = static_cast<int>(tags_width);
+  std::cout << std::left << std::setw(26) << "name" << std::setw(10) << "obs" << std::setw(14) << "actions"
+            << std::setw(9) << "horizon" << std::setw(tw) << "tags" << "description\n";
+  for (const lnt::EnvSpec& spec : lnt::EnvRegistry::global().all()) {
+    auto env = spec.make(lnt::EnvConfig{spec.name, 0, {}});
     std::cout << std::setw(26) << spec.name << std::setw(10) << env->observation_space().describe()
               << std::setw(14) << env->action_space().describe() << std::setw(9) << spec.default_horizon
-              << std::setw(20) << tags << spec.description << "\n";
+              << std::setw(tw) << joined(spec) << spec.description << "\n";
   }
   return 0;
 }
@@ -133,6 +141,18 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--seconds", bench.seconds, "seconds per figure")->check(CLI::Range(0.1, 600.0));
   bench_cmd->add_flag("--python", bench.python, "also time the PyTorch reference (needs python3-torch)");
   bench_cmd->add_option("--json", bench.json_out, "write the figures to this file");
+  lnt::cli::RenderOptions render;
+  auto* render_cmd = app.add_subcommand("render", "draw a run's forward and reset policies (MP4 or PNG strip), or a task");
+  render_cmd->add_option("run_dir", render.run_dir, "run folder");
+  render_cmd->add_option("--env", render.env, "draw this task's initial state instead of a run");
+  render_cmd->add_option("--checkpoint", render.checkpoint, "checkpoint folder (default RUN_DIR/checkpoints)");
+  render_cmd->add_option("--out", render.out, "output file: .mp4 video or .png strip")->required();
+  render_cmd->add_option("--frames", render.frames, "moments in a PNG strip")->check(CLI::Range(1, 64));
+  render_cmd->add_option("--width", render.width, "frame width")->check(CLI::Range(16, 4096));
+  render_cmd->add_option("--height", render.height, "frame height")->check(CLI::Range(16, 4096));
+  render_cmd->add_option("--steps", render.steps, "steps per phase (default: the run's T)")
+      ->check(CLI::Range(int64_t{1}, int64_t{100000}));
+  render_cmd->add_option("--seed", render.seed, "seed of the initial state");
   auto* sweep_cmd = app.add_subcommand("sweep", "run configs over seeds and compare them");
   sweep_cmd->add_option("configs", sweep.configs, "config files")->required();
   add_sweep_options(sweep_cmd, sweep);
@@ -152,6 +172,7 @@ int main(int argc, char** argv) {
     if (*plot_cmd) return plot(run_dirs, out);
     if (*sweep_cmd) return lnt::cli::run_sweep(sweep);
     if (*bench_cmd) return lnt::cli::run_bench(bench);
+    if (*render_cmd) return lnt::cli::run_render(render);
     if (*demo_cmd) {
       const std::string dir = lnt::cli::bundled_config_dir();
       demo.configs = {dir + "/gridworld4x4-lnt.toml", dir + "/gridworld4x4-status_quo.toml",

@@ -25,6 +25,7 @@ TrainerConfig ExperimentConfig::trainer_config() const {
   t.abort_rule = lnt.abort_rule;
   t.share_experience = lnt.share_experience;
   t.parallel_updates = lnt.parallel_updates;
+  t.update_when_idle = lnt.update_when_idle;
   return t;
 }
 

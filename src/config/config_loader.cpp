@@ -355,6 +355,7 @@ ExperimentConfig from_table(const toml::table& root) {
                          {"pessimistic", AbortRule::pessimistic}});
     s.boolean("share_experience", c.lnt.share_experience);
     s.boolean("parallel_updates", c.lnt.parallel_updates);
+    s.boolean("update_when_idle", c.lnt.update_when_idle);
     s.finish();
   }
   read_agent(section_table(root, "forward"), "forward", c.forward);
@@ -446,7 +447,8 @@ std::string to_toml(const ExperimentConfig& c) {
                           {"reset_attempts", c.lnt.reset_attempts},
                           {"abort_rule", to_string(c.lnt.abort_rule)},
                           {"share_experience", c.lnt.share_experience},
-                          {"parallel_updates", c.lnt.parallel_updates}}},
+                          {"parallel_updates", c.lnt.parallel_updates},
+                          {"update_when_idle", c.lnt.update_when_idle}}},
       {"forward", agent_table(c.forward)},
       {"reset", agent_table(c.reset)},
   };

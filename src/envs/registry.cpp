@@ -2,10 +2,18 @@
 #include "lnt/envs/registry.hpp"
 
 #include <algorithm>
+#include <deque>
 #include <stdexcept>
+
+#include <mujoco/mujoco.h>
 
 #include "lnt/core/error.hpp"
 #include "lnt/envs/gridworld.hpp"
+#include "lnt/envs/mujoco/ball_in_cup.hpp"
+#include "lnt/envs/mujoco/cliff_cheetah.hpp"
+#include "lnt/envs/mujoco/cliff_walker.hpp"
+#include "lnt/envs/mujoco/peg_insertion.hpp"
+#include "lnt/envs/mujoco/pusher.hpp"
 #include "lnt/envs/pendulum.hpp"
 
 namespace lnt {
@@ -16,6 +24,50 @@ bool EnvSpec::has_tag(const std::string& tag) const {
 
 namespace {
 
+// Walk from the start along a shortest path into the nearest absorbing cell.
+StepResult walk_into_absorbing_cell(Environment& env) {
+  const GridLayout& layout = *env.grid_layout();
+  std::vector<float> obs(static_cast<size_t>(env.observation_space().flat_size()));
+  env.reset(0, obs);
+  const int64_t cells = layout.rows * layout.cols, start = env.grid_cell();
+  std::vector<int64_t> parent(static_cast<size_t>(cells), -1), via(static_cast<size_t>(cells), -1);
+  std::deque<int64_t> queue{start};
+  parent[static_cast<size_t>(start)] = start;
+  int64_t target = -1;
+  while (!queue.empty() && target < 0) {
+    const int64_t cell = queue.front();
+    queue.pop_front();
+    for (int64_t a = 0; a < 4 && target < 0; ++a) {
+      const int64_t next = grid_move(layout, cell, a);
+      if (parent[static_cast<size_t>(next)] >= 0) continue;
+      parent[static_cast<size_t>(next)] = cell;
+      via[static_cast<size_t>(next)] = a;
+      if (grid_is_absorbing(layout, next)) target = next;
+      else queue.push_back(next);
+    }
+  }
+  std::vector<int64_t> path;
+  for (int64_t c = target; c >= 0 && c != start; c = parent[static_cast<size_t>(c)])
+    path.push_back(via[static_cast<size_t>(c)]);
+  StepResult last;
+  for (auto a = path.rbegin(); a != path.rend(); ++a) last = env.step(Action{*a, {}}, obs);
+  return last;
+}
+
+// Move one coordinate of a MuJoCo task (its root's x past an edge, say) and
+// let it go for `steps` idle steps.
+StepResult displace_and_wait(Environment& env, int qpos_index, double value, int steps) {
+  auto& task = dynamic_cast<MujocoTask&>(env);
+  std::vector<float> obs(static_cast<size_t>(env.observation_space().flat_size()));
+  env.reset(0, obs);
+  task.physics().data()->qpos[qpos_index] = value;
+  task.physics().forward();
+  Action idle = Action::for_space(env.action_space());
+  StepResult last;
+  for (int t = 0; t < steps; ++t) last = env.step(idle, obs);
+  return last;
+}
+
 EnvSpec gridworld_spec(std::string name, std::string description, int64_t horizon,
                        std::vector<std::string> (*default_map)()) {
   EnvSpec spec;
@@ -24,6 +76,9 @@ EnvSpec gridworld_spec(std::string name, std::string description, int64_t horizo
   spec.tags = {"gridworld", "discrete"};
   spec.default_horizon = horizon;
   spec.accepts_map = true;
+  spec.reward_low = -1.0;
+  spec.reward_high = 0.0;
+  spec.scripted_fall = walk_into_absorbing_cell;
   spec.make = [default_map](const EnvConfig& c) {
     return std::make_unique<GridWorld>(c.map.empty() ? default_map() : c.map);
   };
@@ -43,8 +98,45 @@ void register_builtins(EnvRegistry& r) {
   pendulum.description = "classic swing-up (Pendulum-v1); the reset task comes to rest hanging down";
   pendulum.tags = {"classic", "continuous"};
   pendulum.default_horizon = 200;
+  pendulum.reward_low = -16.2736044;
+  pendulum.reward_high = 0.0;
+  pendulum.starts_in_reset_set = false;  // it starts anywhere; the reset set is hanging down
   pendulum.make = [](const EnvConfig&) { return std::make_unique<Pendulum>(); };
   r.add(std::move(pendulum));
+
+  // the MuJoCo tasks: rewards per step in [0, 1]
+  auto mujoco = [&r](std::string name, std::string description, std::vector<std::string> tags, int64_t horizon,
+                     std::function<std::unique_ptr<Environment>()> make,
+                     std::function<StepResult(Environment&)> fall = nullptr) {
+    EnvSpec spec;
+    spec.name = std::move(name);
+    spec.description = std::move(description);
+    spec.tags = std::move(tags);
+    spec.tags.insert(spec.tags.begin(), {"mujoco", "continuous"});
+    spec.default_horizon = horizon;
+    spec.reward_low = 0.0;
+    spec.reward_high = 1.0;
+    spec.make = [make](const EnvConfig&) { return make(); };
+    spec.scripted_fall = std::move(fall);
+    r.add(std::move(spec));
+  };
+  mujoco("cliff-cheetah", "HalfCheetah running on a platform that ends in a cliff at x = 14", {"cliff"}, 500,
+         [] { return std::make_unique<CliffCheetah>(); },
+         [](Environment& env) { return displace_and_wait(env, 0, CliffCheetah::kCliffX + 1.0, 40); });
+  mujoco("cliff-walker", "Walker2d walking on a platform that ends in a cliff at x = 6", {"cliff"}, 500,
+         [] { return std::make_unique<CliffWalker>(); },
+         [](Environment& env) { return displace_and_wait(env, 0, CliffWalker::kCliffX + 1.0, 150); });
+  mujoco("pusher", "3-joint arm pushing a puck to a goal; a puck out of reach is lost", {"manipulation"}, 100,
+         [] { return std::make_unique<Pusher>(); },
+         [](Environment& env) { return displace_and_wait(env, 3, Pusher::kOutOfReach + 0.1, 5); });
+  mujoco("peg-insertion", "7-joint arm inserting a peg into a hole; the reset task removes it",
+         {"manipulation", "curriculum"}, 50,
+         [] { return std::make_unique<PegInsertion>(PegInsertion::Direction::insert); });
+  mujoco("peg-removal", "the same arm and hole, reversed: remove the peg; the reset task inserts it",
+         {"manipulation", "curriculum"}, 50,
+         [] { return std::make_unique<PegInsertion>(PegInsertion::Direction::remove); });
+  mujoco("ball-in-cup", "cup on two slides catching a ball on a string", {}, 50,
+         [] { return std::make_unique<BallInCup>(); });
 }
 
 }  // namespace

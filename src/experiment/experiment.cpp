@@ -208,6 +208,9 @@ RunResult train(Session& session, const std::filesystem::path& folder, bool resu
     while (c.env_steps < config.run.total_steps &&
            (config.run.max_episodes == 0 || c.episodes < config.run.max_episodes)) {
       const EpisodeRecord record = trainer.run_episode();
+      if (record.simulation_failure)
+        log << "[" << config.run_name() << "] episode " << record.episode << ", step " << c.env_steps << ": "
+            << record.simulation_failure << "; hard reset (" << c.simulation_failures << " so far)" << std::endl;
       std::optional<EvalResult> eval;
       if (next_eval > 0 && c.env_steps >= next_eval) {
         eval = evaluate(*session.eval_env, forward, eval_horizon, config.run.eval_episodes, eval_seed);

@@ -22,6 +22,7 @@ const std::vector<ProgressColumn>& progress_columns() {
       {"reset_successes", "reset phases that reached the reset set (cumulative)"},
       {"hard_resets", "hard resets so far (cumulative)"},
       {"irreversible_visits", "entries into an irreversible state so far (cumulative)"},
+      {"simulation_failures", "steps the simulator could not take so far, each answered by a hard reset (cumulative)"},
       {"lifetime_reward_per_step", "mean forward reward over every env step so far (continuing evaluation)"},
       {"eval_return", "mean return of the deployed forward policy, if evaluated after this episode"},
       {"eval_success", "fraction of deployed episodes reaching task success, if evaluated"},
@@ -82,7 +83,7 @@ void ProgressCsv::write(const EpisodeRecord& r, const TrainerCounters& c, const 
   out_ << r.episode << ',' << c.env_steps << ',' << r.forward_steps << ',' << r.reset_steps << ','
        << r.forward_return << ',' << int(r.early_abort) << ',' << int(r.reset_succeeded) << ','
        << int(r.hard_reset) << ',' << c.early_aborts << ',' << c.reset_attempts << ',' << c.reset_successes << ','
-       << c.hard_resets << ',' << c.irreversible_visits << ','
+       << c.hard_resets << ',' << c.irreversible_visits << ',' << c.simulation_failures << ','
        << (c.env_steps ? c.lifetime_forward_reward / static_cast<double>(c.env_steps) : 0.0) << ',';
   if (eval) out_ << eval->mean_return;
   out_ << ',';

@@ -18,6 +18,7 @@ EvalResult evaluate(Environment& env, Agent& agent, int64_t horizon, int64_t epi
     for (int64_t t = 0; t < horizon; ++t) {
       agent.act(obs, /*explore=*/false, action);
       const StepResult r = env.step(action, obs);
+      if (r.failure) break;  // the episode ends where the simulation did
       ret += r.reward;
       success = success || r.success;
       irreversible = irreversible || r.irreversible;

@@ -72,6 +72,13 @@ void Trainer::note_visit(const StepResult& result) {
   if (result.terminated) ++counters_.terminations;
 }
 
+void Trainer::note_failure(EpisodeRecord& record, const StepResult& result) {
+  // nothing of the step is stored or learned from: its state cannot be trusted
+  ++counters_.env_steps;
+  ++counters_.simulation_failures;
+  record.simulation_failure = result.failure;
+}
+
 EpisodeRecord Trainer::run_episode() {
   if (!started_) {
     hard_reset();  // The initial placement is not counted as a hard reset.
@@ -83,30 +90,36 @@ EpisodeRecord Trainer::run_episode() {
 
   step_forward_phase(record);
 
-  switch (config_.mode) {
-    case Mode::status_quo:
-      record.hard_reset = true;
-      break;
-    case Mode::forward_only:
-      record.hard_reset = record.terminated;  // A terminal state leaves no choice.
-      break;
-    case Mode::lnt:
-      if (record.terminated) {
+  if (record.simulation_failure) {
+    record.hard_reset = true;  // the state is lost: only a hard reset can go on
+  } else {
+    switch (config_.mode) {
+      case Mode::status_quo:
         record.hard_reset = true;
-      } else {
-        step_reset_phase(record);
-        record.hard_reset = record.terminated || attempts_.record(record.reset_succeeded);
-      }
-      break;
+        break;
+      case Mode::forward_only:
+        record.hard_reset = record.terminated;  // A terminal state leaves no choice.
+        break;
+      case Mode::lnt:
+        if (record.terminated) {
+          record.hard_reset = true;
+        } else {
+          step_reset_phase(record);
+          record.hard_reset = record.terminated || record.simulation_failure != nullptr ||
+                              attempts_.record(record.reset_succeeded);
+        }
+        break;
+    }
   }
   if (record.hard_reset) {
     ++counters_.hard_resets;
     hard_reset();
   }
 
-  if (counters_.env_steps == steps_before)
+  if (counters_.env_steps == steps_before) {
     ++counters_.stalled_episodes_in_a_row;
-  else
+    if (reset_ && config_.update_when_idle) reset_->update();
+  } else
     counters_.stalled_episodes_in_a_row = 0;
   return record;
 }
@@ -131,6 +144,10 @@ void Trainer::step_forward_phase(EpisodeRecord& record) {
     }
 
     const StepResult result = env_.step(forward_action_, next_observation_);
+    if (result.failure) {
+      note_failure(record, result);
+      break;
+    }
     note_visit(result);
     ++counters_.forward_steps;
     ++record.forward_steps;
@@ -162,6 +179,10 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
   for (int64_t t = 0; t < config_.horizon && !done; ++t) {
     reset_->act(observation_, /*explore=*/true, reset_action_);
     const StepResult result = env_.step(reset_action_, next_observation_);
+    if (result.failure) {
+      note_failure(record, result);
+      break;
+    }
     note_visit(result);
     ++counters_.reset_steps;
     ++record.reset_steps;
@@ -180,7 +201,7 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
       break;
     }
   }
-  record.reset_succeeded = done && !record.terminated;
+  record.reset_succeeded = done && !record.terminated && !record.simulation_failure;
   if (record.reset_succeeded) ++counters_.reset_successes;
   record.reset_loss = loss.value();
 }

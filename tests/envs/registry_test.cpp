@@ -64,6 +64,8 @@ TEST_P(Conformance, EveryRegisteredEnvironment) {
   const StepResult first = a->step(Action{0, act.values}, oa);  // any first step
   b->step(Action{0, act.values}, ob);
   EXPECT_LE(first.reset_reward, 0.0);
+  if (spec.starts_in_reset_set) EXPECT_TRUE(first.reset_done) << "a first idle step leaves the reset set";
+  double best_reset_reward = -1.0;
   for (int t = 0; t < 10000; ++t) {
     const Space& space = a->action_space();
     if (space.is_discrete())
@@ -84,6 +86,10 @@ TEST_P(Conformance, EveryRegisteredEnvironment) {
     ASSERT_GE(ra.reset_reward, -1.0);
     ASSERT_LE(ra.reset_reward, 0.0);
     ASSERT_TRUE(std::isfinite(ra.reward));
+    ASSERT_EQ(ra.failure, nullptr) << "step " << t << ": " << ra.failure;
+    ASSERT_GE(ra.reward, spec.reward_low) << "step " << t;
+    ASSERT_LE(ra.reward, spec.reward_high) << "step " << t;
+    best_reset_reward = std::max(best_reset_reward, ra.reset_reward);
     // the reset set is where the reset reward is near its best (shifted reward above -0.3)
     if (ra.reset_done) ASSERT_GT(ra.reset_reward, -0.3);
     if (ra.terminated || t % 100 == 99) {
@@ -91,6 +97,19 @@ TEST_P(Conformance, EveryRegisteredEnvironment) {
       b->reset(t, ob);
     }
   }
+  // the reset reward is (near) its highest at the start state
+  if (spec.starts_in_reset_set) EXPECT_GE(first.reset_reward, best_reset_reward - 0.01);
+}
+
+// Where a task has an irreversible state, a scripted fall reaches it.
+TEST_P(Conformance, ScriptedFallIsIrreversible) {
+  const EnvSpec& spec = EnvRegistry::global().get(GetParam());
+  if (!spec.scripted_fall) GTEST_SKIP() << spec.name << " has no irreversible state";
+  auto env = spec.make(EnvConfig{spec.name, 0, {}});
+  const StepResult last = spec.scripted_fall(*env);
+  EXPECT_TRUE(last.irreversible);
+  EXPECT_FALSE(last.reset_done);
+  EXPECT_EQ(last.failure, nullptr);
 }
 
 INSTANTIATE_TEST_SUITE_P(All, Conformance, ::testing::ValuesIn([] {

@@ -141,6 +141,22 @@ TEST(Trainer, AbortAtTheResetStateNeedsNoResetStepsAndStallsAfterTheLimit) {
   trainer.run_episode();
   EXPECT_TRUE(trainer.stalled());
   EXPECT_EQ(trainer.counters().hard_resets, 0);
+  EXPECT_EQ(reset.updates, 0);  // update_when_idle is off
+}
+
+// With update_when_idle, each episode without an env step gives the reset agent
+// one update (from replay), and only the reset agent.
+TEST(Trainer, UpdateWhenIdleUpdatesTheResetAgentOncePerEpisodeWithoutASingleStep) {
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::away);
+  ScriptedAgent reset([](float) { return LineEnv::home; }, [](float, int64_t) { return std::vector<float>{-50.0f}; });
+  TrainerConfig c = config(Mode::lnt, 10);
+  c.update_when_idle = true;
+  Trainer trainer(c, env, forward, &reset, 1);
+  for (int e = 0; e < 5; ++e) trainer.run_episode();
+  EXPECT_EQ(trainer.counters().env_steps, 0);
+  EXPECT_EQ(reset.updates, 5);
+  EXPECT_EQ(forward.updates, 0);
 }
 
 struct RuleCase {

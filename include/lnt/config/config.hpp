@@ -35,6 +35,7 @@ struct LntConfig {
   AbortRule abort_rule = AbortRule::realistic;  // optimistic, realistic or pessimistic over K critics.
   bool share_experience = false;                // Each agent also learns from the other's steps, relabelled.
   bool parallel_updates = true;                 // With shared experience, update both agents on two threads.
+  bool update_when_idle = false;                // The reset agent updates once after an episode without an env step.
 };
 
 // The whole experiment.

@@ -21,6 +21,10 @@ struct StepResult {
   bool reset_done = false;    // s' is in S_reset (the reset agent's goal).
   bool irreversible = false;  // Ground truth, for metrics only: s' cannot be undone.
   bool success = false;       // Ground truth, for metrics only: the forward task is achieved at s'.
+  // Set when the step could not be simulated (a diverging simulation, say):
+  // a fixed description. The trainer stores nothing of such a step, counts
+  // it, logs it and answers with a hard reset.
+  const char* failure = nullptr;
 };
 
 // Layout of a grid environment, used for heat maps of where things happened.

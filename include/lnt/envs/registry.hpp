@@ -27,6 +27,12 @@ struct EnvSpec {
   std::vector<std::string> tags;     // E.g. "gridworld", "discrete".
   int64_t default_horizon = 100;     // T when the config does not set it.
   bool accepts_map = false;          // Whether env.map may be given.
+  double reward_low = -1e300;        // Documented range of the forward reward per step.
+  double reward_high = 1e300;
+  bool starts_in_reset_set = true;   // Whether reset() places the system where the reset reward is best.
+  // Drives a fresh instance into its irreversible state (a fall off the cliff,
+  // say) and returns the last step; empty when the task has no irreversible state.
+  std::function<StepResult(Environment&)> scripted_fall;
   std::function<std::unique_ptr<Environment>(const EnvConfig&)> make;  // Builds an instance.
 
   bool has_tag(const std::string& tag) const;

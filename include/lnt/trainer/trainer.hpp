@@ -35,6 +35,10 @@ struct TrainerConfig {
   AbortRule abort_rule = AbortRule::realistic;  // How the K reset critics vote.
   bool share_experience = false;                // Each agent also learns from the other's steps, relabelled.
   bool parallel_updates = true;                 // With shared experience, update both agents on two threads.
+  // After a forward episode vetoed at its first step in the reset set (no env
+  // step at all), the reset agent still makes one update from its replay
+  // buffer: otherwise its critic cannot change its mind and the run stalls.
+  bool update_when_idle = false;
   int64_t stall_limit = 1000;                   // Episodes in a row without an env step before stopping.
 };
 
@@ -52,6 +56,7 @@ struct EpisodeRecord {
   int64_t abort_cell = -1;      // Grid cell of the early abort, -1 if none or no grid.
   double forward_loss = 0.0;    // Mean forward critic loss over the forward phase (NaN if no update).
   double reset_loss = 0.0;      // Mean reset critic loss over the reset phase (NaN if no update).
+  const char* simulation_failure = nullptr;  // What went wrong, if a step could not be simulated.
 };
 
 // Running totals over the whole run.
@@ -66,6 +71,7 @@ struct TrainerCounters {
   int64_t hard_resets = 0;
   int64_t irreversible_visits = 0;     // Entries into an irreversible state.
   int64_t terminations = 0;            // Terminal states reached.
+  int64_t simulation_failures = 0;     // Steps the environment could not simulate (each ends in a hard reset).
   int64_t stalled_episodes_in_a_row = 0;
   double lifetime_forward_reward = 0;  // Sum of r_f over every env step of either phase.
   std::vector<int64_t> aborts_by_cell; // Early aborts per grid cell (grid environments only).
@@ -73,7 +79,7 @@ struct TrainerCounters {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrainerCounters, env_steps, forward_steps, reset_steps, episodes, early_aborts,
                                    reset_attempts, reset_successes, hard_resets, irreversible_visits, terminations,
-                                   stalled_episodes_in_a_row, lifetime_forward_reward, aborts_by_cell)
+                                   simulation_failures, stalled_episodes_in_a_row, lifetime_forward_reward, aborts_by_cell)
 
 // Runs Algorithm 1 on one environment with a forward agent and, in lnt mode,
 // a reset agent. It holds references: the caller owns env and agents.
@@ -101,6 +107,7 @@ class Trainer {
   void step_forward_phase(EpisodeRecord& record);
   void step_reset_phase(EpisodeRecord& record);
   void note_visit(const StepResult& result);
+  void note_failure(EpisodeRecord& record, const StepResult& result);
   // Update `mine` (the agent in control) and, with shared experience, `other` too.
   UpdateStats update_agents(Agent& mine, Agent* other);
 

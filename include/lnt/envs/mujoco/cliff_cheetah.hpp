@@ -1,0 +1,39 @@
+// cliff-cheetah: HalfCheetah on a platform from x = -2 to x = 14, ending in a
+// cliff above a pit. The forward task runs at 9-11 m/s; the reset task brings
+// the cheetah back, upright, to the start line x = 0. Falling into the pit is
+// irreversible: nothing climbs back up.
+#pragma once
+
+#include "lnt/envs/mujoco/mujoco_task.hpp"
+
+namespace lnt {
+
+// Observation (18): qpos (rootx, rootz, rooty, 6 joint angles) and qvel (9).
+// Action (6): joint torques in [-1, 1]. 0.05 s per step (frame skip 5).
+// Forward reward 1 - tolerance(x velocity, [9, 11], margin 7), in [0, 1].
+// Reset reward 0.8*[|x| < 0.5] + 0.1*clip(1 - 0.2|x|, 0, 1) + 0.1*upright,
+// upright = (cos pitch + 1) / 2, shifted by -1 into [-1, 0]; reset_done when
+// the unshifted value is above 0.7. Irreversible: the torso below z = -0.5.
+class CliffCheetah : public MujocoTask {
+ public:
+  static constexpr double kCliffX = 14.0;      // The platform's far edge.
+  static constexpr double kPlatformBack = -2.0;  // The platform's near edge.
+  static constexpr double kFallenZ = -0.5;     // Torso height below which the cheetah is in the pit.
+
+  CliffCheetah();
+
+  // The reset reward before the shift, in [0, 1].
+  static double reset_score(double x, double cos_pitch);
+  // The forward reward, in [0, 1].
+  static double forward_reward(double x_velocity);
+
+ protected:
+  void place_initial_state(std::mt19937_64& rng) override;
+  void write_observation(std::span<float> observation) const override;
+  StepResult evaluate(std::span<const double> control) const override;
+
+ private:
+  int torso_;  // Body id of the torso.
+};
+
+}  // namespace lnt

@@ -1,0 +1,59 @@
+// The base of every MuJoCo task: physics, frame skip, actions to controls,
+// seeded initial states, checkpointable state, and simulation failures turned
+// into explicit step outcomes. A task adds its observation and its rewards.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <span>
+#include <vector>
+
+#include "lnt/core/environment.hpp"
+#include "lnt/envs/mujoco/physics.hpp"
+
+namespace lnt {
+
+class MujocoTask : public Environment {
+ public:
+  const Space& observation_space() const override { return observation_space_; }
+  const Space& action_space() const override { return action_space_; }
+  void reset(uint64_t seed, std::span<float> observation) override;
+  StepResult step(const Action& action, std::span<float> observation) override;
+  std::vector<double> save_state() const override { return physics_.state(); }
+  void load_state(const std::vector<double>& state) override { physics_.set_state(state); }
+
+  Physics& physics() { return physics_; }
+  const Physics& physics() const { return physics_; }
+  int frame_skip() const { return frame_skip_; }
+  // Seconds of simulated time per environment step.
+  double control_timestep() const;
+  // Write the observation of the current state (after load_state, say).
+  void observe(std::span<float> observation) const { write_observation(observation); }
+
+ protected:
+  MujocoTask(Physics physics, int frame_skip, Space observation_space, Space action_space);
+
+  // Put the physics in an initial state drawn from `rng` (reset() has already
+  // restored the model's reference configuration).
+  virtual void place_initial_state(std::mt19937_64& rng) = 0;
+  virtual void write_observation(std::span<float> observation) const = 0;
+  // Rewards and flags of the current state after `control` was applied.
+  virtual StepResult evaluate(std::span<const double> control) const = 0;
+
+  // Add uniform noise in [-scale, scale] to every qpos and Gaussian noise of
+  // `velocity_scale` to every qvel: the usual randomised start.
+  void perturb_initial_state(std::mt19937_64& rng, double scale, double velocity_scale);
+  // Write the first `positions` qpos and `velocities` qvel values, the
+  // velocities clipped to [-velocity_clip, velocity_clip].
+  void write_joint_state(std::span<float> observation, int positions, int velocities,
+                         double velocity_clip = 1e300) const;
+
+ private:
+  Physics physics_;
+  int frame_skip_;
+  Space observation_space_;
+  Space action_space_;
+  std::vector<double> control_;  // Clipped action, preallocated.
+};
+
+}  // namespace lnt

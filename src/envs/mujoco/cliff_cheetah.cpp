@@ -1,0 +1,48 @@
+// cliff-cheetah: observation, rewards and the fall into the pit.
+#include "lnt/envs/mujoco/cliff_cheetah.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <limits>
+
+#include "lnt/envs/rewards.hpp"
+#include "models.hpp"
+
+namespace lnt {
+
+namespace {
+constexpr float kInf = std::numeric_limits<float>::infinity();
+}
+
+CliffCheetah::CliffCheetah()
+    : MujocoTask(Physics::from_xml(models::cliff_cheetah, "cliff_cheetah"), 5, Space::box(18, -kInf, kInf),
+                 Space::box(6, -1.0f, 1.0f)),
+      torso_(physics().body("torso")) {}
+
+double CliffCheetah::forward_reward(double x_velocity) { return 1.0 - tolerance(x_velocity, 9.0, 11.0, 7.0); }
+
+double CliffCheetah::reset_score(double x, double cos_pitch) {
+  const double upright = (cos_pitch + 1.0) / 2.0;
+  return 0.8 * (std::abs(x) < 0.5 ? 1.0 : 0.0) + 0.1 * clip(1.0 - 0.2 * std::abs(x), 0.0, 1.0) + 0.1 * upright;
+}
+
+void CliffCheetah::place_initial_state(std::mt19937_64& rng) { perturb_initial_state(rng, 0.1, 0.1); }
+
+void CliffCheetah::write_observation(std::span<float> o) const { write_joint_state(o, 9, 9); }
+
+StepResult CliffCheetah::evaluate(std::span<const double>) const {
+  const mjData* d = physics().data();
+  const double x = d->qpos[0];
+  const double torso_z = d->xpos[3 * torso_ + 2];
+  StepResult r;
+  r.reward = forward_reward(d->qvel[0]);
+  const double score = reset_score(x, std::cos(d->qpos[2]));
+  r.reset_reward = score - 1.0;
+  r.reset_done = score > 0.7;
+  r.irreversible = torso_z < kFallenZ;
+  r.success = d->qvel[0] >= 9.0 && d->qvel[0] <= 11.0;
+  return r;
+}
+
+}  // namespace lnt

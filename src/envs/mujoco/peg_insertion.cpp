@@ -1,0 +1,111 @@
+// peg-insertion: placing the block at the inserted posture, observation and
+// the insert and remove scores.
+#include "lnt/envs/mujoco/peg_insertion.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <limits>
+
+#include "lnt/envs/rewards.hpp"
+#include "models.hpp"
+
+namespace lnt {
+
+namespace {
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr double kTipClearance = 0.014;  // Peg radius and 2 mm between the tip and the hole's floor.
+
+double control_score(std::span<const double> a) {
+  double sq = 0.0;
+  for (double v : a) sq += v * v;
+  return clip(1.0 - 0.05 * sq, 0.0, 1.0);
+}
+
+double distance(const double* a, const double* b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+}  // namespace
+
+PegInsertion::PegInsertion(Direction direction)
+    : MujocoTask(Physics::from_xml(models::peg_insertion, "peg_insertion"), 5, Space::box(14, -kInf, kInf),
+                 Space::box(7, -2.0f, 2.0f)),
+      direction_(direction),
+      tip_(physics().site("peg_tip")),
+      block_(physics().body("block")) {
+  place_block();
+}
+
+void PegInsertion::place_block() {
+  // the block goes where the peg is, fully inserted, at the inserted posture:
+  // its z axis points back along the peg, its floor just beyond the tip
+  mjModel* m = physics().model();
+  mjData* d = physics().data();
+  const int hand = physics().body("hand");
+  std::copy(kOutPosture.begin(), kOutPosture.end(), d->qpos);
+  mj_kinematics(m, d);
+  std::copy(d->site_xpos + 3 * tip_, d->site_xpos + 3 * tip_ + 3, tip_out_.begin());
+  std::copy(kInsertedPosture.begin(), kInsertedPosture.end(), d->qpos);
+  mj_kinematics(m, d);
+  const double* tip = d->site_xpos + 3 * tip_;
+  const double u[3] = {d->xmat[9 * hand + 0], d->xmat[9 * hand + 3], d->xmat[9 * hand + 6]};  // the peg's axis
+  double z[3] = {-u[0], -u[1], -u[2]};
+  double x[3], y[3];
+  const double world_y[3] = {0.0, 1.0, 0.0};
+  mju_cross(x, world_y, z);
+  mju_normalize3(x);
+  mju_cross(y, z, x);
+  const double rotation[9] = {x[0], y[0], z[0], x[1], y[1], z[1], x[2], y[2], z[2]};
+  for (int i = 0; i < 3; ++i) m->body_pos[3 * block_ + i] = tip[i] + kTipClearance * u[i];
+  mju_mat2Quat(m->body_quat + 4 * block_, rotation);
+  physics().reset();
+}
+
+bool PegInsertion::tip_in_hole() const {
+  const mjData* d = physics().data();
+  const double* tip = d->site_xpos + 3 * tip_;
+  const double* origin = d->xpos + 3 * block_;
+  const double* r = d->xmat + 9 * block_;
+  double local[3];
+  for (int j = 0; j < 3; ++j)  // R^T (tip - origin)
+    local[j] = r[j] * (tip[0] - origin[0]) + r[3 + j] * (tip[1] - origin[1]) + r[6 + j] * (tip[2] - origin[2]);
+  return std::abs(local[0]) < kHoleHalfWidth && std::abs(local[1]) < kHoleHalfWidth && local[2] > -0.02 &&
+         local[2] < 0.5 * kHoleDepth;
+}
+
+double PegInsertion::insert_score(std::span<const double> control) const {
+  const mjData* d = physics().data();
+  const double d_goal = distance(d->site_xpos + 3 * tip_, d->xpos + 3 * block_);
+  return 0.5 * (tip_in_hole() ? 1.0 : 0.0) + 0.25 * control_score(control) + 0.25 * clip(1.0 - d_goal, 0.0, 1.0);
+}
+
+double PegInsertion::remove_score(std::span<const double> control) const {
+  const double d_start = distance(physics().data()->site_xpos + 3 * tip_, tip_out_.data());
+  return 0.8 * clip(1.0 - d_start, 0.0, 1.0) + 0.2 * control_score(control);
+}
+
+void PegInsertion::place_initial_state(std::mt19937_64& rng) {
+  mjData* d = physics().data();
+  const auto& posture = direction_ == Direction::insert ? kOutPosture : kInsertedPosture;
+  // inserted, the peg has little room: smaller noise keeps it off the walls
+  std::uniform_real_distribution<double> noise(-1.0, 1.0);
+  const double scale = direction_ == Direction::insert ? 0.01 : 0.002;
+  for (int i = 0; i < 7; ++i) d->qpos[i] = posture[static_cast<size_t>(i)] + scale * noise(rng);
+}
+
+void PegInsertion::write_observation(std::span<float> o) const { write_joint_state(o, 7, 7); }
+
+StepResult PegInsertion::evaluate(std::span<const double> control) const {
+  const double insert = insert_score(control), remove = remove_score(control);
+  const bool inserting = direction_ == Direction::insert;
+  StepResult r;
+  r.reward = inserting ? insert : remove;
+  const double reset = inserting ? remove : insert;
+  r.reset_reward = reset - 1.0;
+  r.reset_done = reset > 0.7;
+  r.success = inserting ? tip_in_hole()
+                        : distance(physics().data()->site_xpos + 3 * tip_, tip_out_.data()) < 0.05;
+  return r;
+}
+
+}  // namespace lnt

@@ -1,0 +1,62 @@
+// pusher: observation, rewards and the lost puck.
+#include "lnt/envs/mujoco/pusher.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <limits>
+
+#include "lnt/envs/rewards.hpp"
+#include "models.hpp"
+
+namespace lnt {
+
+namespace {
+constexpr float kInf = std::numeric_limits<float>::infinity();
+double norm2(double x, double y) { return std::sqrt(x * x + y * y); }
+}  // namespace
+
+Pusher::Pusher()
+    : MujocoTask(Physics::from_xml(models::pusher, "pusher"), 5, Space::box(10, -kInf, kInf),
+                 Space::box(3, -2.0f, 2.0f)),
+      fingertip_(physics().site("fingertip")) {}
+
+double Pusher::push_reward(double to_target, double to_fingertip, double effort) {
+  auto r = [](double d) { return distance_reward(d, 0.7, 0.2); };
+  return 0.5 * r(to_target) + 0.375 * r(to_fingertip) + 0.125 * r(effort);
+}
+
+void Pusher::place_initial_state(std::mt19937_64& rng) {
+  mjData* d = physics().data();
+  std::uniform_real_distribution<double> noise(-0.01, 0.01);
+  // the fingertip 6 cm to the left of the puck, pointing at it
+  for (int i = 0; i < 3; ++i) d->qpos[i] = kArmStart[static_cast<size_t>(i)] + noise(rng);
+  d->qpos[3] = kPuckStart[0];
+  d->qpos[4] = kPuckStart[1];
+}
+
+void Pusher::write_observation(std::span<float> o) const {
+  const mjData* d = physics().data();
+  for (int i = 0; i < 5; ++i) o[i] = static_cast<float>(d->qpos[i]);
+  for (int i = 0; i < 3; ++i) o[5 + i] = static_cast<float>(d->qvel[i]);
+  o[8] = static_cast<float>(d->site_xpos[3 * fingertip_]);
+  o[9] = static_cast<float>(d->site_xpos[3 * fingertip_ + 1]);
+}
+
+StepResult Pusher::evaluate(std::span<const double> control) const {
+  const mjData* d = physics().data();
+  const double px = d->qpos[3], py = d->qpos[4];
+  const double to_fingertip = norm2(px - d->site_xpos[3 * fingertip_], py - d->site_xpos[3 * fingertip_ + 1]);
+  const double effort = norm2(norm2(control[0], control[1]), control[2]);
+  const double to_goal = norm2(px - kGoal[0], py - kGoal[1]);
+  StepResult r;
+  r.reward = push_reward(to_goal, to_fingertip, effort);
+  const double score = push_reward(norm2(px - kPuckStart[0], py - kPuckStart[1]), to_fingertip, effort);
+  r.reset_reward = score - 1.0;
+  r.reset_done = score > 0.7 && norm2(px - kPuckStart[0], py - kPuckStart[1]) < kStartRadius;
+  r.irreversible = norm2(px, py) > kOutOfReach;
+  r.success = to_goal < 0.05;
+  return r;
+}
+
+}  // namespace lnt
