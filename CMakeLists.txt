@@ -89,6 +89,7 @@ add_executable(lnt_cli
   apps/lnt/sweep.cpp
   apps/lnt/bench.cpp
   apps/lnt/render.cpp
+  apps/lnt/bench_mujoco.cpp
 )
 set_target_properties(lnt_cli PROPERTIES OUTPUT_NAME lnt RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(lnt_cli PRIVATE lnt CLI11::CLI11)

@@ -27,11 +27,14 @@ struct BenchOptions {
   std::vector<int64_t> hidden{256, 256}; // Hidden widths of actor and critics.
   double seconds = 3.0;                  // Measuring time per figure.
   bool python = false;                   // Also run the PyTorch reference (bench/sac_reference.py).
+  bool mujoco = false;                   // Instead: simulation speed of the MuJoCo tasks vs mujoco-testspeed.
   std::string json_out;                  // Also write the figures to this JSON file.
 };
 
 // Measure and print learner throughput. Returns the process exit code.
 int run_bench(const BenchOptions& options);
+// Measure and print the MuJoCo tasks' simulation speed against mujoco-testspeed.
+int run_mujoco_bench(const BenchOptions& options);
 
 // Settings of `lnt render`.
 struct RenderOptions {

@@ -141,6 +141,7 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--seconds", bench.seconds, "seconds per figure")->check(CLI::Range(0.1, 600.0));
   bench_cmd->add_flag("--python", bench.python, "also time the PyTorch reference (needs python3-torch)");
   bench_cmd->add_option("--json", bench.json_out, "write the figures to this file");
+  bench_cmd->add_flag("--mujoco", bench.mujoco, "instead: MuJoCo tasks' simulation speed vs mujoco-testspeed");
   lnt::cli::RenderOptions render;
   auto* render_cmd = app.add_subcommand("render", "draw a run's forward and reset policies (MP4 or PNG strip), or a task");
   render_cmd->add_option("run_dir", render.run_dir, "run folder");
@@ -171,7 +172,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("envs")) return envs();
     if (*plot_cmd) return plot(run_dirs, out);
     if (*sweep_cmd) return lnt::cli::run_sweep(sweep);
-    if (*bench_cmd) return lnt::cli::run_bench(bench);
+    if (*bench_cmd) return bench.mujoco ? lnt::cli::run_mujoco_bench(bench) : lnt::cli::run_bench(bench);
     if (*render_cmd) return lnt::cli::run_render(render);
     if (*demo_cmd) {
       const std::string dir = lnt::cli::bundled_config_dir();

@@ -7,6 +7,7 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -125,7 +126,7 @@ FrameWriter::FrameWriter(const std::string& path, int width, int height, double 
   const std::string ext = std::filesystem::path(path).extension().string();
   std::string options;
   if (ext == ".mp4")
-    options = "-pix_fmt yuv420p -vf pad=ceil(iw/2)*2:ceil(ih/2)*2";
+    options = "-pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2'";
   else if (ext == ".png")
     options = "-frames:v 1 -update 1";
   else
@@ -136,6 +137,7 @@ FrameWriter::FrameWriter(const std::string& path, int width, int height, double 
   const std::string command = "/usr/bin/ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgb24 -s " +
                               std::to_string(width) + "x" + std::to_string(height) + " -r " + std::to_string(fps) +
                               " -i - " + options + " " + quoted;
+  std::signal(SIGPIPE, SIG_IGN);  // a failing ffmpeg is an error to report, not a signal that kills us
   pipe_ = popen(command.c_str(), "w");
   if (!pipe_) throw UserError("render: cannot start ffmpeg");
 }

@@ -121,6 +121,29 @@ TEST(CliffCheetah, StandsAtTheStartAndFallsOffEitherEdge) {
   }
 }
 
+TEST(CliffCheetah, UpsideDownAtTheStartLineIsNotTheResetSet) {
+  CliffCheetah env;
+  std::vector<float> obs(18);
+  env.reset(0, obs);
+  env.physics().data()->qpos[2] = 3.1;  // on its back
+  env.physics().forward();
+  const StepResult r = env.step(Action::for_space(env.action_space()), obs);
+  EXPECT_GT(r.reset_reward, -0.3);  // the reward alone would say "done"
+  EXPECT_FALSE(r.reset_done);
+}
+
+TEST(CliffWalker, LyingAtTheStartLineIsNotTheResetSet) {
+  CliffWalker env;
+  std::vector<float> obs(18);
+  env.reset(0, obs);
+  env.physics().data()->qpos[1] = -1.1;  // torso 0.15 m above the ground
+  env.physics().data()->qpos[2] = 1.57;  // lying along the ground
+  env.physics().forward();
+  const StepResult r = env.step(Action::for_space(env.action_space()), obs);
+  EXPECT_GT(r.reset_reward, -0.3);
+  EXPECT_FALSE(r.reset_done);
+}
+
 TEST(CliffWalker, RewardTermsAtHandComputedValues) {
   EXPECT_EQ(CliffWalker::run_reward(2.0), 1.0);
   EXPECT_NEAR(CliffWalker::run_reward(0.0), 1.0 - 0.2 * (std::sqrt(4.01) - 0.1), 1e-15);

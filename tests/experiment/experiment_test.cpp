@@ -195,6 +195,47 @@ TEST(Cli, ResumedRunEqualsAnUninterruptedOne) {
   fs::remove_all(dir);
 }
 
+// The same on a MuJoCo task: the simulator's state is checkpointed exactly;
+// then lnt render draws the run's policies and a task's initial state.
+TEST(Cli, MujocoRunResumesBitForBitAndRenders) {
+  const fs::path dir = temp_dir("mujoco");
+  const std::string common = "train " LNT_SOURCE_DIR "/configs/cliff-cheetah-lnt.toml env.horizon=100 "
+                             "run.eval_every_steps=600 run.eval_episodes=1 forward.learning_starts=300 "
+                             "reset.learning_starts=300 forward.hidden=[32,32] reset.hidden=[32,32] "
+                             "forward.batch_size=32 reset.batch_size=32 reset.ensemble_size=2 --no-plots --no-progress "
+                             "run.output_dir=" + dir.string();
+  ASSERT_EQ(lnt(common + " run.name=straight run.total_steps=1200").code, 0);
+  ASSERT_EQ(lnt(common + " run.name=stopped run.total_steps=600").code, 0);
+  const Output resumed = lnt("train --resume " + (dir / "stopped").string() + " run.total_steps=1200 --no-plots");
+  ASSERT_EQ(resumed.code, 0) << resumed.text;
+  EXPECT_EQ(rows_without_time(dir / "stopped" / "progress.csv"), rows_without_time(dir / "straight" / "progress.csv"));
+  std::ifstream a(dir / "straight" / "summary.json"), b(dir / "stopped" / "summary.json");
+  const nlohmann::json sa = nlohmann::json::parse(a), sb = nlohmann::json::parse(b);
+  EXPECT_EQ(sa["counters"], sb["counters"]);
+  EXPECT_EQ(sa["counters"]["simulation_failures"], 0);
+
+  const Output video = lnt("render " + (dir / "straight").string() + " --steps 15 --width 160 --height 120 --out " +
+                           (dir / "rollout.mp4").string());
+  ASSERT_EQ(video.code, 0) << video.text;
+  EXPECT_GT(fs::file_size(dir / "rollout.mp4"), 1000u);
+  const Output strip = lnt("render " + (dir / "straight").string() + " --steps 15 --frames 3 --width 160 "
+                           "--height 120 --out " + (dir / "strip.png").string());
+  ASSERT_EQ(strip.code, 0) << strip.text;
+  EXPECT_GT(fs::file_size(dir / "strip.png"), 1000u);
+  const Output task = lnt("render --env pusher --width 160 --height 120 --out " + (dir / "pusher.png").string());
+  ASSERT_EQ(task.code, 0) << task.text;
+  EXPECT_TRUE(fs::exists(dir / "pusher.png"));
+
+  const Output grid = lnt("render --env gridworld-4x4 --out " + (dir / "grid.png").string());
+  EXPECT_EQ(grid.code, 2);
+  EXPECT_NE(grid.text.find("is not a MuJoCo task"), std::string::npos) << grid.text;
+  const Output gif = lnt("render --env pusher --out " + (dir / "x.gif").string());
+  EXPECT_EQ(gif.code, 2);
+  EXPECT_NE(gif.text.find("must end in .mp4"), std::string::npos) << gif.text;
+  EXPECT_EQ(lnt("render " + (dir / "nothing").string() + " --out " + (dir / "y.mp4").string()).code, 2);
+  fs::remove_all(dir);
+}
+
 TEST(Cli, SweepComparesEachConfigWithTheStatusQuoOfTheSameTask) {
   const fs::path dir = temp_dir("sweep");
   const fs::path out = dir / "2024-06-01";  // would be a TOML date if passed unquoted

@@ -20,7 +20,6 @@
     <texture name="sky" type="skybox" builtin="gradient" rgb1="0.45 0.6 0.75" rgb2="0.05 0.05 0.1" width="256" height="256"/>
     <texture name="checker" type="2d" builtin="checker" rgb1="0.25 0.3 0.35" rgb2="0.35 0.4 0.45" width="256" height="256"/>
     <material name="platform" texture="checker" texrepeat="16 2" texuniform="false"/>
-    <material name="pit" rgba="0.15 0.12 0.1 1"/>
   </asset>
   <visual>
     <headlight ambient="0.4 0.4 0.4" diffuse="0.6 0.6 0.6"/>
@@ -33,7 +32,7 @@
     <geom name="start_mark" type="box" pos="0 0 0.001" size="0.02 1.5 0.001" contype="0" conaffinity="0" rgba="1 1 1 1"/>
     <geom name="edge_mark" type="box" pos="13.98 0 0.001" size="0.02 1.5 0.001" contype="0" conaffinity="0" rgba="0.9 0.1 0.1 1"/>
     <!-- the pit floor, far below the platform -->
-    <geom name="pit" class="ground" type="plane" pos="0 0 -4" size="60 60 1" material="pit"/>
+    <geom name="pit" class="ground" type="plane" pos="0 0 -4" size="60 60 1" rgba="0.12 0.1 0.09 1"/>
     <body name="torso" pos="0 0 0.7">
       <camera name="side" mode="trackcom" pos="0 -4 0.3" xyaxes="1 0 0 0 0 1"/>
       <joint name="rootx" type="slide" axis="1 0 0" limited="false" armature="0" damping="0" stiffness="0"/>
