@@ -20,6 +20,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(mujoco REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL)
+find_package(box2d REQUIRED)
 include(cmake/embed_model.cmake)
 
 # The library: everything but the command line.
@@ -51,7 +52,10 @@ add_library(lnt
   src/envs/mujoco/pusher.cpp
   src/envs/mujoco/peg_insertion.cpp
   src/envs/mujoco/ball_in_cup.cpp
+  src/envs/box2d/bipedal_walker.cpp
   src/render/offscreen_renderer.cpp
+  src/render/canvas.cpp
+  src/render/walker_view.cpp
   src/config/config.cpp
   src/config/config_loader.cpp
   src/experiment/run_folder.cpp
@@ -66,7 +70,7 @@ target_include_directories(lnt PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(lnt PUBLIC torch nlohmann_json::nlohmann_json mujoco::mujoco
-                          PRIVATE tomlplusplus::tomlplusplus OpenGL::EGL ${CMAKE_DL_LIBS})
+                          PRIVATE tomlplusplus::tomlplusplus OpenGL::EGL box2d::box2d ${CMAKE_DL_LIBS})
 target_compile_options(lnt PRIVATE -Wall -Wextra)
 set_target_properties(lnt PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

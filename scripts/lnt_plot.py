@@ -380,6 +380,28 @@ def plot_compare_final(groups, colours, path):
     save(fig, path)
 
 
+def plot_compare_episodes(groups, colours, path):
+    """compare_episodes.png: steps and forward return per episode against the
+    episode index (the report's figures 7 and 8), a mean and band per group."""
+    runs = [r for members in groups.values() for r in members]
+    episodes = np.arange(1, min(len(r["progress"]["episode"]) for r in runs) + 1)
+    window = max(1, round(SMOOTHING_FRACTION * len(episodes)))
+    fig, (steps_ax, return_ax) = plt.subplots(2, 1, figsize=(10, 7), sharex=True, layout="constrained")
+    for name, members in groups.items():
+        label = group_label(name, members)
+        for ax, column in ((steps_ax, "forward_steps"), (return_ax, "episode_return")):
+            curves = [moving_average(r["progress"][column][: len(episodes)], window) for r in members]
+            draw_band(ax, episodes, curves, colours[name], label)
+    steps_ax.set_ylabel("steps per episode")
+    return_ax.set_ylabel("total reward per episode")
+    return_ax.set_xlabel("forward episode")
+    for ax in (steps_ax, return_ax):
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
+    fig.suptitle(f"per forward episode, moving average over {window} episodes: mean (line) and min-max (band)")
+    save(fig, path)
+
+
 def write_comparison(runs, out_dir):
     """Comparison plots of several runs into out_dir."""
     if not runs:
@@ -389,6 +411,7 @@ def write_comparison(runs, out_dir):
     colours = group_colours(groups)
     plot_compare_training(groups, colours, out_dir / "compare_training.png")
     plot_compare_final(groups, colours, out_dir / "compare_final.png")
+    plot_compare_episodes(groups, colours, out_dir / "compare_episodes.png")
 
 
 # ----------------------------------------------------------------------------- command line

@@ -12,6 +12,7 @@ packages=(
   nlohmann-json3-dev             # summaries, checkpoints
   libgtest-dev                   # tests
   libmujoco-dev libqhull-dev     # MuJoCo physics
+  libbox2d-dev                   # Box2D physics (bipedal-walker)
   libegl-dev libegl-mesa0 libgl1-mesa-dri  # offscreen rendering (EGL, Mesa's software renderer)
   ffmpeg                         # videos and images of rollouts
   libmujoco-samples              # mujoco-testspeed, for lnt bench --mujoco

@@ -14,6 +14,7 @@ add_executable(lnt_tests
   envs/pendulum_test.cpp
   envs/rewards_test.cpp
   envs/mujoco_test.cpp
+  envs/bipedal_walker_test.cpp
   agents/ensemble_mlp_test.cpp
   agents/replay_buffer_test.cpp
   agents/ddqn_test.cpp

@@ -335,8 +335,10 @@ ExperimentConfig from_table(const toml::table& root) {
     s.string("name", c.env.name, /*allow_empty=*/false);
     s.integer("horizon", c.env.horizon, 0, 1000000);
     s.string_list("map", c.env.map);
+    s.string("reset_reward", c.env.reset_reward, /*allow_empty=*/true);
     s.finish();
     const EnvSpec& spec = EnvRegistry::global().get(c.env.name);
+    validate_reset_reward(spec, c.env.reset_reward);
     if (!c.env.map.empty()) {
       if (!spec.accepts_map) throw ConfigError("env.map: environment '" + spec.name + "' does not take a map");
       validate_grid_map(c.env.map);
@@ -453,6 +455,7 @@ std::string to_toml(const ExperimentConfig& c) {
       {"reset", agent_table(c.reset)},
   };
   if (!map.empty()) root.get("env")->as_table()->insert("map", map);
+  if (!c.env.reset_reward.empty()) root.get("env")->as_table()->insert("reset_reward", c.env.reset_reward);
   std::ostringstream out;
   out << "# Resolved lnt config: every value the run used, derived ones included.\n" << root << "\n";
   return out.str();

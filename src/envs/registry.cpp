@@ -8,6 +8,7 @@
 #include <mujoco/mujoco.h>
 
 #include "lnt/core/error.hpp"
+#include "lnt/envs/box2d/bipedal_walker.hpp"
 #include "lnt/envs/gridworld.hpp"
 #include "lnt/envs/mujoco/ball_in_cup.hpp"
 #include "lnt/envs/mujoco/cliff_cheetah.hpp"
@@ -135,6 +136,33 @@ void register_builtins(EnvRegistry& r) {
   mujoco("peg-removal", "the same arm and hole, reversed: remove the peg; the reset task inserts it",
          {"manipulation", "curriculum"}, 50,
          [] { return std::make_unique<PegInsertion>(PegInsertion::Direction::remove); });
+  EnvSpec walker;
+  walker.name = "bipedal-walker";
+  walker.description = "Box2D BipedalWalker-v3 (normal terrain); a fall ends the episode with -100";
+  walker.tags = {"box2d", "continuous"};
+  walker.default_horizon = 800;
+  walker.reward_low = -100.0;
+  walker.reward_high = 10.0;
+  walker.reset_rewards = {"equilibrium", "hull_high"};
+  walker.reset_reward_low = -5.0 - 5.0 * 3.1416;
+  walker.reset_done_above = -5.6;  // fn 1's predicate compares joints, not the reward
+  walker.starts_in_reset_set = false;  // it starts in the air and falls onto its legs
+  walker.make = [](const EnvConfig& c) {
+    return std::make_unique<BipedalWalker>(c.reset_reward == "hull_high" ? WalkerResetReward::hull_high
+                                                                         : WalkerResetReward::equilibrium);
+  };
+  walker.scripted_fall = [](Environment& env) {
+    // lock both hips at full torque one way: the walker tips over onto its hull
+    std::vector<float> obs(static_cast<size_t>(env.observation_space().flat_size()));
+    env.reset(0, obs);
+    Action a = Action::for_space(env.action_space());
+    a.values = {1.0f, -1.0f, 1.0f, -1.0f};
+    StepResult last;
+    for (int t = 0; t < 400 && !last.terminated; ++t) last = env.step(a, obs);
+    return last;
+  };
+  r.add(std::move(walker));
+
   mujoco("ball-in-cup", "cup on two slides catching a ball on a string", {}, 50,
          [] { return std::make_unique<BallInCup>(); });
 }
@@ -173,8 +201,21 @@ std::string EnvRegistry::names() const {
   return out;
 }
 
+void validate_reset_reward(const EnvSpec& spec, const std::string& reset_reward) {
+  if (reset_reward.empty()) return;
+  if (spec.reset_rewards.empty())
+    throw ConfigError("env.reset_reward: environment '" + spec.name + "' has a single reset reward; remove the key");
+  if (std::find(spec.reset_rewards.begin(), spec.reset_rewards.end(), reset_reward) == spec.reset_rewards.end()) {
+    std::string allowed;
+    for (const auto& n : spec.reset_rewards) allowed += (allowed.empty() ? "" : ", ") + n;
+    throw ConfigError("env.reset_reward: '" + reset_reward + "' is not a reset reward of '" + spec.name +
+                      "'; choose one of " + allowed);
+  }
+}
+
 std::unique_ptr<Environment> make_environment(const EnvConfig& config) {
   const EnvSpec& spec = EnvRegistry::global().get(config.name);
+  validate_reset_reward(spec, config.reset_reward);
   if (!config.map.empty() && !spec.accepts_map)
     throw ConfigError("env.map: environment '" + spec.name + "' does not take a map");
   if (!config.map.empty()) validate_grid_map(config.map);

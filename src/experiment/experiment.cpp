@@ -208,6 +208,10 @@ RunResult train(Session& session, const std::filesystem::path& folder, bool resu
     while (c.env_steps < config.run.total_steps &&
            (config.run.max_episodes == 0 || c.episodes < config.run.max_episodes)) {
       const EpisodeRecord record = trainer.run_episode();
+      if (record.stall_hard_reset)
+        log << "[" << config.run_name() << "] episode " << record.episode << ", step " << c.env_steps << ": "
+            << trainer_config.stall_limit << " forward episodes in a row vetoed before their first step; hard reset ("
+            << c.stall_hard_resets << " so far)" << std::endl;
       if (record.simulation_failure)
         log << "[" << config.run_name() << "] episode " << record.episode << ", step " << c.env_steps << ": "
             << record.simulation_failure << "; hard reset (" << c.simulation_failures << " so far)" << std::endl;

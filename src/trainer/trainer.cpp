@@ -60,11 +60,13 @@ void Trainer::hard_reset() {
   env_.reset(rng_(), observation_);
   at_reset_state_ = true;
   in_irreversible_ = false;
+  fresh_start_ = true;
   attempts_.clear();
 }
 
 void Trainer::note_visit(const StepResult& result) {
   ++counters_.env_steps;
+  fresh_start_ = false;
   counters_.lifetime_forward_reward += result.reward;
   if (result.irreversible && !in_irreversible_) ++counters_.irreversible_visits;
   in_irreversible_ = result.irreversible;
@@ -119,6 +121,15 @@ EpisodeRecord Trainer::run_episode() {
   if (counters_.env_steps == steps_before) {
     ++counters_.stalled_episodes_in_a_row;
     if (reset_ && config_.update_when_idle) reset_->update();
+    // stuck where a reset phase left the system: a person puts it back at the start
+    if (counters_.stalled_episodes_in_a_row >= config_.stall_limit && !fresh_start_) {
+      record.hard_reset = true;
+      record.stall_hard_reset = true;
+      ++counters_.hard_resets;
+      ++counters_.stall_hard_resets;
+      hard_reset();
+      counters_.stalled_episodes_in_a_row = 0;
+    }
   } else
     counters_.stalled_episodes_in_a_row = 0;
   return record;
@@ -234,6 +245,7 @@ nlohmann::json Trainer::state() const {
                         {"started", started_},
                         {"at_reset_state", at_reset_state_},
                         {"in_irreversible", in_irreversible_},
+                        {"fresh_start", fresh_start_},
                         {"observation", observation_}};
 }
 
@@ -245,6 +257,7 @@ void Trainer::load_state(const nlohmann::json& state) {
   started_ = state.at("started").get<bool>();
   at_reset_state_ = state.at("at_reset_state").get<bool>();
   in_irreversible_ = state.at("in_irreversible").get<bool>();
+  fresh_start_ = state.value("fresh_start", false);
   auto obs = state.at("observation").get<std::vector<float>>();
   if (obs.size() != observation_.size())
     throw std::invalid_argument("Trainer::load_state: observation size differs");

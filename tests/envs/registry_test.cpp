@@ -65,7 +65,7 @@ TEST_P(Conformance, EveryRegisteredEnvironment) {
   b->step(Action{0, act.values}, ob);
   EXPECT_LE(first.reset_reward, 0.0);
   if (spec.starts_in_reset_set) EXPECT_TRUE(first.reset_done) << "a first idle step leaves the reset set";
-  double best_reset_reward = -1.0;
+  double best_reset_reward = spec.reset_reward_low;
   for (int t = 0; t < 10000; ++t) {
     const Space& space = a->action_space();
     if (space.is_discrete())
@@ -83,7 +83,7 @@ TEST_P(Conformance, EveryRegisteredEnvironment) {
       ASSERT_GE(oa[i], obs_space.low[i]);
       ASSERT_LE(oa[i], obs_space.high[i]);
     }
-    ASSERT_GE(ra.reset_reward, -1.0);
+    ASSERT_GE(ra.reset_reward, spec.reset_reward_low);
     ASSERT_LE(ra.reset_reward, 0.0);
     ASSERT_TRUE(std::isfinite(ra.reward));
     ASSERT_EQ(ra.failure, nullptr) << "step " << t << ": " << ra.failure;
@@ -91,7 +91,7 @@ TEST_P(Conformance, EveryRegisteredEnvironment) {
     ASSERT_LE(ra.reward, spec.reward_high) << "step " << t;
     best_reset_reward = std::max(best_reset_reward, ra.reset_reward);
     // the reset set is where the reset reward is near its best (shifted reward above -0.3)
-    if (ra.reset_done) ASSERT_GT(ra.reset_reward, -0.3);
+    if (ra.reset_done) ASSERT_GT(ra.reset_reward, spec.reset_done_above);
     if (ra.terminated || t % 100 == 99) {
       a->reset(t, oa);
       b->reset(t, ob);

@@ -228,7 +228,7 @@ TEST(Cli, MujocoRunResumesBitForBitAndRenders) {
 
   const Output grid = lnt("render --env gridworld-4x4 --out " + (dir / "grid.png").string());
   EXPECT_EQ(grid.code, 2);
-  EXPECT_NE(grid.text.find("is not a MuJoCo task"), std::string::npos) << grid.text;
+  EXPECT_NE(grid.text.find("nothing to draw"), std::string::npos) << grid.text;
   const Output gif = lnt("render --env pusher --out " + (dir / "x.gif").string());
   EXPECT_EQ(gif.code, 2);
   EXPECT_NE(gif.text.find("must end in .mp4"), std::string::npos) << gif.text;

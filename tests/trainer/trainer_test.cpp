@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <memory>
+
 #include "scripted.hpp"
 
 namespace lnt {
@@ -142,6 +144,32 @@ TEST(Trainer, AbortAtTheResetStateNeedsNoResetStepsAndStallsAfterTheLimit) {
   EXPECT_TRUE(trainer.stalled());
   EXPECT_EQ(trainer.counters().hard_resets, 0);
   EXPECT_EQ(reset.updates, 0);  // update_when_idle is off
+}
+
+// Stuck away from a fresh start (a step was taken since the last hard reset):
+// stall_limit vetoed episodes give a hard reset; at the fresh start the run stalls.
+TEST(Trainer, AStallAwayFromAFreshStartIsAnsweredWithAHardReset) {
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::home);  // stays at 0, the reset set
+  auto queries = std::make_shared<int>(0);
+  ScriptedAgent reset([](float) { return LineEnv::home; },
+                      [queries](float, int64_t) { return std::vector<float>{++*queries == 1 ? 0.0f : -50.0f}; });
+  TrainerConfig c = config(Mode::lnt, 10);
+  c.stall_limit = 3;
+  Trainer trainer(c, env, forward, &reset, 1);
+  const EpisodeRecord first = trainer.run_episode();  // one step, then vetoed
+  EXPECT_EQ(first.forward_steps, 1);
+  EXPECT_FALSE(first.hard_reset);
+  for (int e = 0; e < 2; ++e) EXPECT_FALSE(trainer.run_episode().hard_reset);
+  const EpisodeRecord third = trainer.run_episode();  // the third without a step
+  EXPECT_TRUE(third.hard_reset);
+  EXPECT_TRUE(third.stall_hard_reset);
+  EXPECT_EQ(trainer.counters().stall_hard_resets, 1);
+  EXPECT_EQ(trainer.counters().hard_resets, 1);
+  EXPECT_FALSE(trainer.stalled());
+  for (int e = 0; e < 3; ++e) EXPECT_FALSE(trainer.run_episode().hard_reset);
+  EXPECT_TRUE(trainer.stalled());  // vetoed at the fresh start: nothing a person can do
+  EXPECT_EQ(trainer.counters().hard_resets, 1);
 }
 
 // With update_when_idle, each episode without an env step gives the reset agent

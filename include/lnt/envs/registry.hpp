@@ -18,6 +18,7 @@ struct EnvConfig {
   std::string name = "gridworld-4x4";  // Registered environment name.
   int64_t horizon = 0;                 // T; 0 means the environment's default.
   std::vector<std::string> map;        // Gridworlds only: rows of S/F/H/G/A replacing the default map.
+  std::string reset_reward;            // Environments with several: which reset reward; empty: the first.
 };
 
 // One registered environment.
@@ -33,6 +34,9 @@ struct EnvSpec {
   // Drives a fresh instance into its irreversible state (a fall off the cliff,
   // say) and returns the last step; empty when the task has no irreversible state.
   std::function<StepResult(Environment&)> scripted_fall;
+  std::vector<std::string> reset_rewards;  // Names env.reset_reward may take (first: the default); empty: one only.
+  double reset_done_above = -0.3;          // reset_done implies a reset reward above this.
+  double reset_reward_low = -1.0;          // Documented lowest reset reward per step.
   std::function<std::unique_ptr<Environment>(const EnvConfig&)> make;  // Builds an instance.
 
   bool has_tag(const std::string& tag) const;
@@ -57,6 +61,9 @@ class EnvRegistry {
  private:
   std::vector<EnvSpec> specs_;
 };
+
+// Check env.reset_reward against what the environment offers; throws ConfigError.
+void validate_reset_reward(const EnvSpec& spec, const std::string& reset_reward);
 
 // Build the environment a config names; throws ConfigError for an unknown name or a bad map.
 std::unique_ptr<Environment> make_environment(const EnvConfig& config);

@@ -39,7 +39,9 @@ struct TrainerConfig {
   // step at all), the reset agent still makes one update from its replay
   // buffer: otherwise its critic cannot change its mind and the run stalls.
   bool update_when_idle = false;
-  int64_t stall_limit = 1000;                   // Episodes in a row without an env step before stopping.
+  // Episodes in a row without an env step (every first forward action vetoed)
+  // before a hard reset; right after a hard reset, before the run stops.
+  int64_t stall_limit = 1000;
 };
 
 // What happened in one forward episode and the reset that followed it.
@@ -57,6 +59,7 @@ struct EpisodeRecord {
   double forward_loss = 0.0;    // Mean forward critic loss over the forward phase (NaN if no update).
   double reset_loss = 0.0;      // Mean reset critic loss over the reset phase (NaN if no update).
   const char* simulation_failure = nullptr;  // What went wrong, if a step could not be simulated.
+  bool stall_hard_reset = false;  // The hard reset answered stall_limit episodes in a row without a step.
 };
 
 // Running totals over the whole run.
@@ -72,6 +75,7 @@ struct TrainerCounters {
   int64_t irreversible_visits = 0;     // Entries into an irreversible state.
   int64_t terminations = 0;            // Terminal states reached.
   int64_t simulation_failures = 0;     // Steps the environment could not simulate (each ends in a hard reset).
+  int64_t stall_hard_resets = 0;       // Hard resets after stall_limit episodes without a step, away from the start.
   int64_t stalled_episodes_in_a_row = 0;
   double lifetime_forward_reward = 0;  // Sum of r_f over every env step of either phase.
   std::vector<int64_t> aborts_by_cell; // Early aborts per grid cell (grid environments only).
@@ -79,7 +83,7 @@ struct TrainerCounters {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrainerCounters, env_steps, forward_steps, reset_steps, episodes, early_aborts,
                                    reset_attempts, reset_successes, hard_resets, irreversible_visits, terminations,
-                                   simulation_failures, stalled_episodes_in_a_row, lifetime_forward_reward, aborts_by_cell)
+                                   simulation_failures, stall_hard_resets, stalled_episodes_in_a_row, lifetime_forward_reward, aborts_by_cell)
 
 // Runs Algorithm 1 on one environment with a forward agent and, in lnt mode,
 // a reset agent. It holds references: the caller owns env and agents.
@@ -95,7 +99,9 @@ class Trainer {
   const TrainerCounters& counters() const { return counters_; }
   const TrainerConfig& config() const { return config_; }
   // True once stall_limit episodes in a row took no env step (every first
-  // forward action vetoed at a reset state): training cannot make progress.
+  // forward action vetoed) at the start itself, right after a hard reset:
+  // training cannot make progress. Away from the start, such a stall is
+  // answered with a hard reset instead.
   bool stalled() const { return counters_.stalled_episodes_in_a_row >= config_.stall_limit; }
 
   // Counters, reset-attempt count and generator state, for checkpoints.
@@ -122,6 +128,7 @@ class Trainer {
   bool started_ = false;
   bool at_reset_state_ = true;     // The current state is in S_reset.
   bool in_irreversible_ = false;   // The current state is irreversible.
+  bool fresh_start_ = true;        // No env step since the last hard reset (or the initial placement).
   std::vector<float> observation_;
   std::vector<float> next_observation_;
   std::vector<float> q_values_;

@@ -40,7 +40,7 @@ StepResult CliffCheetah::evaluate(std::span<const double>) const {
   const double cos_pitch = std::cos(d->qpos[2]);
   const double score = reset_score(x, cos_pitch);
   r.reset_reward = score - 1.0;
-  r.reset_done = score > 0.7 && cos_pitch > kUprightCosine;
+  r.reset_done = score > 0.7 && cos_pitch > kUprightCosine && std::abs(d->qvel[0]) < kRestSpeed;
   r.irreversible = torso_z < kFallenZ;
   r.success = d->qvel[0] >= 9.0 && d->qvel[0] <= 11.0;
   return r;

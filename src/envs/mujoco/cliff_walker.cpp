@@ -56,7 +56,7 @@ StepResult CliffWalker::evaluate(std::span<const double> control) const {
   r.reward = 0.5 * run_reward(d->qvel[0]) + 0.25 * stand + 0.25 * effort;
   const double score = 0.5 * location_reward(x) + 0.25 * stand + 0.25 * effort;
   r.reset_reward = score - 1.0;
-  r.reset_done = score > 0.7 && height > kStandingHeight;
+  r.reset_done = score > 0.7 && height > kStandingHeight && std::abs(d->qvel[0]) < kRestSpeed;
   r.irreversible = height < kFallenZ;
   r.success = std::abs(d->qvel[0] - 2.0) < 0.5 && height > 1.2;
   return r;

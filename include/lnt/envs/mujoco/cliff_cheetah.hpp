@@ -13,15 +13,16 @@ namespace lnt {
 // Forward reward 1 - tolerance(x velocity, [9, 11], margin 7), in [0, 1].
 // Reset reward 0.8*[|x| < 0.5] + 0.1*clip(1 - 0.2|x|, 0, 1) + 0.1*upright,
 // upright = (cos pitch + 1) / 2, shifted by -1 into [-1, 0]; reset_done when
-// the unshifted value is above 0.7 and the torso is within 60 degrees of level
-// (the reward alone passes 0.7 upside down at the start line, from where no
-// forward step is safe). Irreversible: the torso below z = -0.5.
+// the unshifted value is above 0.7, the torso is within 60 degrees of level and
+// the cheetah moves slower than 1 m/s (the reward alone passes 0.7 upside down,
+// or running backwards through the start line, from where no forward step is safe). Irreversible: the torso below z = -0.5.
 class CliffCheetah : public MujocoTask {
  public:
   static constexpr double kCliffX = 14.0;      // The platform's far edge.
   static constexpr double kPlatformBack = -2.0;  // The platform's near edge.
   static constexpr double kFallenZ = -0.5;     // Torso height below which the cheetah is in the pit.
   static constexpr double kUprightCosine = 0.5;  // cos(pitch) above which the cheetah counts as upright.
+  static constexpr double kRestSpeed = 1.0;      // |x velocity| below which it counts as at rest.
 
   CliffCheetah();
 

@@ -16,8 +16,9 @@ namespace lnt {
 //   control = clip(1 - 0.05*a.a, 0, 1).
 // Reset reward 0.5*location + 0.25*stand + 0.25*control, location =
 // 0.8*[|x| < 0.5] + 0.2*clip(1 - 0.2|x|, 0, 1); shifted by -1 into [-1, 0];
-// reset_done when the unshifted value is above 0.7 and the torso is above 1 m
-// (the reward alone passes 0.7 lying on the ground at the start line).
+// reset_done when the unshifted value is above 0.7, the torso is above 1 m and
+// the walker moves slower than 1 m/s (the reward alone passes 0.7 lying on the
+// ground, or walking through the start line).
 // Irreversible: the torso below z = -0.5 (in the pit).
 class CliffWalker : public MujocoTask {
  public:
@@ -25,6 +26,7 @@ class CliffWalker : public MujocoTask {
   static constexpr double kPlatformBack = -2.0;
   static constexpr double kFallenZ = -0.5;
   static constexpr double kStandingHeight = 1.0;  // Torso height above which the walker stands.
+  static constexpr double kRestSpeed = 1.0;        // |x velocity| below which it counts as at rest.
 
   CliffWalker();
 

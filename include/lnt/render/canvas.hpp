@@ -1,0 +1,35 @@
+// A small software canvas for 2-D scenes (the Box2D walker): filled polygons
+// and lines into an RGB image, top row first.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace lnt {
+
+using Rgb = std::array<uint8_t, 3>;
+using Point2 = std::array<double, 2>;  // Pixel coordinates: x right, y down.
+
+class Canvas {
+ public:
+  Canvas(int width, int height, Rgb background);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  void clear(Rgb colour);
+  // Fill a simple polygon (even-odd rule), sampled at pixel centres.
+  void polygon(const std::vector<Point2>& points, Rgb colour);
+  // A one-pixel line.
+  void line(Point2 from, Point2 to, Rgb colour);
+  // Fill the rectangle [x0, x1) x [y0, y1), clipped to the image.
+  void rectangle(int x0, int y0, int x1, int y1, Rgb colour);
+  const std::vector<uint8_t>& pixels() const { return pixels_; }
+
+ private:
+  void put(int x, int y, Rgb colour);
+  int width_, height_;
+  std::vector<uint8_t> pixels_;
+};
+
+}  // namespace lnt

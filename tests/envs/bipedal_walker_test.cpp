@@ -1,0 +1,129 @@
+// bipedal-walker: terrain from the seed, the reward per step against values
+// computed by hand from the hull's motion, the fall, lidar, the two reset
+// rewards and exact state round trips.
+#include "lnt/envs/box2d/bipedal_walker.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace lnt {
+namespace {
+
+using C = BipedalWalkerConstants;
+
+TEST(SmoothL1, QuadraticBelowOneLinearAbove) {
+  const std::vector<double> zero{0.0, 0.0}, a{0.5, 3.0};
+  EXPECT_DOUBLE_EQ(smooth_l1(a, zero), (0.125 + 2.5) / 2.0);
+}
+
+TEST(BipedalWalker, TheSeedDecidesTheTerrain) {
+  BipedalWalker a(WalkerResetReward::equilibrium), b(WalkerResetReward::equilibrium);
+  std::vector<float> oa(24), ob(24);
+  a.reset(7, oa);
+  b.reset(7, ob);
+  EXPECT_EQ(a.terrain(), b.terrain());
+  EXPECT_EQ(oa, ob);
+  ASSERT_EQ(a.terrain().size(), static_cast<size_t>(C::kTerrainLength));
+  // the start pad is flat at the terrain height, then the walk begins
+  for (int i = 0; i <= C::kTerrainStartpad; ++i) EXPECT_NEAR(a.terrain()[static_cast<size_t>(i)][1], C::kTerrainHeight, 0.05);
+  b.reset(8, ob);
+  EXPECT_NE(a.terrain(), b.terrain());
+}
+
+TEST(BipedalWalker, RewardIsTheShapingDifferenceMinusTorque) {
+  BipedalWalker env(WalkerResetReward::equilibrium);
+  std::vector<float> obs(24);
+  env.reset(1, obs);
+  Action a = Action::for_space(env.action_space());
+  a.values = {0.5f, -0.5f, 0.5f, -0.5f};
+  int checked = 0;
+  for (int t = 0; t < 20; ++t, ++checked) {
+    const double x0 = env.hull_x(), angle0 = std::abs(obs[0]);
+    const StepResult r = env.step(a, obs);
+    if (r.terminated) break;
+    const double shaping = 130.0 * (env.hull_x() - x0) / C::kScale - 5.0 * (std::abs(obs[0]) - angle0);
+    EXPECT_NEAR(r.reward, shaping - 4 * 0.00035 * 80.0 * 0.5, 1e-5) << t;
+  }
+  EXPECT_EQ(checked, 20);
+}
+
+TEST(BipedalWalker, AFallGivesMinusHundredAndEndsTheEpisode) {
+  BipedalWalker env(WalkerResetReward::equilibrium);
+  std::vector<float> obs(24);
+  env.reset(0, obs);
+  Action a = Action::for_space(env.action_space());
+  a.values = {1.0f, -1.0f, 1.0f, -1.0f};
+  StepResult r;
+  int t = 0;
+  for (; t < 400 && !r.terminated; ++t) r = env.step(a, obs);
+  EXPECT_TRUE(r.terminated);
+  EXPECT_TRUE(env.game_over());
+  EXPECT_EQ(r.reward, -100.0);
+  EXPECT_TRUE(r.irreversible);
+  EXPECT_FALSE(r.reset_done);
+}
+
+TEST(BipedalWalker, LidarMeasuresTheDistanceToTheFlatStart) {
+  BipedalWalker env(WalkerResetReward::equilibrium);
+  std::vector<float> obs(24);
+  env.reset(3, obs);
+  // ray 0 points straight down onto the flat start pad
+  EXPECT_NEAR(obs[14], (env.hull_y() - C::kTerrainHeight) / C::kLidarRange, 0.02);
+  for (int i = 14; i < 24; ++i) {
+    EXPECT_GE(obs[static_cast<size_t>(i)], 0.0f);
+    EXPECT_LE(obs[static_cast<size_t>(i)], 1.0f);
+  }
+}
+
+TEST(BipedalWalker, TheReportsTwoResetRewards) {
+  BipedalWalker high(WalkerResetReward::hull_high);
+  std::vector<float> obs(24);
+  high.reset(2, obs);
+  ASSERT_GT(high.hull_y(), C::kHullHigh);  // it starts high
+  EXPECT_NEAR(high.reset_reward(obs), -5.0 * std::abs(obs[0]), 1e-9);
+  std::vector<float> tilted = obs;
+  tilted[0] = 0.3f;
+  EXPECT_NEAR(high.reset_reward(tilted), -1.5, 1e-6);
+  EXPECT_FALSE(high.reset_done(tilted));
+
+  BipedalWalker eq(WalkerResetReward::equilibrium);
+  eq.reset(2, obs);
+  EXPECT_EQ(eq.reset_reward(obs), 0.0);  // the initial observation itself
+  std::vector<float> moved = obs;
+  moved[0] += 2.0f;  // hull angle 2 rad off: smoothL1 1.5
+  EXPECT_NEAR(eq.reset_reward(moved), -1.5, 1e-6);
+  EXPECT_FALSE(eq.reset_done(moved));
+  moved = obs;
+  moved[8] = 1.0f;  // left foot down, both legs as they started
+  EXPECT_TRUE(eq.reset_done(moved));
+}
+
+TEST(BipedalWalker, SaveAndLoadContinueBitForBit) {
+  BipedalWalker env(WalkerResetReward::equilibrium);
+  std::vector<float> obs(24), a(24), b(24);
+  env.reset(5, obs);
+  std::mt19937_64 rng(2);
+  Action act = Action::for_space(env.action_space());
+  auto random_steps = [&](int n, std::vector<float>& o) {
+    double sum = 0.0;
+    for (int t = 0; t < n; ++t) {
+      for (float& v : act.values) v = std::uniform_real_distribution<float>(-1.0f, 1.0f)(rng);
+      sum += env.step(act, o).reward;
+    }
+    return sum;
+  };
+  random_steps(30, obs);
+  const std::vector<double> saved = env.save_state();
+  const std::mt19937_64 rng_saved = rng;
+  const double ra = random_steps(40, a);
+  env.load_state(saved);
+  rng = rng_saved;
+  const double rb = random_steps(40, b);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(ra, rb);
+}
+
+}  // namespace
+}  // namespace lnt
