@@ -130,8 +130,9 @@ EpisodeRecord Trainer::run_episode() {
       hard_reset();
       counters_.stalled_episodes_in_a_row = 0;
     }
-  } else
+  } else {
     counters_.stalled_episodes_in_a_row = 0;
+  }
   return record;
 }
 
