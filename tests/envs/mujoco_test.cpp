@@ -121,7 +121,7 @@ TEST(CliffCheetah, StandsAtTheStartAndFallsOffEitherEdge) {
   }
 }
 
-TEST(CliffCheetah, UpsideDownAtTheStartLineIsNotTheResetSet) {
+TEST(CliffCheetah, UpsideDownOrRunningThroughTheStartLineIsNotTheResetSet) {
   CliffCheetah env;
   std::vector<float> obs(18);
   env.reset(0, obs);
@@ -130,6 +130,13 @@ TEST(CliffCheetah, UpsideDownAtTheStartLineIsNotTheResetSet) {
   const StepResult r = env.step(Action::for_space(env.action_space()), obs);
   EXPECT_GT(r.reset_reward, -0.3);  // the reward alone would say "done"
   EXPECT_FALSE(r.reset_done);
+
+  env.reset(0, obs);
+  env.physics().data()->qvel[0] = -3.0;  // upright at the start line, running backwards
+  env.physics().forward();
+  const StepResult running = env.step(Action::for_space(env.action_space()), obs);
+  EXPECT_GT(running.reset_reward, -0.3);
+  EXPECT_FALSE(running.reset_done);
 }
 
 TEST(CliffWalker, LyingAtTheStartLineIsNotTheResetSet) {
