@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <deque>
+#include <numbers>
 #include <stdexcept>
 
 #include <mujoco/mujoco.h>
@@ -144,7 +145,7 @@ void register_builtins(EnvRegistry& r) {
   walker.reward_low = -100.0;
   walker.reward_high = 10.0;
   walker.reset_rewards = {"equilibrium", "hull_high"};
-  walker.reset_reward_low = -5.0 - 5.0 * 3.1416;
+  walker.reset_reward_low = -5.0 - 5.0 * std::numbers::pi;
   walker.reset_done_above = -5.6;  // fn 1's predicate compares joints, not the reward
   walker.starts_in_reset_set = false;  // it starts in the air and falls onto its legs
   walker.make = [](const EnvConfig& c) {

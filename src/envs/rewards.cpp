@@ -19,6 +19,12 @@ double huber(double x, double p) { return std::sqrt(x * x + p * p) - p; }
 
 double clip(double x, double lo, double hi) { return std::clamp(x, lo, hi); }
 
+double control_reward(std::span<const double> a) {
+  double sq = 0.0;
+  for (double v : a) sq += v * v;
+  return clip(1.0 - 0.05 * sq, 0.0, 1.0);
+}
+
 double distance_reward(double d, double cap, double delta) {
   return 1.0 - huber(clip(d, 0.0, cap), delta) / huber(cap, delta);
 }

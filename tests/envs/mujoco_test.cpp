@@ -14,6 +14,7 @@
 #include "lnt/envs/mujoco/peg_insertion.hpp"
 #include "lnt/envs/mujoco/physics.hpp"
 #include "lnt/envs/mujoco/pusher.hpp"
+#include "lnt/envs/rewards.hpp"
 
 namespace lnt {
 namespace {
@@ -158,8 +159,8 @@ TEST(CliffWalker, RewardTermsAtHandComputedValues) {
   EXPECT_EQ(CliffWalker::stand_reward(1.25), 1.0);
   EXPECT_NEAR(CliffWalker::stand_reward(0.7), 0.05, 1e-12);
   const std::vector<double> none(6, 0.0), full(6, 1.0);
-  EXPECT_EQ(CliffWalker::control_reward(none), 1.0);
-  EXPECT_NEAR(CliffWalker::control_reward(full), 0.7, 1e-15);
+  EXPECT_EQ(control_reward(none), 1.0);
+  EXPECT_NEAR(control_reward(full), 0.7, 1e-15);
   EXPECT_EQ(CliffWalker::location_reward(0.0), 1.0);
   EXPECT_NEAR(CliffWalker::location_reward(1.0), 0.16, 1e-15);
 }

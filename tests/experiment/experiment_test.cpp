@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -170,20 +171,30 @@ std::vector<std::string> rows_without_time(const fs::path& file) {
   return rows;
 }
 
+// Train `common` straight to `total` steps and, as "stopped", to `half`, then
+// resume "stopped" to `total`; expect the same rows and counters. Returns the
+// two summaries (straight, resumed).
+std::pair<nlohmann::json, nlohmann::json> expect_resume_equals_straight(const fs::path& dir, const std::string& common,
+                                                                         int total, int half) {
+  const std::string budget = " run.total_steps=" + std::to_string(total);
+  EXPECT_EQ(lnt(common + " run.name=straight" + budget).code, 0);
+  EXPECT_EQ(lnt(common + " run.name=stopped run.total_steps=" + std::to_string(half)).code, 0);
+  const Output resumed = lnt("train --resume " + (dir / "stopped").string() + budget + " --no-plots");
+  EXPECT_EQ(resumed.code, 0) << resumed.text;
+  EXPECT_EQ(rows_without_time(dir / "stopped" / "progress.csv"), rows_without_time(dir / "straight" / "progress.csv"));
+  std::ifstream a(dir / "straight" / "summary.json"), b(dir / "stopped" / "summary.json");
+  const nlohmann::json sa = nlohmann::json::parse(a), sb = nlohmann::json::parse(b);
+  EXPECT_EQ(sa["counters"], sb["counters"]);
+  return {sa, sb};
+}
+
 // Stop a run, resume it with a larger budget: the same numbers as never stopping.
 TEST(Cli, ResumedRunEqualsAnUninterruptedOne) {
   const fs::path dir = temp_dir("resume");
   const std::string common = "train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.eval_every_steps=300 "
                              "reset.learning_starts=100 forward.learning_starts=100 --no-plots --no-progress "
                              "run.output_dir=" + dir.string();
-  ASSERT_EQ(lnt(common + " run.name=straight run.total_steps=1500").code, 0);
-  ASSERT_EQ(lnt(common + " run.name=stopped run.total_steps=700").code, 0);
-  const Output resumed = lnt("train --resume " + (dir / "stopped").string() + " run.total_steps=1500 --no-plots");
-  ASSERT_EQ(resumed.code, 0) << resumed.text;
-  EXPECT_EQ(rows_without_time(dir / "stopped" / "progress.csv"), rows_without_time(dir / "straight" / "progress.csv"));
-  std::ifstream a(dir / "straight" / "summary.json"), b(dir / "stopped" / "summary.json");
-  const nlohmann::json sa = nlohmann::json::parse(a), sb = nlohmann::json::parse(b);
-  EXPECT_EQ(sa["counters"], sb["counters"]);
+  const auto [sa, sb] = expect_resume_equals_straight(dir, common, 1500, 700);
   EXPECT_EQ(sa["final_eval"], sb["final_eval"]);
   EXPECT_TRUE(sb["resumed"].get<bool>());
 
@@ -204,14 +215,7 @@ TEST(Cli, MujocoRunResumesBitForBitAndRenders) {
                              "reset.learning_starts=300 forward.hidden=[32,32] reset.hidden=[32,32] "
                              "forward.batch_size=32 reset.batch_size=32 reset.ensemble_size=2 --no-plots --no-progress "
                              "run.output_dir=" + dir.string();
-  ASSERT_EQ(lnt(common + " run.name=straight run.total_steps=1200").code, 0);
-  ASSERT_EQ(lnt(common + " run.name=stopped run.total_steps=600").code, 0);
-  const Output resumed = lnt("train --resume " + (dir / "stopped").string() + " run.total_steps=1200 --no-plots");
-  ASSERT_EQ(resumed.code, 0) << resumed.text;
-  EXPECT_EQ(rows_without_time(dir / "stopped" / "progress.csv"), rows_without_time(dir / "straight" / "progress.csv"));
-  std::ifstream a(dir / "straight" / "summary.json"), b(dir / "stopped" / "summary.json");
-  const nlohmann::json sa = nlohmann::json::parse(a), sb = nlohmann::json::parse(b);
-  EXPECT_EQ(sa["counters"], sb["counters"]);
+  const auto [sa, sb] = expect_resume_equals_straight(dir, common, 1200, 600);
   EXPECT_EQ(sa["counters"]["simulation_failures"], 0);
 
   const Output video = lnt("render " + (dir / "straight").string() + " --steps 15 --width 160 --height 120 --out " +

@@ -1,6 +1,8 @@
 // The small pure functions the continuous tasks build their rewards from.
 #pragma once
 
+#include <span>
+
 namespace lnt {
 
 // The loss of being outside [lower, upper]: 0 inside the bounds, rising
@@ -15,6 +17,9 @@ double huber(double x, double p);
 // A reward in [0, 1] from a distance: 1 - huber(min(d, cap), delta) / huber(cap, delta);
 // 1 at d = 0, 0 from d = cap on. d is clipped into [0, cap].
 double distance_reward(double d, double cap, double delta);
+
+// The effort reward clip(1 - 0.05 a.a, 0, 1): 1 without effort.
+double control_reward(std::span<const double> action);
 
 // x clipped into [lo, hi].
 double clip(double x, double lo, double hi);

@@ -33,12 +33,6 @@ double CliffWalker::stand_reward(double torso_height) {
   return 1.0 - tolerance(torso_height, 1.2, std::numeric_limits<double>::infinity(), 0.5);
 }
 
-double CliffWalker::control_reward(std::span<const double> a) {
-  double sq = 0.0;
-  for (double v : a) sq += v * v;
-  return clip(1.0 - 0.05 * sq, 0.0, 1.0);
-}
-
 double CliffWalker::location_reward(double x) {
   return 0.8 * (std::abs(x) < 0.5 ? 1.0 : 0.0) + 0.2 * clip(1.0 - 0.2 * std::abs(x), 0.0, 1.0);
 }

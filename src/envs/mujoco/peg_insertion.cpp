@@ -16,12 +16,6 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr double kTipClearance = 0.014;  // Peg radius and 2 mm between the tip and the hole's floor.
 
-double control_score(std::span<const double> a) {
-  double sq = 0.0;
-  for (double v : a) sq += v * v;
-  return clip(1.0 - 0.05 * sq, 0.0, 1.0);
-}
-
 double distance(const double* a, const double* b) {
   return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
 }
@@ -76,12 +70,12 @@ bool PegInsertion::tip_in_hole() const {
 double PegInsertion::insert_score(std::span<const double> control) const {
   const mjData* d = physics().data();
   const double d_goal = distance(d->site_xpos + 3 * tip_, d->xpos + 3 * block_);
-  return 0.5 * (tip_in_hole() ? 1.0 : 0.0) + 0.25 * control_score(control) + 0.25 * clip(1.0 - d_goal, 0.0, 1.0);
+  return 0.5 * (tip_in_hole() ? 1.0 : 0.0) + 0.25 * control_reward(control) + 0.25 * clip(1.0 - d_goal, 0.0, 1.0);
 }
 
 double PegInsertion::remove_score(std::span<const double> control) const {
   const double d_start = distance(physics().data()->site_xpos + 3 * tip_, tip_out_.data());
-  return 0.8 * clip(1.0 - d_start, 0.0, 1.0) + 0.2 * control_score(control);
+  return 0.8 * clip(1.0 - d_start, 0.0, 1.0) + 0.2 * control_reward(control);
 }
 
 void PegInsertion::place_initial_state(std::mt19937_64& rng) {

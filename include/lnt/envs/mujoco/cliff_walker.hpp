@@ -32,7 +32,6 @@ class CliffWalker : public MujocoTask {
 
   static double run_reward(double x_velocity);
   static double stand_reward(double torso_height);
-  static double control_reward(std::span<const double> control);
   static double location_reward(double x);
 
  protected:
