@@ -76,7 +76,7 @@ int envs() {
   std::cout << std::left << std::setw(26) << "name" << std::setw(10) << "obs" << std::setw(14) << "actions"
             << std::setw(9) << "horizon" << std::setw(tw) << "tags" << "description\n";
   for (const lnt::EnvSpec& spec : lnt::EnvRegistry::global().all()) {
-    auto env = spec.make(lnt::EnvConfig{spec.name, 0, {}});
+    auto env = spec.make(lnt::EnvConfig{spec.name, 0, {}, {}});
     std::cout << std::setw(26) << spec.name << std::setw(10) << env->observation_space().describe()
               << std::setw(14) << env->action_space().describe() << std::setw(9) << spec.default_horizon
               << std::setw(tw) << joined(spec) << spec.description << "\n";

@@ -13,6 +13,16 @@ std::string to_string(Algo algo) {
   return "?";
 }
 
+double discount(const AgentConfig& config) {
+  switch (config.algo) {
+    case Algo::ddqn: return config.ddqn.gamma;
+    case Algo::sac: return config.sac.base.gamma;
+    case Algo::td3: return config.td3.base.gamma;
+    case Algo::ddpg: return config.ddpg.base.gamma;
+  }
+  return config.sac.base.gamma;
+}
+
 std::unique_ptr<Agent> make_agent(const AgentConfig& config, const Space& observation_space,
                                   const Space& action_space, uint64_t seed, const std::string& name) {
   switch (config.algo) {

@@ -11,6 +11,12 @@ double ExperimentConfig::q_min() const {
   return lnt.q_min ? *lnt.q_min : -(1.0 - lnt.safety) * static_cast<double>(horizon());
 }
 
+double ExperimentConfig::terminal_reset_value() const {
+  if (lnt.terminal_reset_value) return *lnt.terminal_reset_value;
+  const double gamma = discount(reset);
+  return gamma * EnvRegistry::global().get(env.name).lowest_reset_reward(env.reset_reward) / (1.0 - gamma);
+}
+
 std::string ExperimentConfig::run_name() const {
   if (!run.name.empty()) return run.name;
   return env.name + "-" + to_string(lnt.mode) + "-seed" + std::to_string(run.seed);
@@ -26,6 +32,7 @@ TrainerConfig ExperimentConfig::trainer_config() const {
   t.share_experience = lnt.share_experience;
   t.parallel_updates = lnt.parallel_updates;
   t.update_when_idle = lnt.update_when_idle;
+  t.terminal_reset_value = terminal_reset_value();
   return t;
 }
 

@@ -358,6 +358,7 @@ ExperimentConfig from_table(const toml::table& root) {
     s.boolean("share_experience", c.lnt.share_experience);
     s.boolean("parallel_updates", c.lnt.parallel_updates);
     s.boolean("update_when_idle", c.lnt.update_when_idle);
+    s.optional_number("terminal_reset_value", c.lnt.terminal_reset_value);
     s.finish();
   }
   read_agent(section_table(root, "forward"), "forward", c.forward);
@@ -450,7 +451,8 @@ std::string to_toml(const ExperimentConfig& c) {
                           {"abort_rule", to_string(c.lnt.abort_rule)},
                           {"share_experience", c.lnt.share_experience},
                           {"parallel_updates", c.lnt.parallel_updates},
-                          {"update_when_idle", c.lnt.update_when_idle}}},
+                          {"update_when_idle", c.lnt.update_when_idle},
+                          {"terminal_reset_value", c.terminal_reset_value()}}},
       {"forward", agent_table(c.forward)},
       {"reset", agent_table(c.reset)},
   };

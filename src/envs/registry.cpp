@@ -24,6 +24,14 @@ bool EnvSpec::has_tag(const std::string& tag) const {
   return std::find(tags.begin(), tags.end(), tag) != tags.end();
 }
 
+double EnvSpec::lowest_reset_reward(const std::string& reset_reward) const {
+  const auto at = std::find(reset_rewards.begin(), reset_rewards.end(), reset_reward);
+  if (reset_reward.empty() || at == reset_rewards.end())
+    return reset_reward_lows.empty() ? reset_reward_low : reset_reward_lows.front();
+  const auto i = static_cast<size_t>(at - reset_rewards.begin());
+  return i < reset_reward_lows.size() ? reset_reward_lows[i] : reset_reward_low;
+}
+
 namespace {
 
 // Walk from the start along a shortest path into the nearest absorbing cell.
@@ -146,6 +154,7 @@ void register_builtins(EnvRegistry& r) {
   walker.reward_high = 10.0;
   walker.reset_rewards = {"equilibrium", "hull_high"};
   walker.reset_reward_low = -5.0 - 5.0 * std::numbers::pi;
+  walker.reset_reward_lows = {-5.6, walker.reset_reward_low};
   walker.reset_done_above = -5.6;  // fn 1's predicate compares joints, not the reward
   walker.starts_in_reset_set = false;  // it starts in the air and falls onto its legs
   walker.make = [](const EnvConfig& c) {

@@ -81,6 +81,12 @@ void Trainer::note_failure(EpisodeRecord& record, const StepResult& result) {
   record.simulation_failure = result.failure;
 }
 
+Transition Trainer::reset_transition(const Action& action, const StepResult& result) const {
+  // the reset task ends when the reset set is reached, or at a terminal state that is worth staying in forever
+  const double reward = result.reset_reward + (result.terminated ? config_.terminal_reset_value : 0.0);
+  return {observation_, action, reward, next_observation_, result.reset_done || result.terminated};
+}
+
 EpisodeRecord Trainer::run_episode() {
   if (!started_) {
     hard_reset();  // The initial placement is not counted as a hard reset.
@@ -169,8 +175,7 @@ void Trainer::step_forward_phase(EpisodeRecord& record) {
     forward_.observe({observation_, forward_action_, result.reward, next_observation_,
                       result.terminated});
     if (reset_ && config_.share_experience)  // relabelled: the reset critic sees where forward steps lead
-      reset_->observe({observation_, forward_action_, result.reset_reward, next_observation_,
-                       result.reset_done || result.terminated});
+      reset_->observe(reset_transition(forward_action_, result));
     loss.add(update_agents(forward_, config_.share_experience ? reset_ : nullptr));
 
     observation_.swap(next_observation_);
@@ -199,9 +204,7 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
     ++counters_.reset_steps;
     ++record.reset_steps;
 
-    // the reset task ends when the reset set is reached
-    reset_->observe({observation_, reset_action_, result.reset_reward, next_observation_,
-                     result.reset_done || result.terminated});
+    reset_->observe(reset_transition(reset_action_, result));
     if (config_.share_experience)
       forward_.observe({observation_, reset_action_, result.reward, next_observation_, result.terminated});
     loss.add(update_agents(*reset_, config_.share_experience ? &forward_ : nullptr));

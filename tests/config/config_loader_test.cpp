@@ -42,6 +42,19 @@ TEST(ConfigLoader, DerivedValuesFollowTheFinalValues) {
   EXPECT_DOUBLE_EQ(d.trainer_config().q_min, -7.0);
 }
 
+TEST(ConfigLoader, TerminalResetValueIsStayingAtTheLowestResetRewardForever) {
+  // gamma * r_low / (1 - gamma), with r_low of the chosen reset reward and gamma of the reset agent
+  const std::string walker = "[env]\nname = \"bipedal-walker\"\n[reset]\nalgo = \"sac\"\n";
+  EXPECT_NEAR(parse_config(walker).trainer_config().terminal_reset_value, 0.99 * -5.6 / 0.01, 1e-9);
+  EXPECT_NEAR(parse_config(walker, {"env.reset_reward=hull_high", "reset.gamma=0.9"}).terminal_reset_value(),
+              0.9 * (-5.0 - 5.0 * 3.14159265358979) / 0.1, 1e-6);
+  EXPECT_DOUBLE_EQ(parse_config(walker, {"lnt.terminal_reset_value=-3"}).trainer_config().terminal_reset_value,
+                   -3.0);
+  // a gridworld's reset reward is at least -1; DDQN's gamma is 0.99
+  EXPECT_NEAR(parse_config("").terminal_reset_value(), -99.0, 1e-9);
+  EXPECT_NE(error_of("", {"lnt.terminal_reset_value=low"}).find("lnt.terminal_reset_value"), std::string::npos);
+}
+
 TEST(ConfigLoader, OverridesTakeTomlValuesOrBareStrings) {
   const ExperimentConfig c = parse_config(
       "[forward]\nhidden = [8]\n",
@@ -82,6 +95,7 @@ TEST(ConfigLoader, ResolvedConfigRoundTrips) {
   EXPECT_EQ(again.reset.ddqn.ensemble_size, 5);
   EXPECT_EQ(again.lnt.abort_rule, AbortRule::pessimistic);
   EXPECT_DOUBLE_EQ(again.q_min(), c.q_min());
+  EXPECT_DOUBLE_EQ(again.terminal_reset_value(), c.terminal_reset_value());
   EXPECT_EQ(again.run.total_steps, 123);
   EXPECT_EQ(again.run_name(), c.run_name());
 }

@@ -65,7 +65,8 @@ TEST_P(Conformance, EveryRegisteredEnvironment) {
   b->step(Action{0, act.values}, ob);
   EXPECT_LE(first.reset_reward, 0.0);
   if (spec.starts_in_reset_set) EXPECT_TRUE(first.reset_done) << "a first idle step leaves the reset set";
-  double best_reset_reward = spec.reset_reward_low;
+  const double lowest_reset_reward = spec.lowest_reset_reward("");  // of the default reset reward
+  double best_reset_reward = lowest_reset_reward;
   for (int t = 0; t < 10000; ++t) {
     const Space& space = a->action_space();
     if (space.is_discrete())
@@ -83,7 +84,7 @@ TEST_P(Conformance, EveryRegisteredEnvironment) {
       ASSERT_GE(oa[i], obs_space.low[i]);
       ASSERT_LE(oa[i], obs_space.high[i]);
     }
-    ASSERT_GE(ra.reset_reward, spec.reset_reward_low);
+    ASSERT_GE(ra.reset_reward, lowest_reset_reward);
     ASSERT_LE(ra.reset_reward, 0.0);
     ASSERT_TRUE(std::isfinite(ra.reward));
     ASSERT_EQ(ra.failure, nullptr) << "step " << t << ": " << ra.failure;

@@ -266,6 +266,36 @@ TEST(Trainer, TerminalStateForcesAHardResetWithoutResetAttempt) {
   EXPECT_TRUE(forward_only.run_episode().hard_reset);
 }
 
+TEST(Trainer, AStepIntoATerminalStateIsWorthTheTerminalResetValueToTheResetAgent) {
+  // the reset agent ends the episode itself: its reward is the reset reward plus what staying there is worth
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::away), reset = always(LineEnv::terminate);
+  TrainerConfig c = config(Mode::lnt, 1);
+  c.terminal_reset_value = -50.0;
+  Trainer trainer(c, env, forward, &reset, 1);
+  const EpisodeRecord r = trainer.run_episode();  // forward: 0->1; reset: terminal at 1
+  EXPECT_TRUE(r.terminated);
+  EXPECT_TRUE(r.hard_reset);
+  ASSERT_EQ(reset.observed.size(), 1u);
+  EXPECT_DOUBLE_EQ(reset.observed[0].reward, -1.0 - 50.0);
+  EXPECT_TRUE(reset.observed[0].terminal);
+  // relabelled forward steps get it too; the forward agent keeps its own reward
+  LineEnv env2;
+  ScriptedAgent forward2 = ScriptedAgent([](float x) { return x < 1.0f ? LineEnv::away : LineEnv::terminate; });
+  ScriptedAgent reset2 = always(LineEnv::home);
+  c.horizon = 3;
+  c.share_experience = true;
+  Trainer shared(c, env2, forward2, &reset2, 1);
+  shared.run_episode();  // forward: 0->1, then terminal at 1
+  ASSERT_EQ(reset2.observed.size(), 2u);
+  EXPECT_DOUBLE_EQ(reset2.observed[0].reward, -1.0);
+  EXPECT_FALSE(reset2.observed[0].terminal);
+  EXPECT_DOUBLE_EQ(reset2.observed[1].reward, -51.0);
+  EXPECT_TRUE(reset2.observed[1].terminal);
+  ASSERT_EQ(forward2.observed.size(), 2u);
+  EXPECT_DOUBLE_EQ(forward2.observed[1].reward, 1.0);
+}
+
 TEST(Trainer, IrreversibleVisitsCountEntriesAndTheTrapDefeatsTheResetAgent) {
   LineEnv env;
   ScriptedAgent forward = always(LineEnv::fall), reset = always(LineEnv::home);

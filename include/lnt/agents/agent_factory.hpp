@@ -31,6 +31,9 @@ struct AgentConfig {
   DdpgConfig ddpg;         // Used when algo is ddpg.
 };
 
+// The discount factor gamma of the configured algorithm.
+double discount(const AgentConfig& config);
+
 // Build an agent for the given spaces; `name` ("forward", "reset") names it in messages.
 std::unique_ptr<Agent> make_agent(const AgentConfig& config, const Space& observation_space,
                                   const Space& action_space, uint64_t seed, const std::string& name);

@@ -36,6 +36,7 @@ struct LntConfig {
   bool share_experience = false;                // Each agent also learns from the other's steps, relabelled.
   bool parallel_updates = true;                 // With shared experience, update both agents on two threads.
   bool update_when_idle = false;                // The reset agent updates once after an episode without an env step.
+  std::optional<double> terminal_reset_value;   // Q_reset of a terminal state; unset: staying at the lowest reset reward.
 };
 
 // The whole experiment.
@@ -50,6 +51,9 @@ struct ExperimentConfig {
   int64_t horizon() const;
   // Q_min: lnt.q_min, or -(1 - safety) * T.
   double q_min() const;
+  // The reset agent's value of a terminal state: lnt.terminal_reset_value, or
+  // gamma * r_low / (1 - gamma) with r_low the environment's lowest reset reward.
+  double terminal_reset_value() const;
   // The run folder name: run.name or "<env>-<mode>-seed<seed>".
   std::string run_name() const;
   // The trainer settings with every derived value resolved.

@@ -42,6 +42,13 @@ struct TrainerConfig {
   // Episodes in a row without an env step (every first forward action vetoed)
   // before a hard reset; right after a hard reset, before the run stops.
   int64_t stall_limit = 1000;
+  // What the reset agent's return from a terminal state on is worth. A
+  // terminal state needs a hard reset, so for the reset task it is absorbing
+  // at the worst reset reward: gamma * r_low / (1 - gamma). It is added to the
+  // reset reward of each step into a terminal state. Without it, a reset
+  // reward below 0 would make ending the episode (a fall) look like a good way
+  // to stop paying it.
+  double terminal_reset_value = 0.0;
 };
 
 // What happened in one forward episode and the reset that followed it.
@@ -114,6 +121,8 @@ class Trainer {
   void step_reset_phase(EpisodeRecord& record);
   void note_visit(const StepResult& result);
   void note_failure(EpisodeRecord& record, const StepResult& result);
+  // The reset agent's transition for a step, whoever took it.
+  Transition reset_transition(const Action& action, const StepResult& result) const;
   // Update `mine` (the agent in control) and, with shared experience, `other` too.
   UpdateStats update_agents(Agent& mine, Agent* other);
 
