@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -63,6 +64,44 @@ TEST(BipedalWalker, AFallGivesMinusHundredAndEndsTheEpisode) {
   EXPECT_EQ(r.reward, -100.0);
   EXPECT_TRUE(r.irreversible);
   EXPECT_FALSE(r.reset_done);
+}
+
+TEST(BipedalWalker, AWalkerStandingStillEarnsNothing) {
+  // a PD controller holds the legs apart and straight: it lands on the start pad and stands
+  BipedalWalker env(WalkerResetReward::hull_high);
+  std::vector<float> obs(24);
+  env.reset(4, obs);
+  Action a = Action::for_space(env.action_space());
+  auto hold = [&] {
+    for (size_t leg = 0; leg < 2; ++leg) {
+      const size_t at = 4 + 5 * leg;
+      a.values[2 * leg] = std::clamp(-4.0f * (obs[at] - (leg == 0 ? 0.35f : -0.35f)) - 1.0f * obs[at + 1], -1.0f, 1.0f);
+      a.values[2 * leg + 1] = std::clamp(-4.0f * (obs[at + 2] - 0.8f) - 1.0f * obs[at + 3], -1.0f, 1.0f);
+    }
+  };
+  StepResult r;
+  for (int t = 0; t < 150; ++t) {
+    hold();
+    r = env.step(a, obs);
+    ASSERT_FALSE(r.terminated) << t;
+  }
+  // standing: the reward over 50 steps telescopes to the shaping change minus the torque paid
+  const double x0 = env.hull_x(), angle0 = std::abs(obs[0]);
+  double reward = 0.0, torque_cost = 0.0;
+  for (int t = 0; t < 50; ++t) {
+    hold();
+    for (float v : a.values) torque_cost += 0.00035 * C::kMotorsTorque * std::abs(v);
+    r = env.step(a, obs);
+    ASSERT_FALSE(r.terminated) << t;
+    reward += r.reward;
+    EXPECT_LT(std::abs(obs[2]), 0.1f) << t;  // horizontal and vertical speed near 0
+    EXPECT_LT(std::abs(obs[3]), 0.1f) << t;
+    EXPECT_GT(env.hull_y(), C::kHullHigh);  // legs straight: fn 2 charges only the tilt
+    EXPECT_NEAR(r.reset_reward, -5.0 * std::abs(obs[0]), 1e-6);
+  }
+  const double shaping = 130.0 * (env.hull_x() - x0) / C::kScale - 5.0 * (std::abs(obs[0]) - angle0);
+  EXPECT_NEAR(reward, shaping - torque_cost, 1e-4);
+  EXPECT_LT(std::abs(env.hull_x() - x0), 0.2);  // it stays where it landed
 }
 
 TEST(BipedalWalker, LidarMeasuresTheDistanceToTheFlatStart) {
