@@ -134,9 +134,26 @@ TEST(BipedalWalker, TheReportsTwoResetRewards) {
   moved[0] += 2.0f;  // hull angle 2 rad off: smoothL1 1.5
   EXPECT_NEAR(eq.reset_reward(moved), -1.5, 1e-6);
   EXPECT_FALSE(eq.reset_done(moved));
+  // s0 is the first observation: the legs have just snapped onto the start pad
+  ASSERT_EQ(obs[8], 1.0f);
+  ASSERT_EQ(obs[13], 1.0f);
+  EXPECT_TRUE(eq.reset_done(obs));
   moved = obs;
-  moved[8] = 1.0f;  // left foot down, both legs as they started
+  moved[0] += 0.15f;  // the hull not level
+  EXPECT_NEAR(eq.reset_reward(moved), -0.5 * 0.15 * 0.15, 1e-6);
+  EXPECT_FALSE(eq.reset_done(moved));
+  moved = obs;
+  moved[4] += 1.5f;  // both hips 1.5 rad off: each leg costs 1/3
+  moved[9] += 1.5f;
+  EXPECT_NEAR(eq.reset_reward(moved), -1.0 / 3.0, 1e-6);
+  EXPECT_FALSE(eq.reset_done(moved));
+  moved[9] = obs[9] + 1.0f;  // the right hip 1 rad off: 1/6, inside the reset set
+  EXPECT_NEAR(eq.reset_reward(moved), -1.0 / 6.0, 1e-6);
   EXPECT_TRUE(eq.reset_done(moved));
+  moved = obs;
+  moved[8] = moved[13] = 0.0f;  // both feet in the air: 1/6 as well, but not standing
+  EXPECT_NEAR(eq.reset_reward(moved), -1.0 / 6.0, 1e-6);
+  EXPECT_FALSE(eq.reset_done(moved));
 }
 
 TEST(BipedalWalker, SaveAndLoadContinueBitForBit) {

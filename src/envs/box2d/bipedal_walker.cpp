@@ -263,12 +263,9 @@ double BipedalWalker::reset_reward(std::span<const float> o) const {
 
 bool BipedalWalker::reset_done(std::span<const float> o) const {
   if (reset_reward_ == WalkerResetReward::hull_high) return hull_y() >= C::kHullHigh && std::abs(o[0]) < 0.05;
-  // one leg straight on the ground: its joints where they started, its foot down
-  if (std::abs(o[0] - initial_[0]) >= 0.05) return false;
-  for (size_t at : {size_t{4}, size_t{9}})
-    if (o[at + 4] > 0.5f && std::abs(o[at] - initial_[at]) < 0.1 && std::abs(o[at + 2] - initial_[at + 2]) < 0.1)
-      return true;
-  return false;
+  // standing on a foot, the hull level, close to the equilibrium the reward describes
+  const bool foot_down = o[8] > 0.5f || o[13] > 0.5f;
+  return foot_down && std::abs(o[0] - initial_[0]) < 0.1 && reset_reward(o) > C::kEquilibriumDone;
 }
 
 std::vector<double> BipedalWalker::save_state() const {

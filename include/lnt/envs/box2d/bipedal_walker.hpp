@@ -19,10 +19,11 @@ enum class WalkerResetReward {
   // fn 1: hull horizontal and one leg straight on the ground, compared with
   // the initial observation s0: -(smoothL1(o[0], s0[0]) +
   // min(smoothL1(o[9,11,13], s0[9,11,13]), smoothL1(o[4,6,8], s0[4,6,8]))),
-  // in [-5.6, 0]. s0 is taken in the air (the walker starts above the ground,
-  // as in Gymnasium), so the reward's best is not reachable standing; reset_done
-  // is what the reward describes: the hull within 0.05 rad of its start angle
-  // and one leg with hip and knee within 0.1 rad of theirs, its foot on the ground.
+  // in [-5.6, 0]. s0 is the first observation, taken (as in Gymnasium) after
+  // one zero-torque step, when the legs have just snapped onto the start pad.
+  // reset_done is what the reward describes, with room for a standing walker's
+  // sway: a foot on the ground, the hull within 0.1 rad of its start angle and
+  // the reward above -0.25.
   equilibrium,
   // fn 2: hull horizontal and high: -5*[hull y < 4.7] - 5*|o[0]|, in
   // [-5 - 5 pi, 0]. reset_done when the hull is high and within 0.05 rad of level.
@@ -52,6 +53,7 @@ struct BipedalWalkerConstants {
   static constexpr int kTerrainStartpad = 20;
   static constexpr double kFriction = 2.5;
   static constexpr double kHullHigh = 4.7;  // fn 2's height threshold.
+  static constexpr double kEquilibriumDone = -0.25;  // fn 1's reset_done: reward above this.
 };
 
 class BipedalWalker : public Environment {
