@@ -61,17 +61,20 @@ torch::Tensor SacAgent::policy(const torch::Tensor& observations, bool explore) 
 double SacAgent::learn(const ReplayBatch& batch) {
   const torch::Tensor alpha = log_alpha_.exp().detach();
 
-  // critic target: r + gamma (1 - d) (min_k Q'_k(s', a') - alpha log pi(a'|s'))
+  // critic target: r + gamma (1 - d) (min_k Q'_k(s', a') - alpha log pi(a'|s')),
+  // the entropy term only with backup_entropy
   torch::Tensor target;
   {
     torch::NoGradGuard no_grad;
     const torch::Tensor next_obs = flat(batch.next_observations);
     const Sample next = sample(next_obs);
     torch::Tensor soft = target_minimum(next_obs, next.action);
-    const torch::Tensor entropy = (alpha * next.log_prob);
-    soft = soft - (config_.ensemble_batches == EnsembleBatches::shared
-                       ? entropy.unsqueeze(0).expand_as(soft)
-                       : entropy.view_as(soft));
+    if (sac_.backup_entropy) {
+      const torch::Tensor entropy = (alpha * next.log_prob);
+      soft = soft - (config_.ensemble_batches == EnsembleBatches::shared
+                         ? entropy.unsqueeze(0).expand_as(soft)
+                         : entropy.view_as(soft));
+    }
     target = batch.rewards + config_.gamma * (1.0f - batch.terminals) * soft;
   }
   const double critic_loss = step_critics(batch, target);

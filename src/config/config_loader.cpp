@@ -268,6 +268,7 @@ void algorithm_fields(V& v, A& a) {
       v.number("initial_alpha", a.sac.initial_alpha, 0.0, 1e6, /*open_min=*/true);
       v.boolean("autotune", a.sac.autotune);
       v.optional_number("target_entropy", a.sac.target_entropy);
+      v.boolean("backup_entropy", a.sac.backup_entropy);
       break;
     case Algo::td3:
       actor_critic_fields(v, a.td3.base);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <random>
 
 #include "lnt/agents/agent_factory.hpp"
 #include "lnt/core/error.hpp"
@@ -63,6 +64,43 @@ AgentConfig config_for(Algo algo, int64_t k) {
     b->ensemble_size = k;
   }
   return c;
+}
+
+// The mean critic value after SAC learns from transitions that all pay 0.
+double sac_value_of_nothing(bool backup_entropy) {
+  AgentConfig c = config_for(Algo::sac, 2);
+  c.sac.base.critic_learning_rate = 3e-3;
+  c.sac.base.gamma = 0.9;
+  c.sac.autotune = false;
+  c.sac.backup_entropy = backup_entropy;
+  auto agent = make_agent(c, kObs, kAct, 3, "test");
+  std::mt19937_64 rng(1);
+  std::vector<float> o(3), next(3), q(2);
+  Action a = Action::for_space(kAct);
+  for (int t = 0; t < 1000; ++t) {
+    for (float& v : next) v = std::uniform_real_distribution<float>(-1.0f, 1.0f)(rng);
+    agent->act(o, true, a);
+    agent->observe({o, a, 0.0, next, false});
+    agent->update();
+    o = next;
+  }
+  double mean = 0.0;
+  for (int i = 0; i < 20; ++i) {
+    for (float& v : o) v = std::uniform_real_distribution<float>(-1.0f, 1.0f)(rng);
+    agent->act(o, true, a);
+    agent->q_values(o, a, q);
+    mean += (q[0] + q[1]) / 40.0;
+  }
+  return mean;
+}
+
+TEST(Sac, WithoutEntropyBackupTheCriticsEstimateThePlainReturn) {
+  // nothing is ever paid: the plain return is 0, the soft one alpha * entropy / (1 - gamma)
+  // (the minimum over two critics in the target pulls the plain one slightly below 0)
+  const double plain = sac_value_of_nothing(false), soft = sac_value_of_nothing(true);
+  EXPECT_LT(std::abs(plain), 0.4);
+  EXPECT_GT(soft, 2.5);
+  EXPECT_GT(soft - plain, 10.0 * std::abs(plain));
 }
 
 class EveryAlgorithm : public ::testing::TestWithParam<Algo> {};

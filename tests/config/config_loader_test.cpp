@@ -55,6 +55,15 @@ TEST(ConfigLoader, TerminalResetValueIsStayingAtTheLowestResetRewardForever) {
   EXPECT_NE(error_of("", {"lnt.terminal_reset_value=low"}).find("lnt.terminal_reset_value"), std::string::npos);
 }
 
+TEST(ConfigLoader, ASacResetCriticLeavesOutTheEntropyBonus) {
+  const std::string sac = "[forward]\nalgo = \"sac\"\n[reset]\nalgo = \"sac\"\n";
+  const ExperimentConfig c = parse_config(sac);
+  EXPECT_TRUE(c.forward.sac.backup_entropy);
+  EXPECT_FALSE(c.reset.sac.backup_entropy);
+  EXPECT_NE(to_toml(c).find("backup_entropy = false"), std::string::npos);
+  EXPECT_TRUE(parse_config(sac, {"reset.backup_entropy=true"}).reset.sac.backup_entropy);
+}
+
 TEST(ConfigLoader, OverridesTakeTomlValuesOrBareStrings) {
   const ExperimentConfig c = parse_config(
       "[forward]\nhidden = [8]\n",

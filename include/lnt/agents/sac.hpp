@@ -15,6 +15,12 @@ struct SacConfig {
   double initial_alpha = 1.0;            // Entropy coefficient at the start.
   bool autotune = true;                  // Tune alpha towards the target entropy.
   std::optional<double> target_entropy;  // Target entropy; unset: minus the number of action dimensions.
+  // Whether the critics' target carries the entropy bonus of the steps ahead
+  // (-alpha log pi), as in standard SAC. Without it they estimate the plain
+  // return of the stochastic policy, on the reward's own scale: what a reset
+  // critic compared with Q_min must be (the bonus alone is worth about
+  // alpha * target_entropy / (1 - gamma), -400 alpha on the walker).
+  bool backup_entropy = true;
 };
 
 // log N(u; mean, std) - log(1 - tanh(u)^2), summed over the last dimension:

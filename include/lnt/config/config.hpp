@@ -45,7 +45,13 @@ struct ExperimentConfig {
   EnvConfig env;
   LntConfig lnt;
   AgentConfig forward;  // [forward]: the forward agent.
-  AgentConfig reset;    // [reset]: the reset agent (lnt mode only).
+  // [reset]: the reset agent (lnt mode only). Its critic is compared with
+  // Q_min, so a SAC reset agent's critic leaves out the entropy bonus.
+  AgentConfig reset = [] {
+    AgentConfig a;
+    a.sac.backup_entropy = false;
+    return a;
+  }();
 
   // T: env.horizon, or the environment's default.
   int64_t horizon() const;
