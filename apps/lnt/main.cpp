@@ -42,6 +42,7 @@ int train(const std::string& config_path, std::vector<std::string> overrides, co
             << " | episodes " << s["counters"]["episodes"] << " | hard resets " << s["counters"]["hard_resets"]
             << " | early aborts " << s["counters"]["early_aborts"] << " | final eval success "
             << s["final_eval"]["success_rate"] << "\n";
+  if (s["status"] == "interrupted") return 128 + lnt::stop_signal();
   return result.ok ? 0 : 3;
 }
 
@@ -167,7 +168,10 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*train_cmd) return train(config_path, overrides, resume, overwrite, !no_progress, !no_plots);
+    if (*train_cmd) {
+      lnt::install_stop_handlers();
+      return train(config_path, overrides, resume, overwrite, !no_progress, !no_plots);
+    }
     if (*eval_cmd) return eval(run_dir, episodes);
     if (app.got_subcommand("envs")) return envs();
     if (*plot_cmd) return plot(run_dirs, out);

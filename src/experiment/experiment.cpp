@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -225,6 +226,13 @@ RunResult train(Session& session, const std::filesystem::path& folder, bool resu
       if (next_checkpoint > 0 && c.env_steps >= next_checkpoint) {
         session.save_checkpoint(folder, seconds());
         next_checkpoint = next_multiple(c.env_steps, config.run.checkpoint_every_steps);
+      }
+      if (const int signal = stop_signal()) {
+        status = "interrupted";
+        message = "stopped by signal " + std::to_string(signal) + " (" + strsignal(signal) + ") at step " +
+                  std::to_string(c.env_steps) + "; lnt train --resume " + folder.string() + " continues it";
+        log << "warning: " << message << "\n";
+        break;
       }
       if (trainer.stalled()) {
         status = "stalled";

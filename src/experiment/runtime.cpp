@@ -1,12 +1,36 @@
-// One intra-op thread, malloc settings, and the BLAS check.
+// One intra-op thread, malloc settings, the BLAS check, and the stop signals.
 #include "lnt/experiment/runtime.hpp"
 
 #include <dlfcn.h>
 #include <malloc.h>
 
+#include <csignal>
+
 #include <torch/torch.h>
 
 namespace lnt {
+
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int signal) {
+  if (g_stop_signal != 0) {  // asked twice: stop now
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+    return;
+  }
+  g_stop_signal = signal;
+}
+
+}  // namespace
+
+void install_stop_handlers() {
+  std::signal(SIGTERM, on_stop_signal);
+  if (std::signal(SIGINT, on_stop_signal) == SIG_IGN) std::signal(SIGINT, SIG_IGN);
+}
+
+int stop_signal() { return g_stop_signal; }
 
 std::string blas_backend() {
   // OpenBLAS exports its own entry points; the reference BLAS does not.

@@ -206,6 +206,36 @@ TEST(Cli, ResumedRunEqualsAnUninterruptedOne) {
   fs::remove_all(dir);
 }
 
+TEST(Cli, ASignalStopsARunWithItsCheckpointAndSummaryAndItResumes) {
+  const fs::path dir = temp_dir("signal");
+  const fs::path run = dir / "long";
+  // far more steps than it can take: SIGTERM once its progress.csv exists (at most 30 s)
+  const std::string csv = (run / "progress.csv").string();
+  const Output out = lnt("train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=100000000 "
+                         "run.name=long --no-plots --no-progress run.output_dir=" + dir.string() +
+                         " 2>&1 & pid=$!; for i in $(seq 300); do [ -s " + csv + " ] && break; sleep 0.1; done; "
+                         "sleep 0.5; kill -TERM $pid; wait $pid; echo exit=$?");
+  EXPECT_NE(out.text.find("exit=143"), std::string::npos) << out.text;
+  EXPECT_NE(out.text.find("stopped by signal 15"), std::string::npos) << out.text;
+  std::ifstream in(run / "summary.json");
+  ASSERT_TRUE(in) << out.text;
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["status"], "interrupted");
+  const int64_t steps = summary["counters"]["env_steps"].get<int64_t>();
+  EXPECT_GT(steps, 0);
+  EXPECT_LT(steps, 100000000);
+  EXPECT_EQ(csv_rows(run / "progress.csv"), summary["counters"]["episodes"].get<int64_t>());
+  // the checkpoint is the one written at the stop: the run goes on from there
+  const Output resumed = lnt("train --resume " + run.string() + " --no-plots --no-progress run.total_steps=" +
+                             std::to_string(steps + 50));
+  EXPECT_EQ(resumed.code, 0) << resumed.text;
+  std::ifstream again(run / "summary.json");
+  const nlohmann::json done = nlohmann::json::parse(again);
+  EXPECT_EQ(done["status"], "completed");
+  EXPECT_GE(done["counters"]["env_steps"].get<int64_t>(), steps + 50);
+  fs::remove_all(dir);
+}
+
 // The same on a MuJoCo task: the simulator's state is checkpointed exactly;
 // then lnt render draws the run's policies and a task's initial state.
 TEST(Cli, MujocoRunResumesBitForBitAndRenders) {

@@ -1,7 +1,8 @@
 // Process settings for training: one intra-op thread for libtorch and OpenBLAS
 // (parallelism comes from running agents and runs side by side instead), an
 // allocator that keeps freed tensor memory instead of returning it to the
-// system at every update, and a check that libtorch is not on the reference BLAS.
+// system at every update, a check that libtorch is not on the reference BLAS,
+// and signals that stop a run cleanly.
 #pragma once
 
 #include <string>
@@ -14,5 +15,13 @@ std::string configure_runtime();
 
 // The name of the BLAS libtorch's matrix products go through ("openblas", "reference", ...).
 std::string blas_backend();
+
+// Let SIGTERM, and SIGINT unless the process was started ignoring it (a
+// background job), ask a running experiment to stop after the current
+// episode, with its checkpoint, summary and plots written as at the end of a
+// run. A second signal ends the process at once.
+void install_stop_handlers();
+// The signal that asked for a stop, or 0.
+int stop_signal();
 
 }  // namespace lnt
