@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -24,6 +25,7 @@
 #include "lnt/core/error.hpp"
 #include "lnt/experiment/experiment.hpp"
 #include "lnt/experiment/run_folder.hpp"
+#include "lnt/experiment/runtime.hpp"
 
 extern char** environ;
 
@@ -123,9 +125,15 @@ pid_t spawn(const Job& job, const fs::path& log_path) {
   std::vector<char*> args;
   for (const auto& a : job.argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  // a process group of its own: a Ctrl-C reaches the sweep, which passes on one SIGTERM
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  const int rc = posix_spawn(&pid, args[0], &actions, &attributes, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
   return rc == 0 ? pid : -1;
 }
 
@@ -190,7 +198,20 @@ int run_sweep(const SweepOptions& options) {
   std::vector<int> exit_codes(jobs.size(), -1);
   size_t next = 0, finished = 0;
   const auto start = std::chrono::steady_clock::now();
+  install_stop_handlers();
+  bool stopping = false;
   while (finished < jobs.size()) {
+    if (stop_signal() && !stopping) {
+      // each running run stops after its episode, with its checkpoint and summary; none starts
+      stopping = true;
+      for (const auto& [pid, job] : running) kill(pid, SIGTERM);
+      finished += jobs.size() - next;
+      next = jobs.size();
+      std::cout << "sweep: stopped by signal " << stop_signal() << "; waiting for " << running.size()
+                << " running runs to write their checkpoints (lnt train --resume continues each)\n"
+                << std::flush;
+      if (running.empty()) break;
+    }
     while (next < jobs.size() && static_cast<int>(running.size()) < options.jobs) {
       const pid_t pid = spawn(jobs[next], out / "logs" / (jobs[next].name + ".log"));
       if (pid < 0) {
@@ -203,7 +224,11 @@ int run_sweep(const SweepOptions& options) {
     }
     if (running.empty()) continue;
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
+    const pid_t pid = waitpid(-1, &status, WNOHANG);  // polled, so that no signal waits behind it
+    if (pid == 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      continue;
+    }
     if (pid < 0 && errno == EINTR) continue;
     if (pid < 0) break;
     auto it = running.find(pid);
@@ -214,7 +239,9 @@ int run_sweep(const SweepOptions& options) {
     ++finished;
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cout << "  [" << finished << "/" << jobs.size() << "] " << jobs[i].name
-              << (exit_codes[i] == 0 ? " done" : " FAILED (exit " + std::to_string(exit_codes[i]) + ", see log)")
+              << (exit_codes[i] == 0  ? " done"
+                  : stopping          ? " stopped (exit " + std::to_string(exit_codes[i]) + ")"
+                                      : " FAILED (exit " + std::to_string(exit_codes[i]) + ", see log)")
               << " at " << std::fixed << std::setprecision(0) << t << " s\n"
               << std::flush;
   }
@@ -295,6 +322,7 @@ int run_sweep(const SweepOptions& options) {
       std::cout << "\ncomparison plots in " << (out / "plots").string() << ", table in "
                 << (out / "table.txt").string() << "\n";
   }
+  if (stop_signal()) return 128 + stop_signal();
   if (!all_ok) {
     std::cerr << "error: some runs failed; see their logs in " << (out / "logs").string() << "\n";
     return 1;

@@ -307,6 +307,28 @@ TEST(Cli, SweepComparesEachConfigWithTheStatusQuoOfTheSameTask) {
   fs::remove_all(dir);
 }
 
+TEST(Cli, ASignalStopsASweepAndEachRunItStarted) {
+  const fs::path dir = temp_dir("sweep_signal");
+  const fs::path out = dir / "sweep";
+  const std::string csv = (out / "gridworld4x4-lnt-seed0" / "progress.csv").string();
+  // three long runs, one at a time: SIGTERM to the sweep alone once the first is going
+  const Output sweep = lnt("sweep " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml --seeds 3 --jobs 1 "
+                           "--set run.total_steps=100000000 --out " + out.string() +
+                           " > " + (dir / "sweep.txt").string() + " 2>&1 & pid=$!; for i in $(seq 300); do [ -s " +
+                           csv + " ] && break; sleep 0.1; done; sleep 0.5; kill -TERM $pid; wait $pid; echo exit=$?");
+  EXPECT_NE(sweep.text.find("exit=143"), std::string::npos) << sweep.text;
+  std::ifstream log(dir / "sweep.txt");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("stopped by signal 15"), std::string::npos) << text;
+  EXPECT_NE(text.find("gridworld4x4-lnt-seed0 stopped (exit 143)"), std::string::npos) << text;
+  std::ifstream in(out / "gridworld4x4-lnt-seed0" / "summary.json");
+  ASSERT_TRUE(in) << text;
+  EXPECT_EQ(nlohmann::json::parse(in)["status"], "interrupted");
+  EXPECT_TRUE(fs::exists(out / "gridworld4x4-lnt-seed0" / "checkpoints" / "trainer.json"));
+  EXPECT_FALSE(fs::exists(out / "gridworld4x4-lnt-seed1"));  // never started
+  fs::remove_all(dir);
+}
+
 // The two agents updating on two threads give the numbers of one thread.
 TEST(Cli, ParallelUpdatesEqualSequentialOnes) {
   const fs::path dir = temp_dir("parallel");

@@ -19,7 +19,8 @@ std::string blas_backend();
 // Let SIGTERM, and SIGINT unless the process was started ignoring it (a
 // background job), ask a running experiment to stop after the current
 // episode, with its checkpoint, summary and plots written as at the end of a
-// run. A second signal ends the process at once.
+// run. A second signal ends the process at once. Blocking calls such as
+// waitpid return with EINTR when one arrives.
 void install_stop_handlers();
 // The signal that asked for a stop, or 0.
 int stop_signal();
