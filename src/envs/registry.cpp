@@ -156,7 +156,7 @@ void register_builtins(EnvRegistry& r) {
   walker.reset_reward_low = -5.0 - 5.0 * std::numbers::pi;
   walker.reset_reward_lows = {-5.6, walker.reset_reward_low};
   walker.reset_done_above = BipedalWalkerConstants::kEquilibriumDone;  // fn 1, the default
-  walker.starts_in_reset_set = false;  // it starts in the air and falls onto its legs
+  walker.starts_in_reset_set = false;  // the hull bounces and settles on its legs in the first steps
   walker.make = [](const EnvConfig& c) {
     return std::make_unique<BipedalWalker>(c.reset_reward == "hull_high" ? WalkerResetReward::hull_high
                                                                          : WalkerResetReward::equilibrium);
