@@ -26,9 +26,7 @@ bool EnvSpec::has_tag(const std::string& tag) const {
 
 double EnvSpec::lowest_reset_reward(const std::string& reset_reward) const {
   const auto at = std::find(reset_rewards.begin(), reset_rewards.end(), reset_reward);
-  if (reset_reward.empty() || at == reset_rewards.end())
-    return reset_reward_lows.empty() ? reset_reward_low : reset_reward_lows.front();
-  const auto i = static_cast<size_t>(at - reset_rewards.begin());
+  const auto i = at == reset_rewards.end() ? size_t{0} : static_cast<size_t>(at - reset_rewards.begin());
   return i < reset_reward_lows.size() ? reset_reward_lows[i] : reset_reward_low;
 }
 
@@ -153,8 +151,7 @@ void register_builtins(EnvRegistry& r) {
   walker.reward_low = -100.0;
   walker.reward_high = 10.0;
   walker.reset_rewards = {"equilibrium", "hull_high"};
-  walker.reset_reward_low = -5.0 - 5.0 * std::numbers::pi;
-  walker.reset_reward_lows = {-5.6, walker.reset_reward_low};
+  walker.reset_reward_lows = {-5.6, -5.0 - 5.0 * std::numbers::pi};
   walker.reset_done_above = BipedalWalkerConstants::kEquilibriumDone;  // fn 1, the default
   walker.starts_in_reset_set = false;  // the hull bounces and settles on its legs in the first steps
   walker.make = [](const EnvConfig& c) {

@@ -206,15 +206,21 @@ TEST(Cli, ResumedRunEqualsAnUninterruptedOne) {
   fs::remove_all(dir);
 }
 
+// Run lnt in the background, SIGTERM it once `started` exists (waiting at
+// most 30 s), and append its exit code as "exit=N".
+Output lnt_stopped_by_sigterm(const std::string& args, const fs::path& started) {
+  return lnt(args + " & pid=$!; for i in $(seq 300); do [ -s " + started.string() +
+             " ] && break; sleep 0.1; done; sleep 0.5; kill -TERM $pid; wait $pid; echo exit=$?");
+}
+
 TEST(Cli, ASignalStopsARunWithItsCheckpointAndSummaryAndItResumes) {
   const fs::path dir = temp_dir("signal");
   const fs::path run = dir / "long";
-  // far more steps than it can take: SIGTERM once its progress.csv exists (at most 30 s)
-  const std::string csv = (run / "progress.csv").string();
-  const Output out = lnt("train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=100000000 "
-                         "run.name=long --no-plots --no-progress run.output_dir=" + dir.string() +
-                         " 2>&1 & pid=$!; for i in $(seq 300); do [ -s " + csv + " ] && break; sleep 0.1; done; "
-                         "sleep 0.5; kill -TERM $pid; wait $pid; echo exit=$?");
+  // far more steps than it can take: SIGTERM once its progress.csv exists
+  const Output out = lnt_stopped_by_sigterm("train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml "
+                                            "run.total_steps=100000000 run.name=long --no-plots --no-progress "
+                                            "run.output_dir=" + dir.string() + " 2>&1",
+                                            run / "progress.csv");
   EXPECT_NE(out.text.find("exit=143"), std::string::npos) << out.text;
   EXPECT_NE(out.text.find("stopped by signal 15"), std::string::npos) << out.text;
   std::ifstream in(run / "summary.json");
@@ -310,12 +316,11 @@ TEST(Cli, SweepComparesEachConfigWithTheStatusQuoOfTheSameTask) {
 TEST(Cli, ASignalStopsASweepAndEachRunItStarted) {
   const fs::path dir = temp_dir("sweep_signal");
   const fs::path out = dir / "sweep";
-  const std::string csv = (out / "gridworld4x4-lnt-seed0" / "progress.csv").string();
   // three long runs, one at a time: SIGTERM to the sweep alone once the first is going
-  const Output sweep = lnt("sweep " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml --seeds 3 --jobs 1 "
-                           "--set run.total_steps=100000000 --out " + out.string() +
-                           " > " + (dir / "sweep.txt").string() + " 2>&1 & pid=$!; for i in $(seq 300); do [ -s " +
-                           csv + " ] && break; sleep 0.1; done; sleep 0.5; kill -TERM $pid; wait $pid; echo exit=$?");
+  const Output sweep = lnt_stopped_by_sigterm("sweep " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml --seeds 3 "
+                                              "--jobs 1 --set run.total_steps=100000000 --out " + out.string() +
+                                              " > " + (dir / "sweep.txt").string() + " 2>&1",
+                                              out / "gridworld4x4-lnt-seed0" / "progress.csv");
   EXPECT_NE(sweep.text.find("exit=143"), std::string::npos) << sweep.text;
   std::ifstream log(dir / "sweep.txt");
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());

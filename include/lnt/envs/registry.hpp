@@ -36,8 +36,8 @@ struct EnvSpec {
   std::function<StepResult(Environment&)> scripted_fall;
   std::vector<std::string> reset_rewards;  // Names env.reset_reward may take (first: the default); empty: one only.
   double reset_done_above = -0.3;          // reset_done implies a reset reward above this.
-  double reset_reward_low = -1.0;          // Documented lowest reset reward per step, over all of them.
-  std::vector<double> reset_reward_lows;   // The lowest of each entry of reset_rewards; empty: reset_reward_low.
+  double reset_reward_low = -1.0;          // Documented lowest reset reward per step (of the only one).
+  std::vector<double> reset_reward_lows;   // With several: the lowest of each entry of reset_rewards.
   std::function<std::unique_ptr<Environment>(const EnvConfig&)> make;  // Builds an instance.
 
   bool has_tag(const std::string& tag) const;
