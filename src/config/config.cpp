@@ -32,6 +32,7 @@ TrainerConfig ExperimentConfig::trainer_config() const {
   t.share_experience = lnt.share_experience;
   t.parallel_updates = lnt.parallel_updates;
   t.update_when_idle = lnt.update_when_idle;
+  t.explore_in_reset = lnt.explore_in_reset;
   t.terminal_reset_value = terminal_reset_value();
   return t;
 }

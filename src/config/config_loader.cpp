@@ -359,6 +359,7 @@ ExperimentConfig from_table(const toml::table& root) {
     s.boolean("share_experience", c.lnt.share_experience);
     s.boolean("parallel_updates", c.lnt.parallel_updates);
     s.boolean("update_when_idle", c.lnt.update_when_idle);
+    s.boolean("explore_in_reset", c.lnt.explore_in_reset);
     s.optional_number("terminal_reset_value", c.lnt.terminal_reset_value);
     s.finish();
   }
@@ -453,6 +454,7 @@ std::string to_toml(const ExperimentConfig& c) {
                           {"share_experience", c.lnt.share_experience},
                           {"parallel_updates", c.lnt.parallel_updates},
                           {"update_when_idle", c.lnt.update_when_idle},
+                          {"explore_in_reset", c.lnt.explore_in_reset},
                           {"terminal_reset_value", c.terminal_reset_value()}}},
       {"forward", agent_table(c.forward)},
       {"reset", agent_table(c.reset)},

@@ -77,6 +77,14 @@ TEST(ConfigLoader, OverridesTakeTomlValuesOrBareStrings) {
   EXPECT_EQ(c.run.seed, 4);
 }
 
+TEST(ConfigLoader, TheResetAgentExploresInResetPhasesUnlessToldNotTo) {
+  EXPECT_TRUE(parse_config("").trainer_config().explore_in_reset);
+  const ExperimentConfig c = parse_config("", {"lnt.explore_in_reset=false"});
+  EXPECT_FALSE(c.trainer_config().explore_in_reset);
+  EXPECT_NE(to_toml(c).find("explore_in_reset = false"), std::string::npos);
+  EXPECT_NE(error_of("", {"lnt.explore_in_reset=2"}).find("lnt.explore_in_reset"), std::string::npos);
+}
+
 TEST(ConfigLoader, BadOverridesNameTheProblem) {
   EXPECT_NE(error_of("", {"seed"}).find("expected section.key=value"), std::string::npos);
   EXPECT_NE(error_of("", {"seed=3"}).find("the key must be section.key"), std::string::npos);

@@ -62,7 +62,10 @@ class ScriptedAgent : public Agent {
   ScriptedAgent(Policy policy, Critic critic = nullptr, int64_t k = 1)
       : policy_(std::move(policy)), critic_(std::move(critic)), k_(k) {}
 
-  void act(std::span<const float> o, bool, Action& a) override { a.index = policy_(o[0]); }
+  void act(std::span<const float> o, bool explore, Action& a) override {
+    ++(explore ? explored : exploited);
+    a.index = policy_(o[0]);
+  }
   void observe(const Transition& t) override {
     observed.push_back({t.observation[0], t.action.index, t.reward, t.next_observation[0], t.terminal});
   }
@@ -89,6 +92,8 @@ class ScriptedAgent : public Agent {
   std::vector<Seen> observed;
   int64_t updates = 0;
   int64_t q_queries = 0;
+  int64_t explored = 0;   // act() calls asking for an exploring action
+  int64_t exploited = 0;  // act() calls asking for the best action
 
  private:
   Policy policy_;

@@ -187,6 +187,29 @@ TEST(Trainer, UpdateWhenIdleUpdatesTheResetAgentOncePerEpisodeWithoutASingleStep
   EXPECT_EQ(forward.updates, 0);
 }
 
+// The forward agent always explores in training; the reset agent explores in
+// reset phases unless explore_in_reset is off, and then takes its best action.
+TEST(Trainer, TheResetAgentTakesItsBestActionInResetPhasesWhenItIsNotToExploreThere) {
+  for (const bool explore : {true, false}) {
+    LineEnv env;
+    ScriptedAgent forward = always(LineEnv::away);
+    ScriptedAgent reset([](float) { return LineEnv::home; },
+                        [](float pos, int64_t) { return std::vector<float>{pos >= 2 ? -11.0f : -9.0f}; });
+    TrainerConfig c = config(Mode::lnt, 10);
+    c.explore_in_reset = explore;
+    Trainer trainer(c, env, forward, &reset, 1);
+    for (int e = 0; e < 3; ++e) {
+      const EpisodeRecord r = trainer.run_episode();
+      EXPECT_EQ(r.reset_steps, 1);
+      EXPECT_TRUE(r.reset_succeeded);
+    }
+    EXPECT_EQ(forward.explored, 3 * 3);  // two steps and the vetoed proposal per episode
+    EXPECT_EQ(forward.exploited, 0);
+    EXPECT_EQ(reset.explored, explore ? 3 : 0);
+    EXPECT_EQ(reset.exploited, explore ? 0 : 3);
+  }
+}
+
 struct RuleCase {
   AbortRule rule;
   std::vector<float> q;

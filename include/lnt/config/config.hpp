@@ -36,6 +36,7 @@ struct LntConfig {
   bool share_experience = false;                // Each agent also learns from the other's steps, relabelled.
   bool parallel_updates = true;                 // With shared experience, update both agents on two threads.
   bool update_when_idle = false;                // The reset agent updates once after an episode without an env step.
+  bool explore_in_reset = true;                 // The reset agent samples exploring actions in reset phases.
   std::optional<double> terminal_reset_value;   // Q_reset of a terminal state; unset: staying at the lowest reset reward.
 };
 

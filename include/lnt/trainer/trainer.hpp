@@ -39,6 +39,11 @@ struct TrainerConfig {
   // step at all), the reset agent still makes one update from its replay
   // buffer: otherwise its critic cannot change its mind and the run stalls.
   bool update_when_idle = false;
+  // The reset agent samples its exploring actions in reset phases. Off, it
+  // takes its best action there (SAC: the mean) and learns from those steps
+  // and from the forward agent's relabelled ones: a reset phase starts where a
+  // fall may be close, and exploration noise there can be the push over.
+  bool explore_in_reset = true;
   // Episodes in a row without an env step (every first forward action vetoed)
   // before a hard reset; right after a hard reset, before the run stops.
   int64_t stall_limit = 1000;
