@@ -47,9 +47,11 @@ void ActorCriticAgent::to_unit(std::span<const float> env_action, float* unit) c
     unit[i] = std::clamp((env_action[i] - low[i]) / scale[i] - 1.0f, -1.0f, 1.0f);
 }
 
+bool ActorCriticAgent::warming_up() const { return buffer_.size() < config_.learning_starts; }
+
 void ActorCriticAgent::act(std::span<const float> observation, bool explore, Action& action) {
   float* unit = unit_action_.values.data();
-  if (explore && buffer_.size() < config_.learning_starts) {
+  if (explore && warming_up()) {
     // warm-up: uniform random actions fill the buffer
     std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
     for (int64_t i = 0; i < action_size_; ++i) unit[i] = uniform(rng_);

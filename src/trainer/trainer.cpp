@@ -194,7 +194,7 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
   // already in the reset set (e.g. aborted at the start state): nothing to undo
   bool done = at_reset_state_;
   for (int64_t t = 0; t < config_.horizon && !done; ++t) {
-    reset_->act(observation_, config_.explore_in_reset, reset_action_);
+    reset_->act(observation_, config_.explore_in_reset || reset_->warming_up(), reset_action_);
     const StepResult result = env_.step(reset_action_, next_observation_);
     if (result.failure) {
       note_failure(record, result);

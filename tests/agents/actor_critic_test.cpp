@@ -122,6 +122,18 @@ TEST_P(EveryAlgorithm, ActsInsideTheBoxAndReportsKCriticValues) {
   for (float v : q) EXPECT_TRUE(std::isfinite(v));
 }
 
+TEST_P(EveryAlgorithm, WarmsUpUntilLearningStartsTransitionsAreStored) {
+  auto agent = make_agent(config_for(GetParam(), 2), kObs, kAct, 1, "reset");
+  std::vector<float> obs{0.5f, -1.0f, 2.0f};
+  Action a = Action::for_space(kAct);
+  for (int t = 0; t < 20; ++t) {  // learning_starts = 20
+    EXPECT_TRUE(agent->warming_up()) << t;
+    agent->act(obs, true, a);
+    agent->observe({obs, a, 0.0, obs, false});
+  }
+  EXPECT_FALSE(agent->warming_up());
+}
+
 TEST_P(EveryAlgorithm, RejectsDiscreteActions) {
   EXPECT_THROW(make_agent(config_for(GetParam(), 2), kObs, Space::discrete(3), 1, "forward"), ConfigError);
 }

@@ -66,6 +66,7 @@ class ScriptedAgent : public Agent {
     ++(explore ? explored : exploited);
     a.index = policy_(o[0]);
   }
+  bool warming_up() const override { return warm; }
   void observe(const Transition& t) override {
     observed.push_back({t.observation[0], t.action.index, t.reward, t.next_observation[0], t.terminal});
   }
@@ -94,6 +95,7 @@ class ScriptedAgent : public Agent {
   int64_t q_queries = 0;
   int64_t explored = 0;   // act() calls asking for an exploring action
   int64_t exploited = 0;  // act() calls asking for the best action
+  bool warm = false;      // what warming_up() says
 
  private:
   Policy policy_;

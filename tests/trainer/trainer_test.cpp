@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <memory>
+#include <utility>
 
 #include "scripted.hpp"
 
@@ -188,13 +189,15 @@ TEST(Trainer, UpdateWhenIdleUpdatesTheResetAgentOncePerEpisodeWithoutASingleStep
 }
 
 // The forward agent always explores in training; the reset agent explores in
-// reset phases unless explore_in_reset is off, and then takes its best action.
+// reset phases unless explore_in_reset is off and its warm-up is over; then it
+// takes its best action.
 TEST(Trainer, TheResetAgentTakesItsBestActionInResetPhasesWhenItIsNotToExploreThere) {
-  for (const bool explore : {true, false}) {
+  for (const auto [explore, warm] : {std::pair{true, true}, {true, false}, {false, true}, {false, false}}) {
     LineEnv env;
     ScriptedAgent forward = always(LineEnv::away);
     ScriptedAgent reset([](float) { return LineEnv::home; },
                         [](float pos, int64_t) { return std::vector<float>{pos >= 2 ? -11.0f : -9.0f}; });
+    reset.warm = warm;
     TrainerConfig c = config(Mode::lnt, 10);
     c.explore_in_reset = explore;
     Trainer trainer(c, env, forward, &reset, 1);
@@ -205,8 +208,8 @@ TEST(Trainer, TheResetAgentTakesItsBestActionInResetPhasesWhenItIsNotToExploreTh
     }
     EXPECT_EQ(forward.explored, 3 * 3);  // two steps and the vetoed proposal per episode
     EXPECT_EQ(forward.exploited, 0);
-    EXPECT_EQ(reset.explored, explore ? 3 : 0);
-    EXPECT_EQ(reset.exploited, explore ? 0 : 3);
+    EXPECT_EQ(reset.explored, explore || warm ? 3 : 0);
+    EXPECT_EQ(reset.exploited, explore || warm ? 0 : 3);
   }
 }
 

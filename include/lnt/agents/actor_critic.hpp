@@ -41,6 +41,7 @@ void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double
 class ActorCriticAgent : public Agent {
  public:
   void act(std::span<const float> observation, bool explore, Action& action) final;
+  bool warming_up() const final;  // Until learning_starts transitions are stored.
   void observe(const Transition& transition) final;
   UpdateStats update() final;
   int64_t ensemble_size() const final { return config_.ensemble_size; }

@@ -34,6 +34,9 @@ class Agent {
 
   // Choose an action for `observation`, exploring when `explore` is set.
   virtual void act(std::span<const float> observation, bool explore, Action& action) = 0;
+  // True while act() still answers exploring calls with the warm-up's random
+  // actions (nothing learnt yet). Agents without such a warm-up: false.
+  virtual bool warming_up() const { return false; }
   // Store a transition for learning.
   virtual void observe(const Transition& transition) = 0;
   // Take the learning steps due after the latest observe() (none before warm-up).

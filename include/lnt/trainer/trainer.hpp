@@ -39,10 +39,12 @@ struct TrainerConfig {
   // step at all), the reset agent still makes one update from its replay
   // buffer: otherwise its critic cannot change its mind and the run stalls.
   bool update_when_idle = false;
-  // The reset agent samples its exploring actions in reset phases. Off, it
-  // takes its best action there (SAC: the mean) and learns from those steps
-  // and from the forward agent's relabelled ones: a reset phase starts where a
-  // fall may be close, and exploration noise there can be the push over.
+  // The reset agent samples its exploring actions in reset phases. Off, once
+  // its warm-up is over, it takes its best action there (SAC: the mean) and
+  // learns from those steps and from the forward agent's relabelled ones: a
+  // reset phase starts where a fall may be close, and exploration noise there
+  // can be the push over. (The warm-up stays random: an untrained actor's
+  // "best" action is one arbitrary action, held.)
   bool explore_in_reset = true;
   // Episodes in a row without an env step (every first forward action vetoed)
   // before a hard reset; right after a hard reset, before the run stops.
