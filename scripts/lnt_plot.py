@@ -5,7 +5,8 @@
 #   RUN_DIR/plots/training.png        step reward and cumulative hard resets
 #   RUN_DIR/plots/aborts_heatmap.png  early aborts per grid cell (grid envs)
 # and, given several run folders, comparison plots in OUT_DIR:
-#   compare_training.png, compare_final.png (one curve / bar per config group).
+#   compare_training.png, compare_final.png (one curve / bar per config group),
+#   compare_episodes.png (steps and reward per episode and per life).
 #
 # Usage: python3 lnt_plot.py RUN_DIR [RUN_DIR ...] [--out OUT_DIR]
 # Needs python3 with numpy and matplotlib (Debian: python3-matplotlib).
@@ -32,7 +33,8 @@ except ImportError as exc:
     sys.exit(2)
 
 # progress.csv columns this script reads (by name; others are ignored).
-PROGRESS_COLUMNS = ("episode", "env_steps", "forward_steps", "episode_return", "hard_resets", "eval_return")
+PROGRESS_COLUMNS = ("episode", "env_steps", "forward_steps", "episode_return", "hard_reset", "hard_resets",
+                    "lifetime_reward_per_step", "eval_return")
 MAY_BE_EMPTY = ("eval_return",)  # empty except on rows with a deployed evaluation
 STATUS_QUO_LABEL = "status quo\n(one hard reset per episode)"
 SMOOTHING_FRACTION = 0.05  # moving-average window, as a fraction of the episodes
@@ -380,25 +382,56 @@ def plot_compare_final(groups, colours, path):
     save(fig, path)
 
 
+def stepped_episodes(progress):
+    """Steps and forward return of the forward episodes with at least one env
+    step (a first action vetoed leaves an episode without a step)."""
+    keep = progress["forward_steps"] > 0
+    return progress["forward_steps"][keep], progress["episode_return"][keep]
+
+
+def lives(progress):
+    """Env steps (both agents) and forward reward collected from one hard reset
+    to the next, for every completed life; the last, unfinished one is left out."""
+    reward = progress["lifetime_reward_per_step"] * progress["env_steps"]
+    ends = np.flatnonzero(progress["hard_reset"] > 0)
+    steps_at = np.insert(progress["env_steps"][ends], 0, 0.0)
+    reward_at = np.insert(reward[ends], 0, 0.0)
+    return np.diff(steps_at), np.diff(reward_at)
+
+
 def plot_compare_episodes(groups, colours, path):
-    """compare_episodes.png: steps and forward return per episode against the
-    episode index (the report's figures 7 and 8), a mean and band per group."""
-    runs = [r for members in groups.values() for r in members]
-    episodes = np.arange(1, min(len(r["progress"]["episode"]) for r in runs) + 1)
-    window = max(1, round(SMOOTHING_FRACTION * len(episodes)))
-    fig, (steps_ax, return_ax) = plt.subplots(2, 1, figsize=(10, 7), sharex=True, layout="constrained")
-    for name, members in groups.items():
-        label = group_label(name, members)
-        for ax, column in ((steps_ax, "forward_steps"), (return_ax, "episode_return")):
-            curves = [moving_average(r["progress"][column][: len(episodes)], window) for r in members]
-            draw_band(ax, episodes, curves, colours[name], label)
-    steps_ax.set_ylabel("steps per episode")
-    return_ax.set_ylabel("total reward per episode")
-    return_ax.set_xlabel("forward episode")
-    for ax in (steps_ax, return_ax):
+    """compare_episodes.png: steps and reward per episode against the episode
+    index (the report's figures 7 and 8), a mean and band per group. Left: the
+    forward episodes with a step. Right: lives, from one hard reset to the
+    next, over both agents' steps (a status-quo run has one life per episode)."""
+    fig, axes = plt.subplots(2, 2, figsize=(14, 7), sharex="col", layout="constrained")
+    views = ((0, stepped_episodes, "forward episode with a step", "episode", "forward steps", "forward return"),
+             (1, lives, "life (hard reset to hard reset)", "life", "env steps", "forward reward"))
+    windows = []
+    for column, series, xlabel, unit, steps_label, reward_label in views:
+        per_run = {name: [series(r["progress"]) for r in members] for name, members in groups.items()}
+        count = min(len(steps) for runs in per_run.values() for steps, _ in runs)
+        if count == 0:
+            axes[0, column].text(0.5, 0.5, "none yet", ha="center", transform=axes[0, column].transAxes)
+            continue
+        index = np.arange(1, count + 1)
+        window = max(1, round(SMOOTHING_FRACTION * count))
+        windows.append(f"{window} {unit}s")
+        for name, runs in per_run.items():
+            label = group_label(name, groups[name])
+            for row in (0, 1):
+                curves = [moving_average(values[row][:count], window) for values in runs]
+                draw_band(axes[row, column], index, curves, colours[name], label)
+        axes[0, column].set_ylabel(f"{steps_label} per {unit}")
+        axes[1, column].set_ylabel(f"{reward_label} per {unit}")
+        axes[1, column].set_xlabel(xlabel)
+    for ax in axes.flat:
         ax.grid(True, alpha=0.3)
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
-    fig.suptitle(f"per forward episode, moving average over {window} episodes: mean (line) and min-max (band)")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    if not handles:
+        handles, labels = axes[0, 1].get_legend_handles_labels()
+    axes[0, 1].legend(handles, labels, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
+    fig.suptitle("moving average (" + ", ".join(windows) + "): mean (line) and min-max over seeds (band)")
     save(fig, path)
 
 
