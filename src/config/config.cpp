@@ -33,6 +33,7 @@ TrainerConfig ExperimentConfig::trainer_config() const {
   t.parallel_updates = lnt.parallel_updates;
   t.update_when_idle = lnt.update_when_idle;
   t.explore_in_reset = lnt.explore_in_reset;
+  t.abort_only_if_recoverable = lnt.abort_only_if_recoverable;
   t.terminal_reset_value = terminal_reset_value();
   return t;
 }

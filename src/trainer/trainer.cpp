@@ -81,6 +81,13 @@ void Trainer::note_failure(EpisodeRecord& record, const StepResult& result) {
   record.simulation_failure = result.failure;
 }
 
+bool Trainer::recoverable() {
+  if (!config_.abort_only_if_recoverable) return true;
+  reset_->act(observation_, /*explore=*/false, reset_action_);
+  reset_->q_values(observation_, reset_action_, q_values_);
+  return !should_abort(config_.abort_rule, q_values_, config_.q_min);
+}
+
 Transition Trainer::reset_transition(const Action& action, const StepResult& result) const {
   // the reset task ends when the reset set is reached, or at a terminal state that is worth staying in forever
   const double reward = result.reset_reward + (result.terminated ? config_.terminal_reset_value : 0.0);
@@ -150,7 +157,7 @@ void Trainer::step_forward_phase(EpisodeRecord& record) {
     // early abort: the reset critic vetoes the proposed action, which is never executed
     if (reset_) {
       reset_->q_values(observation_, forward_action_, q_values_);
-      if (should_abort(config_.abort_rule, q_values_, config_.q_min)) {
+      if (should_abort(config_.abort_rule, q_values_, config_.q_min) && recoverable()) {
         record.early_abort = true;
         ++counters_.early_aborts;
         record.abort_cell = env_.grid_cell();

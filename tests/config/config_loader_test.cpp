@@ -85,6 +85,13 @@ TEST(ConfigLoader, TheResetAgentExploresInResetPhasesUnlessToldNotTo) {
   EXPECT_NE(error_of("", {"lnt.explore_in_reset=2"}).find("lnt.explore_in_reset"), std::string::npos);
 }
 
+TEST(ConfigLoader, AbortsNeedNotBeRecoverableUnlessAsked) {
+  EXPECT_FALSE(parse_config("").trainer_config().abort_only_if_recoverable);
+  const ExperimentConfig c = parse_config("", {"lnt.abort_only_if_recoverable=true"});
+  EXPECT_TRUE(c.trainer_config().abort_only_if_recoverable);
+  EXPECT_NE(to_toml(c).find("abort_only_if_recoverable = true"), std::string::npos);
+}
+
 TEST(ConfigLoader, BadOverridesNameTheProblem) {
   EXPECT_NE(error_of("", {"seed"}).find("expected section.key=value"), std::string::npos);
   EXPECT_NE(error_of("", {"seed=3"}).find("the key must be section.key"), std::string::npos);

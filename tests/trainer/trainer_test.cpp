@@ -213,6 +213,35 @@ TEST(Trainer, TheResetAgentTakesItsBestActionInResetPhasesWhenItIsNotToExploreTh
   }
 }
 
+// The reset critic vetoes stepping away from position 2 on; it values its own
+// action (home) at -9 up to position `recoverable_up_to` and -11 beyond. With
+// abort_only_if_recoverable, an abort needs the home action to pass the rule.
+TEST(Trainer, AnAbortOnlyIfRecoverableNeedsTheResetAgentsOwnActionToPass) {
+  struct Case {
+    bool only_if_recoverable;
+    int recoverable_up_to;
+    int64_t forward_steps;
+    int64_t own_action_looks;  // act() calls for the reset agent's best action
+  };
+  // positions 2..9 fail the rule; from position 2 on nothing is recoverable in the third case
+  for (const Case k : {Case{false, 1, 2, 0}, Case{true, 2, 2, 1}, Case{true, 1, 10, 8}}) {
+    LineEnv env;
+    ScriptedAgent forward = always(LineEnv::away);
+    ScriptedAgent reset([](float) { return LineEnv::home; }, [k](float pos, int64_t a) {
+      if (a == LineEnv::home) return std::vector<float>{pos <= k.recoverable_up_to ? -9.0f : -11.0f};
+      return std::vector<float>{pos >= 2 ? -11.0f : -9.0f};
+    });
+    TrainerConfig c = config(Mode::lnt, 10);
+    c.abort_only_if_recoverable = k.only_if_recoverable;
+    Trainer trainer(c, env, forward, &reset, 1);
+    const EpisodeRecord r = trainer.run_episode();
+    EXPECT_EQ(r.forward_steps, k.forward_steps) << k.only_if_recoverable << " " << k.recoverable_up_to;
+    EXPECT_EQ(r.early_abort, k.forward_steps < 10);
+    // the reset agent's own action is looked at only where the forward action fails the rule
+    EXPECT_EQ(reset.exploited, k.own_action_looks);
+  }
+}
+
 struct RuleCase {
   AbortRule rule;
   std::vector<float> q;

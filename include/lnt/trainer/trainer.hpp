@@ -46,6 +46,12 @@ struct TrainerConfig {
   // can be the push over. (The warm-up stays random: an untrained actor's
   // "best" action is one arbitrary action, held.)
   bool explore_in_reset = true;
+  // An early abort hands the system to the reset agent. When the reset critic
+  // values the reset agent's own best action at s below Q_min too, the state
+  // is already outside the set it expects to recover from: with this on, no
+  // abort then, and the forward agent goes on. (Without it, an unskilled reset
+  // agent takes over exactly where it expects to fail.)
+  bool abort_only_if_recoverable = false;
   // Episodes in a row without an env step (every first forward action vetoed)
   // before a hard reset; right after a hard reset, before the run stops.
   int64_t stall_limit = 1000;
@@ -128,6 +134,9 @@ class Trainer {
   void step_reset_phase(EpisodeRecord& record);
   void note_visit(const StepResult& result);
   void note_failure(EpisodeRecord& record, const StepResult& result);
+  // Whether the reset agent's own best action at the current state passes the
+  // abort rule (always true unless abort_only_if_recoverable).
+  bool recoverable();
   // The reset agent's transition for a step, whoever took it.
   Transition reset_transition(const Action& action, const StepResult& result) const;
   // Update `mine` (the agent in control) and, with shared experience, `other` too.
