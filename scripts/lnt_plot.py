@@ -405,18 +405,22 @@ def plot_compare_episodes(groups, colours, path):
     forward episodes with a step. Right: lives, from one hard reset to the
     next, over both agents' steps (a status-quo run has one life per episode)."""
     fig, axes = plt.subplots(2, 2, figsize=(14, 7), sharex="col", layout="constrained")
-    views = ((0, stepped_episodes, "forward episode with a step", "episode", "forward steps", "forward return"),
-             (1, lives, "life (hard reset to hard reset)", "life", "env steps", "forward reward"))
+    views = ((0, stepped_episodes, "forward episode with a step", ("episode", "episodes"), "forward steps", "forward return"),
+             (1, lives, "life (hard reset to hard reset)", ("life", "lives"), "env steps", "forward reward"))
     windows = []
-    for column, series, xlabel, unit, steps_label, reward_label in views:
-        per_run = {name: [series(r["progress"]) for r in members] for name, members in groups.items()}
-        count = min(len(steps) for runs in per_run.values() for steps, _ in runs)
-        if count == 0:
-            axes[0, column].text(0.5, 0.5, "none yet", ha="center", transform=axes[0, column].transAxes)
+    for column, series, xlabel, (unit, units), steps_label, reward_label in views:
+        # runs with none (e.g. no hard reset yet: no completed life) are left out of the panel
+        per_run = {name: [v for v in (series(r["progress"]) for r in members) if len(v[0])]
+                   for name, members in groups.items()}
+        per_run = {name: runs for name, runs in per_run.items() if runs}
+        if not per_run:
+            axes[0, column].text(0.5, 0.5, f"no run has a completed {unit}", ha="center",
+                                 transform=axes[0, column].transAxes)
             continue
+        count = min(len(steps) for runs in per_run.values() for steps, _ in runs)
         index = np.arange(1, count + 1)
         window = max(1, round(SMOOTHING_FRACTION * count))
-        windows.append(f"{window} {unit}s")
+        windows.append(f"{window} {units}")
         for name, runs in per_run.items():
             label = group_label(name, groups[name])
             for row in (0, 1):
@@ -425,6 +429,7 @@ def plot_compare_episodes(groups, colours, path):
         axes[0, column].set_ylabel(f"{steps_label} per {unit}")
         axes[1, column].set_ylabel(f"{reward_label} per {unit}")
         axes[1, column].set_xlabel(xlabel)
+    axes[0, 1].set_yscale("log")  # a reset-free life can be thousands of times longer than a fall
     for ax in axes.flat:
         ax.grid(True, alpha=0.3)
     handles, labels = axes[0, 0].get_legend_handles_labels()
