@@ -405,7 +405,8 @@ def plot_compare_episodes(groups, colours, path):
     forward episodes with a step. Right: lives, from one hard reset to the
     next, over both agents' steps (a status-quo run has one life per episode)."""
     fig, axes = plt.subplots(2, 2, figsize=(14, 7), sharex="col", layout="constrained")
-    views = ((0, stepped_episodes, "forward episode with a step", ("episode", "episodes"), "forward steps", "forward return"),
+    views = ((0, stepped_episodes, "forward episode with a step", ("episode", "episodes"),
+              "forward steps", "forward return"),
              (1, lives, "life (hard reset to hard reset)", ("life", "lives"), "env steps", "forward reward"))
     windows = []
     for column, series, xlabel, (unit, units), steps_label, reward_label in views:
