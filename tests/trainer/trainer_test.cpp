@@ -30,6 +30,9 @@ ScriptedAgent always(int64_t action) {
   return ScriptedAgent([action](float) { return action; });
 }
 
+// One reset critic value: below Q_min = -10 from position 2 on, above it before.
+std::vector<float> vetoes_from_position_2(float position) { return {position >= 2 ? -11.0f : -9.0f}; }
+
 class ResetBudget : public ::testing::TestWithParam<int64_t> {};
 
 // The reset agent never gets home: a hard reset every N episodes exactly.
@@ -110,7 +113,7 @@ TEST(Trainer, EarlyAbortVetoesTheActionWhichIsNeverExecuted) {
   LineEnv env;
   ScriptedAgent forward = always(LineEnv::away);
   ScriptedAgent reset([](float) { return LineEnv::home; },
-                      [](float pos, int64_t) { return std::vector<float>{pos >= 2 ? -11.0f : -9.0f}; });
+                      [](float pos, int64_t) { return vetoes_from_position_2(pos); });
   Trainer trainer(config(Mode::lnt, 10), env, forward, &reset, 1);
   for (int e = 0; e < 3; ++e) {
     const EpisodeRecord r = trainer.run_episode();
@@ -196,7 +199,7 @@ TEST(Trainer, TheResetAgentTakesItsBestActionInResetPhasesWhenItIsNotToExploreTh
     LineEnv env;
     ScriptedAgent forward = always(LineEnv::away);
     ScriptedAgent reset([](float) { return LineEnv::home; },
-                        [](float pos, int64_t) { return std::vector<float>{pos >= 2 ? -11.0f : -9.0f}; });
+                        [](float pos, int64_t) { return vetoes_from_position_2(pos); });
     reset.warm = warm;
     TrainerConfig c = config(Mode::lnt, 10);
     c.explore_in_reset = explore;
@@ -229,7 +232,7 @@ TEST(Trainer, AnAbortOnlyIfRecoverableNeedsTheResetAgentsOwnActionToPass) {
     ScriptedAgent forward = always(LineEnv::away);
     ScriptedAgent reset([](float) { return LineEnv::home; }, [k](float pos, int64_t a) {
       if (a == LineEnv::home) return std::vector<float>{pos <= k.recoverable_up_to ? -9.0f : -11.0f};
-      return std::vector<float>{pos >= 2 ? -11.0f : -9.0f};
+      return vetoes_from_position_2(pos);
     });
     TrainerConfig c = config(Mode::lnt, 10);
     c.abort_only_if_recoverable = k.only_if_recoverable;
