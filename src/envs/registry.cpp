@@ -150,13 +150,14 @@ void register_builtins(EnvRegistry& r) {
   walker.default_horizon = 800;
   walker.reward_low = -100.0;
   walker.reward_high = 10.0;
-  walker.reset_rewards = {"equilibrium", "hull_high"};
-  walker.reset_reward_lows = {-5.6, -5.0 - 5.0 * std::numbers::pi};
+  walker.reset_rewards = {"equilibrium", "hull_high", "stand_still"};
+  walker.reset_reward_lows = {-5.6, -5.0 - 5.0 * std::numbers::pi, -4.0};
   walker.reset_done_above = BipedalWalkerConstants::kEquilibriumDone;  // fn 1, the default
   walker.starts_in_reset_set = false;  // the hull bounces and settles on its legs in the first steps
   walker.make = [](const EnvConfig& c) {
-    return std::make_unique<BipedalWalker>(c.reset_reward == "hull_high" ? WalkerResetReward::hull_high
-                                                                         : WalkerResetReward::equilibrium);
+    if (c.reset_reward == "hull_high") return std::make_unique<BipedalWalker>(WalkerResetReward::hull_high);
+    if (c.reset_reward == "stand_still") return std::make_unique<BipedalWalker>(WalkerResetReward::stand_still);
+    return std::make_unique<BipedalWalker>(WalkerResetReward::equilibrium);
   };
   walker.scripted_fall = [](Environment& env) {
     // lock both hips at full torque one way: the walker tips over onto its hull

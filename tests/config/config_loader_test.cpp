@@ -48,6 +48,7 @@ TEST(ConfigLoader, TerminalResetValueIsStayingAtTheLowestResetRewardForever) {
   EXPECT_NEAR(parse_config(walker).trainer_config().terminal_reset_value, 0.99 * -5.6 / 0.01, 1e-9);
   EXPECT_NEAR(parse_config(walker, {"env.reset_reward=hull_high", "reset.gamma=0.9"}).terminal_reset_value(),
               0.9 * (-5.0 - 5.0 * 3.14159265358979) / 0.1, 1e-6);
+  EXPECT_NEAR(parse_config(walker, {"env.reset_reward=stand_still"}).terminal_reset_value(), 0.99 * -4.0 / 0.01, 1e-9);
   EXPECT_DOUBLE_EQ(parse_config(walker, {"lnt.terminal_reset_value=-3"}).trainer_config().terminal_reset_value,
                    -3.0);
   // a gridworld's reset reward is at least -1; DDQN's gamma is 0.99

@@ -1,6 +1,6 @@
 // bipedal-walker: terrain from the seed, the reward per step against values
 // computed by hand from the hull's motion, the fall, lidar, the two reset
-// rewards and exact state round trips.
+// rewards and stand_still, and exact state round trips.
 #include "lnt/envs/box2d/bipedal_walker.hpp"
 
 #include <gtest/gtest.h>
@@ -13,6 +13,19 @@ namespace lnt {
 namespace {
 
 using C = BipedalWalkerConstants;
+
+// A PD controller that holds the hips at +-hip and the knees at knee (both
+// as observed): a walker under it lands on the start pad and stands.
+struct LegHold {
+  float kp = 4.0f, kd = 1.0f, hip = 0.35f, knee = 0.8f;
+  void operator()(const std::vector<float>& obs, Action& a) const {
+    for (size_t leg = 0; leg < 2; ++leg) {
+      const size_t at = 4 + 5 * leg;
+      a.values[2 * leg] = std::clamp(-kp * (obs[at] - (leg == 0 ? hip : -hip)) - kd * obs[at + 1], -1.0f, 1.0f);
+      a.values[2 * leg + 1] = std::clamp(-kp * (obs[at + 2] - knee) - kd * obs[at + 3], -1.0f, 1.0f);
+    }
+  }
+};
 
 TEST(SmoothL1, QuadraticBelowOneLinearAbove) {
   const std::vector<double> zero{0.0, 0.0}, a{0.5, 3.0};
@@ -67,18 +80,11 @@ TEST(BipedalWalker, AFallGivesMinusHundredAndEndsTheEpisode) {
 }
 
 TEST(BipedalWalker, AWalkerStandingStillEarnsNothing) {
-  // a PD controller holds the legs apart and straight: it lands on the start pad and stands
   BipedalWalker env(WalkerResetReward::hull_high);
   std::vector<float> obs(24);
   env.reset(4, obs);
   Action a = Action::for_space(env.action_space());
-  auto hold = [&] {
-    for (size_t leg = 0; leg < 2; ++leg) {
-      const size_t at = 4 + 5 * leg;
-      a.values[2 * leg] = std::clamp(-4.0f * (obs[at] - (leg == 0 ? 0.35f : -0.35f)) - 1.0f * obs[at + 1], -1.0f, 1.0f);
-      a.values[2 * leg + 1] = std::clamp(-4.0f * (obs[at + 2] - 0.8f) - 1.0f * obs[at + 3], -1.0f, 1.0f);
-    }
-  };
+  auto hold = [&] { LegHold{}(obs, a); };
   StepResult r;
   for (int t = 0; t < 150; ++t) {
     hold();
@@ -154,6 +160,51 @@ TEST(BipedalWalker, TheReportsTwoResetRewards) {
   moved[8] = moved[13] = 0.0f;  // both feet in the air: 1/6 as well, but not standing
   EXPECT_NEAR(eq.reset_reward(moved), -1.0 / 6.0, 1e-6);
   EXPECT_FALSE(eq.reset_done(moved));
+}
+
+TEST(BipedalWalker, StandStillAsksForAWalkerAtRest) {
+  BipedalWalker env(WalkerResetReward::stand_still);
+  std::vector<float> obs(24);
+  env.reset(4, obs);
+  Action a = Action::for_space(env.action_space());
+  // the stiff hold of the test above keeps the walker up but sways it; softer
+  // gains, legs nearly straight and close together bring it to rest
+  const LegHold soft{1.0f, 0.2f, 0.1f, 1.0f};
+  StepResult r;
+  for (int t = 0; t < 300; ++t) {
+    soft(obs, a);
+    r = env.step(a, obs);
+    ASSERT_FALSE(r.terminated) << t;
+  }
+  // at rest: the reward is minus the tilt and the three speeds, all but the tilt near 0
+  EXPECT_NEAR(r.reset_reward, -(std::abs(obs[0]) + std::abs(obs[1]) + std::abs(obs[2]) + std::abs(obs[3])), 1e-6);
+  EXPECT_GT(r.reset_reward, -0.05);
+  for (size_t i = 1; i < 4; ++i) EXPECT_LT(std::abs(obs[i]), 0.001f) << i;
+  EXPECT_TRUE(r.reset_done);
+  // the stiff hold never comes to rest
+  BipedalWalker swaying(WalkerResetReward::stand_still);
+  swaying.reset(4, obs);
+  int at_rest = 0;
+  for (int t = 0; t < 300; ++t) {
+    LegHold{}(obs, a);
+    at_rest += swaying.step(a, obs).reset_done ? 1 : 0;
+  }
+  EXPECT_LT(at_rest, 30);
+  // each speed and the tilt count up to 1
+  std::vector<float> moving = obs;
+  moving[0] = 0.05f;
+  moving[1] = 0.0f;
+  moving[2] = 0.3f;  // walking pace
+  moving[3] = -3.0f;
+  EXPECT_NEAR(env.reset_reward(moving), -(0.05 + 0.3 + 1.0), 1e-6);
+  EXPECT_FALSE(env.reset_done(moving));
+  moving[2] = moving[3] = 0.0f;
+  EXPECT_TRUE(env.reset_done(moving));
+  moving[8] = moving[13] = 0.0f;  // both feet in the air
+  EXPECT_FALSE(env.reset_done(moving));
+  moving = obs;
+  moving[0] = 0.15f;  // the hull not level
+  EXPECT_FALSE(env.reset_done(moving));
 }
 
 TEST(BipedalWalker, SaveAndLoadContinueBitForBit) {

@@ -253,6 +253,11 @@ StepResult BipedalWalker::advance(const std::array<float, 4>& action, std::span<
 }
 
 double BipedalWalker::reset_reward(std::span<const float> o) const {
+  if (reset_reward_ == WalkerResetReward::stand_still) {
+    double r = 0.0;
+    for (size_t i = 0; i < 4; ++i) r -= std::min(std::abs(static_cast<double>(o[i])), 1.0);
+    return r;
+  }
   if (reset_reward_ == WalkerResetReward::hull_high)
     return -5.0 * (hull_y() < C::kHullHigh ? 1.0 : 0.0) - 5.0 * std::abs(o[0]);
   const std::array<double, 1> hull{o[0]}, hull0{initial_[0]};
@@ -263,8 +268,11 @@ double BipedalWalker::reset_reward(std::span<const float> o) const {
 
 bool BipedalWalker::reset_done(std::span<const float> o) const {
   if (reset_reward_ == WalkerResetReward::hull_high) return hull_y() >= C::kHullHigh && std::abs(o[0]) < 0.05;
-  // standing on a foot, the hull level, close to the equilibrium the reward describes
   const bool foot_down = o[8] > 0.5f || o[13] > 0.5f;
+  if (reset_reward_ == WalkerResetReward::stand_still)
+    return foot_down && std::abs(o[0]) < 0.1 && std::abs(o[1]) < C::kStillSpeed && std::abs(o[2]) < C::kStillSpeed &&
+           std::abs(o[3]) < C::kStillSpeed;
+  // standing on a foot, the hull level, close to the equilibrium the reward describes
   return foot_down && std::abs(o[0] - initial_[0]) < 0.1 && reset_reward(o) > C::kEquilibriumDone;
 }
 

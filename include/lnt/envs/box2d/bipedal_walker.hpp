@@ -1,7 +1,8 @@
 // bipedal-walker: Gymnasium's BipedalWalker-v3 (normal terrain) on Box2D 2.4:
 // a hull on two legs with hip and knee motors, 10 lidar rays, the shaped
 // forward reward with -100 and termination when the hull touches the ground
-// (the irreversible event), and the two reset rewards of the report.
+// (the irreversible event), the two reset rewards of the report and a third
+// that asks only for a walker standing still.
 #pragma once
 
 #include <array>
@@ -14,7 +15,7 @@
 
 namespace lnt {
 
-// The report's reset rewards (maximum 0).
+// The reset rewards (maximum 0): the report's two, and stand_still.
 enum class WalkerResetReward {
   // fn 1: hull horizontal and one leg straight on the ground, compared with
   // the initial observation s0: -(smoothL1(o[0], s0[0]) +
@@ -29,6 +30,15 @@ enum class WalkerResetReward {
   // [-5 - 5 pi, 0]. reset_done when the hull is high and within 0.05 rad of level.
   // Both are used unshifted, on the report's scale (its Q_min are -5 and -50).
   hull_high,
+  // Not in the report: a walker at rest, -(min(|o[0]|, 1) + min(|o[1]|, 1) +
+  // min(|o[2]|, 1) + min(|o[3]|, 1)) (hull angle, its angular speed, the
+  // hull's horizontal and vertical speed), in [-4, 0]. reset_done: a foot on
+  // the ground, the hull within 0.1 rad of level and each speed below
+  // kStillSpeed. A walking walker pays little (its speeds are small), so the
+  // reset critic's value is dominated by the fall, which is what an early
+  // abort is meant to see; with fn 2 a walker that is merely not high enough
+  // pays -5 per step.
+  stand_still,
 };
 
 // The smooth L1 loss (beta 1) averaged over the pairs: 0.5 d^2 for |d| < 1, |d| - 0.5 beyond.
@@ -54,6 +64,7 @@ struct BipedalWalkerConstants {
   static constexpr double kFriction = 2.5;
   static constexpr double kHullHigh = 4.7;  // fn 2's height threshold.
   static constexpr double kEquilibriumDone = -0.25;  // fn 1's reset_done: reward above this.
+  static constexpr double kStillSpeed = 0.02;  // stand_still's reset_done: |o[1]|, |o[2]|, |o[3]| below this.
 };
 
 class BipedalWalker : public Environment {
