@@ -2,7 +2,7 @@
 # lnt_plot.py: plots for lnt ("Leave No Trace") run folders.
 #
 # Reads each run folder's progress.csv and summary.json and writes
-#   RUN_DIR/plots/training.png        step reward and cumulative hard resets
+#   RUN_DIR/plots/training.png        step reward, cumulative hard resets and irreversible visits
 #   RUN_DIR/plots/aborts_heatmap.png  early aborts per grid cell (grid envs)
 # and, given several run folders, comparison plots in OUT_DIR:
 #   compare_training.png, compare_final.png (one curve / bar per config group),
@@ -34,7 +34,7 @@ except ImportError as exc:
 
 # progress.csv columns this script reads (by name; others are ignored).
 PROGRESS_COLUMNS = ("episode", "env_steps", "forward_steps", "episode_return", "hard_reset", "hard_resets",
-                    "lifetime_reward_per_step", "eval_return")
+                    "irreversible_visits", "lifetime_reward_per_step", "eval_return")
 MAY_BE_EMPTY = ("eval_return",)  # empty except on rows with a deployed evaluation
 STATUS_QUO_LABEL = "status quo\n(one hard reset per episode)"
 SMOOTHING_FRACTION = 0.05  # moving-average window, as a fraction of the episodes
@@ -180,6 +180,11 @@ def hard_resets(progress):
     return np.insert(progress["env_steps"], 0, 0.0), np.insert(progress["hard_resets"], 0, 0.0)
 
 
+def irreversible_visits(progress):
+    """Cumulative visits of irreversible states (falls) vs env steps, starting from (0, 0)."""
+    return np.insert(progress["env_steps"], 0, 0.0), np.insert(progress["irreversible_visits"], 0, 0.0)
+
+
 def on_grid(grid, x, y, extrapolate=True):
     """Linear interpolation of (x, y) onto grid; NaN outside x's range unless extrapolate."""
     if len(x) == 0:
@@ -219,24 +224,28 @@ def draw_band(ax, grid, curves, colour, label):
     ax.plot(grid, mean, color=colour, linewidth=1.8, label=label)
 
 
-def style_panels(reward_ax, resets_ax):
-    """Axis labels, grids and outside-right legends of the two training panels."""
+def style_panels(reward_ax, resets_ax, falls_ax):
+    """Axis labels, grids and outside-right legends of the three training panels."""
     reward_ax.set_ylabel("average step reward")
     resets_ax.set_ylabel("cumulative hard resets")
-    resets_ax.set_xlabel("environment steps")
-    resets_ax.set_ylim(bottom=0)
-    resets_ax.set_xlim(left=0)
-    for ax in (reward_ax, resets_ax):
+    falls_ax.set_ylabel("cumulative visits")
+    falls_ax.set_xlabel("environment steps")
+    for ax in (resets_ax, falls_ax):
+        ax.set_ylim(bottom=0)
+    falls_ax.set_xlim(left=0)
+    for ax in (reward_ax, resets_ax, falls_ax):
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
 
 
 def training_figure():
-    """A figure with the two training panels sharing the env-step axis."""
-    fig, (reward_ax, resets_ax) = plt.subplots(2, 1, sharex=True, figsize=(11, 7), layout="constrained")
+    """A figure with the three training panels sharing the env-step axis."""
+    fig, (reward_ax, resets_ax, falls_ax) = plt.subplots(3, 1, sharex=True, figsize=(11, 9.5), layout="constrained")
     reward_ax.set_title("(a) average step reward", loc="left", fontsize="medium")
     resets_ax.set_title("(b) cumulative hard resets", loc="left", fontsize="medium")
-    return fig, reward_ax, resets_ax
+    falls_ax.set_title("(c) cumulative visits of irreversible states (falls, holes, pits)", loc="left",
+                       fontsize="medium")
+    return fig, reward_ax, resets_ax, falls_ax
 
 
 def save(fig, path):
@@ -253,7 +262,7 @@ def save(fig, path):
 def plot_training(run, path):
     """training.png: step reward (with deployed evaluations) and hard resets of one run."""
     progress, summary = run["progress"], run["summary"]
-    fig, reward_ax, resets_ax = training_figure()
+    fig, reward_ax, resets_ax, falls_ax = training_figure()
     x, y, window = step_reward(progress)
     reward_ax.plot(x, y, color="C0", linewidth=1.5, label=f"forward episodes\n(return / steps, moving\naverage of {window})")
     eval_x, eval_y = eval_per_step(progress, summary["horizon"])
@@ -262,7 +271,8 @@ def plot_training(run, path):
     steps, resets = hard_resets(progress)
     resets_ax.plot(steps, resets, color="C0", linewidth=1.8, label=f"this run ({summary['mode']})")
     draw_status_quo(resets_ax, steps[-1], summary["horizon"])
-    style_panels(reward_ax, resets_ax)
+    falls_ax.plot(*irreversible_visits(progress), color="C0", linewidth=1.8, label=f"this run ({summary['mode']})")
+    style_panels(reward_ax, resets_ax, falls_ax)
     fig.suptitle(f"{summary['run']}  (mode {summary['mode']}, env {summary['env']})")
     save(fig, path)
 
@@ -324,8 +334,8 @@ def group_label(name, members):
     return f"{name} ({len(members)} seed{'' if len(members) == 1 else 's'})"
 
 
-def draw_group_training(reward_ax, resets_ax, steps, members, colour, label):
-    """One group's mean curves and bands in both training panels."""
+def draw_group_training(reward_ax, resets_ax, falls_ax, steps, members, colour, label):
+    """One group's mean curves and bands in the three training panels."""
     rewards = [on_grid(steps, *step_reward(r["progress"])[:2]) for r in members]
     draw_band(reward_ax, steps, rewards, colour, label)
     evals = [on_grid(steps, *eval_per_step(r["progress"], r["summary"]["horizon"]), extrapolate=False) for r in members]
@@ -333,15 +343,16 @@ def draw_group_training(reward_ax, resets_ax, steps, members, colour, label):
     if np.isfinite(eval_mean).any():
         reward_ax.plot(steps, eval_mean, "--", color=colour, linewidth=1.2)
     draw_band(resets_ax, steps, [on_grid(steps, *hard_resets(r["progress"])) for r in members], colour, label)
+    draw_band(falls_ax, steps, [on_grid(steps, *irreversible_visits(r["progress"])) for r in members], colour, label)
 
 
 def plot_compare_training(groups, colours, path):
     """compare_training.png: the training panels with one mean curve and band per group."""
     runs = [r for members in groups.values() for r in members]
     steps = np.linspace(0, min(r["progress"]["env_steps"][-1] for r in runs), COMPARE_POINTS)  # common grid
-    fig, reward_ax, resets_ax = training_figure()
+    fig, reward_ax, resets_ax, falls_ax = training_figure()
     for name, members in groups.items():
-        draw_group_training(reward_ax, resets_ax, steps, members, colours[name], group_label(name, members))
+        draw_group_training(reward_ax, resets_ax, falls_ax, steps, members, colours[name], group_label(name, members))
     key = [Line2D([], [], color="grey", label="forward episodes (moving avg.)"),
            Line2D([], [], color="grey", linestyle="--", label="deployed evaluation\n(return / horizon)"),
            Rectangle((0, 0), 1, 1, color="grey", alpha=0.3, label="min-max over seeds")]
@@ -349,7 +360,7 @@ def plot_compare_training(groups, colours, path):
     for horizon in horizons:
         suffix = f"\n(horizon {horizon:g})" if len(horizons) > 1 else ""
         draw_status_quo(resets_ax, steps[-1], horizon, STATUS_QUO_LABEL + suffix)
-    style_panels(reward_ax, resets_ax)
+    style_panels(reward_ax, resets_ax, falls_ax)
     handles, _ = reward_ax.get_legend_handles_labels()
     reward_ax.legend(handles=handles + key, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
     fig.suptitle(f"comparison over seeds: mean (line) and min-max (band), first {steps[-1]:g} env steps")

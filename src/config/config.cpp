@@ -34,6 +34,7 @@ TrainerConfig ExperimentConfig::trainer_config() const {
   t.update_when_idle = lnt.update_when_idle;
   t.explore_in_reset = lnt.explore_in_reset;
   t.abort_only_if_recoverable = lnt.abort_only_if_recoverable;
+  t.hand_back = lnt.hand_back;
   t.terminal_reset_value = terminal_reset_value();
   return t;
 }

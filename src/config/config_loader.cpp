@@ -361,6 +361,7 @@ ExperimentConfig from_table(const toml::table& root) {
     s.boolean("update_when_idle", c.lnt.update_when_idle);
     s.boolean("explore_in_reset", c.lnt.explore_in_reset);
     s.boolean("abort_only_if_recoverable", c.lnt.abort_only_if_recoverable);
+    s.boolean("hand_back", c.lnt.hand_back);
     s.optional_number("terminal_reset_value", c.lnt.terminal_reset_value);
     s.finish();
   }
@@ -457,6 +458,7 @@ std::string to_toml(const ExperimentConfig& c) {
                           {"update_when_idle", c.lnt.update_when_idle},
                           {"explore_in_reset", c.lnt.explore_in_reset},
                           {"abort_only_if_recoverable", c.lnt.abort_only_if_recoverable},
+                          {"hand_back", c.lnt.hand_back},
                           {"terminal_reset_value", c.terminal_reset_value()}}},
       {"forward", agent_table(c.forward)},
       {"reset", agent_table(c.reset)},

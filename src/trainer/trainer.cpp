@@ -61,6 +61,7 @@ void Trainer::hard_reset() {
   at_reset_state_ = true;
   in_irreversible_ = false;
   fresh_start_ = true;
+  forward_action_pending_ = false;
   attempts_.clear();
 }
 
@@ -86,6 +87,13 @@ bool Trainer::recoverable() {
   reset_->act(observation_, /*explore=*/false, reset_action_);
   reset_->q_values(observation_, reset_action_, q_values_);
   return !should_abort(config_.abort_rule, q_values_, config_.q_min);
+}
+
+bool Trainer::forward_may_go_on() {
+  forward_.act(observation_, /*explore=*/true, forward_action_);
+  reset_->q_values(observation_, forward_action_, q_values_);
+  forward_action_pending_ = !should_abort(config_.abort_rule, q_values_, config_.q_min);
+  return forward_action_pending_;
 }
 
 Transition Trainer::reset_transition(const Action& action, const StepResult& result) const {
@@ -152,10 +160,13 @@ EpisodeRecord Trainer::run_episode() {
 void Trainer::step_forward_phase(EpisodeRecord& record) {
   LossMean loss;
   for (int64_t t = 0; t < config_.horizon; ++t) {
-    forward_.act(observation_, /*explore=*/true, forward_action_);
+    // after a hand-back, the action that passed the abort rule is taken as it is
+    const bool checked = forward_action_pending_;
+    forward_action_pending_ = false;
+    if (!checked) forward_.act(observation_, /*explore=*/true, forward_action_);
 
     // early abort: the reset critic vetoes the proposed action, which is never executed
-    if (reset_) {
+    if (reset_ && !checked) {
       reset_->q_values(observation_, forward_action_, q_values_);
       if (should_abort(config_.abort_rule, q_values_, config_.q_min) && recoverable()) {
         record.early_abort = true;
@@ -200,7 +211,14 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
   ++counters_.reset_attempts;
   // already in the reset set (e.g. aborted at the start state): nothing to undo
   bool done = at_reset_state_;
+  const bool may_hand_back = config_.hand_back && record.early_abort;
   for (int64_t t = 0; t < config_.horizon && !done; ++t) {
+    if (may_hand_back && t > 0 && forward_may_go_on()) {
+      record.handed_back = true;
+      ++counters_.hand_backs;
+      done = true;
+      break;
+    }
     reset_->act(observation_, config_.explore_in_reset || reset_->warming_up(), reset_action_);
     const StepResult result = env_.step(reset_action_, next_observation_);
     if (result.failure) {
@@ -250,18 +268,26 @@ UpdateStats Trainer::update_agents(Agent& mine, Agent* other) {
 nlohmann::json Trainer::state() const {
   std::ostringstream rng;
   rng << rng_;
-  return nlohmann::json{{"counters", counters_},
-                        {"failed_resets_in_a_row", attempts_.failed_in_a_row()},
-                        {"rng", rng.str()},
-                        {"started", started_},
-                        {"at_reset_state", at_reset_state_},
-                        {"in_irreversible", in_irreversible_},
-                        {"fresh_start", fresh_start_},
-                        {"observation", observation_}};
+  nlohmann::json state{{"counters", counters_},
+                       {"failed_resets_in_a_row", attempts_.failed_in_a_row()},
+                       {"rng", rng.str()},
+                       {"started", started_},
+                       {"at_reset_state", at_reset_state_},
+                       {"in_irreversible", in_irreversible_},
+                       {"fresh_start", fresh_start_},
+                       {"forward_action_pending", forward_action_pending_},
+                       {"observation", observation_}};
+  if (forward_action_pending_) {  // the action that passed at a hand-back, taken next
+    state["forward_action"] = forward_action_.values;
+    state["forward_action_index"] = forward_action_.index;
+  }
+  return state;
 }
 
 void Trainer::load_state(const nlohmann::json& state) {
-  state.at("counters").get_to(counters_);
+  nlohmann::json counters = state.at("counters");
+  if (!counters.contains("hand_backs")) counters["hand_backs"] = 0;  // a checkpoint from before hand_back
+  counters.get_to(counters_);
   attempts_.set_failed_in_a_row(state.at("failed_resets_in_a_row").get<int64_t>());
   std::istringstream rng(state.at("rng").get<std::string>());
   rng >> rng_;
@@ -269,6 +295,14 @@ void Trainer::load_state(const nlohmann::json& state) {
   at_reset_state_ = state.at("at_reset_state").get<bool>();
   in_irreversible_ = state.at("in_irreversible").get<bool>();
   fresh_start_ = state.value("fresh_start", false);
+  forward_action_pending_ = state.value("forward_action_pending", false);
+  if (forward_action_pending_) {
+    auto values = state.at("forward_action").get<std::vector<float>>();
+    if (values.size() != forward_action_.values.size())
+      throw std::invalid_argument("Trainer::load_state: forward action size differs");
+    forward_action_.values = std::move(values);
+    forward_action_.index = state.at("forward_action_index").get<int64_t>();
+  }
   auto obs = state.at("observation").get<std::vector<float>>();
   if (obs.size() != observation_.size())
     throw std::invalid_argument("Trainer::load_state: observation size differs");

@@ -86,11 +86,16 @@ TEST(ConfigLoader, TheResetAgentExploresInResetPhasesUnlessToldNotTo) {
   EXPECT_NE(error_of("", {"lnt.explore_in_reset=2"}).find("lnt.explore_in_reset"), std::string::npos);
 }
 
-TEST(ConfigLoader, AbortsNeedNotBeRecoverableUnlessAsked) {
-  EXPECT_FALSE(parse_config("").trainer_config().abort_only_if_recoverable);
-  const ExperimentConfig c = parse_config("", {"lnt.abort_only_if_recoverable=true"});
-  EXPECT_TRUE(c.trainer_config().abort_only_if_recoverable);
-  EXPECT_NE(to_toml(c).find("abort_only_if_recoverable = true"), std::string::npos);
+TEST(ConfigLoader, AbortsNeedNotBeRecoverableNorHandBackUnlessAsked) {
+  const std::vector<std::pair<std::string, bool TrainerConfig::*>> keys{
+      {"abort_only_if_recoverable", &TrainerConfig::abort_only_if_recoverable},
+      {"hand_back", &TrainerConfig::hand_back}};
+  for (const auto& [key, field] : keys) {
+    EXPECT_FALSE(parse_config("").trainer_config().*field) << key;
+    const ExperimentConfig c = parse_config("", {"lnt." + key + "=true"});
+    EXPECT_TRUE(c.trainer_config().*field) << key;
+    EXPECT_NE(to_toml(c).find(key + " = true"), std::string::npos) << key;
+  }
 }
 
 TEST(ConfigLoader, BadOverridesNameTheProblem) {

@@ -245,6 +245,60 @@ TEST(Trainer, AnAbortOnlyIfRecoverableNeedsTheResetAgentsOwnActionToPass) {
   }
 }
 
+// The reset critic vetoes stepping away at position 2 only; the reset agent
+// steps away too (to 3), where the forward action passes again. With
+// hand_back the forward agent takes over there, with the action that passed.
+TEST(Trainer, AHandBackEndsTheResetPhaseOnceTheForwardActionPassesAgain) {
+  const auto vetoes_at_2 = [](float pos, int64_t) { return std::vector<float>{pos == 2 ? -11.0f : -9.0f}; };
+  for (const bool hand_back : {false, true}) {
+    LineEnv env;
+    ScriptedAgent forward = always(LineEnv::away);
+    ScriptedAgent reset([](float) { return LineEnv::away; }, vetoes_at_2);
+    TrainerConfig c = config(Mode::lnt, 10);
+    c.hand_back = hand_back;
+    Trainer trainer(c, env, forward, &reset, 1);
+    const EpisodeRecord first = trainer.run_episode();
+    EXPECT_EQ(first.forward_steps, 2) << hand_back;
+    EXPECT_TRUE(first.early_abort);
+    if (!hand_back) {  // the reset agent never reaches the start: T steps, then a hard reset
+      EXPECT_EQ(first.reset_steps, 10);
+      EXPECT_FALSE(first.handed_back);
+      EXPECT_TRUE(first.hard_reset);
+      EXPECT_EQ(trainer.counters().hand_backs, 0);
+      continue;
+    }
+    EXPECT_EQ(first.reset_steps, 1);  // one reset step is always taken
+    EXPECT_TRUE(first.handed_back);
+    EXPECT_TRUE(first.reset_succeeded);
+    EXPECT_FALSE(first.hard_reset);
+    EXPECT_EQ(env.position(), 3);
+    EXPECT_EQ(trainer.counters().hand_backs, 1);
+    EXPECT_EQ(trainer.counters().reset_successes, 1);
+    EXPECT_EQ(forward.explored, 4);   // three forward steps proposed, one at the hand-back
+    EXPECT_EQ(reset.q_queries, 4);
+
+    // a checkpoint between the hand-back and the next episode keeps the action that passed
+    const nlohmann::json state = trainer.state();
+    EXPECT_TRUE(state.at("forward_action_pending").get<bool>());
+    LineEnv env2;
+    Trainer restored(c, env2, forward, &reset, 99);
+    restored.load_state(state);
+    EXPECT_EQ(restored.state(), state);
+
+    // the next episode starts with that action, unchecked; after an episode
+    // that was not aborted the reset phase goes for the reset set as usual
+    const EpisodeRecord second = trainer.run_episode();
+    EXPECT_EQ(second.forward_steps, 10);
+    EXPECT_FALSE(second.early_abort);
+    EXPECT_EQ(forward.explored, 4 + 9);
+    EXPECT_EQ(reset.q_queries, 4 + 9);
+    EXPECT_EQ(second.reset_steps, 10);
+    EXPECT_FALSE(second.handed_back);
+    EXPECT_TRUE(second.hard_reset);
+    EXPECT_EQ(trainer.counters().hand_backs, 1);
+  }
+}
+
 struct RuleCase {
   AbortRule rule;
   std::vector<float> q;

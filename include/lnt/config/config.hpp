@@ -38,6 +38,7 @@ struct LntConfig {
   bool update_when_idle = false;                // The reset agent updates once after an episode without an env step.
   bool explore_in_reset = true;                 // The reset agent samples exploring actions in reset phases.
   bool abort_only_if_recoverable = false;       // No abort where the reset agent's own best action fails the rule too.
+  bool hand_back = false;                       // After an abort, the forward agent takes over once its action passes.
   std::optional<double> terminal_reset_value;   // Q_reset of a terminal state; unset: staying at the lowest reset reward.
 };
 

@@ -52,6 +52,15 @@ struct TrainerConfig {
   // abort then, and the forward agent goes on. (Without it, an unskilled reset
   // agent takes over exactly where it expects to fail.)
   bool abort_only_if_recoverable = false;
+  // After an early abort the reset agent acts until the reset set, a terminal
+  // state or T steps. With this on, its phase also ends ("a hand-back") as
+  // soon as, after at least one reset step, the forward agent's proposed
+  // action passes the abort rule again; the forward agent goes on with that
+  // action in its next episode. The reset agent then only steers the system
+  // away from where the critic expects trouble, instead of stopping it all
+  // the way. A hand-back counts as a successful reset phase. Reset phases
+  // after a forward episode that was not aborted still go to the reset set.
+  bool hand_back = false;
   // Episodes in a row without an env step (every first forward action vetoed)
   // before a hard reset; right after a hard reset, before the run stops.
   int64_t stall_limit = 1000;
@@ -73,7 +82,8 @@ struct EpisodeRecord {
   bool early_abort = false;     // The forward phase ended by a vetoed action.
   bool terminated = false;      // The environment reached a terminal state.
   bool reset_attempted = false; // A reset phase ran (lnt mode only).
-  bool reset_succeeded = false; // It ended in the reset set.
+  bool reset_succeeded = false; // It ended in the reset set, or by a hand-back.
+  bool handed_back = false;     // The reset phase ended by a hand-back (TrainerConfig::hand_back).
   bool hard_reset = false;      // A hard reset followed this episode.
   int64_t abort_cell = -1;      // Grid cell of the early abort, -1 if none or no grid.
   double forward_loss = 0.0;    // Mean forward critic loss over the forward phase (NaN if no update).
@@ -96,6 +106,7 @@ struct TrainerCounters {
   int64_t terminations = 0;            // Terminal states reached.
   int64_t simulation_failures = 0;     // Steps the environment could not simulate (each ends in a hard reset).
   int64_t stall_hard_resets = 0;       // Hard resets after stall_limit episodes without a step, away from the start.
+  int64_t hand_backs = 0;              // Reset phases ended by a hand-back (TrainerConfig::hand_back).
   int64_t stalled_episodes_in_a_row = 0;
   double lifetime_forward_reward = 0;  // Sum of r_f over every env step of either phase.
   std::vector<int64_t> aborts_by_cell; // Early aborts per grid cell (grid environments only).
@@ -103,7 +114,8 @@ struct TrainerCounters {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrainerCounters, env_steps, forward_steps, reset_steps, episodes, early_aborts,
                                    reset_attempts, reset_successes, hard_resets, irreversible_visits, terminations,
-                                   simulation_failures, stall_hard_resets, stalled_episodes_in_a_row, lifetime_forward_reward, aborts_by_cell)
+                                   simulation_failures, stall_hard_resets, hand_backs, stalled_episodes_in_a_row,
+                                   lifetime_forward_reward, aborts_by_cell)
 
 // Runs Algorithm 1 on one environment with a forward agent and, in lnt mode,
 // a reset agent. It holds references: the caller owns env and agents.
@@ -137,6 +149,9 @@ class Trainer {
   // Whether the reset agent's own best action at the current state passes the
   // abort rule (always true unless abort_only_if_recoverable).
   bool recoverable();
+  // Whether the forward agent's proposed action at the current state passes
+  // the abort rule; if so it is kept in forward_action_ for the next episode.
+  bool forward_may_go_on();
   // The reset agent's transition for a step, whoever took it.
   Transition reset_transition(const Action& action, const StepResult& result) const;
   // Update `mine` (the agent in control) and, with shared experience, `other` too.
@@ -154,6 +169,7 @@ class Trainer {
   bool at_reset_state_ = true;     // The current state is in S_reset.
   bool in_irreversible_ = false;   // The current state is irreversible.
   bool fresh_start_ = true;        // No env step since the last hard reset (or the initial placement).
+  bool forward_action_pending_ = false;  // forward_action_ passed the abort rule at a hand-back: take it next.
   std::vector<float> observation_;
   std::vector<float> next_observation_;
   std::vector<float> q_values_;
