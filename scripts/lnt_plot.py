@@ -260,7 +260,7 @@ def save(fig, path):
 
 
 def plot_training(run, path):
-    """training.png: step reward (with deployed evaluations) and hard resets of one run."""
+    """training.png: step reward (with deployed evaluations), hard resets and irreversible visits of one run."""
     progress, summary = run["progress"], run["summary"]
     fig, reward_ax, resets_ax, falls_ax = training_figure()
     x, y, window = step_reward(progress)
