@@ -175,14 +175,9 @@ def eval_per_step(progress, horizon):
     return progress["env_steps"][keep], progress["eval_return"][keep] / horizon
 
 
-def hard_resets(progress):
-    """Cumulative hard resets vs env steps, starting from (0, 0)."""
-    return np.insert(progress["env_steps"], 0, 0.0), np.insert(progress["hard_resets"], 0, 0.0)
-
-
-def irreversible_visits(progress):
-    """Cumulative visits of irreversible states (falls) vs env steps, starting from (0, 0)."""
-    return np.insert(progress["env_steps"], 0, 0.0), np.insert(progress["irreversible_visits"], 0, 0.0)
+def cumulative(progress, column):
+    """A cumulative count column (hard_resets, irreversible_visits) vs env steps, starting from (0, 0)."""
+    return np.insert(progress["env_steps"], 0, 0.0), np.insert(progress[column], 0, 0.0)
 
 
 def on_grid(grid, x, y, extrapolate=True):
@@ -268,10 +263,10 @@ def plot_training(run, path):
     eval_x, eval_y = eval_per_step(progress, summary["horizon"])
     if len(eval_x):
         reward_ax.plot(eval_x, eval_y, "o", color="C3", markersize=5, label="deployed evaluation\n(return / horizon)")
-    steps, resets = hard_resets(progress)
+    steps, resets = cumulative(progress, "hard_resets")
     resets_ax.plot(steps, resets, color="C0", linewidth=1.8, label=f"this run ({summary['mode']})")
     draw_status_quo(resets_ax, steps[-1], summary["horizon"])
-    falls_ax.plot(*irreversible_visits(progress), color="C0", linewidth=1.8, label=f"this run ({summary['mode']})")
+    falls_ax.plot(*cumulative(progress, "irreversible_visits"), color="C0", linewidth=1.8, label=f"this run ({summary['mode']})")
     style_panels(reward_ax, resets_ax, falls_ax)
     fig.suptitle(f"{summary['run']}  (mode {summary['mode']}, env {summary['env']})")
     save(fig, path)
@@ -342,8 +337,8 @@ def draw_group_training(reward_ax, resets_ax, falls_ax, steps, members, colour, 
     eval_mean = band(evals)[0]
     if np.isfinite(eval_mean).any():
         reward_ax.plot(steps, eval_mean, "--", color=colour, linewidth=1.2)
-    draw_band(resets_ax, steps, [on_grid(steps, *hard_resets(r["progress"])) for r in members], colour, label)
-    draw_band(falls_ax, steps, [on_grid(steps, *irreversible_visits(r["progress"])) for r in members], colour, label)
+    for ax, column in ((resets_ax, "hard_resets"), (falls_ax, "irreversible_visits")):
+        draw_band(ax, steps, [on_grid(steps, *cumulative(r["progress"], column)) for r in members], colour, label)
 
 
 def plot_compare_training(groups, colours, path):

@@ -82,17 +82,20 @@ void Trainer::note_failure(EpisodeRecord& record, const StepResult& result) {
   record.simulation_failure = result.failure;
 }
 
+bool Trainer::vetoed(const Action& action) {
+  reset_->q_values(observation_, action, q_values_);
+  return should_abort(config_.abort_rule, q_values_, config_.q_min);
+}
+
 bool Trainer::recoverable() {
   if (!config_.abort_only_if_recoverable) return true;
   reset_->act(observation_, /*explore=*/false, reset_action_);
-  reset_->q_values(observation_, reset_action_, q_values_);
-  return !should_abort(config_.abort_rule, q_values_, config_.q_min);
+  return !vetoed(reset_action_);
 }
 
 bool Trainer::forward_may_go_on() {
   forward_.act(observation_, /*explore=*/true, forward_action_);
-  reset_->q_values(observation_, forward_action_, q_values_);
-  forward_action_pending_ = !should_abort(config_.abort_rule, q_values_, config_.q_min);
+  forward_action_pending_ = !vetoed(forward_action_);
   return forward_action_pending_;
 }
 
@@ -167,8 +170,7 @@ void Trainer::step_forward_phase(EpisodeRecord& record) {
 
     // early abort: the reset critic vetoes the proposed action, which is never executed
     if (reset_ && !checked) {
-      reset_->q_values(observation_, forward_action_, q_values_);
-      if (should_abort(config_.abort_rule, q_values_, config_.q_min) && recoverable()) {
+      if (vetoed(forward_action_) && recoverable()) {
         record.early_abort = true;
         ++counters_.early_aborts;
         record.abort_cell = env_.grid_cell();

@@ -146,6 +146,9 @@ class Trainer {
   void step_reset_phase(EpisodeRecord& record);
   void note_visit(const StepResult& result);
   void note_failure(EpisodeRecord& record, const StepResult& result);
+  // Whether the reset critics' values of `action` at the current state fail
+  // the abort rule (Q_reset below Q_min, as the ensemble votes).
+  bool vetoed(const Action& action);
   // Whether the reset agent's own best action at the current state passes the
   // abort rule (always true unless abort_only_if_recoverable).
   bool recoverable();
