@@ -23,48 +23,16 @@ find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(box2d REQUIRED)
 include(cmake/embed_model.cmake)
 
-# The library: everything but the command line.
-add_library(lnt
-  src/core/space.cpp
-  src/agents/ensemble_mlp.cpp
-  src/agents/replay_buffer.cpp
-  src/agents/archive.cpp
-  src/agents/ddqn.cpp
-  src/agents/actor_critic.cpp
-  src/agents/deterministic_actor.cpp
-  src/agents/sac.cpp
-  src/agents/td3.cpp
-  src/agents/ddpg.cpp
-  src/agents/agent_factory.cpp
-  src/trainer/abort_rule.cpp
-  src/trainer/reset_attempts.cpp
-  src/trainer/trainer.cpp
-  src/trainer/update_worker.cpp
-  src/trainer/evaluation.cpp
-  src/envs/gridworld.cpp
-  src/envs/pendulum.cpp
-  src/envs/registry.cpp
-  src/envs/rewards.cpp
-  src/envs/mujoco/physics.cpp
-  src/envs/mujoco/mujoco_task.cpp
-  src/envs/mujoco/cliff_cheetah.cpp
-  src/envs/mujoco/cliff_walker.cpp
-  src/envs/mujoco/pusher.cpp
-  src/envs/mujoco/peg_insertion.cpp
-  src/envs/mujoco/ball_in_cup.cpp
-  src/envs/box2d/bipedal_walker.cpp
-  src/render/offscreen_renderer.cpp
-  src/render/canvas.cpp
-  src/render/walker_view.cpp
-  src/config/config.cpp
-  src/config/config_loader.cpp
-  src/experiment/run_folder.cpp
-  src/experiment/experiment.cpp
-  src/experiment/runtime.cpp
-)
+# The library: everything but the command line. Every source under src/ is
+# part of it, and every MuJoCo model beside a task's code is compiled in, so a
+# new task or algorithm is its own files plus one registration line.
+file(GLOB_RECURSE LNT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB LNT_MODELS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/envs/mujoco/*.xml)
+add_library(lnt ${LNT_SOURCES})
 add_library(lnt::lnt ALIAS lnt)
-foreach(model cliff_cheetah cliff_walker pusher peg_insertion ball_in_cup)
-  lnt_embed_model(lnt ${model} ${CMAKE_CURRENT_SOURCE_DIR}/src/envs/mujoco/${model}.xml)
+foreach(xml ${LNT_MODELS})
+  get_filename_component(model ${xml} NAME_WE)
+  lnt_embed_model(lnt ${model} ${xml})
 endforeach()
 target_include_directories(lnt PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -72,6 +40,8 @@ target_include_directories(lnt PUBLIC
 target_link_libraries(lnt PUBLIC torch nlohmann_json::nlohmann_json mujoco::mujoco
                           PRIVATE tomlplusplus::tomlplusplus OpenGL::EGL box2d::box2d ${CMAKE_DL_LIBS})
 target_compile_options(lnt PRIVATE -Wall -Wextra)
+# LibTorch's headers dominate the build: parse them once per target.
+target_precompile_headers(lnt PRIVATE <torch/torch.h>)
 set_target_properties(lnt PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The plot script ships with the library; the binary finds it beside itself
@@ -88,16 +58,12 @@ target_compile_definitions(lnt PRIVATE
   LNT_INSTALLED_PLOT_SCRIPT="${CMAKE_INSTALL_FULL_DATADIR}/lnt/lnt_plot.py")
 
 # The command line.
-add_executable(lnt_cli
-  apps/lnt/main.cpp
-  apps/lnt/sweep.cpp
-  apps/lnt/bench.cpp
-  apps/lnt/render.cpp
-  apps/lnt/bench_mujoco.cpp
-)
+file(GLOB LNT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/lnt/*.cpp)
+add_executable(lnt_cli ${LNT_CLI_SOURCES})
 set_target_properties(lnt_cli PROPERTIES OUTPUT_NAME lnt RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(lnt_cli PRIVATE lnt CLI11::CLI11)
 target_compile_options(lnt_cli PRIVATE -Wall -Wextra)
+target_precompile_headers(lnt_cli PRIVATE <torch/torch.h>)
 add_dependencies(lnt_cli lnt_share)
 
 if(LNT_BUILD_TESTS)

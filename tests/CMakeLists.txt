@@ -1,34 +1,60 @@
-# The test suite: unit tests of every rule, learning tests with tiny budgets,
-# config fixtures and CLI exit codes.
+# The test suite, in three executables with ctest labels:
+#   unit     - every rule with scripted agents and exact expectations, the
+#              environments, the agents, configs and run-folder files;
+#   learning - tiny-budget learning runs end to end;
+#   cli      - the lnt binary's commands, exit codes and messages, and the
+#              installed package building a user's own environment.
+# `ctest -L unit` is the quick loop; the README's test command runs them all.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(lnt_tests
-  core/space_test.cpp
-  trainer/abort_rule_test.cpp
-  trainer/reset_attempts_test.cpp
-  trainer/trainer_test.cpp
-  trainer/simulation_failure_test.cpp
-  envs/gridworld_test.cpp
-  envs/registry_test.cpp
-  envs/pendulum_test.cpp
-  envs/rewards_test.cpp
-  envs/mujoco_test.cpp
-  envs/bipedal_walker_test.cpp
-  agents/ensemble_mlp_test.cpp
-  agents/replay_buffer_test.cpp
-  agents/ddqn_test.cpp
-  agents/actor_critic_test.cpp
-  config/config_loader_test.cpp
-  experiment/experiment_test.cpp
-)
-target_link_libraries(lnt_tests PRIVATE lnt GTest::gtest_main)
-target_compile_definitions(lnt_tests PRIVATE
-  LNT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  LNT_BINARY="$<TARGET_FILE:lnt_cli>")
-add_dependencies(lnt_tests lnt_cli)
-gtest_discover_tests(lnt_tests DISCOVERY_TIMEOUT 60)
+file(GLOB_RECURSE LNT_UNIT_TESTS CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/agents/*_test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/trainer/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/envs/*_test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/config/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/experiment/*_test.cpp)
+list(FILTER LNT_UNIT_TESTS EXCLUDE REGEX "experiment/experiment_test\\.cpp$")
+file(GLOB LNT_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/lnt/*_test.cpp)
+set(LNT_LEARNING_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/experiment/experiment_test.cpp)
+
+# One ctest test per unit test file (its suites, in one process: loading
+# LibTorch costs about 0.7 s a process, more than most unit tests take), and
+# one per test for the longer learning and cli tests.
+function(lnt_add_test_file target label file)
+  file(STRINGS ${file} lines REGEX "^TEST(_P|_F)?\\([A-Za-z0-9_]+,")
+  set(filter "")
+  foreach(line ${lines})
+    string(REGEX REPLACE "^TEST(_P|_F)?\\(([A-Za-z0-9_]+),.*" "\\2" suite "${line}")
+    list(APPEND filter "${suite}.*" "*/${suite}.*")
+  endforeach()
+  list(REMOVE_DUPLICATES filter)
+  list(JOIN filter ":" filter)
+  file(RELATIVE_PATH name ${CMAKE_CURRENT_SOURCE_DIR} ${file})
+  add_test(NAME ${name} COMMAND ${target} --gtest_filter=${filter})
+  set_tests_properties(${name} PROPERTIES LABELS ${label})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${file})  # a new suite is seen
+endfunction()
+
+foreach(label unit learning cli)
+  string(TOUPPER ${label} upper)
+  set(target lnt_${label}_tests)
+  add_executable(${target} ${LNT_${upper}_TESTS})
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${target} PRIVATE lnt GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE
+    LNT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    LNT_BINARY="$<TARGET_FILE:lnt_cli>")
+  add_dependencies(${target} lnt_cli)
+  if(label STREQUAL unit)
+    foreach(file ${LNT_UNIT_TESTS})
+      lnt_add_test_file(${target} ${label} ${file})
+    endforeach()
+  else()
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+  endif()
+endforeach()
+target_precompile_headers(lnt_unit_tests PRIVATE <torch/torch.h> <gtest/gtest.h>)
 
 # The installed package works for a user's own environment outside the tree.
 add_test(NAME InstalledPackage.CustomEnvironmentBuildsAndTrains
   COMMAND ${PROJECT_SOURCE_DIR}/examples/custom_env/check.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/example_check)
+set_tests_properties(InstalledPackage.CustomEnvironmentBuildsAndTrains PROPERTIES LABELS cli)

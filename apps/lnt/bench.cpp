@@ -13,7 +13,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "lnt/agents/agent_factory.hpp"
+#include "lnt/agents/agent_registry.hpp"
+#include "lnt/agents/sac.hpp"
+#include "lnt/agents/td3.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/experiment/experiment.hpp"
 #include "lnt/experiment/runtime.hpp"
@@ -29,15 +31,13 @@ double seconds_since(Clock::time_point start) {
 }
 
 // An agent of `algo` with its replay buffer filled with random transitions.
-std::unique_ptr<Agent> filled_agent(Algo algo, const BenchOptions& o, int64_t batch, uint64_t seed) {
-  AgentConfig config;
-  config.algo = algo;
-  for (ActorCriticConfig* b : {&config.sac.base, &config.td3.base}) {
-    b->hidden = o.hidden;
-    b->batch_size = batch;
-    b->buffer_size = 10000;
-    b->learning_starts = batch;
-  }
+std::unique_ptr<Agent> filled_agent(const std::string& algo, const BenchOptions& o, int64_t batch, uint64_t seed) {
+  AgentConfig config = AgentConfig::of(algo, AgentRole::forward);
+  ActorCriticConfig& b = algo == "sac" ? config.settings_as<SacConfig>().base : config.settings_as<Td3Config>().base;
+  b.hidden = o.hidden;
+  b.replay.batch_size = batch;
+  b.replay.buffer_size = 10000;
+  b.replay.learning_starts = batch;
   const Space obs = Space::box(o.observations, -1.0f, 1.0f), act = Space::box(o.actions, -1.0f, 1.0f);
   auto agent = make_agent(config, obs, act, seed, "bench");
   std::mt19937_64 rng(seed);
@@ -95,8 +95,8 @@ int run_bench(const BenchOptions& o) {
   nlohmann::json report{{"gemm_flops_per_second", gemm_per_s}, {"batches", nlohmann::json::array()}};
   for (int64_t batch : {int64_t{256}, int64_t{64}}) {
     nlohmann::json row{{"batch", batch}};
-    for (Algo algo : {Algo::sac, Algo::td3}) {
-      const std::string name = to_string(algo);
+    for (const std::string algo : {"sac", "td3"}) {
+      const std::string& name = algo;
       auto forward = filled_agent(algo, o, batch, 1);
       auto reset = filled_agent(algo, o, batch, 2);
       const double one = rate([&] { forward->update(); }, o.seconds);

@@ -1,10 +1,39 @@
-// Subcommands of the lnt binary that live outside main.cpp.
+// The subcommands of the lnt binary; main.cpp parses the command line and
+// calls one of these. Each returns the process exit code and throws
+// lnt::UserError for bad input (exit 2).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace lnt::cli {
+
+// Settings of `lnt train`.
+struct TrainOptions {
+  std::string config;                  // Config file; empty with resume.
+  std::vector<std::string> overrides;  // section.key=value.
+  std::string resume;                  // Run folder to continue from its last checkpoint.
+  bool overwrite = false;              // Reuse a run folder that already holds a run.
+  bool progress = true;                // Progress lines.
+  bool plots = true;                   // Plots at the end.
+};
+
+// run_commands.cpp: one run folder.
+int run_train(TrainOptions options);
+// Deployed evaluation of a run's forward policy over `episodes` episodes.
+int run_eval(const std::string& run_dir, int64_t episodes);
+// Plots of one run folder, or a comparison of several into `out`.
+int run_plot(const std::vector<std::string>& run_dirs, const std::string& out);
+
+// registry_commands.cpp: what is registered.
+// The registered environments.
+int run_envs();
+// Every config key (of one section, if given) with its default, range and doc; as Markdown, the
+// reference docs/configuration.md.
+int run_keys(const std::string& section, bool markdown);
+// The conformance checks of registered environments (all if `names` is empty).
+int run_check_env(const std::vector<std::string>& names, int64_t steps);
 
 // Settings of `lnt sweep` (and `lnt demo`, a sweep over the bundled 4x4 configs).
 struct SweepOptions {

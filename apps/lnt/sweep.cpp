@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "lnt/experiment/run_summary.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/experiment/experiment.hpp"
@@ -81,35 +82,33 @@ struct Metric {
   std::string header;  // Column title of the table.
   int precision;
   int width;
-  std::function<std::optional<double>(const nlohmann::json& summary)> value;
+  std::function<std::optional<double>(const RunSummary& summary)> value;
 };
 
-std::optional<double> hard_resets(const nlohmann::json& s) { return s["counters"]["hard_resets"].get<double>(); }
+std::optional<double> hard_resets(const RunSummary& s) { return static_cast<double>(s.counters.hard_resets); }
 
 const std::vector<Metric>& metrics() {
+  using S = const RunSummary&;
   static const std::vector<Metric> list{
       {"hard_resets", "hard resets", 1, 18, hard_resets},
-      {"hard_resets_per_episode", "per episode", 2, 14,
-       [](const nlohmann::json& s) {
-         return s["counters"]["hard_resets"].get<double>() / std::max(1.0, s["counters"]["episodes"].get<double>());
-       }},
-      {"early_aborts", "early aborts", 1, 18, [](const nlohmann::json& s) { return s["counters"]["early_aborts"].get<double>(); }},
+      {"hard_resets_per_episode", "per episode", 2, 14, [](S s) { return s.hard_resets_per_episode(); }},
+      {"early_aborts", "early aborts", 1, 18, [](S s) { return static_cast<double>(s.counters.early_aborts); }},
       {"irreversible_visits", "irreversible", 1, 16,
-       [](const nlohmann::json& s) { return s["counters"]["irreversible_visits"].get<double>(); }},
-      {"eval_success", "eval success", 2, 14, [](const nlohmann::json& s) { return s["final_eval"]["success_rate"].get<double>(); }},
-      {"eval_return", "eval return", 1, 16, [](const nlohmann::json& s) { return s["final_eval"]["mean_return"].get<double>(); }},
-      {"reward_per_step", "reward/step", 3, 16, [](const nlohmann::json& s) { return s["lifetime_reward_per_step"].get<double>(); }},
+       [](S s) { return static_cast<double>(s.counters.irreversible_visits); }},
+      {"eval_success", "eval success", 2, 14, [](S s) { return s.final_eval.success_rate; }},
+      {"eval_return", "eval return", 1, 16, [](S s) { return s.final_eval.mean_return; }},
+      {"reward_per_step", "reward/step", 3, 16, [](S s) { return s.lifetime_reward_per_step; }},
       {"fraction_aborts_next_to_absorbing", "aborts near abs.", 2, 16,
-       [](const nlohmann::json& s) -> std::optional<double> {
-         if (!s.contains("grid") || s["counters"]["early_aborts"].get<int64_t>() == 0) return std::nullopt;
-         return s["grid"]["fraction_aborts_next_to_absorbing"].get<double>();
+       [](S s) -> std::optional<double> {
+         if (!s.grid || s.counters.early_aborts == 0) return std::nullopt;
+         return s.grid->fraction_aborts_next_to_absorbing;
        }},
   };
   return list;
 }
 
-std::vector<double> values_of(const std::vector<nlohmann::json>& summaries,
-                              const std::function<std::optional<double>(const nlohmann::json&)>& value) {
+std::vector<double> values_of(const std::vector<RunSummary>& summaries,
+                              const std::function<std::optional<double>(const RunSummary&)>& value) {
   std::vector<double> out;
   for (const auto& s : summaries)
     if (const auto v = value(s)) out.push_back(*v);
@@ -147,13 +146,12 @@ std::string bundled_config_dir() {
   return "configs";
 }
 
-int run_sweep(const SweepOptions& options) {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw UserError("cannot find the lnt binary itself: " + ec.message());
+namespace {
 
-  // two threads per run pay only while a core is free for each: with more runs
-  // at once, every hand-off between them waits for the scheduler
+// Two threads per run pay only while a core is free for each: with more runs
+// at once, every hand-off between them waits for the scheduler. Returns the
+// overrides every run gets.
+std::vector<std::string> thread_policy(const SweepOptions& options) {
   std::vector<std::string> common = options.overrides;
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const bool user_chose = std::any_of(common.begin(), common.end(),
@@ -163,8 +161,13 @@ int run_sweep(const SweepOptions& options) {
     std::cout << "sweep: " << options.jobs << " runs at once on " << cores
               << " cores: each run updates its agents on one thread\n";
   }
+  return common;
+}
 
-  // validate every run's exact config before starting anything
+// Every config x seed as one `lnt train` job, each exact config validated
+// before anything starts.
+std::vector<Job> plan_jobs(const SweepOptions& options, const std::vector<std::string>& common,
+                           const fs::path& self) {
   std::vector<Job> jobs;
   std::vector<std::string> groups_seen;
   for (const auto& config : options.configs) {
@@ -187,13 +190,13 @@ int run_sweep(const SweepOptions& options) {
       jobs.push_back(std::move(job));
     }
   }
-  const fs::path out(options.out);
-  fs::create_directories(out / "logs", ec);
-  if (ec) throw UserError("cannot create '" + out.string() + "': " + ec.message());
+  return jobs;
+}
 
-  std::cout << "sweep: " << jobs.size() << " runs, " << options.jobs << " at a time, in " << out.string()
-            << " (logs in " << (out / "logs").string() << ")\n"
-            << std::flush;
+// Run the jobs as child processes, `parallel` at a time; a stop signal
+// passes one SIGTERM to each running run and starts no more. Returns each
+// job's exit code.
+std::vector<int> run_pool(const std::vector<Job>& jobs, int parallel, const fs::path& logs) {
   std::map<pid_t, size_t> running;
   std::vector<int> exit_codes(jobs.size(), -1);
   size_t next = 0, finished = 0;
@@ -212,8 +215,8 @@ int run_sweep(const SweepOptions& options) {
                 << std::flush;
       if (running.empty()) break;
     }
-    while (next < jobs.size() && static_cast<int>(running.size()) < options.jobs) {
-      const pid_t pid = spawn(jobs[next], out / "logs" / (jobs[next].name + ".log"));
+    while (next < jobs.size() && static_cast<int>(running.size()) < parallel) {
+      const pid_t pid = spawn(jobs[next], logs / (jobs[next].name + ".log"));
       if (pid < 0) {
         exit_codes[next] = 127;
         ++finished;
@@ -245,39 +248,54 @@ int run_sweep(const SweepOptions& options) {
               << " at " << std::fixed << std::setprecision(0) << t << " s\n"
               << std::flush;
   }
+  return exit_codes;
+}
 
-  // gather the summaries
-  nlohmann::json report{{"runs", nlohmann::json::array()}, {"groups", nlohmann::json::object()}};
+// The summaries of the finished runs, by config in the order given.
+struct Results {
   std::vector<std::string> groups;
-  std::map<std::string, std::vector<nlohmann::json>> by_group;
+  std::map<std::string, std::vector<RunSummary>> by_group;
   std::vector<std::string> run_folders;
   bool all_ok = true;
+
+  // The task a run solved: runs compare with the status quo of the same task and budget.
+  static std::string task_of(const RunSummary& s) {
+    std::string task = s.env + "|" + std::to_string(s.horizon) + "|" + std::to_string(s.total_steps);
+    if (s.grid)
+      for (const auto& row : s.grid->cells) task += "|" + row;
+    return task;
+  }
+  // Mean hard resets of the status-quo config of that task, 0 if there is none.
+  double status_quo_resets(const std::string& task) const {
+    for (const auto& g : groups) {
+      const RunSummary& first = by_group.at(g).front();
+      if (first.mode == "status_quo" && task_of(first) == task) return stat(values_of(by_group.at(g), hard_resets)).mean;
+    }
+    return 0.0;
+  }
+};
+
+Results gather(const std::vector<Job>& jobs, const std::vector<int>& exit_codes, const fs::path& out,
+               nlohmann::json& report) {
+  Results r;
   for (size_t i = 0; i < jobs.size(); ++i) {
-    const fs::path summary_path = out / jobs[i].name / "summary.json";
-    if (exit_codes[i] != 0 || !fs::exists(summary_path)) {
-      all_ok = false;
+    if (exit_codes[i] != 0 || !fs::exists(out / jobs[i].name / "summary.json")) {
+      r.all_ok = false;
       continue;
     }
-    std::ifstream in(summary_path);
-    nlohmann::json s = nlohmann::json::parse(in);
-    if (std::find(groups.begin(), groups.end(), jobs[i].group) == groups.end()) groups.push_back(jobs[i].group);
-    by_group[jobs[i].group].push_back(s);
+    const RunSummary s = read_run_summary(out / jobs[i].name);
+    if (std::find(r.groups.begin(), r.groups.end(), jobs[i].group) == r.groups.end()) r.groups.push_back(jobs[i].group);
+    r.by_group[jobs[i].group].push_back(s);
     report["runs"].push_back(s);
-    run_folders.push_back((out / jobs[i].name).string());
+    r.run_folders.push_back((out / jobs[i].name).string());
   }
+  return r;
+}
 
-  // one line per config: mean +- sd over seeds of each metric; "vs s.quo"
-  // against the status-quo group of the same task and budget, if there is one
-  auto task_of = [](const nlohmann::json& s) {
-    return s["env"].dump() + s["horizon"].dump() + s["total_steps"].dump() +
-           (s.contains("grid") ? s["grid"]["cells"].dump() : "");
-  };
-  auto status_quo_resets = [&](const std::string& task) {
-    for (const auto& g : groups)
-      if (by_group[g].front()["mode"] == "status_quo" && task_of(by_group[g].front()) == task)
-        return stat(values_of(by_group[g], hard_resets)).mean;
-    return 0.0;
-  };
+// One line per config: mean +- sd over seeds of each metric; "vs s.quo"
+// against the status-quo config of the same task and budget, if there is one.
+// Printed, and written to table.txt, sweep.csv and sweep.json.
+void write_tables(const Results& r, const fs::path& out, nlohmann::json& report) {
   std::ostringstream table;
   std::ofstream csv(out / "sweep.csv");
   table << std::left << std::setw(30) << "config" << std::setw(6) << "runs" << std::setw(10) << "vs s.quo";
@@ -288,19 +306,20 @@ int run_sweep(const SweepOptions& options) {
   }
   table << '\n';
   csv << '\n';
-  for (const auto& g : groups) {
-    const double resets = stat(values_of(by_group[g], hard_resets)).mean;
-    const double reference = status_quo_resets(task_of(by_group[g].front()));
+  for (const auto& g : r.groups) {
+    const std::vector<RunSummary>& runs = r.by_group.at(g);
+    const double resets = stat(values_of(runs, hard_resets)).mean;
+    const double reference = r.status_quo_resets(Results::task_of(runs.front()));
     const double vs = reference > 0 ? resets / reference - 1.0 : NAN;
     std::ostringstream vs_text;
     if (std::isfinite(vs)) vs_text << std::fixed << std::setprecision(0) << 100.0 * vs << "%";
-    table << std::setw(30) << g << std::setw(6) << by_group[g].size() << std::setw(10)
+    table << std::setw(30) << g << std::setw(6) << runs.size() << std::setw(10)
           << (std::isfinite(vs) ? vs_text.str() : "-");
-    csv << g << ',' << by_group[g].size() << ',' << (std::isfinite(vs) ? std::to_string(vs) : "");
-    nlohmann::json group{{"runs", by_group[g].size()},
+    csv << g << ',' << runs.size() << ',' << (std::isfinite(vs) ? std::to_string(vs) : "");
+    nlohmann::json group{{"runs", runs.size()},
                          {"hard_resets_vs_status_quo", std::isfinite(vs) ? nlohmann::json(vs) : nlohmann::json()}};
     for (const Metric& m : metrics()) {
-      const std::vector<double> v = values_of(by_group[g], m.value);
+      const std::vector<double> v = values_of(runs, m.value);
       const Stat st = stat(v);
       table << std::setw(m.width) << (v.empty() ? "-" : format(st, m.precision));
       csv << ',' << (v.empty() ? "" : std::to_string(st.mean)) << ',' << (v.empty() ? "" : std::to_string(st.sd));
@@ -314,16 +333,39 @@ int run_sweep(const SweepOptions& options) {
   write_file_atomically(out / "sweep.json", report.dump(2) + "\n");
   std::cout << "\n" << table.str();
   std::ofstream(out / "table.txt") << table.str();
+}
 
-  if (!run_folders.empty()) {
-    std::vector<std::string> args = run_folders;
-    args.insert(args.end(), {"--out", (out / "plots").string(), "--compare-only"});
-    if (run_plot_script(args, std::cerr) == 0)
-      std::cout << "\ncomparison plots in " << (out / "plots").string() << ", table in "
-                << (out / "table.txt").string() << "\n";
-  }
+void write_comparison_plots(const Results& r, const fs::path& out) {
+  if (r.run_folders.empty()) return;
+  std::vector<std::string> args = r.run_folders;
+  args.insert(args.end(), {"--out", (out / "plots").string(), "--compare-only"});
+  if (run_plot_script(args, std::cerr) == 0)
+    std::cout << "\ncomparison plots in " << (out / "plots").string() << ", table in " << (out / "table.txt").string()
+              << "\n";
+}
+
+}  // namespace
+
+int run_sweep(const SweepOptions& options) {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw UserError("cannot find the lnt binary itself: " + ec.message());
+  const std::vector<Job> jobs = plan_jobs(options, thread_policy(options), self);
+  const fs::path out(options.out);
+  fs::create_directories(out / "logs", ec);
+  if (ec) throw UserError("cannot create '" + out.string() + "': " + ec.message());
+
+  std::cout << "sweep: " << jobs.size() << " runs, " << options.jobs << " at a time, in " << out.string()
+            << " (logs in " << (out / "logs").string() << ")\n"
+            << std::flush;
+  const std::vector<int> exit_codes = run_pool(jobs, options.jobs, out / "logs");
+
+  nlohmann::json report{{"runs", nlohmann::json::array()}, {"groups", nlohmann::json::object()}};
+  const Results results = gather(jobs, exit_codes, out, report);
+  write_tables(results, out, report);
+  write_comparison_plots(results, out);
   if (stop_signal()) return 128 + stop_signal();
-  if (!all_ok) {
+  if (!results.all_ok) {
     std::cerr << "error: some runs failed; see their logs in " << (out / "logs").string() << "\n";
     return 1;
   }

@@ -56,16 +56,22 @@ int main(int argc, char** argv) {
   spec.description = "a corridor with a cliff at its left end";
   spec.tags = {"example", "discrete"};
   spec.default_horizon = 20;
+  // its two actions both leave the start, so no first step from reset() stays in the reset set
+  spec.starts_in_reset_set = false;
   spec.make = [](const lnt::EnvConfig&) { return std::make_unique<Corridor>(); };
   lnt::EnvRegistry::global().add(spec);
+
+  // the conformance checks lnt's own environments pass, before any training
+  const std::vector<std::string> problems = lnt::check_environment(spec);
+  for (const auto& p : problems) std::cerr << "corridor: " << p << "\n";
+  if (!problems.empty()) return 1;
 
   try {
     const lnt::ExperimentConfig config = lnt::load_config(argv[1], {argv + 2, argv + argc});
     const lnt::RunResult result = lnt::run_experiment(config);
-    const auto& c = result.summary["counters"];
-    std::cout << "run folder " << result.folder.string() << ": hard resets " << c["hard_resets"] << " in "
-              << c["episodes"] << " episodes, final deployed success "
-              << result.summary["final_eval"]["success_rate"] << "\n";
+    const lnt::RunSummary& s = result.summary;
+    std::cout << "run folder " << result.folder.string() << ": hard resets " << s.counters.hard_resets << " in "
+              << s.counters.episodes << " episodes, final deployed success " << s.final_eval.success_rate << "\n";
     return result.ok ? 0 : 3;
   } catch (const lnt::UserError& e) {
     std::cerr << "error: " << e.what() << "\n";

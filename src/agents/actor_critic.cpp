@@ -18,7 +18,7 @@ ActorCriticAgent::ActorCriticAgent(const ActorCriticConfig& config, const Space&
       rng_(seed),
       critics_(nullptr),
       target_critics_(nullptr),
-      buffer_(checked_replay_capacity(config.buffer_size, observation_space.flat_size(), action_space.flat_size(),
+      buffer_(checked_replay_capacity(config.replay.buffer_size, observation_space.flat_size(), action_space.flat_size(),
                                       name_),
               observation_space.flat_size(), action_space.flat_size()) {
   if (action_space.is_discrete())
@@ -29,7 +29,7 @@ ActorCriticAgent::ActorCriticAgent(const ActorCriticConfig& config, const Space&
   action_low_ = torch::tensor(low);
   action_scale_ = torch::tensor(scale);
 
-  EnsembleMlpOptions critic{config.ensemble_size, observation_size_ + action_size_, 1, config.hidden, seed + 1};
+  EnsembleMlpOptions critic{config.replay.ensemble_size, observation_size_ + action_size_, 1, config.hidden, seed + 1};
   critics_ = EnsembleMlp(critic);
   target_critics_ = EnsembleMlp(critic);
   target_critics_->copy_parameters_from(*critics_);
@@ -47,7 +47,7 @@ void ActorCriticAgent::to_unit(std::span<const float> env_action, float* unit) c
     unit[i] = std::clamp((env_action[i] - low[i]) / scale[i] - 1.0f, -1.0f, 1.0f);
 }
 
-bool ActorCriticAgent::warming_up() const { return buffer_.size() < config_.learning_starts; }
+bool ActorCriticAgent::warming_up() const { return buffer_.size() < config_.replay.learning_starts; }
 
 void ActorCriticAgent::act(std::span<const float> observation, bool explore, Action& action) {
   float* unit = unit_action_.values.data();
@@ -83,7 +83,7 @@ void ActorCriticAgent::q_values(std::span<const float> observation, const Action
 }
 
 torch::Tensor ActorCriticAgent::flat(const torch::Tensor& per_member) const {
-  if (config_.ensemble_batches == EnsembleBatches::shared) return per_member[0];
+  if (config_.replay.ensemble_batches == EnsembleBatches::shared) return per_member[0];
   return per_member.reshape({-1, per_member.size(2)});
 }
 
@@ -95,10 +95,10 @@ torch::Tensor ActorCriticAgent::critic_values(EnsembleMlp& critics, const torch:
 torch::Tensor ActorCriticAgent::target_minimum(const torch::Tensor& next_observations,
                                                const torch::Tensor& next_actions) {
   // every target critic on every member's batch, then the minimum over critics
-  const int64_t k = config_.ensemble_size, b = config_.batch_size;
+  const int64_t k = config_.replay.ensemble_size, b = config_.replay.batch_size;
   const torch::Tensor q = critic_values(target_critics_, next_observations, next_actions);  // [K, M*B]
   const torch::Tensor lowest = std::get<0>(q.min(0));                                     // [M*B]
-  if (config_.ensemble_batches == EnsembleBatches::shared) return lowest.unsqueeze(0).expand({k, b});
+  if (config_.replay.ensemble_batches == EnsembleBatches::shared) return lowest.unsqueeze(0).expand({k, b});
   return lowest.view({k, b});
 }
 
@@ -109,7 +109,7 @@ double ActorCriticAgent::step_critics(const ReplayBatch& batch, const torch::Ten
   critic_optimizer_->zero_grad();
   loss.backward();
   critic_optimizer_->step();
-  return loss.item<double>() / static_cast<double>(config_.ensemble_size);
+  return loss.item<double>() / static_cast<double>(config_.replay.ensemble_size);
 }
 
 void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double tau) {
@@ -121,10 +121,10 @@ void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double
 
 UpdateStats ActorCriticAgent::update() {
   UpdateStats stats;
-  if (buffer_.size() < std::max(config_.learning_starts, int64_t{1}) || observed_ % config_.train_every != 0)
+  if (buffer_.size() < std::max(config_.replay.learning_starts, int64_t{1}) || observed_ % config_.replay.train_every != 0)
     return stats;
-  const ReplayBatch batch = buffer_.sample(rng_, config_.ensemble_size, config_.batch_size,
-                                           config_.ensemble_batches == EnsembleBatches::independent);
+  const ReplayBatch batch = buffer_.sample(rng_, config_.replay.ensemble_size, config_.replay.batch_size,
+                                           config_.replay.ensemble_batches == EnsembleBatches::independent);
   stats.loss = learn(batch);
   stats.updated = true;
   ++updates_;

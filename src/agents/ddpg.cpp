@@ -8,10 +8,6 @@
 
 namespace lnt {
 
-std::string to_string(DdpgNoise noise) {
-  return noise == DdpgNoise::gaussian ? "gaussian" : "ornstein_uhlenbeck";
-}
-
 DdpgAgent::DdpgAgent(const DdpgConfig& config, const Space& observation_space, const Space& action_space,
                      uint64_t seed, std::string name)
     : ActorCriticAgent(config.base, observation_space, action_space, seed, std::move(name)),
@@ -35,7 +31,7 @@ double DdpgAgent::learn(const ReplayBatch& batch) {
     torch::NoGradGuard no_grad;
     const torch::Tensor next_obs = flat(batch.next_observations);
     target = batch.rewards +
-             config_.gamma * (1.0f - batch.terminals) * target_minimum(next_obs, actor_.forward_target(next_obs));
+             config_.replay.gamma * (1.0f - batch.terminals) * target_minimum(next_obs, actor_.forward_target(next_obs));
   }
   const double critic_loss = step_critics(batch, target);
 

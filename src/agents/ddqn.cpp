@@ -10,10 +10,6 @@
 
 namespace lnt {
 
-std::string to_string(EnsembleBatches batches) {
-  return batches == EnsembleBatches::independent ? "independent" : "shared";
-}
-
 DdqnAgent::DdqnAgent(const DdqnConfig& config, const Space& observation_space,
                      const Space& action_space, uint64_t seed, std::string name)
     : config_(config),
@@ -22,13 +18,13 @@ DdqnAgent::DdqnAgent(const DdqnConfig& config, const Space& observation_space,
       num_actions_(action_space.n),
       online_(nullptr),
       target_(nullptr),
-      buffer_(checked_replay_capacity(config.buffer_size, observation_space.flat_size(), 1, name_),
+      buffer_(checked_replay_capacity(config.replay.buffer_size, observation_space.flat_size(), 1, name_),
               observation_space.flat_size(), 1),
       rng_(seed) {
   if (!action_space.is_discrete())
     throw ConfigError(name_ + ".algo = \"ddqn\" needs a discrete action space; this environment's actions are " +
                       action_space.describe());
-  EnsembleMlpOptions net{config.ensemble_size, observation_size_, num_actions_, config.hidden, seed};
+  EnsembleMlpOptions net{config.replay.ensemble_size, observation_size_, num_actions_, config.hidden, seed};
   online_ = EnsembleMlp(net);
   target_ = EnsembleMlp(net);
   target_->copy_parameters_from(*online_);
@@ -80,19 +76,19 @@ void DdqnAgent::observe(const Transition& t) {
 
 UpdateStats DdqnAgent::update() {
   UpdateStats stats;
-  if (buffer_.size() < std::max(config_.learning_starts, int64_t{1}) ||
-      observed_ % config_.train_every != 0)
+  if (buffer_.size() < std::max(config_.replay.learning_starts, int64_t{1}) ||
+      observed_ % config_.replay.train_every != 0)
     return stats;
 
-  const ReplayBatch batch = buffer_.sample(rng_, config_.ensemble_size, config_.batch_size,
-                                           config_.ensemble_batches == EnsembleBatches::independent);
+  const ReplayBatch batch = buffer_.sample(rng_, config_.replay.ensemble_size, config_.replay.batch_size,
+                                           config_.replay.ensemble_batches == EnsembleBatches::independent);
   // double DQN target: each member picks a' with its online net, values it with its target net
   torch::Tensor target;
   {
     torch::NoGradGuard no_grad;
     torch::Tensor next_action = online_->forward(batch.next_observations).argmax(2, /*keepdim=*/true);
     torch::Tensor next_q = target_->forward(batch.next_observations).gather(2, next_action).squeeze(2);
-    target = batch.rewards + config_.gamma * (1.0f - batch.terminals) * next_q;
+    target = batch.rewards + config_.replay.gamma * (1.0f - batch.terminals) * next_q;
   }
   torch::Tensor taken = batch.actions.to(torch::kLong);  // [K, B, 1]
   torch::Tensor q = online_->forward(batch.observations).gather(2, taken).squeeze(2);
@@ -106,7 +102,7 @@ UpdateStats DdqnAgent::update() {
   ++updates_;
 
   stats.updated = true;
-  stats.loss = loss.item<double>() / static_cast<double>(config_.ensemble_size);
+  stats.loss = loss.item<double>() / static_cast<double>(config_.replay.ensemble_size);
   if (!std::isfinite(stats.loss))
     throw NumericalError(name_ + " agent: the critic loss is not finite at update " +
                          std::to_string(updates_) + " (try a smaller learning rate)");

@@ -27,7 +27,7 @@ SacAgent::SacAgent(const SacConfig& config, const Space& observation_space, cons
                    uint64_t seed, std::string name)
     : ActorCriticAgent(config.base, observation_space, action_space, seed, std::move(name)),
       sac_(config),
-      target_entropy_(config.target_entropy ? *config.target_entropy : -static_cast<double>(action_size_)),
+      target_entropy_(is_set(config.target_entropy) ? config.target_entropy : -static_cast<double>(action_size_)),
       actor_(EnsembleMlpOptions{1, observation_size_, 2 * action_size_, config.base.hidden, seed + 2}),
       generator_(at::make_generator<at::CPUGeneratorImpl>(seed + 3)) {
   actor_optimizer_ = std::make_unique<torch::optim::Adam>(actor_->parameters(),
@@ -71,11 +71,11 @@ double SacAgent::learn(const ReplayBatch& batch) {
     torch::Tensor soft = target_minimum(next_obs, next.action);
     if (sac_.backup_entropy) {
       const torch::Tensor entropy = (alpha * next.log_prob);
-      soft = soft - (config_.ensemble_batches == EnsembleBatches::shared
+      soft = soft - (config_.replay.ensemble_batches == EnsembleBatches::shared
                          ? entropy.unsqueeze(0).expand_as(soft)
                          : entropy.view_as(soft));
     }
-    target = batch.rewards + config_.gamma * (1.0f - batch.terminals) * soft;
+    target = batch.rewards + config_.replay.gamma * (1.0f - batch.terminals) * soft;
   }
   const double critic_loss = step_critics(batch, target);
 

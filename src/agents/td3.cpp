@@ -29,7 +29,7 @@ double Td3Agent::learn(const ReplayBatch& batch) {
     const torch::Tensor noise =
         at::normal(0.0, td3_.target_noise, next.sizes(), generator_).clamp(-td3_.noise_clip, td3_.noise_clip);
     next = (next + noise).clamp(-1.0, 1.0);
-    target = batch.rewards + config_.gamma * (1.0f - batch.terminals) * target_minimum(next_obs, next);
+    target = batch.rewards + config_.replay.gamma * (1.0f - batch.terminals) * target_minimum(next_obs, next);
   }
   const double critic_loss = step_critics(batch, target);
 

@@ -10,7 +10,6 @@
 #include <toml++/toml.h>
 
 #include "lnt/core/error.hpp"
-#include "lnt/envs/gridworld.hpp"
 
 namespace lnt {
 namespace {
@@ -27,37 +26,50 @@ std::string format_number(double v) {
   return s.str();
 }
 
-// Reads the keys of one section, checking type and range, and remembers
-// every key it was asked for so that anything else is reported as unknown.
-class Section {
+// "must be ..." of a range, in messages and in `lnt keys`.
+std::string describe(IntRange r) {
+  if (r.max == INT64_MAX) return ">= " + std::to_string(r.min);
+  return "between " + std::to_string(r.min) + " and " + std::to_string(r.max);
+}
+
+std::string describe(RealRange r) {
+  std::string bounds;
+  if (std::isfinite(r.min)) bounds += (r.open_min ? "> " : ">= ") + format_number(r.min);
+  if (std::isfinite(r.max))
+    bounds += (bounds.empty() ? "" : " and ") + std::string(r.open_max ? "< " : "<= ") + format_number(r.max);
+  return bounds.empty() ? "any finite number" : bounds;
+}
+
+// Reads the keys of one section with the section's field list, checking
+// type and range, and remembers every key it was asked for so that anything
+// else is reported as unknown.
+class Section : public FieldVisitor {
  public:
   Section(const toml::table* table, std::string name) : table_(table), name_(std::move(name)) {}
 
-  void integer(const char* key, int64_t& out, int64_t min, int64_t max = INT64_MAX) {
+  void integer(const char* key, int64_t& out, IntRange range, const char*) override {
     const toml::node* n = get(key);
     if (!n) return;
     const auto v = n->value_exact<int64_t>();
     if (!v) fail(key, "must be an integer, got " + type_name(*n));
-    if (*v < min || *v > max)
-      fail(key, "= " + std::to_string(*v) + " is out of range: must be " + range(min, max));
+    if (*v < range.min || *v > range.max)
+      fail(key, "= " + std::to_string(*v) + " is out of range: must be " + describe(range));
     out = *v;
   }
 
-  // A float; integers are accepted. `open_min` excludes min itself.
-  void number(const char* key, double& out, double min, double max, bool open_min = false,
-              bool open_max = false) {
+  void number(const char* key, double& out, RealRange range, const char*) override {
     const toml::node* n = get(key);
     if (!n) return;
-    out = read_number(key, *n, min, max, open_min, open_max);
+    out = read_number(key, *n, range);
   }
 
-  void optional_number(const char* key, std::optional<double>& out) {
+  void optional_number(const char* key, double& out, const char*) override {
     const toml::node* n = get(key);
     if (!n) return;
-    out = read_number(key, *n, -HUGE_VAL, HUGE_VAL, false, false);
+    out = read_number(key, *n, RealRange{});
   }
 
-  void boolean(const char* key, bool& out) {
+  void boolean(const char* key, bool& out, const char*) override {
     const toml::node* n = get(key);
     if (!n) return;
     const auto v = n->value_exact<bool>();
@@ -65,7 +77,7 @@ class Section {
     out = *v;
   }
 
-  void string(const char* key, std::string& out, bool allow_empty = true) {
+  void string(const char* key, std::string& out, bool allow_empty, const char*) override {
     const toml::node* n = get(key);
     if (!n) return;
     const auto v = n->value_exact<std::string>();
@@ -74,23 +86,22 @@ class Section {
     out = *v;
   }
 
-  template <class E>
-  void choice(const char* key, E& out, const std::vector<std::pair<std::string, E>>& choices) {
+  void choice_index(const char* key, size_t& index, const std::vector<std::string>& names, const char*) override {
     const toml::node* n = get(key);
     if (!n) return;
-    std::vector<std::string> names;
-    for (const auto& [name, value] : choices) names.push_back("\"" + name + "\"");
+    std::vector<std::string> quoted;
+    for (const auto& name : names) quoted.push_back("\"" + name + "\"");
     const auto v = n->value_exact<std::string>();
-    if (!v) fail(key, "must be one of " + join(names) + ", got " + type_name(*n));
-    for (const auto& [name, value] : choices)
-      if (*v == name) {
-        out = value;
+    if (!v) fail(key, "must be one of " + join(quoted) + ", got " + type_name(*n));
+    for (size_t i = 0; i < names.size(); ++i)
+      if (*v == names[i]) {
+        index = i;
         return;
       }
-    fail(key, "= \"" + *v + "\" is not allowed; allowed values: " + join(names));
+    fail(key, "= \"" + *v + "\" is not allowed; allowed values: " + join(quoted));
   }
 
-  void integer_list(const char* key, std::vector<int64_t>& out, int64_t min, int64_t max) {
+  void integer_list(const char* key, std::vector<int64_t>& out, IntRange each, const char*) override {
     const toml::node* n = get(key);
     if (!n) return;
     const toml::array* a = n->as_array();
@@ -99,14 +110,14 @@ class Section {
     for (const toml::node& e : *a) {
       const auto v = e.value_exact<int64_t>();
       if (!v) fail(key, "must be an array of integers, e.g. [64, 64]; found " + type_name(e));
-      if (*v < min || *v > max)
-        fail(key, "has " + std::to_string(*v) + ", out of range: each entry must be " + range(min, max));
+      if (*v < each.min || *v > each.max)
+        fail(key, "has " + std::to_string(*v) + ", out of range: each entry must be " + describe(each));
       values.push_back(*v);
     }
     out = std::move(values);
   }
 
-  void string_list(const char* key, std::vector<std::string>& out) {
+  void string_list(const char* key, std::vector<std::string>& out, const char*) override {
     const toml::node* n = get(key);
     if (!n) return;
     const toml::array* a = n->as_array();
@@ -119,6 +130,13 @@ class Section {
     }
     out = std::move(values);
   }
+
+  void require(bool holds, const char* key, const std::string& what) override {
+    if (!holds) fail(key, what);
+  }
+
+  // The value of a key without reading it into a field (an agent section's algo, first).
+  const toml::node* peek(const char* key) const { return table_ ? table_->get(key) : nullptr; }
 
   // Report keys of the section that no reader asked for.
   void finish() const {
@@ -142,8 +160,7 @@ class Section {
     return table_ ? table_->get(key) : nullptr;
   }
 
-  double read_number(const char* key, const toml::node& n, double min, double max, bool open_min,
-                     bool open_max) {
+  double read_number(const char* key, const toml::node& n, RealRange range) {
     double v;
     if (auto f = n.value_exact<double>())
       v = *f;
@@ -152,20 +169,10 @@ class Section {
     else
       fail(key, "must be a number, got " + type_name(n));
     if (!std::isfinite(v)) fail(key, "must be a finite number, got " + format_number(v));
-    const bool low = open_min ? v <= min : v < min;
-    const bool high = open_max ? v >= max : v > max;
-    if (low || high) {
-      std::string bounds;
-      if (std::isfinite(min)) bounds += (open_min ? "> " : ">= ") + format_number(min);
-      if (std::isfinite(max)) bounds += (bounds.empty() ? "" : " and ") + std::string(open_max ? "< " : "<= ") + format_number(max);
-      fail(key, "= " + format_number(v) + " is out of range: must be " + bounds);
-    }
+    const bool low = range.open_min ? v <= range.min : v < range.min;
+    const bool high = range.open_max ? v >= range.max : v > range.max;
+    if (low || high) fail(key, "= " + format_number(v) + " is out of range: must be " + describe(range));
     return v;
-  }
-
-  static std::string range(int64_t min, int64_t max) {
-    if (max == INT64_MAX) return ">= " + std::to_string(min);
-    return "between " + std::to_string(min) + " and " + std::to_string(max);
   }
 
   static std::string type_name(const toml::node& n) {
@@ -194,118 +201,113 @@ const toml::table* section_table(const toml::table& root, const std::string& nam
   return n->as_table();
 }
 
-// Writes fields into a TOML table; the same visitor calls as Section, so that
-// one list of fields per config struct serves both reading and writing.
-class TableWriter {
+// Writes fields into a TOML table, with the same field lists as Section.
+class TableWriter : public FieldVisitor {
  public:
-  void integer(const char* key, const int64_t& v, int64_t, int64_t = INT64_MAX) { table.insert(key, v); }
-  void number(const char* key, const double& v, double, double, bool = false, bool = false) { table.insert(key, v); }
-  void optional_number(const char* key, const std::optional<double>& v) {
-    if (v) table.insert(key, *v);
+  void integer(const char* key, int64_t& v, IntRange, const char*) override { table.insert(key, v); }
+  void number(const char* key, double& v, RealRange, const char*) override { table.insert(key, v); }
+  void optional_number(const char* key, double& v, const char*) override {
+    if (is_set(v)) table.insert(key, v);
   }
-  void boolean(const char* key, const bool& v) { table.insert(key, v); }
-  void integer_list(const char* key, const std::vector<int64_t>& v, int64_t, int64_t) {
+  void boolean(const char* key, bool& v, const char*) override { table.insert(key, v); }
+  void string(const char* key, std::string& v, bool, const char*) override { table.insert(key, v); }
+  void integer_list(const char* key, std::vector<int64_t>& v, IntRange, const char*) override {
     toml::array a;
     for (auto x : v) a.push_back(x);
     table.insert(key, a);
   }
-  template <class E>
-  void choice(const char* key, const E& v, const std::vector<std::pair<std::string, E>>& choices) {
-    for (const auto& [name, value] : choices)
-      if (value == v) table.insert(key, name);
+  void string_list(const char* key, std::vector<std::string>& v, const char*) override {
+    if (v.empty()) return;  // an empty list is the default: left out
+    toml::array a;
+    for (const auto& x : v) a.push_back(x);
+    table.insert(key, a);
   }
+  void choice_index(const char* key, size_t& index, const std::vector<std::string>& names, const char*) override {
+    table.insert(key, names[index]);
+  }
+  void require(bool, const char*, const std::string&) override {}
   toml::table table;
 };
 
-const std::vector<std::pair<std::string, EnsembleBatches>> kEnsembleBatches{
-    {"independent", EnsembleBatches::independent}, {"shared", EnsembleBatches::shared}};
-const std::vector<std::pair<std::string, Algo>> kAlgos{
-    {"ddqn", Algo::ddqn}, {"sac", Algo::sac}, {"td3", Algo::td3}, {"ddpg", Algo::ddpg}};
-const std::vector<std::pair<std::string, DdpgNoise>> kDdpgNoises{
-    {"gaussian", DdpgNoise::gaussian}, {"ornstein_uhlenbeck", DdpgNoise::ornstein_uhlenbeck}};
+// Documents fields: key, type, default (the visited value), allowed values, doc.
+class KeyLister : public FieldVisitor {
+ public:
+  KeyLister(std::string section, std::string algo) : section_(std::move(section)), algo_(std::move(algo)) {}
 
-// The keys of each agent config, with their ranges: one list for reading and writing.
-template <class V, class C>
-void replay_fields(V& v, C& c) {
-  v.number("gamma", c.gamma, 0.0, 1.0, false, /*open_max=*/true);
-  v.integer("batch_size", c.batch_size, 1, 1 << 20);
-  v.integer("buffer_size", c.buffer_size, 1, int64_t{1} << 32);
-  v.integer("learning_starts", c.learning_starts, 0);
-  v.integer("train_every", c.train_every, 1);
-  v.integer("ensemble_size", c.ensemble_size, 1, 64);
-  v.choice("ensemble_batches", c.ensemble_batches, kEnsembleBatches);
-}
-
-template <class V, class D>
-void ddqn_fields(V& v, D& d) {
-  v.integer_list("hidden", d.hidden, 1, 8192);
-  v.number("learning_rate", d.learning_rate, 0.0, 1.0, /*open_min=*/true);
-  replay_fields(v, d);
-  v.integer("target_update_period", d.target_update_period, 1);
-  v.number("epsilon_start", d.epsilon_start, 0.0, 1.0);
-  v.number("epsilon_end", d.epsilon_end, 0.0, 1.0);
-  v.integer("epsilon_decay_steps", d.epsilon_decay_steps, 0);
-}
-
-template <class V, class B>
-void actor_critic_fields(V& v, B& b) {
-  v.integer_list("hidden", b.hidden, 1, 8192);
-  v.number("actor_learning_rate", b.actor_learning_rate, 0.0, 1.0, /*open_min=*/true);
-  v.number("critic_learning_rate", b.critic_learning_rate, 0.0, 1.0, /*open_min=*/true);
-  v.number("tau", b.tau, 0.0, 1.0, /*open_min=*/true);
-  replay_fields(v, b);
-}
-
-template <class V, class A>
-void algorithm_fields(V& v, A& a) {
-  switch (a.algo) {
-    case Algo::ddqn:
-      ddqn_fields(v, a.ddqn);
-      break;
-    case Algo::sac:
-      actor_critic_fields(v, a.sac.base);
-      v.number("alpha_learning_rate", a.sac.alpha_learning_rate, 0.0, 1.0, /*open_min=*/true);
-      v.number("initial_alpha", a.sac.initial_alpha, 0.0, 1e6, /*open_min=*/true);
-      v.boolean("autotune", a.sac.autotune);
-      v.optional_number("target_entropy", a.sac.target_entropy);
-      v.boolean("backup_entropy", a.sac.backup_entropy);
-      break;
-    case Algo::td3:
-      actor_critic_fields(v, a.td3.base);
-      v.number("exploration_noise", a.td3.exploration_noise, 0.0, 10.0);
-      v.number("target_noise", a.td3.target_noise, 0.0, 10.0);
-      v.number("noise_clip", a.td3.noise_clip, 0.0, 10.0);
-      v.integer("policy_delay", a.td3.policy_delay, 1, 1000);
-      break;
-    case Algo::ddpg:
-      actor_critic_fields(v, a.ddpg.base);
-      v.choice("noise", a.ddpg.noise, kDdpgNoises);
-      v.number("noise_sigma", a.ddpg.noise_sigma, 0.0, 10.0);
-      v.number("ou_theta", a.ddpg.ou_theta, 0.0, 1e3);
-      v.number("ou_dt", a.ddpg.ou_dt, 0.0, 1.0, /*open_min=*/true);
-      break;
+  void integer(const char* key, int64_t& v, IntRange r, const char* doc) override {
+    add(key, "integer", std::to_string(v), describe(r), doc);
   }
-}
+  void number(const char* key, double& v, RealRange r, const char* doc) override {
+    add(key, "number", format_number(v), describe(r), doc);
+  }
+  void optional_number(const char* key, double& v, const char* doc) override {
+    add(key, "number", is_set(v) ? format_number(v) : "unset", "any finite number, or unset", doc);
+  }
+  void boolean(const char* key, bool& v, const char* doc) override {
+    add(key, "boolean", v ? "true" : "false", "true or false", doc);
+  }
+  void string(const char* key, std::string& v, bool allow_empty, const char* doc) override {
+    add(key, "string", "\"" + v + "\"", allow_empty ? "any string" : "a non-empty string", doc);
+  }
+  void integer_list(const char* key, std::vector<int64_t>& v, IntRange r, const char* doc) override {
+    std::string text;
+    for (auto x : v) text += (text.empty() ? "" : ", ") + std::to_string(x);
+    add(key, "integer array", "[" + text + "]", "each " + describe(r), doc);
+  }
+  void string_list(const char* key, std::vector<std::string>& v, const char* doc) override {
+    std::string text;
+    for (const auto& x : v) text += (text.empty() ? "" : ", ") + ("\"" + x + "\"");
+    add(key, "string array", "[" + text + "]", "strings", doc);
+  }
+  void choice_index(const char* key, size_t& index, const std::vector<std::string>& names, const char* doc) override {
+    add(key, "string", "\"" + names[index] + "\"", "one of " + join(names), doc);
+  }
+  void require(bool, const char*, const std::string&) override {}
 
-void read_agent(const toml::table* table, const std::string& name, AgentConfig& agent) {
+  std::vector<KeyDoc> keys;
+
+ private:
+  void add(const char* key, std::string type, std::string default_value, std::string allowed, const char* doc) {
+    keys.push_back({section_, algo_, key, std::move(type), std::move(default_value), std::move(allowed),
+                    doc ? doc : ""});
+  }
+  std::string section_, algo_;
+};
+
+// An agent section: `algo` first, then the defaults of that algorithm for the
+// role, read over with its field list.
+AgentConfig read_agent(const toml::table* table, const std::string& name, AgentRole role) {
   Section s(table, name);
-  s.choice<Algo>("algo", agent.algo, kAlgos);
-  algorithm_fields(s, agent);
+  const std::vector<std::string> algos = AgentRegistry::global().names();
+  size_t index = 0;  // ddqn, the default
+  s.choice_index("algo", index, algos, nullptr);
+  AgentConfig agent = AgentConfig::of(algos[index], role);
+  AgentRegistry::global().get(agent.algo).fields(s, agent.settings);
   s.finish();
-  TableWriter resolved;  // the replay settings of whichever algorithm was chosen
-  algorithm_fields(resolved, agent);
-  const int64_t starts = resolved.table["learning_starts"].value_or(int64_t{0});
-  const int64_t buffer = resolved.table["buffer_size"].value_or(int64_t{0});
-  if (starts > buffer)
-    s.fail("learning_starts", "= " + std::to_string(starts) + " is more than buffer_size = " + std::to_string(buffer) +
-                                  ": the agent would never learn");
+  return agent;
 }
 
 toml::table agent_table(const AgentConfig& a) {
   TableWriter w;
-  w.choice("algo", a.algo, kAlgos);
-  algorithm_fields(w, a);
-  return w.table;
+  w.table.insert("algo", a.algo);
+  std::any settings = a.settings;
+  AgentRegistry::global().get(a.algo).fields(w, settings);
+  return std::move(w.table);
+}
+
+// Read one section of plain fields ([run], [env], [lnt]).
+template <class S>
+void read_section(const toml::table& root, const std::string& name, S& section) {
+  Section s(section_table(root, name), name);
+  section.fields(s);
+  s.finish();
+}
+
+template <class S>
+toml::table section_toml(S section) {
+  TableWriter w;
+  section.fields(w);
+  return std::move(w.table);
 }
 
 ExperimentConfig from_table(const toml::table& root) {
@@ -316,57 +318,12 @@ ExperimentConfig from_table(const toml::table& root) {
                         "]");
   }
   ExperimentConfig c;
-  {
-    Section s(section_table(root, "run"), "run");
-    s.string("name", c.run.name);
-    s.string("output_dir", c.run.output_dir, /*allow_empty=*/false);
-    s.integer("seed", c.run.seed, 0);
-    s.integer("total_steps", c.run.total_steps, 1);
-    s.integer("max_episodes", c.run.max_episodes, 0);
-    s.integer("eval_every_steps", c.run.eval_every_steps, 0);
-    s.integer("eval_episodes", c.run.eval_episodes, 1, 100000);
-    s.integer("checkpoint_every_steps", c.run.checkpoint_every_steps, 0);
-    s.number("progress_every_seconds", c.run.progress_every_seconds, 0.0, 1e6, /*open_min=*/true);
-    s.finish();
-    if (c.run.name.find('/') != std::string::npos) s.fail("name", "must not contain '/'");
-    if (c.run.name == "." || c.run.name == "..") s.fail("name", "must name a folder, not '" + c.run.name + "'");
-  }
-  {
-    Section s(section_table(root, "env"), "env");
-    s.string("name", c.env.name, /*allow_empty=*/false);
-    s.integer("horizon", c.env.horizon, 0, 1000000);
-    s.string_list("map", c.env.map);
-    s.string("reset_reward", c.env.reset_reward, /*allow_empty=*/true);
-    s.finish();
-    const EnvSpec& spec = EnvRegistry::global().get(c.env.name);
-    validate_reset_reward(spec, c.env.reset_reward);
-    if (!c.env.map.empty()) {
-      if (!spec.accepts_map) throw ConfigError("env.map: environment '" + spec.name + "' does not take a map");
-      validate_grid_map(c.env.map);
-    }
-  }
-  {
-    Section s(section_table(root, "lnt"), "lnt");
-    s.choice<Mode>("mode", c.lnt.mode,
-                   {{"lnt", Mode::lnt}, {"status_quo", Mode::status_quo}, {"forward_only", Mode::forward_only}});
-    s.number("safety", c.lnt.safety, 0.0, 1.0, /*open_min=*/true, /*open_max=*/true);
-    s.optional_number("q_min", c.lnt.q_min);
-    s.integer("reset_attempts", c.lnt.reset_attempts, 1, 1000000);
-    s.choice<AbortRule>("abort_rule", c.lnt.abort_rule,
-                        {{"optimistic", AbortRule::optimistic},
-                         {"realistic", AbortRule::realistic},
-                         {"pessimistic", AbortRule::pessimistic}});
-    s.boolean("share_experience", c.lnt.share_experience);
-    s.boolean("parallel_updates", c.lnt.parallel_updates);
-    s.boolean("update_when_idle", c.lnt.update_when_idle);
-    s.boolean("explore_in_reset", c.lnt.explore_in_reset);
-    s.boolean("abort_only_if_recoverable", c.lnt.abort_only_if_recoverable);
-    s.boolean("hand_back", c.lnt.hand_back);
-    s.optional_number("terminal_reset_value", c.lnt.terminal_reset_value);
-    s.finish();
-  }
-  read_agent(section_table(root, "forward"), "forward", c.forward);
-  read_agent(section_table(root, "reset"), "reset", c.reset);
+  read_section(root, "run", c.run);
+  read_section(root, "env", c.env);
+  read_section(root, "lnt", c.lnt);
+  c.forward = read_agent(section_table(root, "forward"), "forward", AgentRole::forward);
+  c.reset = read_agent(section_table(root, "reset"), "reset", AgentRole::reset);
+  resolve_config(c);
   return c;
 }
 
@@ -434,40 +391,44 @@ ExperimentConfig load_config(const std::string& path, const std::vector<std::str
   return parse_config(buffer.str(), overrides, path);
 }
 
-std::string to_toml(const ExperimentConfig& c) {
-  toml::array map;
-  for (const auto& row : c.env.map) map.push_back(row);
-  toml::table root{
-      {"run", toml::table{{"name", c.run_name()},
-                          {"output_dir", c.run.output_dir},
-                          {"seed", c.run.seed},
-                          {"total_steps", c.run.total_steps},
-                          {"max_episodes", c.run.max_episodes},
-                          {"eval_every_steps", c.run.eval_every_steps},
-                          {"eval_episodes", c.run.eval_episodes},
-                          {"checkpoint_every_steps", c.run.checkpoint_every_steps},
-                          {"progress_every_seconds", c.run.progress_every_seconds}}},
-      {"env", toml::table{{"name", c.env.name}, {"horizon", c.horizon()}}},
-      {"lnt", toml::table{{"mode", to_string(c.lnt.mode)},
-                          {"safety", c.lnt.safety},
-                          {"q_min", c.q_min()},
-                          {"reset_attempts", c.lnt.reset_attempts},
-                          {"abort_rule", to_string(c.lnt.abort_rule)},
-                          {"share_experience", c.lnt.share_experience},
-                          {"parallel_updates", c.lnt.parallel_updates},
-                          {"update_when_idle", c.lnt.update_when_idle},
-                          {"explore_in_reset", c.lnt.explore_in_reset},
-                          {"abort_only_if_recoverable", c.lnt.abort_only_if_recoverable},
-                          {"hand_back", c.lnt.hand_back},
-                          {"terminal_reset_value", c.terminal_reset_value()}}},
-      {"forward", agent_table(c.forward)},
-      {"reset", agent_table(c.reset)},
-  };
-  if (!map.empty()) root.get("env")->as_table()->insert("map", map);
-  if (!c.env.reset_reward.empty()) root.get("env")->as_table()->insert("reset_reward", c.env.reset_reward);
+std::string to_toml(const ExperimentConfig& config) {
+  ExperimentConfig c = config;
+  resolve_config(c);
+  const toml::table root{{"run", section_toml(c.run)},
+                         {"env", section_toml(c.env)},
+                         {"lnt", section_toml(c.lnt)},
+                         {"forward", agent_table(c.forward)},
+                         {"reset", agent_table(c.reset)}};
   std::ostringstream out;
   out << "# Resolved lnt config: every value the run used, derived ones included.\n" << root << "\n";
   return out.str();
+}
+
+std::vector<KeyDoc> config_keys() {
+  ExperimentConfig c;
+  std::vector<KeyDoc> keys;
+  auto add = [&keys](const std::string& name, auto section) {
+    KeyLister lister(name, "");
+    section.fields(lister);
+    keys.insert(keys.end(), lister.keys.begin(), lister.keys.end());
+  };
+  add("run", c.run);
+  add("env", c.env);
+  add("lnt", c.lnt);
+  for (const auto& [name, role] : {std::pair{"forward", AgentRole::forward}, std::pair{"reset", AgentRole::reset}}) {
+    KeyLister algo(name, "");
+    std::vector<std::string> algos = AgentRegistry::global().names();
+    size_t index = 0;
+    algo.choice_index("algo", index, algos, "Learning algorithm; the keys below depend on it.");
+    keys.insert(keys.end(), algo.keys.begin(), algo.keys.end());
+    for (const AgentSpec& spec : AgentRegistry::global().all()) {
+      KeyLister lister(name, spec.name);
+      std::any settings = spec.defaults(role);
+      spec.fields(lister, settings);
+      keys.insert(keys.end(), lister.keys.begin(), lister.keys.end());
+    }
+  }
+  return keys;
 }
 
 }  // namespace lnt

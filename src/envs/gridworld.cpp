@@ -2,6 +2,7 @@
 #include "lnt/envs/gridworld.hpp"
 
 #include <algorithm>
+#include <deque>
 #include <stdexcept>
 
 #include "lnt/core/error.hpp"
@@ -114,6 +115,74 @@ StepResult GridWorld::step(const Action& action, std::span<float> observation) {
   r.reset_reward = r.reset_done ? 0.0 : -1.0;
   r.irreversible = grid_is_absorbing(layout_, cell_);
   return r;
+}
+
+StepResult walk_into_absorbing_cell(GridWorld& env) {
+  const GridLayout& layout = *env.grid_layout();
+  std::vector<float> obs(static_cast<size_t>(env.observation_space().flat_size()));
+  env.reset(0, obs);
+  const int64_t cells = layout.rows * layout.cols, start = env.grid_cell();
+  std::vector<int64_t> parent(static_cast<size_t>(cells), -1), via(static_cast<size_t>(cells), -1);
+  std::deque<int64_t> queue{start};
+  parent[static_cast<size_t>(start)] = start;
+  int64_t target = -1;
+  while (!queue.empty() && target < 0) {
+    const int64_t cell = queue.front();
+    queue.pop_front();
+    for (int64_t a = 0; a < 4 && target < 0; ++a) {
+      const int64_t next = grid_move(layout, cell, a);
+      if (parent[static_cast<size_t>(next)] >= 0) continue;
+      parent[static_cast<size_t>(next)] = cell;
+      via[static_cast<size_t>(next)] = a;
+      if (grid_is_absorbing(layout, next)) target = next;
+      else queue.push_back(next);
+    }
+  }
+  std::vector<int64_t> path;
+  for (int64_t c = target; c >= 0 && c != start; c = parent[static_cast<size_t>(c)])
+    path.push_back(via[static_cast<size_t>(c)]);
+  StepResult last;
+  for (auto a = path.rbegin(); a != path.rend(); ++a) last = env.step(Action{*a, {}}, obs);
+  return last;
+}
+
+namespace {
+
+EnvSpec gridworld_spec(std::string name, std::string description, int64_t horizon,
+                       std::vector<std::string> (*default_map)()) {
+  EnvSpec spec;
+  spec.name = std::move(name);
+  spec.description = std::move(description);
+  spec.tags = {"gridworld", "discrete"};
+  spec.default_horizon = horizon;
+  spec.reward_low = -1.0;
+  spec.reward_high = 0.0;
+  spec.scripted_fall = [](Environment& env) { return walk_into_absorbing_cell(static_cast<GridWorld&>(env)); };
+  spec.check_config = [](const EnvConfig& c) {
+    if (!c.map.empty()) validate_grid_map(c.map);
+  };
+  spec.make = [default_map](const EnvConfig& c) {
+    return std::make_unique<GridWorld>(c.map.empty() ? default_map() : c.map);
+  };
+  return spec;
+}
+
+}  // namespace
+
+EnvSpec gridworld_4x4_spec() {
+  return gridworld_spec("gridworld-4x4", "FrozenLake 4x4, not slippery, absorbing holes, reversible goal", 30,
+                        frozen_lake_4x4);
+}
+
+EnvSpec gridworld_8x8_spec() {
+  return gridworld_spec("gridworld-8x8", "FrozenLake 8x8, not slippery, absorbing holes, reversible goal", 100,
+                        frozen_lake_8x8);
+}
+
+EnvSpec gridworld_absorbing_goal_spec() {
+  return gridworld_spec("gridworld-absorbing-goal",
+                        "the paper's didactic 4x4 map: two goals of equal reward, one absorbing", 30,
+                        absorbing_goal_4x4);
 }
 
 }  // namespace lnt

@@ -66,4 +66,17 @@ StepResult Pendulum::step(const Action& action, std::span<float> observation) {
   return r;
 }
 
+EnvSpec pendulum_spec() {
+  EnvSpec spec;
+  spec.name = "pendulum";
+  spec.description = "classic swing-up (Pendulum-v1); the reset task comes to rest hanging down";
+  spec.tags = {"classic", "continuous"};
+  spec.default_horizon = 200;
+  spec.reward_low = -16.2736044;
+  spec.reward_high = 0.0;
+  spec.starts_in_reset_set = false;  // it starts anywhere; the reset set is hanging down
+  spec.make = [](const EnvConfig&) { return std::make_unique<Pendulum>(); };
+  return spec;
+}
+
 }  // namespace lnt

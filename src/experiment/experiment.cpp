@@ -12,10 +12,9 @@
 #include <iostream>
 #include <sstream>
 
-#include "lnt/agents/ddqn.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
-#include "lnt/envs/gridworld.hpp"
+#include "lnt/experiment/abort_map.hpp"
 #include "lnt/experiment/run_folder.hpp"
 #include "lnt/experiment/runtime.hpp"
 #include "lnt/trainer/evaluation.hpp"
@@ -28,34 +27,6 @@ namespace lnt {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-nlohmann::json eval_json(const EvalResult& e) {
-  return {{"episodes", e.episodes},
-          {"mean_return", e.mean_return},
-          {"success_rate", e.success_rate},
-          {"irreversible_rate", e.irreversible_rate}};
-}
-
-// Where early aborts happened on a grid: next to an absorbing cell (in time),
-// inside one (too late: the system had already fallen), or elsewhere.
-nlohmann::json grid_json(const GridLayout& grid, const std::vector<int64_t>& aborts) {
-  int64_t near = 0, inside = 0, total = 0;
-  for (size_t c = 0; c < aborts.size(); ++c) {
-    const auto cell = static_cast<int64_t>(c);
-    total += aborts[c];
-    if (grid_is_absorbing(grid, cell))
-      inside += aborts[c];
-    else if (grid_next_to_absorbing(grid, cell))
-      near += aborts[c];
-  }
-  return {{"rows", grid.rows},
-          {"cols", grid.cols},
-          {"cells", grid.cells},
-          {"aborts_by_cell", aborts},
-          {"aborts_next_to_absorbing", near},
-          {"aborts_in_absorbing", inside},
-          {"fraction_aborts_next_to_absorbing", total ? static_cast<double>(near) / total : 0.0}};
-}
 
 }  // namespace
 
@@ -105,15 +76,20 @@ struct Session {
   std::unique_ptr<Environment> env, eval_env;
   std::unique_ptr<Agent> forward, reset;
   std::unique_ptr<Trainer> trainer;
+  std::unique_ptr<AbortMap> abort_map;
 
-  explicit Session(const ExperimentConfig& c) : config(c), trainer_config(c.trainer_config()) {
-    env = make_environment(c.env);
-    eval_env = make_environment(c.env);
-    const auto seed = static_cast<uint64_t>(c.run.seed);
-    forward = make_agent(c.forward, env->observation_space(), env->action_space(), seed * 1000 + 1, "forward");
-    if (c.lnt.mode == Mode::lnt)
-      reset = make_agent(c.reset, env->observation_space(), env->action_space(), seed * 1000 + 2, "reset");
+  explicit Session(const ExperimentConfig& c) : config(c) {
+    resolve_config(config);
+    trainer_config = config.trainer_config();
+    env = make_environment(config.env);
+    eval_env = make_environment(config.env);
+    const auto seed = static_cast<uint64_t>(config.run.seed);
+    forward = make_agent(config.forward, env->observation_space(), env->action_space(), seed * 1000 + 1, "forward");
+    if (config.lnt.mode == Mode::lnt)
+      reset = make_agent(config.reset, env->observation_space(), env->action_space(), seed * 1000 + 2, "reset");
     trainer = std::make_unique<Trainer>(trainer_config, *env, *forward, reset.get(), seed * 1000 + 3);
+    abort_map = std::make_unique<AbortMap>(*env);
+    abort_map->attach(*trainer);
   }
 
   // Write checkpoints/ whole: into a fresh folder, then swapped in, so that a
@@ -129,6 +105,7 @@ struct Session {
     nlohmann::json state{{"trainer", trainer->state()},
                          {"env_state", env_state.empty() ? nlohmann::json() : nlohmann::json(env_state)},
                          {"wall_seconds", wall_seconds}};
+    if (abort_map->active()) state["aborts_by_cell"] = abort_map->state();
     write_file_atomically(fresh / "trainer.json", state.dump(1) + "\n");
     fs::remove_all(old);
     if (fs::exists(dir)) fs::rename(dir, old);
@@ -150,6 +127,7 @@ struct Session {
     forward->load((dir / "forward.pt").string());
     if (reset) reset->load((dir / "reset.pt").string());
     trainer->load_state(state["trainer"]);
+    abort_map->load_state(state);
     env->load_state(state["env_state"].get<std::vector<double>>());
     return state.value("wall_seconds", 0.0);
   }
@@ -171,119 +149,184 @@ void truncate_progress(const std::filesystem::path& path, int64_t episodes) {
   write_file_atomically(path, kept);
 }
 
+// The clock of a run: wall seconds since it began, a resumed run's earlier ones included.
+struct RunClock {
+  double offset = 0.0;
+  Clock::time_point start = Clock::now();
+  double seconds() const { return offset + std::chrono::duration<double>(Clock::now() - start).count(); }
+};
+
+// The training loop of one run: episodes, periodic evaluations and
+// checkpoints, progress lines, and the reasons a run stops early.
+class RunLoop {
+ public:
+  RunLoop(Session& session, const std::filesystem::path& folder, bool resumed, double wall_offset,
+          const RunOptions& options)
+      : session_(session),
+        config_(session.config),
+        folder_(folder),
+        options_(options),
+        log_(options.log ? *options.log : std::cerr),
+        clock_{wall_offset},
+        csv_(folder / "progress.csv", /*append=*/resumed),
+        eval_seed_(static_cast<uint64_t>(config_.run.seed) * 1000 + 4) {
+    const TrainerCounters& c = session_.trainer->counters();
+    next_eval_ = next_multiple(c.env_steps, config_.run.eval_every_steps);
+    next_checkpoint_ = next_multiple(c.env_steps, config_.run.checkpoint_every_steps);
+  }
+
+  // Train to the budget, or until a signal, a stall or a numerical error;
+  // then evaluate, checkpoint and summarise. `resumed` goes into the summary.
+  RunSummary run(bool resumed) {
+    try {
+      while (within_budget()) {
+        const EpisodeRecord record = session_.trainer->run_episode();
+        log_episode_events(record);
+        const std::optional<EvalResult> eval = evaluate_if_due();
+        csv_.write(record, counters(), eval, clock_.seconds());
+        checkpoint_if_due();
+        if (stopped_early()) break;
+        print_progress_if_due();
+      }
+    } catch (const NumericalError& e) {
+      status_ = "failed";
+      message_ = e.what();
+      log_ << "error: " << message_ << "\n";
+    }
+    // final deployed evaluation, checkpoint and summary: written whatever happened above
+    last_eval_ = evaluate_policy();
+    if (status_ != "failed") session_.save_checkpoint(folder_, clock_.seconds());
+    if (options_.progress) print_progress();
+    return summary(resumed);
+  }
+
+ private:
+  const TrainerCounters& counters() const { return session_.trainer->counters(); }
+  std::string tag() const { return "[" + config_.run.name + "]"; }
+
+  bool within_budget() const {
+    return counters().env_steps < config_.run.total_steps &&
+           (config_.run.max_episodes == 0 || counters().episodes < config_.run.max_episodes);
+  }
+
+  // The counted, logged events of an episode: stall hard resets and simulation failures.
+  void log_episode_events(const EpisodeRecord& record) {
+    const TrainerCounters& c = counters();
+    if (record.stall_hard_reset)
+      log_ << tag() << " episode " << record.episode << ", step " << c.env_steps << ": "
+           << session_.trainer_config.stall_limit
+           << " forward episodes in a row vetoed before their first step; hard reset (" << c.stall_hard_resets
+           << " so far)" << std::endl;
+    if (record.simulation_failure)
+      log_ << tag() << " episode " << record.episode << ", step " << c.env_steps << ": "
+           << record.simulation_failure << "; hard reset (" << c.simulation_failures << " so far)" << std::endl;
+  }
+
+  EvalResult evaluate_policy() {
+    return evaluate(*session_.eval_env, *session_.forward, session_.trainer_config.horizon,
+                    std::max<int64_t>(config_.run.eval_episodes, 1), eval_seed_);
+  }
+
+  std::optional<EvalResult> evaluate_if_due() {
+    if (next_eval_ <= 0 || counters().env_steps < next_eval_) return std::nullopt;
+    last_eval_ = evaluate_policy();
+    next_eval_ = next_multiple(counters().env_steps, config_.run.eval_every_steps);
+    return last_eval_;
+  }
+
+  void checkpoint_if_due() {
+    if (next_checkpoint_ <= 0 || counters().env_steps < next_checkpoint_) return;
+    session_.save_checkpoint(folder_, clock_.seconds());
+    next_checkpoint_ = next_multiple(counters().env_steps, config_.run.checkpoint_every_steps);
+  }
+
+  // A stop signal (checkpointed, resumable) or a stalled trainer ends the run here.
+  bool stopped_early() {
+    if (const int signal = stop_signal()) {
+      status_ = "interrupted";
+      message_ = "stopped by signal " + std::to_string(signal) + " (" + strsignal(signal) + ") at step " +
+                 std::to_string(counters().env_steps) + "; lnt train --resume " + folder_.string() + " continues it";
+    } else if (session_.trainer->stalled()) {
+      status_ = "stalled";
+      message_ = "stopped: " + std::to_string(session_.trainer_config.stall_limit) +
+                 " forward episodes in a row were aborted before their first step";
+    } else {
+      return false;
+    }
+    log_ << "warning: " << message_ << "\n";
+    return true;
+  }
+
+  void print_progress_if_due() {
+    if (!options_.progress ||
+        std::chrono::duration<double>(Clock::now() - last_progress_).count() < config_.run.progress_every_seconds)
+      return;
+    print_progress();
+    last_progress_ = Clock::now();
+  }
+
+  void print_progress() {
+    const TrainerCounters& c = counters();
+    std::ostringstream line;
+    line << tag() << " step " << c.env_steps << "/" << config_.run.total_steps << " | ep " << c.episodes
+         << " | hard resets " << c.hard_resets << " | aborts " << c.early_aborts;
+    if (last_eval_)
+      line << " | eval success " << std::fixed << std::setprecision(2) << last_eval_->success_rate << " return "
+           << std::setprecision(1) << last_eval_->mean_return;
+    line << " | " << std::setprecision(0) << std::fixed << c.env_steps / std::max(clock_.seconds(), 1e-9)
+         << " steps/s";
+    log_ << line.str() << std::endl;
+  }
+
+  RunSummary summary(bool resumed) const {
+    const TrainerCounters& c = counters();
+    const TrainerConfig& t = session_.trainer_config;
+    RunSummary s;
+    s.status = status_;
+    s.message = message_;
+    s.run = config_.run.name;
+    s.env = config_.env.name;
+    s.mode = to_string(t.mode);
+    s.seed = config_.run.seed;
+    s.total_steps = config_.run.total_steps;
+    s.horizon = t.horizon;
+    s.q_min = t.q_min;
+    s.reset_attempts_budget = t.reset_attempts;
+    s.abort_rule = to_string(t.abort_rule);
+    s.reset_ensemble_size = session_.reset ? session_.reset->ensemble_size() : 0;
+    s.counters = c;
+    s.lifetime_reward_per_step = c.env_steps ? c.lifetime_forward_reward / c.env_steps : 0.0;
+    s.final_eval = *last_eval_;
+    s.resumed = resumed;
+    s.wall_seconds = clock_.seconds();
+    s.env_steps_per_second = c.env_steps / std::max(s.wall_seconds, 1e-9);
+    s.grid = session_.abort_map->summary();
+    return s;
+  }
+
+  Session& session_;
+  const ExperimentConfig& config_;
+  std::filesystem::path folder_;
+  const RunOptions& options_;
+  std::ostream& log_;
+  RunClock clock_;
+  ProgressCsv csv_;
+  uint64_t eval_seed_;
+  int64_t next_eval_ = 0, next_checkpoint_ = 0;
+  std::optional<EvalResult> last_eval_;
+  Clock::time_point last_progress_ = Clock::now();
+  std::string status_ = "completed", message_;
+};
+
+// Train, then write summary.json and the plots.
 RunResult train(Session& session, const std::filesystem::path& folder, bool resumed, double wall_offset,
                 const RunOptions& options) {
   std::ostream& log = options.log ? *options.log : std::cerr;
-  const ExperimentConfig& config = session.config;
-  const TrainerConfig& trainer_config = session.trainer_config;
-  Trainer& trainer = *session.trainer;
-  Agent& forward = *session.forward;
   RunResult result;
   result.folder = folder;
-  ProgressCsv csv(folder / "progress.csv", /*append=*/resumed);
-
-  const auto start = Clock::now();
-  auto seconds = [&] { return wall_offset + std::chrono::duration<double>(Clock::now() - start).count(); };
-  auto last_progress = Clock::now();
-  const int64_t eval_horizon = trainer_config.horizon;
-  const uint64_t eval_seed = static_cast<uint64_t>(config.run.seed) * 1000 + 4;
-  const TrainerCounters& c = trainer.counters();
-  int64_t next_eval = next_multiple(c.env_steps, config.run.eval_every_steps);
-  int64_t next_checkpoint = next_multiple(c.env_steps, config.run.checkpoint_every_steps);
-  std::optional<EvalResult> last_eval;
-  std::string status = "completed", message;
-
-  auto print_progress = [&] {
-    std::ostringstream line;
-    line << "[" << config.run_name() << "] step " << c.env_steps << "/" << config.run.total_steps << " | ep "
-         << c.episodes << " | hard resets " << c.hard_resets << " | aborts " << c.early_aborts;
-    if (last_eval)
-      line << " | eval success " << std::fixed << std::setprecision(2) << last_eval->success_rate << " return "
-           << std::setprecision(1) << last_eval->mean_return;
-    line << " | " << std::setprecision(0) << std::fixed
-         << c.env_steps / std::max(seconds(), 1e-9) << " steps/s";
-    log << line.str() << std::endl;
-  };
-
-  try {
-    while (c.env_steps < config.run.total_steps &&
-           (config.run.max_episodes == 0 || c.episodes < config.run.max_episodes)) {
-      const EpisodeRecord record = trainer.run_episode();
-      if (record.stall_hard_reset)
-        log << "[" << config.run_name() << "] episode " << record.episode << ", step " << c.env_steps << ": "
-            << trainer_config.stall_limit << " forward episodes in a row vetoed before their first step; hard reset ("
-            << c.stall_hard_resets << " so far)" << std::endl;
-      if (record.simulation_failure)
-        log << "[" << config.run_name() << "] episode " << record.episode << ", step " << c.env_steps << ": "
-            << record.simulation_failure << "; hard reset (" << c.simulation_failures << " so far)" << std::endl;
-      std::optional<EvalResult> eval;
-      if (next_eval > 0 && c.env_steps >= next_eval) {
-        eval = evaluate(*session.eval_env, forward, eval_horizon, config.run.eval_episodes, eval_seed);
-        last_eval = eval;
-        next_eval = next_multiple(c.env_steps, config.run.eval_every_steps);
-      }
-      csv.write(record, c, eval, seconds());
-      if (next_checkpoint > 0 && c.env_steps >= next_checkpoint) {
-        session.save_checkpoint(folder, seconds());
-        next_checkpoint = next_multiple(c.env_steps, config.run.checkpoint_every_steps);
-      }
-      if (const int signal = stop_signal()) {
-        status = "interrupted";
-        message = "stopped by signal " + std::to_string(signal) + " (" + strsignal(signal) + ") at step " +
-                  std::to_string(c.env_steps) + "; lnt train --resume " + folder.string() + " continues it";
-        log << "warning: " << message << "\n";
-        break;
-      }
-      if (trainer.stalled()) {
-        status = "stalled";
-        message = "stopped: " + std::to_string(trainer_config.stall_limit) +
-                  " forward episodes in a row were aborted before their first step";
-        log << "warning: " << message << "\n";
-        break;
-      }
-      if (options.progress &&
-          std::chrono::duration<double>(Clock::now() - last_progress).count() >= config.run.progress_every_seconds) {
-        print_progress();
-        last_progress = Clock::now();
-      }
-    }
-  } catch (const NumericalError& e) {
-    status = "failed";
-    message = e.what();
-    result.ok = false;
-    log << "error: " << message << "\n";
-  }
-
-  // final deployed evaluation, checkpoint and summary: written whatever happened above
-  const EvalResult final_eval =
-      evaluate(*session.eval_env, forward, eval_horizon, std::max<int64_t>(config.run.eval_episodes, 1), eval_seed);
-  last_eval = final_eval;
-  if (result.ok) session.save_checkpoint(folder, seconds());
-  if (options.progress) print_progress();
-
-  const double wall = seconds();
-  nlohmann::json s{{"status", status},
-                   {"message", message},
-                   {"run", config.run_name()},
-                   {"env", config.env.name},
-                   {"mode", to_string(config.lnt.mode)},
-                   {"seed", config.run.seed},
-                   {"total_steps", config.run.total_steps},
-                   {"horizon", trainer_config.horizon},
-                   {"q_min", trainer_config.q_min},
-                   {"reset_attempts_budget", trainer_config.reset_attempts},
-                   {"abort_rule", to_string(trainer_config.abort_rule)},
-                   {"reset_ensemble_size", session.reset ? session.reset->ensemble_size() : 0},
-                   {"counters", c},
-                   {"lifetime_reward_per_step", c.env_steps ? c.lifetime_forward_reward / c.env_steps : 0.0},
-                   {"final_eval", eval_json(final_eval)},
-                   {"resumed", resumed},
-                   {"wall_seconds", wall},
-                   {"env_steps_per_second", c.env_steps / std::max(wall, 1e-9)}};
-  if (const GridLayout* grid = session.env->grid_layout()) s["grid"] = grid_json(*grid, c.aborts_by_cell);
-  write_file_atomically(folder / "summary.json", s.dump(2) + "\n");
-  result.summary = std::move(s);
-
+  result.summary = RunLoop(session, folder, resumed, wall_offset, options).run(resumed);
+  result.ok = result.summary.status != "failed";
+  write_file_atomically(folder / "summary.json", nlohmann::json(result.summary).dump(2) + "\n");
   if (options.plots) {
     const int rc = run_plot_script({folder.string()}, log);
     if (rc > 0) log << "warning: the plot script failed (exit " << rc << "); the run's data is complete\n";
@@ -297,9 +340,9 @@ RunResult run_experiment(const ExperimentConfig& config, const RunOptions& optio
   std::ostream& log = options.log ? *options.log : std::cerr;
   if (const std::string warning = configure_runtime(); !warning.empty()) log << warning << "\n";
   Session session(config);
-  const std::filesystem::path folder = std::filesystem::path(config.run.output_dir) / config.run_name();
+  const std::filesystem::path folder = std::filesystem::path(session.config.run.output_dir) / session.config.run.name;
   prepare_run_folder(folder, options.overwrite);
-  write_file_atomically(folder / "config.toml", to_toml(config));
+  write_file_atomically(folder / "config.toml", to_toml(session.config));
   return train(session, folder, /*resumed=*/false, 0.0, options);
 }
 

@@ -7,28 +7,56 @@
 
 namespace lnt {
 
+namespace {
+
+// Writes a finite value; nothing (an empty field) for NaN, "not measured".
+void put(std::ostream& out, double v) {
+  if (std::isfinite(v)) out << v;
+}
+
+}  // namespace
+
 const std::vector<ProgressColumn>& progress_columns() {
+  using Row = const ProgressRow&;
+  using Out = std::ostream&;
   static const std::vector<ProgressColumn> columns{
-      {"episode", "1-based index of the forward episode"},
-      {"env_steps", "env steps so far, both phases (cumulative)"},
-      {"forward_steps", "steps of this forward episode"},
-      {"reset_steps", "steps of the reset phase after it (0 if none)"},
-      {"episode_return", "sum of the forward reward over this forward episode"},
-      {"early_abort", "1 if this episode ended by an early abort"},
-      {"reset_succeeded", "1 if the reset phase after it reached the reset set"},
-      {"hard_reset", "1 if a hard reset followed this episode"},
-      {"early_aborts", "early aborts so far (cumulative)"},
-      {"reset_attempts", "reset phases so far (cumulative)"},
-      {"reset_successes", "reset phases that reached the reset set (cumulative)"},
-      {"hard_resets", "hard resets so far (cumulative)"},
-      {"irreversible_visits", "entries into an irreversible state so far (cumulative)"},
-      {"simulation_failures", "steps the simulator could not take so far, each answered by a hard reset (cumulative)"},
-      {"lifetime_reward_per_step", "mean forward reward over every env step so far (continuing evaluation)"},
-      {"eval_return", "mean return of the deployed forward policy, if evaluated after this episode"},
-      {"eval_success", "fraction of deployed episodes reaching task success, if evaluated"},
-      {"forward_loss", "mean forward critic loss over the forward phase's updates"},
-      {"reset_loss", "mean reset critic loss over the reset phase's updates"},
-      {"wall_seconds", "seconds since the run started"},
+      {"episode", "1-based index of the forward episode", [](Out o, Row r) { o << r.record.episode; }},
+      {"env_steps", "env steps so far, both phases (cumulative)", [](Out o, Row r) { o << r.counters.env_steps; }},
+      {"forward_steps", "steps of this forward episode", [](Out o, Row r) { o << r.record.forward_steps; }},
+      {"reset_steps", "steps of the reset phase after it (0 if none)", [](Out o, Row r) { o << r.record.reset_steps; }},
+      {"episode_return", "sum of the forward reward over this forward episode",
+       [](Out o, Row r) { o << r.record.forward_return; }},
+      {"early_abort", "1 if this episode ended by an early abort", [](Out o, Row r) { o << int(r.record.early_abort); }},
+      {"reset_succeeded", "1 if the reset phase after it reached the reset set",
+       [](Out o, Row r) { o << int(r.record.reset_succeeded); }},
+      {"hard_reset", "1 if a hard reset followed this episode", [](Out o, Row r) { o << int(r.record.hard_reset); }},
+      {"early_aborts", "early aborts so far (cumulative)", [](Out o, Row r) { o << r.counters.early_aborts; }},
+      {"reset_attempts", "reset phases so far (cumulative)", [](Out o, Row r) { o << r.counters.reset_attempts; }},
+      {"reset_successes", "reset phases that reached the reset set (cumulative)",
+       [](Out o, Row r) { o << r.counters.reset_successes; }},
+      {"hard_resets", "hard resets so far (cumulative)", [](Out o, Row r) { o << r.counters.hard_resets; }},
+      {"irreversible_visits", "entries into an irreversible state so far (cumulative)",
+       [](Out o, Row r) { o << r.counters.irreversible_visits; }},
+      {"simulation_failures", "steps the simulator could not take so far, each answered by a hard reset (cumulative)",
+       [](Out o, Row r) { o << r.counters.simulation_failures; }},
+      {"lifetime_reward_per_step", "mean forward reward over every env step so far (continuing evaluation)",
+       [](Out o, Row r) {
+         const auto& c = r.counters;
+         o << (c.env_steps ? c.lifetime_forward_reward / static_cast<double>(c.env_steps) : 0.0);
+       }},
+      {"eval_return", "mean return of the deployed forward policy, if evaluated after this episode",
+       [](Out o, Row r) {
+         if (r.eval) o << r.eval->mean_return;
+       }},
+      {"eval_success", "fraction of deployed episodes reaching task success, if evaluated",
+       [](Out o, Row r) {
+         if (r.eval) o << r.eval->success_rate;
+       }},
+      {"forward_loss", "mean forward critic loss over the forward phase's updates",
+       [](Out o, Row r) { put(o, r.record.forward_loss); }},
+      {"reset_loss", "mean reset critic loss over the reset phase's updates",
+       [](Out o, Row r) { put(o, r.record.reset_loss); }},
+      {"wall_seconds", "seconds since the run started", [](Out o, Row r) { o << r.wall_seconds; }},
   };
   return columns;
 }
@@ -72,27 +100,15 @@ ProgressCsv::ProgressCsv(const std::filesystem::path& path, bool append) {
   }
 }
 
-namespace {
-void put(std::ofstream& out, double v) {
-  if (std::isfinite(v)) out << v;  // empty field for "not measured"
-}
-}  // namespace
-
-void ProgressCsv::write(const EpisodeRecord& r, const TrainerCounters& c, const std::optional<EvalResult>& eval,
-                        double wall_seconds) {
-  out_ << r.episode << ',' << c.env_steps << ',' << r.forward_steps << ',' << r.reset_steps << ','
-       << r.forward_return << ',' << int(r.early_abort) << ',' << int(r.reset_succeeded) << ','
-       << int(r.hard_reset) << ',' << c.early_aborts << ',' << c.reset_attempts << ',' << c.reset_successes << ','
-       << c.hard_resets << ',' << c.irreversible_visits << ',' << c.simulation_failures << ','
-       << (c.env_steps ? c.lifetime_forward_reward / static_cast<double>(c.env_steps) : 0.0) << ',';
-  if (eval) out_ << eval->mean_return;
-  out_ << ',';
-  if (eval) out_ << eval->success_rate;
-  out_ << ',';
-  put(out_, r.forward_loss);
-  out_ << ',';
-  put(out_, r.reset_loss);
-  out_ << ',' << wall_seconds << '\n';
+void ProgressCsv::write(const EpisodeRecord& record, const TrainerCounters& counters,
+                        const std::optional<EvalResult>& eval, double wall_seconds) {
+  const ProgressRow row{record, counters, eval, wall_seconds};
+  const auto& columns = progress_columns();
+  for (size_t i = 0; i < columns.size(); ++i) {
+    if (i) out_ << ',';
+    columns[i].write(out_, row);
+  }
+  out_ << '\n';
   out_.flush();
 }
 

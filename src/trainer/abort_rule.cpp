@@ -23,13 +23,4 @@ bool should_abort(AbortRule rule, std::span<const float> q, double q_min) {
   return false;
 }
 
-std::string to_string(AbortRule rule) {
-  switch (rule) {
-    case AbortRule::optimistic: return "optimistic";
-    case AbortRule::realistic: return "realistic";
-    case AbortRule::pessimistic: return "pessimistic";
-  }
-  return "?";
-}
-
 }  // namespace lnt

@@ -8,15 +8,6 @@
 
 namespace lnt {
 
-std::string to_string(Mode mode) {
-  switch (mode) {
-    case Mode::lnt: return "lnt";
-    case Mode::status_quo: return "status_quo";
-    case Mode::forward_only: return "forward_only";
-  }
-  return "?";
-}
-
 namespace {
 
 // Running mean of update losses over one phase; NaN when nothing was updated.
@@ -45,6 +36,8 @@ Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_a
   if (config_.mode == Mode::lnt && reset_ == nullptr)
     throw std::invalid_argument("Trainer: lnt mode needs a reset agent");
   if (config_.horizon < 1) throw std::invalid_argument("Trainer: horizon must be >= 1");
+  if (config_.mode == Mode::lnt && !is_set(config_.q_min))
+    throw std::invalid_argument("Trainer: lnt mode needs q_min (resolve the config first)");
   const auto obs_size = static_cast<size_t>(env_.observation_space().flat_size());
   observation_.assign(obs_size, 0.0f);
   next_observation_.assign(obs_size, 0.0f);
@@ -52,8 +45,6 @@ Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_a
   reset_action_ = Action::for_space(env_.action_space());
   if (reset_) q_values_.assign(static_cast<size_t>(reset_->ensemble_size()), 0.0f);
   if (reset_ && config_.share_experience && config_.parallel_updates) worker_ = std::make_unique<UpdateWorker>();
-  if (const GridLayout* grid = env_.grid_layout())
-    counters_.aborts_by_cell.assign(static_cast<size_t>(grid->rows * grid->cols), 0);
 }
 
 void Trainer::hard_reset() {
@@ -101,7 +92,7 @@ bool Trainer::forward_may_go_on() {
 
 Transition Trainer::reset_transition(const Action& action, const StepResult& result) const {
   // the reset task ends when the reset set is reached, or at a terminal state that is worth staying in forever
-  const double reward = result.reset_reward + (result.terminated ? config_.terminal_reset_value : 0.0);
+  const double reward = result.reset_reward + (result.terminated ? (is_set(config_.terminal_reset_value) ? config_.terminal_reset_value : 0.0) : 0.0);
   return {observation_, action, reward, next_observation_, result.reset_done || result.terminated};
 }
 
@@ -115,71 +106,66 @@ EpisodeRecord Trainer::run_episode() {
   const int64_t steps_before = counters_.env_steps;
 
   step_forward_phase(record);
-
-  if (record.simulation_failure) {
-    record.hard_reset = true;  // the state is lost: only a hard reset can go on
-  } else {
-    switch (config_.mode) {
-      case Mode::status_quo:
-        record.hard_reset = true;
-        break;
-      case Mode::forward_only:
-        record.hard_reset = record.terminated;  // A terminal state leaves no choice.
-        break;
-      case Mode::lnt:
-        if (record.terminated) {
-          record.hard_reset = true;
-        } else {
-          step_reset_phase(record);
-          record.hard_reset = record.terminated || record.simulation_failure != nullptr ||
-                              attempts_.record(record.reset_succeeded);
-        }
-        break;
-    }
-  }
+  record.hard_reset = after_forward_phase(record);
   if (record.hard_reset) {
     ++counters_.hard_resets;
     hard_reset();
   }
+  note_stall(record, counters_.env_steps > steps_before);
+  return record;
+}
 
-  if (counters_.env_steps == steps_before) {
-    ++counters_.stalled_episodes_in_a_row;
-    if (reset_ && config_.update_when_idle) reset_->update();
-    // stuck where a reset phase left the system: a person puts it back at the start
-    if (counters_.stalled_episodes_in_a_row >= config_.stall_limit && !fresh_start_) {
-      record.hard_reset = true;
-      record.stall_hard_reset = true;
-      ++counters_.hard_resets;
-      ++counters_.stall_hard_resets;
-      hard_reset();
-      counters_.stalled_episodes_in_a_row = 0;
-    }
-  } else {
+bool Trainer::after_forward_phase(EpisodeRecord& record) {
+  if (record.simulation_failure) return true;  // the state is lost: only a hard reset can go on
+  switch (config_.mode) {
+    case Mode::status_quo:
+      return true;
+    case Mode::forward_only:
+      return record.terminated;  // A terminal state leaves no choice.
+    case Mode::lnt:
+      if (record.terminated) return true;
+      step_reset_phase(record);
+      return record.terminated || record.simulation_failure != nullptr || attempts_.record(record.reset_succeeded);
+  }
+  return false;
+}
+
+void Trainer::note_stall(EpisodeRecord& record, bool took_a_step) {
+  if (took_a_step) {
+    counters_.stalled_episodes_in_a_row = 0;
+    return;
+  }
+  ++counters_.stalled_episodes_in_a_row;
+  if (reset_ && config_.update_when_idle) reset_->update();
+  // stuck where a reset phase left the system: a person puts it back at the start
+  if (counters_.stalled_episodes_in_a_row >= config_.stall_limit && !fresh_start_) {
+    record.hard_reset = true;
+    record.stall_hard_reset = true;
+    ++counters_.hard_resets;
+    ++counters_.stall_hard_resets;
+    hard_reset();
     counters_.stalled_episodes_in_a_row = 0;
   }
-  return record;
+}
+
+bool Trainer::forward_action_vetoed(EpisodeRecord& record) {
+  if (forward_action_pending_) {  // after a hand-back, the action that passed the abort rule is taken as it is
+    forward_action_pending_ = false;
+    return false;
+  }
+  forward_.act(observation_, /*explore=*/true, forward_action_);
+  if (!reset_ || !vetoed(forward_action_) || !recoverable()) return false;
+  record.early_abort = true;
+  ++counters_.early_aborts;
+  if (on_early_abort_) on_early_abort_(env_);
+  return true;
 }
 
 void Trainer::step_forward_phase(EpisodeRecord& record) {
   LossMean loss;
   for (int64_t t = 0; t < config_.horizon; ++t) {
-    // after a hand-back, the action that passed the abort rule is taken as it is
-    const bool checked = forward_action_pending_;
-    forward_action_pending_ = false;
-    if (!checked) forward_.act(observation_, /*explore=*/true, forward_action_);
-
-    // early abort: the reset critic vetoes the proposed action, which is never executed
-    if (reset_ && !checked) {
-      if (vetoed(forward_action_) && recoverable()) {
-        record.early_abort = true;
-        ++counters_.early_aborts;
-        record.abort_cell = env_.grid_cell();
-        if (record.abort_cell >= 0 &&
-            record.abort_cell < static_cast<int64_t>(counters_.aborts_by_cell.size()))
-          ++counters_.aborts_by_cell[static_cast<size_t>(record.abort_cell)];
-        break;  // a truncation for the forward agent: nothing is stored
-      }
-    }
+    // early abort: the vetoed action is never executed; a truncation for the forward agent, nothing stored
+    if (forward_action_vetoed(record)) break;
 
     const StepResult result = env_.step(forward_action_, next_observation_);
     if (result.failure) {

@@ -7,7 +7,10 @@
 #include <numbers>
 #include <random>
 
-#include "lnt/agents/agent_factory.hpp"
+#include "lnt/agents/agent_registry.hpp"
+#include "lnt/agents/ddpg.hpp"
+#include "lnt/agents/sac.hpp"
+#include "lnt/agents/td3.hpp"
 #include "lnt/core/error.hpp"
 
 namespace lnt {
@@ -53,26 +56,32 @@ TEST(ActorCritic, TargetsFollowTau) {
   EXPECT_TRUE(torch::allclose(target->weight, online->weight));
 }
 
-AgentConfig config_for(Algo algo, int64_t k) {
-  AgentConfig c;
-  c.algo = algo;
-  for (ActorCriticConfig* b : {&c.sac.base, &c.td3.base, &c.ddpg.base}) {
-    b->hidden = {16, 16};
-    b->batch_size = 8;
-    b->buffer_size = 500;
-    b->learning_starts = 20;
-    b->ensemble_size = k;
-  }
+// The shared settings of whichever actor-critic `c` holds.
+ActorCriticConfig& base_of(AgentConfig& c) {
+  if (c.algo == "sac") return c.settings_as<SacConfig>().base;
+  if (c.algo == "td3") return c.settings_as<Td3Config>().base;
+  return c.settings_as<DdpgConfig>().base;
+}
+
+AgentConfig config_for(const std::string& algo, int64_t k) {
+  AgentConfig c = AgentConfig::of(algo, AgentRole::forward);
+  ActorCriticConfig& b = base_of(c);
+  b.hidden = {16, 16};
+  b.replay.batch_size = 8;
+  b.replay.buffer_size = 500;
+  b.replay.learning_starts = 20;
+  b.replay.ensemble_size = k;
   return c;
 }
 
 // The mean critic value after SAC learns from transitions that all pay 0.
 double sac_value_of_nothing(bool backup_entropy) {
-  AgentConfig c = config_for(Algo::sac, 2);
-  c.sac.base.critic_learning_rate = 3e-3;
-  c.sac.base.gamma = 0.9;
-  c.sac.autotune = false;
-  c.sac.backup_entropy = backup_entropy;
+  AgentConfig c = config_for("sac", 2);
+  SacConfig& sac = c.settings_as<SacConfig>();
+  sac.base.critic_learning_rate = 3e-3;
+  sac.base.replay.gamma = 0.9;
+  sac.autotune = false;
+  sac.backup_entropy = backup_entropy;
   auto agent = make_agent(c, kObs, kAct, 3, "test");
   std::mt19937_64 rng(1);
   std::vector<float> o(3), next(3), q(2);
@@ -103,7 +112,7 @@ TEST(Sac, WithoutEntropyBackupTheCriticsEstimateThePlainReturn) {
   EXPECT_GT(soft - plain, 10.0 * std::abs(plain));
 }
 
-class EveryAlgorithm : public ::testing::TestWithParam<Algo> {};
+class EveryAlgorithm : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryAlgorithm, ActsInsideTheBoxAndReportsKCriticValues) {
   auto agent = make_agent(config_for(GetParam(), 3), kObs, kAct, 1, "reset");
@@ -140,7 +149,7 @@ TEST_P(EveryAlgorithm, RejectsDiscreteActions) {
 
 TEST_P(EveryAlgorithm, RejectsAReplayBufferLargerThanTheMachine) {
   AgentConfig c = config_for(GetParam(), 2);
-  for (ActorCriticConfig* b : {&c.sac.base, &c.td3.base, &c.ddpg.base}) b->buffer_size = int64_t{1} << 40;
+  base_of(c).replay.buffer_size = int64_t{1} << 40;
   try {
     make_agent(c, kObs, kAct, 1, "reset");
     FAIL();
@@ -173,7 +182,7 @@ void feed(Agent& agent, std::mt19937_64& rng, int n) {
 
 TEST_P(EveryAlgorithm, SaveLoadContinueIsBitIdentical) {
   torch::set_num_threads(1);
-  const auto path = (std::filesystem::temp_directory_path() / ("lnt_ac_" + std::to_string(int(GetParam())) + ".pt")).string();
+  const auto path = (std::filesystem::temp_directory_path() / ("lnt_ac_" + GetParam() + ".pt")).string();
   auto straight = make_agent(config_for(GetParam(), 2), kObs, kAct, 5, "forward");
   std::mt19937_64 data(9);
   feed(*straight, data, 60);
@@ -203,8 +212,8 @@ TEST_P(EveryAlgorithm, SaveLoadContinueIsBitIdentical) {
   EXPECT_EQ(aa.values, ab.values);
 }
 
-INSTANTIATE_TEST_SUITE_P(Algorithms, EveryAlgorithm, ::testing::Values(Algo::sac, Algo::td3, Algo::ddpg),
-                         [](const auto& info) { return to_string(info.param); });
+INSTANTIATE_TEST_SUITE_P(Algorithms, EveryAlgorithm, ::testing::Values("sac", "td3", "ddpg"),
+                         [](const auto& info) { return info.param; });
 
 }  // namespace
 }  // namespace lnt

@@ -18,12 +18,12 @@ DdqnConfig small(int64_t k = 1) {
   DdqnConfig c;
   c.hidden = {16};
   c.learning_rate = 1e-2;
-  c.batch_size = 16;
-  c.buffer_size = 1000;
-  c.learning_starts = 16;
+  c.replay.batch_size = 16;
+  c.replay.buffer_size = 1000;
+  c.replay.learning_starts = 16;
   c.target_update_period = 20;
-  c.ensemble_size = k;
-  c.gamma = 0.5;
+  c.replay.ensemble_size = k;
+  c.replay.gamma = 0.5;
   return c;
 }
 
@@ -100,7 +100,7 @@ TEST(Ddqn, NonFiniteLossIsReportedWithTheAgentName) {
 
 TEST(Ddqn, RejectsAReplayBufferLargerThanTheMachine) {
   DdqnConfig c = small();
-  c.buffer_size = int64_t{1} << 40;
+  c.replay.buffer_size = int64_t{1} << 40;
   try {
     DdqnAgent agent(c, kObs, kAct, 1, "reset");
     FAIL();

@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include "lnt/agents/ddqn.hpp"
+#include "lnt/agents/sac.hpp"
+
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -59,10 +63,10 @@ TEST(ConfigLoader, TerminalResetValueIsStayingAtTheLowestResetRewardForever) {
 TEST(ConfigLoader, ASacResetCriticLeavesOutTheEntropyBonus) {
   const std::string sac = "[forward]\nalgo = \"sac\"\n[reset]\nalgo = \"sac\"\n";
   const ExperimentConfig c = parse_config(sac);
-  EXPECT_TRUE(c.forward.sac.backup_entropy);
-  EXPECT_FALSE(c.reset.sac.backup_entropy);
+  EXPECT_TRUE(c.forward.settings_as<SacConfig>().backup_entropy);
+  EXPECT_FALSE(c.reset.settings_as<SacConfig>().backup_entropy);
   EXPECT_NE(to_toml(c).find("backup_entropy = false"), std::string::npos);
-  EXPECT_TRUE(parse_config(sac, {"reset.backup_entropy=true"}).reset.sac.backup_entropy);
+  EXPECT_TRUE(parse_config(sac, {"reset.backup_entropy=true"}).reset.settings_as<SacConfig>().backup_entropy);
 }
 
 TEST(ConfigLoader, OverridesTakeTomlValuesOrBareStrings) {
@@ -70,10 +74,10 @@ TEST(ConfigLoader, OverridesTakeTomlValuesOrBareStrings) {
       "[forward]\nhidden = [8]\n",
       {"forward.hidden=[32, 16]", "lnt.mode=status_quo", "run.name=my run", "reset.learning_rate=1e-3",
        "lnt.share_experience=true", "run.seed=4"});
-  EXPECT_EQ(c.forward.ddqn.hidden, (std::vector<int64_t>{32, 16}));
+  EXPECT_EQ(c.forward.settings_as<DdqnConfig>().hidden, (std::vector<int64_t>{32, 16}));
   EXPECT_EQ(c.lnt.mode, Mode::status_quo);
   EXPECT_EQ(c.run.name, "my run");
-  EXPECT_DOUBLE_EQ(c.reset.ddqn.learning_rate, 1e-3);
+  EXPECT_DOUBLE_EQ(c.reset.settings_as<DdqnConfig>().learning_rate, 1e-3);
   EXPECT_TRUE(c.lnt.share_experience);
   EXPECT_EQ(c.run.seed, 4);
 }
@@ -122,7 +126,7 @@ TEST(ConfigLoader, ResolvedConfigRoundTrips) {
   const ExperimentConfig again = parse_config(to_toml(c));
   EXPECT_EQ(to_toml(again), to_toml(c));
   EXPECT_EQ(again.env.map, c.env.map);
-  EXPECT_EQ(again.reset.ddqn.ensemble_size, 5);
+  EXPECT_EQ(again.reset.settings_as<DdqnConfig>().replay.ensemble_size, 5);
   EXPECT_EQ(again.lnt.abort_rule, AbortRule::pessimistic);
   EXPECT_DOUBLE_EQ(again.q_min(), c.q_min());
   EXPECT_DOUBLE_EQ(again.terminal_reset_value(), c.terminal_reset_value());
@@ -163,6 +167,36 @@ TEST(ConfigLoader, EveryMalformedFixtureFailsWithItsMessage) {
     ++n;
   }
   EXPECT_GE(n, 15);
+}
+
+// Every key of every section, and of every algorithm, documents itself.
+TEST(ConfigKeys, EveryKeyHasADocADefaultAndItsAllowedValues) {
+  const std::vector<KeyDoc> keys = config_keys();
+  ASSERT_GT(keys.size(), 60u);
+  for (const KeyDoc& k : keys) {
+    const std::string where = k.section + (k.algo.empty() ? "" : "(" + k.algo + ")") + "." + k.key;
+    EXPECT_GT(k.doc.size(), 10u) << where << " has no doc";
+    EXPECT_FALSE(k.default_value.empty()) << where;
+    EXPECT_FALSE(k.allowed.empty()) << where;
+  }
+  for (const std::string section : {"run", "env", "lnt", "forward", "reset"})
+    EXPECT_TRUE(std::any_of(keys.begin(), keys.end(), [&](const KeyDoc& k) { return k.section == section; }))
+        << section;
+}
+
+// The defaults `lnt keys` shows are the ones a run gets: a reset SAC agent
+// leaves out the entropy bonus, a forward one keeps it.
+TEST(ConfigKeys, AgentDefaultsAreThoseOfTheirRole) {
+  auto default_of = [](const std::string& section, const std::string& algo, const std::string& key) {
+    for (const KeyDoc& k : config_keys())
+      if (k.section == section && k.algo == algo && k.key == key) return k.default_value;
+    return std::string("missing");
+  };
+  EXPECT_EQ(default_of("forward", "sac", "backup_entropy"), "true");
+  EXPECT_EQ(default_of("reset", "sac", "backup_entropy"), "false");
+  EXPECT_EQ(default_of("forward", "ddqn", "batch_size"), "32");
+  EXPECT_EQ(default_of("forward", "ddpg", "hidden"), "[400, 300]");
+  EXPECT_EQ(default_of("lnt", "", "q_min"), "unset");
 }
 
 }  // namespace

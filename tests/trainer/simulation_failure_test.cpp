@@ -10,7 +10,7 @@
 
 #include "lnt/envs/mujoco/physics.hpp"
 #include "lnt/trainer/trainer.hpp"
-#include "scripted.hpp"
+#include "support/scripted.hpp"
 
 namespace lnt {
 namespace {

@@ -9,7 +9,7 @@
 #include <memory>
 #include <utility>
 
-#include "scripted.hpp"
+#include "support/scripted.hpp"
 
 namespace lnt {
 namespace {

@@ -13,26 +13,28 @@
 
 #include <torch/torch.h>
 
-#include "lnt/agents/ddqn.hpp"
 #include "lnt/agents/ensemble_mlp.hpp"
 #include "lnt/agents/replay_buffer.hpp"
+#include "lnt/agents/replay_config.hpp"
 #include "lnt/core/agent.hpp"
 
 namespace lnt {
 
 // Hyperparameters every off-policy actor-critic here has.
 struct ActorCriticConfig {
-  std::vector<int64_t> hidden{256, 256};  // Hidden widths of the actor and of each critic.
-  double actor_learning_rate = 3e-4;      // Adam step size of the actor.
-  double critic_learning_rate = 3e-4;     // Adam step size of the critics.
-  double gamma = 0.99;                    // Discount factor.
-  double tau = 0.005;                     // Polyak factor of the target networks.
-  int64_t batch_size = 256;               // Transitions per member per update.
-  int64_t buffer_size = 1000000;          // Replay capacity.
-  int64_t learning_starts = 5000;         // Transitions stored (acting uniformly at random) before learning.
-  int64_t train_every = 1;                // Stored transitions between updates.
-  int64_t ensemble_size = 2;              // K critics; targets take their minimum.
-  EnsembleBatches ensemble_batches = EnsembleBatches::shared;  // One batch for all critics, or one each.
+  std::vector<int64_t> hidden{256, 256};
+  double actor_learning_rate = 3e-4;
+  double critic_learning_rate = 3e-4;
+  double tau = 0.005;
+  ReplayConfig replay;
+
+  void fields(FieldVisitor& v) {
+    v.integer_list("hidden", hidden, {1, 8192}, "Hidden layer widths of the actor and of each critic.");
+    v.number("actor_learning_rate", actor_learning_rate, {0.0, 1.0, true}, "Adam step size of the actor.");
+    v.number("critic_learning_rate", critic_learning_rate, {0.0, 1.0, true}, "Adam step size of the critics.");
+    v.number("tau", tau, {0.0, 1.0, true}, "Polyak factor of the target networks.");
+    replay.fields(v);
+  }
 };
 
 // target <- tau * online + (1 - tau) * target, parameter by parameter.
@@ -44,7 +46,7 @@ class ActorCriticAgent : public Agent {
   bool warming_up() const final;  // Until learning_starts transitions are stored.
   void observe(const Transition& transition) final;
   UpdateStats update() final;
-  int64_t ensemble_size() const final { return config_.ensemble_size; }
+  int64_t ensemble_size() const final { return config_.replay.ensemble_size; }
   void q_values(std::span<const float> observation, const Action& action, std::span<float> values) final;
   void save(const std::string& path) const final;
   void load(const std::string& path) final;

@@ -13,24 +13,31 @@ enum class DdpgNoise {
   ornstein_uhlenbeck, // Temporally correlated: x += theta (0 - x) dt + sigma sqrt(dt) N(0, 1).
 };
 
-std::string to_string(DdpgNoise noise);
+inline const Choices<DdpgNoise> kDdpgNoises{{"gaussian", DdpgNoise::gaussian},
+                                            {"ornstein_uhlenbeck", DdpgNoise::ornstein_uhlenbeck}};
+inline std::string to_string(DdpgNoise noise) { return name_of(kDdpgNoises, noise); }
 
 // DDPG hyperparameters (defaults: the paper's continuous-control settings).
 struct DdpgConfig {
-  ActorCriticConfig base = [] {
-    ActorCriticConfig b;
-    b.hidden = {400, 300};
-    b.actor_learning_rate = 1e-4;
-    b.critic_learning_rate = 1e-3;
-    b.tau = 1e-3;
-    b.batch_size = 64;
-    b.ensemble_size = 1;
-    return b;
-  }();                                          // Networks, learning rates, replay, ensemble.
-  DdpgNoise noise = DdpgNoise::gaussian;        // Exploration noise.
-  double noise_sigma = 0.1;                     // Its scale (unit action scale).
-  double ou_theta = 0.15;                       // Ornstein-Uhlenbeck mean reversion.
-  double ou_dt = 1e-2;                          // Ornstein-Uhlenbeck time step.
+  ActorCriticConfig base{.hidden = {400, 300},
+                         .actor_learning_rate = 1e-4,
+                         .critic_learning_rate = 1e-3,
+                         .tau = 1e-3,
+                         .replay = {.batch_size = 64, .ensemble_size = 1}};
+  DdpgNoise noise = DdpgNoise::gaussian;
+  double noise_sigma = 0.1;
+  double ou_theta = 0.15;
+  double ou_dt = 1e-2;
+
+  void fields(FieldVisitor& v) {
+    base.fields(v);
+    v.choice("noise", noise, kDdpgNoises,
+             "Exploration noise: gaussian, or ornstein_uhlenbeck (temporally correlated).");
+    v.number("noise_sigma", noise_sigma, {0.0, 10.0}, "Scale of the exploration noise (unit action scale).");
+    v.number("ou_theta", ou_theta, {0.0, 1e3}, "Ornstein-Uhlenbeck mean reversion.");
+    v.number("ou_dt", ou_dt, {0.0, 1.0, true}, "Ornstein-Uhlenbeck time step.");
+  }
+  double discount() const { return base.replay.gamma; }
 };
 
 class DdpgAgent : public ActorCriticAgent {

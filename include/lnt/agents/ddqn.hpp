@@ -11,34 +11,36 @@
 
 #include "lnt/agents/ensemble_mlp.hpp"
 #include "lnt/agents/replay_buffer.hpp"
+#include "lnt/agents/replay_config.hpp"
 #include "lnt/core/agent.hpp"
 #include "lnt/core/error.hpp"
 
 namespace lnt {
 
-// How the K ensemble members get their minibatches.
-enum class EnsembleBatches {
-  independent,  // Each member samples its own batch: online bootstrap, diverse members.
-  shared,       // One batch for all: members differ by their initialisation only.
-};
-
-std::string to_string(EnsembleBatches batches);
-
 // Double DQN hyperparameters (defaults: the spec's gridworld settings, smaller networks).
 struct DdqnConfig {
-  std::vector<int64_t> hidden{64, 64};   // Hidden layer widths of each critic.
-  double learning_rate = 2.5e-4;         // Adam step size.
-  double gamma = 0.99;                   // Discount factor.
-  int64_t batch_size = 32;               // Transitions per member per update.
-  int64_t buffer_size = 100000;          // Replay capacity.
-  int64_t learning_starts = 500;         // Transitions stored before the first update.
-  int64_t train_every = 1;               // Stored transitions between updates.
-  int64_t target_update_period = 250;    // Updates between target-network copies.
-  double epsilon_start = 0.5;            // Exploration rate at the first action.
-  double epsilon_end = 0.01;             // Exploration rate after the decay.
-  int64_t epsilon_decay_steps = 10000;   // Exploring actions over which epsilon decays linearly.
-  int64_t ensemble_size = 1;             // K, the number of critics.
-  EnsembleBatches ensemble_batches = EnsembleBatches::independent;  // Minibatches per member.
+  std::vector<int64_t> hidden{64, 64};
+  double learning_rate = 2.5e-4;
+  ReplayConfig replay{.batch_size = 32,
+                      .buffer_size = 100000,
+                      .learning_starts = 500,
+                      .ensemble_size = 1,
+                      .ensemble_batches = EnsembleBatches::independent};
+  int64_t target_update_period = 250;
+  double epsilon_start = 0.5;
+  double epsilon_end = 0.01;
+  int64_t epsilon_decay_steps = 10000;
+
+  void fields(FieldVisitor& v) {
+    v.integer_list("hidden", hidden, {1, 8192}, "Hidden layer widths of each critic.");
+    v.number("learning_rate", learning_rate, {0.0, 1.0, true}, "Adam step size.");
+    replay.fields(v);
+    v.integer("target_update_period", target_update_period, {1}, "Updates between target-network copies.");
+    v.number("epsilon_start", epsilon_start, {0.0, 1.0}, "Exploration rate at the first action.");
+    v.number("epsilon_end", epsilon_end, {0.0, 1.0}, "Exploration rate after the decay.");
+    v.integer("epsilon_decay_steps", epsilon_decay_steps, {0}, "Exploring actions over which epsilon decays linearly.");
+  }
+  double discount() const { return replay.gamma; }
 };
 
 class DdqnAgent : public Agent {
@@ -50,7 +52,7 @@ class DdqnAgent : public Agent {
   void act(std::span<const float> observation, bool explore, Action& action) override;
   void observe(const Transition& transition) override;
   UpdateStats update() override;
-  int64_t ensemble_size() const override { return config_.ensemble_size; }
+  int64_t ensemble_size() const override { return config_.replay.ensemble_size; }
   void q_values(std::span<const float> observation, const Action& action,
                 std::span<float> values) override;
   void save(const std::string& path) const override;

@@ -10,17 +10,37 @@ namespace lnt {
 
 // SAC hyperparameters (defaults: the usual 256-256, lr 3e-4, batch 256, tau 0.005).
 struct SacConfig {
-  ActorCriticConfig base;                // Networks, learning rates, replay, ensemble.
-  double alpha_learning_rate = 3e-4;     // Adam step size of log alpha.
-  double initial_alpha = 1.0;            // Entropy coefficient at the start.
-  bool autotune = true;                  // Tune alpha towards the target entropy.
-  std::optional<double> target_entropy;  // Target entropy; unset: minus the number of action dimensions.
+  ActorCriticConfig base;
+  double alpha_learning_rate = 3e-4;
+  double initial_alpha = 1.0;
+  bool autotune = true;
+  double target_entropy = kUnset;
   // Whether the critics' target carries the entropy bonus of the steps ahead
   // (-alpha log pi), as in standard SAC. Without it they estimate the plain
   // return of the stochastic policy, on the reward's own scale: what a reset
   // critic compared with Q_min must be (the bonus alone is worth about
-  // alpha * target_entropy / (1 - gamma), -400 alpha on the walker).
+  // alpha * target_entropy / (1 - gamma), -400 alpha on the walker). So a
+  // reset agent's default is false.
   bool backup_entropy = true;
+
+  // The defaults of a forward or a reset agent.
+  static SacConfig defaults(AgentRole role) {
+    SacConfig c;
+    c.backup_entropy = role == AgentRole::forward;
+    return c;
+  }
+  void fields(FieldVisitor& v) {
+    base.fields(v);
+    v.number("alpha_learning_rate", alpha_learning_rate, {0.0, 1.0, true}, "Adam step size of log alpha.");
+    v.number("initial_alpha", initial_alpha, {0.0, 1e6, true}, "Entropy coefficient alpha at the start.");
+    v.boolean("autotune", autotune, "Tune alpha towards the target entropy.");
+    v.optional_number("target_entropy", target_entropy,
+                      "Target entropy of the autotuning; unset: minus the number of action dimensions.");
+    v.boolean("backup_entropy", backup_entropy,
+              "The critics' target carries the entropy bonus (standard SAC); a reset agent's default is false, "
+              "so that its critic is on the reset reward's scale, as Q_min is.");
+  }
+  double discount() const { return base.replay.gamma; }
 };
 
 // log N(u; mean, std) - log(1 - tanh(u)^2), summed over the last dimension:

@@ -9,11 +9,21 @@ namespace lnt {
 
 // TD3 hyperparameters (defaults: Fujimoto et al. 2018 with 256-256 networks).
 struct Td3Config {
-  ActorCriticConfig base;          // Networks, learning rates, replay, ensemble.
-  double exploration_noise = 0.1;  // Std of the Gaussian added to actions while training (unit scale).
-  double target_noise = 0.2;       // Std of the smoothing noise on target actions.
-  double noise_clip = 0.5;         // Bound of that smoothing noise.
-  int64_t policy_delay = 2;        // Critic steps per actor and target step.
+  ActorCriticConfig base;
+  double exploration_noise = 0.1;
+  double target_noise = 0.2;
+  double noise_clip = 0.5;
+  int64_t policy_delay = 2;
+
+  void fields(FieldVisitor& v) {
+    base.fields(v);
+    v.number("exploration_noise", exploration_noise, {0.0, 10.0},
+             "Std of the Gaussian added to actions while training (unit action scale).");
+    v.number("target_noise", target_noise, {0.0, 10.0}, "Std of the smoothing noise on target actions.");
+    v.number("noise_clip", noise_clip, {0.0, 10.0}, "Bound of that smoothing noise.");
+    v.integer("policy_delay", policy_delay, {1, 1000}, "Critic steps per actor and target step.");
+  }
+  double discount() const { return base.replay.gamma; }
 };
 
 class Td3Agent : public ActorCriticAgent {

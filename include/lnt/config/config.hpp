@@ -1,13 +1,14 @@
-// The experiment config: plain structs with defaults and one line of doc per
-// field, one struct per TOML section. Derived values (horizon, Q_min) are
-// resolved from the final values, never stored as stale defaults.
+// The experiment config: one struct per TOML section, each with its field
+// list (config/fields.hpp). Derived values (T, Q_min, the terminal reset
+// value, the run name) are resolved once, after the overrides, by
+// resolve_config: a resolved config holds every value the run uses.
 #pragma once
 
 #include <cstdint>
-#include <optional>
 #include <string>
 
-#include "lnt/agents/agent_factory.hpp"
+#include "lnt/agents/agent_registry.hpp"
+#include "lnt/config/fields.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/trainer/trainer.hpp"
 
@@ -15,31 +16,29 @@ namespace lnt {
 
 // [run]: budget, seeds, outputs.
 struct RunConfig {
-  std::string name;                    // Run folder name under output_dir; empty: "<env>-<mode>-seed<seed>".
-  std::string output_dir = "runs";     // Parent folder of run folders.
-  int64_t seed = 0;                    // Seed of everything random in the run.
-  int64_t total_steps = 20000;         // Env steps to train for (both phases count).
-  int64_t max_episodes = 0;            // Stop after this many forward episodes; 0: no limit.
-  int64_t eval_every_steps = 1000;     // Deployed evaluation period in env steps; 0: only at the end.
-  int64_t eval_episodes = 5;           // Episodes per deployed evaluation.
-  int64_t checkpoint_every_steps = 0;  // Checkpoint period in env steps; 0: only at the end.
-  double progress_every_seconds = 2.0; // Terminal progress line period.
-};
+  std::string name;
+  std::string output_dir = "runs";
+  int64_t seed = 0;
+  int64_t total_steps = 20000;
+  int64_t max_episodes = 0;
+  int64_t eval_every_steps = 1000;
+  int64_t eval_episodes = 5;
+  int64_t checkpoint_every_steps = 0;
+  double progress_every_seconds = 2.0;
 
-// [lnt]: the protocol.
-struct LntConfig {
-  Mode mode = Mode::lnt;                        // lnt, status_quo or forward_only.
-  double safety = 0.3;                          // p in (0, 1): Q_min = -(1 - p) * T unless q_min is set.
-  std::optional<double> q_min;                  // Absolute Q_min; overrides safety when set.
-  int64_t reset_attempts = 1;                   // N: failed reset phases in a row before a hard reset.
-  AbortRule abort_rule = AbortRule::realistic;  // optimistic, realistic or pessimistic over K critics.
-  bool share_experience = false;                // Each agent also learns from the other's steps, relabelled.
-  bool parallel_updates = true;                 // With shared experience, update both agents on two threads.
-  bool update_when_idle = false;                // The reset agent updates once after an episode without an env step.
-  bool explore_in_reset = true;                 // The reset agent samples exploring actions in reset phases.
-  bool abort_only_if_recoverable = false;       // No abort where the reset agent's own best action fails the rule too.
-  bool hand_back = false;                       // After an abort, the forward agent takes over once its action passes.
-  std::optional<double> terminal_reset_value;   // Q_reset of a terminal state; unset: staying at the lowest reset reward.
+  void fields(FieldVisitor& v) {
+    v.string("name", name, true, "Run folder name under output_dir; empty: \"<env>-<mode>-seed<seed>\".");
+    v.require(name.find('/') == std::string::npos, "name", "must not contain '/'");
+    v.require(name != "." && name != "..", "name", "must name a folder, not '" + name + "'");
+    v.string("output_dir", output_dir, false, "Parent folder of run folders.");
+    v.integer("seed", seed, {0}, "Seed of everything random in the run.");
+    v.integer("total_steps", total_steps, {1}, "Env steps to train for (both phases count).");
+    v.integer("max_episodes", max_episodes, {0}, "Stop after this many forward episodes; 0: no limit.");
+    v.integer("eval_every_steps", eval_every_steps, {0}, "Deployed evaluation period in env steps; 0: only at the end.");
+    v.integer("eval_episodes", eval_episodes, {1, 100000}, "Episodes per deployed evaluation.");
+    v.integer("checkpoint_every_steps", checkpoint_every_steps, {0}, "Checkpoint period in env steps; 0: only at the end.");
+    v.number("progress_every_seconds", progress_every_seconds, {0.0, 1e6, true}, "Terminal progress line period.");
+  }
 };
 
 // The whole experiment.
@@ -47,26 +46,25 @@ struct ExperimentConfig {
   RunConfig run;
   EnvConfig env;
   LntConfig lnt;
-  AgentConfig forward;  // [forward]: the forward agent.
-  // [reset]: the reset agent (lnt mode only). Its critic is compared with
-  // Q_min, so a SAC reset agent's critic leaves out the entropy bonus.
-  AgentConfig reset = [] {
-    AgentConfig a;
-    a.sac.backup_entropy = false;
-    return a;
-  }();
+  AgentConfig forward = AgentConfig::defaults(AgentRole::forward);  // [forward]: the forward agent.
+  // [reset]: the reset agent (lnt mode only). Its critic is compared with Q_min.
+  AgentConfig reset = AgentConfig::defaults(AgentRole::reset);
 
-  // T: env.horizon, or the environment's default.
-  int64_t horizon() const;
-  // Q_min: lnt.q_min, or -(1 - safety) * T.
-  double q_min() const;
-  // The reset agent's value of a terminal state: lnt.terminal_reset_value, or
-  // gamma * r_low / (1 - gamma) with r_low the environment's lowest reset reward.
-  double terminal_reset_value() const;
-  // The run folder name: run.name or "<env>-<mode>-seed<seed>".
-  std::string run_name() const;
-  // The trainer settings with every derived value resolved.
+  // The trainer's settings: [lnt] and T (of a resolved config).
   TrainerConfig trainer_config() const;
+  // Resolved values, by name (of a resolved config, such as load_config returns).
+  int64_t horizon() const { return env.horizon; }
+  double q_min() const { return lnt.q_min; }
+  double terminal_reset_value() const { return lnt.terminal_reset_value; }
+  const std::string& run_name() const { return run.name; }
 };
+
+// Fill in every derived value: env.horizon (0: the environment's default),
+// env.reset_reward (empty: its first), lnt.q_min (unset: -(1 - safety) T),
+// lnt.terminal_reset_value (unset: gamma r_low / (1 - gamma) of the reset
+// agent) and run.name (empty: "<env>-<mode>-seed<seed>"). Validates the
+// environment settings against the registry; throws ConfigError. Resolving a
+// resolved config changes nothing.
+void resolve_config(ExperimentConfig& config);
 
 }  // namespace lnt

@@ -1,6 +1,6 @@
-// Loading and validating experiment configs: TOML file + key=value overrides.
-// All validation lives here; every error is a ConfigError naming the key and
-// what is allowed.
+// Loading and validating experiment configs: TOML file + key=value overrides,
+// read with each section's field list, then resolved (resolve_config). Every
+// error is a ConfigError naming the key and what is allowed.
 #pragma once
 
 #include <string>
@@ -20,5 +20,20 @@ ExperimentConfig parse_config(const std::string& toml_text, const std::vector<st
 
 // The resolved config as TOML (every field, derived values included), loadable again.
 std::string to_toml(const ExperimentConfig& config);
+
+// One documented config key, as `lnt keys` prints it.
+struct KeyDoc {
+  std::string section;        // "run", "env", "lnt", "forward" or "reset".
+  std::string algo;           // Agent sections: the algorithm the key belongs to; empty otherwise.
+  std::string key;
+  std::string type;           // "integer", "number", "boolean", "string", "integer array", ...
+  std::string default_value;  // In TOML syntax ("unset" for an optional number).
+  std::string allowed;        // Range or choices.
+  std::string doc;            // One line.
+};
+
+// Every key of every section, from the sections' field lists; an agent
+// section's keys once per registered algorithm, with that role's defaults.
+std::vector<KeyDoc> config_keys();
 
 }  // namespace lnt

@@ -10,6 +10,12 @@
 
 namespace lnt {
 
+// Which of the two agents of Leave No Trace an agent is; their defaults may differ.
+enum class AgentRole {
+  forward,  // Learns the task.
+  reset,    // Learns to return to the start; its critics veto forward actions.
+};
+
 // One transition as the agent sees it, with the agent's own reward.
 // `terminal` is true only for a true terminal state (no bootstrapping);
 // truncations (time limit, early abort) are not terminal.

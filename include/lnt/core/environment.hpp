@@ -4,7 +4,6 @@
 
 #include <cstdint>
 #include <span>
-#include <string>
 #include <vector>
 
 #include "lnt/core/space.hpp"
@@ -25,16 +24,6 @@ struct StepResult {
   // a fixed description. The trainer stores nothing of such a step, counts
   // it, logs it and answers with a hard reset.
   const char* failure = nullptr;
-};
-
-// Layout of a grid environment, used for heat maps of where things happened.
-struct GridLayout {
-  int64_t rows = 0;
-  int64_t cols = 0;
-  std::vector<std::string> cells;  // One string per row, one character per cell.
-
-  // The character at a flat cell index (row-major).
-  char at(int64_t cell) const { return cells[cell / cols][cell % cols]; }
 };
 
 // A (possibly stateful, single-threaded) environment. The trainer owns the
@@ -58,11 +47,6 @@ class Environment {
   virtual std::vector<double> save_state() const { return {}; }
   // Restore what save_state() returned.
   virtual void load_state(const std::vector<double>& /*state*/) {}
-
-  // The grid layout, for environments that are grids; nullptr otherwise.
-  virtual const GridLayout* grid_layout() const { return nullptr; }
-  // The current cell (row-major index) on a grid environment; -1 otherwise.
-  virtual int64_t grid_cell() const { return -1; }
 };
 
 }  // namespace lnt

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "lnt/core/environment.hpp"
+#include "lnt/envs/grid_cells.hpp"
+#include "lnt/envs/registry.hpp"
 
 namespace lnt {
 
@@ -42,7 +44,7 @@ void validate_grid_map(const std::vector<std::string>& rows);
 // 3 up; moving into the border stays. Observation: one-hot of the cell.
 // Forward reward: 0 on a goal cell, -1 elsewhere (gym reward - 1).
 // Reset reward: 0 on the start cell, -1 elsewhere; reset_done on the start cell.
-class GridWorld : public Environment {
+class GridWorld : public Environment, public GridCells {
  public:
   explicit GridWorld(std::vector<std::string> rows);
 
@@ -55,7 +57,6 @@ class GridWorld : public Environment {
   const GridLayout* grid_layout() const override { return &layout_; }
   int64_t grid_cell() const override { return cell_; }
 
-
  private:
   void write_observation(std::span<float> observation) const;
 
@@ -65,5 +66,14 @@ class GridWorld : public Environment {
   int64_t start_ = 0;
   int64_t cell_ = 0;
 };
+
+// Walk from the start along a shortest path into the nearest absorbing cell;
+// returns the last step (the gridworlds' scripted fall).
+StepResult walk_into_absorbing_cell(GridWorld& env);
+
+// The registered gridworlds: FrozenLake 4x4 and 8x8, and the didactic map.
+EnvSpec gridworld_4x4_spec();
+EnvSpec gridworld_8x8_spec();
+EnvSpec gridworld_absorbing_goal_spec();
 
 }  // namespace lnt

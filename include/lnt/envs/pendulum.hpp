@@ -7,6 +7,7 @@
 #include <random>
 
 #include "lnt/core/environment.hpp"
+#include "lnt/envs/registry.hpp"
 
 namespace lnt {
 
@@ -51,5 +52,8 @@ class Pendulum : public Environment {
 
 // An angle wrapped into [-pi, pi).
 double wrap_angle(double angle);
+
+// The registered task "pendulum".
+EnvSpec pendulum_spec();
 
 }  // namespace lnt

@@ -1,6 +1,7 @@
 // The registry of environments by name: the single source of names, with
-// dimensions, tags and default horizons. `lnt envs` prints it. A user's own
-// environment joins it with EnvRegistry::global().add(...).
+// dimensions, tags and default horizons. `lnt envs` prints it. Each built-in
+// task declares its EnvSpec beside its own code; a user's own environment
+// joins with EnvRegistry::global().add(...).
 #pragma once
 
 #include <cstdint>
@@ -9,16 +10,34 @@
 #include <string>
 #include <vector>
 
+#include "lnt/config/fields.hpp"
 #include "lnt/core/environment.hpp"
+#include "lnt/render/view.hpp"
 
 namespace lnt {
 
 // Settings of the [env] section.
 struct EnvConfig {
-  std::string name = "gridworld-4x4";  // Registered environment name.
-  int64_t horizon = 0;                 // T; 0 means the environment's default.
-  std::vector<std::string> map;        // Gridworlds only: rows of S/F/H/G/A replacing the default map.
-  std::string reset_reward;            // Environments with several: which reset reward; empty: the first.
+  std::string name = "gridworld-4x4";
+  int64_t horizon = 0;
+  std::vector<std::string> map;
+  std::string reset_reward;
+
+  void fields(FieldVisitor& v) {
+    v.string("name", name, false, "Registered environment name (lnt envs lists them).");
+    v.integer("horizon", horizon, {0, 1000000},
+              "T: most steps of a forward and of a reset phase; 0: the environment's default.");
+    v.string_list("map", map, "Gridworlds only: rows of S/F/H/G/A replacing the default map.");
+    v.string("reset_reward", reset_reward, true,
+             "Environments with several reset rewards: which one; empty: the first.");
+  }
+};
+
+// One reset reward an environment offers.
+struct ResetRewardSpec {
+  std::string name;          // The value of env.reset_reward; empty for an environment's only one.
+  double lowest = -1.0;      // Documented lowest reset reward per step.
+  double done_above = -0.3;  // reset_done implies a reset reward above this.
 };
 
 // One registered environment.
@@ -27,22 +46,28 @@ struct EnvSpec {
   std::string description;           // One line for `lnt envs`.
   std::vector<std::string> tags;     // E.g. "gridworld", "discrete".
   int64_t default_horizon = 100;     // T when the config does not set it.
-  bool accepts_map = false;          // Whether env.map may be given.
   double reward_low = -1e300;        // Documented range of the forward reward per step.
   double reward_high = 1e300;
-  bool starts_in_reset_set = true;   // Whether reset() places the system where the reset reward is best.
+  // Whether a first step of the idle action (zeros; index 0 for discrete
+  // actions) from reset() stays in the reset set at its best reset reward.
+  bool starts_in_reset_set = true;
+  // The reset rewards it offers, the default first: one unnamed one unless it has several.
+  std::vector<ResetRewardSpec> reset_rewards{ResetRewardSpec{}};
   // Drives a fresh instance into its irreversible state (a fall off the cliff,
   // say) and returns the last step; empty when the task has no irreversible state.
   std::function<StepResult(Environment&)> scripted_fall;
-  std::vector<std::string> reset_rewards;  // Names env.reset_reward may take (first: the default); empty: one only.
-  double reset_done_above = -0.3;          // reset_done implies a reset reward above this.
-  double reset_reward_low = -1.0;          // Documented lowest reset reward per step (of the only one).
-  std::vector<double> reset_reward_lows;   // With several: the lowest of each entry of reset_rewards.
+  // Checks the task's own settings in [env] (a gridworld's map, say); throws
+  // ConfigError. Empty: env.map must not be given.
+  std::function<void(const EnvConfig&)> check_config;
   std::function<std::unique_ptr<Environment>(const EnvConfig&)> make;  // Builds an instance.
+  // Draws an instance that `make` built, width x height pixels; empty: it cannot be drawn.
+  std::function<std::unique_ptr<View>(Environment&, int width, int height)> view;
 
   bool has_tag(const std::string& tag) const;
+  // The reset reward env.reset_reward names (empty: the default); throws ConfigError if it has none of that name.
+  const ResetRewardSpec& reset_reward(const std::string& name) const;
   // The lowest reset reward per step of the named reset reward (empty: the default).
-  double lowest_reset_reward(const std::string& reset_reward) const;
+  double lowest_reset_reward(const std::string& name) const { return reset_reward(name).lowest; }
 };
 
 class EnvRegistry {
@@ -65,10 +90,11 @@ class EnvRegistry {
   std::vector<EnvSpec> specs_;
 };
 
-// Check env.reset_reward against what the environment offers; throws ConfigError.
-void validate_reset_reward(const EnvSpec& spec, const std::string& reset_reward);
+// The one check of an [env] section: a registered name, a reset reward it
+// offers, settings its check_config accepts. Returns the spec; throws ConfigError.
+const EnvSpec& check_env_config(const EnvConfig& config);
 
-// Build the environment a config names; throws ConfigError for an unknown name or a bad map.
+// Build the environment a config names, after check_env_config.
 std::unique_ptr<Environment> make_environment(const EnvConfig& config);
 
 }  // namespace lnt

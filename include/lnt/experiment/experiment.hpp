@@ -9,9 +9,8 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "lnt/config/config.hpp"
+#include "lnt/experiment/run_summary.hpp"
 
 namespace lnt {
 
@@ -26,7 +25,7 @@ struct RunOptions {
 // The outcome of a run.
 struct RunResult {
   std::filesystem::path folder;  // The run folder.
-  nlohmann::json summary;        // What summary.json holds.
+  RunSummary summary;            // What summary.json holds.
   bool ok = true;                // False when the run stopped on an error (summary says which).
 };
 

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,10 +14,19 @@
 
 namespace lnt {
 
-// One documented column of progress.csv.
+// What one row of progress.csv is written from: a forward episode.
+struct ProgressRow {
+  const EpisodeRecord& record;
+  const TrainerCounters& counters;
+  const std::optional<EvalResult>& eval;  // Set when a deployed evaluation followed the episode.
+  double wall_seconds;
+};
+
+// One documented column of progress.csv: its name, its doc and how its value is written.
 struct ProgressColumn {
   const char* name;
   const char* doc;
+  void (*write)(std::ostream& out, const ProgressRow& row);  // Writes nothing for "not measured".
 };
 
 // The progress.csv schema, in column order.

@@ -4,6 +4,8 @@
 #include <span>
 #include <string>
 
+#include "lnt/config/fields.hpp"
+
 namespace lnt {
 
 // How K reset-critic values Q_k(s, a) are combined to decide an early abort.
@@ -17,7 +19,10 @@ enum class AbortRule {
 // a value exactly at Q_min is safe.
 bool should_abort(AbortRule rule, std::span<const float> q_values, double q_min);
 
+inline const Choices<AbortRule> kAbortRules{{"optimistic", AbortRule::optimistic},
+                                            {"realistic", AbortRule::realistic},
+                                            {"pessimistic", AbortRule::pessimistic}};
 // The config name of a rule ("optimistic", "realistic", "pessimistic").
-std::string to_string(AbortRule rule);
+inline std::string to_string(AbortRule rule) { return name_of(kAbortRules, rule); }
 
 }  // namespace lnt

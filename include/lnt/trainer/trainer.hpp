@@ -4,11 +4,13 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <random>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "lnt/config/fields.hpp"
 #include "lnt/core/agent.hpp"
 #include "lnt/core/environment.hpp"
 #include "lnt/trainer/abort_rule.hpp"
@@ -24,53 +26,66 @@ enum class Mode {
   forward_only,  // No resets at all: the forward agent goes on from wherever it is.
 };
 
-std::string to_string(Mode mode);
+inline const Choices<Mode> kModes{
+    {"lnt", Mode::lnt}, {"status_quo", Mode::status_quo}, {"forward_only", Mode::forward_only}};
+inline std::string to_string(Mode mode) { return name_of(kModes, mode); }
 
-// Settings of the training protocol (resolved: no derived defaults left).
-struct TrainerConfig {
-  Mode mode = Mode::lnt;                        // Training protocol.
-  int64_t horizon = 30;                         // T: most steps of one forward and of one reset phase.
-  double q_min = -21.0;                         // Abort when the rule's value of Q_reset(s, a) is below this.
-  int64_t reset_attempts = 1;                   // N: failed reset phases in a row before a hard reset.
-  AbortRule abort_rule = AbortRule::realistic;  // How the K reset critics vote.
-  bool share_experience = false;                // Each agent also learns from the other's steps, relabelled.
-  bool parallel_updates = true;                 // With shared experience, update both agents on two threads.
-  // After a forward episode vetoed at its first step in the reset set (no env
-  // step at all), the reset agent still makes one update from its replay
-  // buffer: otherwise its critic cannot change its mind and the run stalls.
+// The [lnt] section: the training protocol.
+struct LntConfig {
+  Mode mode = Mode::lnt;
+  double safety = 0.3;
+  double q_min = kUnset;
+  int64_t reset_attempts = 1;
+  AbortRule abort_rule = AbortRule::realistic;
+  bool share_experience = false;
+  bool parallel_updates = true;
   bool update_when_idle = false;
-  // The reset agent samples its exploring actions in reset phases. Off, once
-  // its warm-up is over, it takes its best action there (SAC: the mean) and
-  // learns from those steps and from the forward agent's relabelled ones: a
-  // reset phase starts where a fall may be close, and exploration noise there
-  // can be the push over. (The warm-up stays random: an untrained actor's
-  // "best" action is one arbitrary action, held.)
   bool explore_in_reset = true;
-  // An early abort hands the system to the reset agent. When the reset critic
-  // values the reset agent's own best action at s below Q_min too, the state
-  // is already outside the set it expects to recover from: with this on, no
-  // abort then, and the forward agent goes on. (Without it, an unskilled reset
-  // agent takes over exactly where it expects to fail.)
   bool abort_only_if_recoverable = false;
-  // After an early abort the reset agent acts until the reset set, a terminal
-  // state or T steps. With this on, its phase also ends ("a hand-back") as
-  // soon as, after at least one reset step, the forward agent's proposed
-  // action passes the abort rule again; the forward agent goes on with that
-  // action in its next episode. The reset agent then only steers the system
-  // away from where the critic expects trouble, instead of stopping it all
-  // the way. A hand-back counts as a successful reset phase. Reset phases
-  // after a forward episode that was not aborted still go to the reset set.
   bool hand_back = false;
-  // Episodes in a row without an env step (every first forward action vetoed)
-  // before a hard reset; right after a hard reset, before the run stops.
   int64_t stall_limit = 1000;
-  // What the reset agent's return from a terminal state on is worth. A
-  // terminal state needs a hard reset, so for the reset task it is absorbing
-  // at the worst reset reward: gamma * r_low / (1 - gamma). It is added to the
-  // reset reward of each step into a terminal state. Without it, a reset
-  // reward below 0 would make ending the episode (a fall) look like a good way
-  // to stop paying it.
-  double terminal_reset_value = 0.0;
+  double terminal_reset_value = kUnset;
+
+  void fields(FieldVisitor& v) {
+    v.choice("mode", mode, kModes,
+             "lnt: forward and reset agents; status_quo: a hard reset after every episode; forward_only: no resets.");
+    v.number("safety", safety, {0.0, 1.0, true, true}, "p in (0, 1): Q_min = -(1 - p) T unless q_min is set.");
+    v.optional_number("q_min", q_min,
+                      "Abort when the abort rule's value of Q_reset(s, a) is below this; unset: from safety.");
+    v.integer("reset_attempts", reset_attempts, {1, 1000000},
+              "N: failed reset phases in a row before a hard reset.");
+    v.choice("abort_rule", abort_rule, kAbortRules,
+             "How the K reset critics vote: optimistic (all below Q_min), realistic (mean), pessimistic (any).");
+    v.boolean("share_experience", share_experience, "Each agent also learns from the other's steps, relabelled.");
+    v.boolean("parallel_updates", parallel_updates, "With shared experience, update both agents on two threads.");
+    // Otherwise a reset critic that vetoes the first step from the start cannot change its mind.
+    v.boolean("update_when_idle", update_when_idle,
+              "After a forward episode vetoed before its first step, the reset agent still makes one update.");
+    // A reset phase starts where a fall may be close, and exploration noise there can be the push over.
+    // The warm-up stays random: an untrained actor's "best" action is one arbitrary action, held.
+    v.boolean("explore_in_reset", explore_in_reset,
+              "The reset agent samples exploring actions in reset phases; off: its best action after warm-up.");
+    // Without it, an unskilled reset agent takes over exactly where it expects to fail.
+    v.boolean("abort_only_if_recoverable", abort_only_if_recoverable,
+              "No early abort where the reset critic values the reset agent's own best action below Q_min too.");
+    // The reset agent then only steers the system away from where the critic expects trouble. A hand-back
+    // counts as a successful reset phase; reset phases after an episode that was not aborted still go home.
+    v.boolean("hand_back", hand_back,
+              "After an early abort, the forward agent takes over once, after a reset step, its action passes.");
+    v.integer("stall_limit", stall_limit, {1},
+              "Episodes in a row without an env step before a hard reset (right after one: the run stops).");
+    // A terminal state needs a hard reset, so for the reset task it is absorbing at the worst reset reward.
+    // Without it, a reset reward below 0 would make a fall look like a good way to stop paying it.
+    v.optional_number("terminal_reset_value", terminal_reset_value,
+                      "Q_reset of a terminal state, added to the reset reward of a step into one; "
+                      "unset: gamma r_low / (1 - gamma), r_low the lowest reset reward.");
+  }
+};
+
+// The trainer's settings: the [lnt] section, resolved (q_min set; an unset
+// terminal_reset_value adds nothing), and T.
+struct TrainerConfig : LntConfig {
+  int64_t horizon = 30;  // T: most steps of one forward and of one reset phase ([env] horizon).
 };
 
 // What happened in one forward episode and the reset that followed it.
@@ -85,7 +100,6 @@ struct EpisodeRecord {
   bool reset_succeeded = false; // It ended in the reset set, or by a hand-back.
   bool handed_back = false;     // The reset phase ended by a hand-back (TrainerConfig::hand_back).
   bool hard_reset = false;      // A hard reset followed this episode.
-  int64_t abort_cell = -1;      // Grid cell of the early abort, -1 if none or no grid.
   double forward_loss = 0.0;    // Mean forward critic loss over the forward phase (NaN if no update).
   double reset_loss = 0.0;      // Mean reset critic loss over the reset phase (NaN if no update).
   const char* simulation_failure = nullptr;  // What went wrong, if a step could not be simulated.
@@ -109,13 +123,12 @@ struct TrainerCounters {
   int64_t hand_backs = 0;              // Reset phases ended by a hand-back (TrainerConfig::hand_back).
   int64_t stalled_episodes_in_a_row = 0;
   double lifetime_forward_reward = 0;  // Sum of r_f over every env step of either phase.
-  std::vector<int64_t> aborts_by_cell; // Early aborts per grid cell (grid environments only).
 };
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrainerCounters, env_steps, forward_steps, reset_steps, episodes, early_aborts,
                                    reset_attempts, reset_successes, hard_resets, irreversible_visits, terminations,
                                    simulation_failures, stall_hard_resets, hand_backs, stalled_episodes_in_a_row,
-                                   lifetime_forward_reward, aborts_by_cell)
+                                   lifetime_forward_reward)
 
 // Runs Algorithm 1 on one environment with a forward agent and, in lnt mode,
 // a reset agent. It holds references: the caller owns env and agents.
@@ -136,6 +149,10 @@ class Trainer {
   // answered with a hard reset instead.
   bool stalled() const { return counters_.stalled_episodes_in_a_row >= config_.stall_limit; }
 
+  // Called at every early abort, with the environment in the state where the
+  // forward action was vetoed (a heat map of aborts looks at it there).
+  void on_early_abort(std::function<void(const Environment&)> listener) { on_early_abort_ = std::move(listener); }
+
   // Counters, reset-attempt count and generator state, for checkpoints.
   nlohmann::json state() const;
   void load_state(const nlohmann::json& state);
@@ -143,7 +160,16 @@ class Trainer {
  private:
   void hard_reset();
   void step_forward_phase(EpisodeRecord& record);
+  // What follows the forward phase in this mode (the reset phase in lnt
+  // mode); returns whether a hard reset is due.
+  bool after_forward_phase(EpisodeRecord& record);
   void step_reset_phase(EpisodeRecord& record);
+  // Episodes in a row without an env step: the reset agent's idle update,
+  // and a hard reset after stall_limit of them away from the start.
+  void note_stall(EpisodeRecord& record, bool took_a_step);
+  // Propose the forward action (or take the one that passed at a hand-back);
+  // true when the reset critics veto it: an early abort, counted.
+  bool forward_action_vetoed(EpisodeRecord& record);
   void note_visit(const StepResult& result);
   void note_failure(EpisodeRecord& record, const StepResult& result);
   // Whether the reset critics' values of `action` at the current state fail
@@ -179,6 +205,7 @@ class Trainer {
   Action forward_action_;
   Action reset_action_;
   std::unique_ptr<UpdateWorker> worker_;  // Set when both agents learn at every step.
+  std::function<void(const Environment&)> on_early_abort_;
 };
 
 }  // namespace lnt

@@ -80,16 +80,13 @@ BipedalWalker::BipedalWalker(WalkerResetReward reset_reward) : reset_reward_(res
 
 BipedalWalker::~BipedalWalker() = default;
 
-void BipedalWalker::reset(uint64_t seed, std::span<float> observation) {
-  seed_ = seed;
-  actions_.clear();
-  world_ = std::make_unique<World>();
-  World& w = *world_;
-  w.world.SetContactListener(&w.contacts);
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+namespace {
 
-  // terrain: grass only (the non-hardcore course), a smooth random walk
+// The terrain of the non-hardcore course: grass only, a smooth random walk
+// from a flat start pad, as edges in `world`. Returns its polyline.
+std::vector<std::array<double, 2>> build_terrain(b2World& world, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<std::array<double, 2>> terrain;
   double velocity = 0.0, y = C::kTerrainHeight;
   int counter = C::kTerrainStartpad;
   bool oneshot = false;
@@ -101,32 +98,40 @@ void BipedalWalker::reset(uint64_t seed, std::span<float> observation) {
       y += velocity;
     }
     oneshot = false;
-    w.terrain.push_back({x, y});
+    terrain.push_back({x, y});
     if (--counter == 0) {
       counter = std::uniform_int_distribution<int>(C::kTerrainGrass / 2, C::kTerrainGrass - 1)(rng);
       oneshot = true;
     }
   }
-  for (size_t i = 0; i + 1 < w.terrain.size(); ++i) {
+  for (size_t i = 0; i + 1 < terrain.size(); ++i) {
     b2BodyDef def;
-    b2Body* ground = w.world.CreateBody(&def);
+    b2Body* ground = world.CreateBody(&def);
     b2EdgeShape edge;
-    edge.SetTwoSided(b2Vec2(static_cast<float>(w.terrain[i][0]), static_cast<float>(w.terrain[i][1])),
-                     b2Vec2(static_cast<float>(w.terrain[i + 1][0]), static_cast<float>(w.terrain[i + 1][1])));
+    edge.SetTwoSided(b2Vec2(static_cast<float>(terrain[i][0]), static_cast<float>(terrain[i][1])),
+                     b2Vec2(static_cast<float>(terrain[i + 1][0]), static_cast<float>(terrain[i + 1][1])));
     b2FixtureDef fd;
     fd.shape = &edge;
     fd.friction = static_cast<float>(C::kFriction);
     fd.filter.categoryBits = kTerrainCategory;
     ground->CreateFixture(&fd);
   }
+  return terrain;
+}
 
-  // the hull, pushed sideways by a random force, and the two legs
-  const float init_x = static_cast<float>(C::kTerrainStep * C::kTerrainStartpad / 2);
-  const float init_y = static_cast<float>(C::kTerrainHeight + 2 * C::kLegH);
+// Where the hull starts: above the middle of the start pad.
+b2Vec2 hull_start() {
+  return {static_cast<float>(C::kTerrainStep * C::kTerrainStartpad / 2),
+          static_cast<float>(C::kTerrainHeight + 2 * C::kLegH)};
+}
+
+// The hull, pushed sideways by a random force.
+b2Body* build_hull(b2World& world, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   b2BodyDef hull_def;
   hull_def.type = b2_dynamicBody;
-  hull_def.position.Set(init_x, init_y);
-  w.hull = w.world.CreateBody(&hull_def);
+  hull_def.position = hull_start();
+  b2Body* hull = world.CreateBody(&hull_def);
   const double hull_poly[5][2] = {{-30, 9}, {6, 9}, {34, 1}, {34, -8}, {-30, -8}};
   b2Vec2 vertices[5];
   for (int i = 0; i < 5; ++i)
@@ -140,17 +145,22 @@ void BipedalWalker::reset(uint64_t seed, std::span<float> observation) {
   hull_fd.restitution = 0.0f;
   hull_fd.filter.categoryBits = kBodyCategory;
   hull_fd.filter.maskBits = kTerrainCategory;
-  w.hull->CreateFixture(&hull_fd);
-  w.hull->ApplyForceToCenter(b2Vec2(static_cast<float>(unit(rng) * C::kInitialRandom), 0.0f), true);
+  hull->CreateFixture(&hull_fd);
+  hull->ApplyForceToCenter(b2Vec2(static_cast<float>(unit(rng) * C::kInitialRandom), 0.0f), true);
+  return hull;
+}
 
+// The two legs, an upper and a lower segment each, with hip and knee motors.
+void build_legs(b2World& world, b2Body* hull, std::array<b2Body*, 4>& legs, std::array<b2RevoluteJoint*, 4>& joints) {
+  const b2Vec2 start = hull_start();
   for (int side = 0; side < 2; ++side) {
     const float i = side == 0 ? -1.0f : 1.0f;
     for (int part = 0; part < 2; ++part) {
       b2BodyDef def;
       def.type = b2_dynamicBody;
-      def.position.Set(init_x, static_cast<float>(init_y - C::kLegH * (part == 0 ? 0.5 : 1.5) - C::kLegDown));
+      def.position.Set(start.x, static_cast<float>(start.y - C::kLegH * (part == 0 ? 0.5 : 1.5) - C::kLegDown));
       def.angle = i * 0.05f;
-      b2Body* leg = w.world.CreateBody(&def);
+      b2Body* leg = world.CreateBody(&def);
       b2PolygonShape box;
       box.SetAsBox(static_cast<float>((part == 0 ? 1.0 : 0.8) * C::kLegW / 2), static_cast<float>(C::kLegH / 2));
       b2FixtureDef fd;
@@ -161,7 +171,7 @@ void BipedalWalker::reset(uint64_t seed, std::span<float> observation) {
       fd.filter.maskBits = kTerrainCategory;
       leg->CreateFixture(&fd);
       b2RevoluteJointDef jd;
-      jd.bodyA = part == 0 ? w.hull : w.legs[static_cast<size_t>(2 * side)];
+      jd.bodyA = part == 0 ? hull : legs[static_cast<size_t>(2 * side)];
       jd.bodyB = leg;
       jd.localAnchorA.Set(0.0f, static_cast<float>(part == 0 ? C::kLegDown : -C::kLegH / 2));
       jd.localAnchorB.Set(0.0f, static_cast<float>(C::kLegH / 2));
@@ -171,10 +181,24 @@ void BipedalWalker::reset(uint64_t seed, std::span<float> observation) {
       jd.motorSpeed = part == 0 ? i : 1.0f;
       jd.lowerAngle = part == 0 ? -0.8f : -1.6f;
       jd.upperAngle = part == 0 ? 1.1f : -0.1f;
-      w.legs[static_cast<size_t>(2 * side + part)] = leg;
-      w.joints[static_cast<size_t>(2 * side + part)] = static_cast<b2RevoluteJoint*>(w.world.CreateJoint(&jd));
+      legs[static_cast<size_t>(2 * side + part)] = leg;
+      joints[static_cast<size_t>(2 * side + part)] = static_cast<b2RevoluteJoint*>(world.CreateJoint(&jd));
     }
   }
+}
+
+}  // namespace
+
+void BipedalWalker::reset(uint64_t seed, std::span<float> observation) {
+  seed_ = seed;
+  actions_.clear();
+  world_ = std::make_unique<World>();
+  World& w = *world_;
+  w.world.SetContactListener(&w.contacts);
+  std::mt19937_64 rng(seed);
+  w.terrain = build_terrain(w.world, rng);
+  w.hull = build_hull(w.world, rng);
+  build_legs(w.world, w.hull, w.legs, w.joints);
   w.contacts.hull = w.hull;
   w.contacts.lower = {w.legs[1], w.legs[3]};
 
@@ -315,5 +339,58 @@ std::vector<std::vector<std::array<double, 2>>> BipedalWalker::body_outlines() c
 double BipedalWalker::hull_x() const { return world_->hull->GetPosition().x; }
 double BipedalWalker::hull_y() const { return world_->hull->GetPosition().y; }
 bool BipedalWalker::game_over() const { return world_->contacts.game_over; }
+
+namespace {
+
+// The reset rewards, the default first: each one's name, lowest value per
+// step and the value reset_done implies it is above.
+struct WalkerResetRewardEntry {
+  WalkerResetReward kind;
+  ResetRewardSpec spec;
+};
+const std::vector<WalkerResetRewardEntry>& walker_reset_rewards() {
+  static const std::vector<WalkerResetRewardEntry> entries{
+      {WalkerResetReward::equilibrium, {"equilibrium", -5.6, BipedalWalkerConstants::kEquilibriumDone}},
+      {WalkerResetReward::hull_high, {"hull_high", -5.0 - 5.0 * std::numbers::pi, -0.25}},
+      {WalkerResetReward::stand_still, {"stand_still", -4.0, -0.2}},
+  };
+  return entries;
+}
+
+// Lock both hips at full torque one way: the walker tips over onto its hull.
+StepResult tip_over(Environment& env) {
+  std::vector<float> obs(static_cast<size_t>(env.observation_space().flat_size()));
+  env.reset(0, obs);
+  Action a = Action::for_space(env.action_space());
+  a.values = {1.0f, -1.0f, 1.0f, -1.0f};
+  StepResult last;
+  for (int t = 0; t < 400 && !last.terminated; ++t) last = env.step(a, obs);
+  return last;
+}
+
+}  // namespace
+
+EnvSpec bipedal_walker_spec() {
+  EnvSpec spec;
+  spec.name = "bipedal-walker";
+  spec.description = "Box2D BipedalWalker-v3 (normal terrain); a fall ends the episode with -100";
+  spec.tags = {"box2d", "continuous"};
+  spec.default_horizon = 800;
+  spec.reward_low = -100.0;
+  spec.reward_high = 10.0;
+  spec.starts_in_reset_set = false;  // the hull bounces and settles on its legs in the first steps
+  spec.reset_rewards.clear();
+  for (const auto& entry : walker_reset_rewards()) spec.reset_rewards.push_back(entry.spec);
+  spec.make = [](const EnvConfig& c) {
+    for (const auto& entry : walker_reset_rewards())
+      if (entry.spec.name == c.reset_reward) return std::make_unique<BipedalWalker>(entry.kind);
+    return std::make_unique<BipedalWalker>(walker_reset_rewards().front().kind);
+  };
+  spec.scripted_fall = tip_over;
+  spec.view = [](Environment& env, int width, int height) {
+    return static_cast<const BipedalWalker&>(env).view(width, height);
+  };
+  return spec;
+}
 
 }  // namespace lnt

@@ -7,9 +7,13 @@
 #include <limits>
 
 #include "lnt/envs/rewards.hpp"
-#include "models.hpp"
 
 namespace lnt {
+
+// The MJCF text of ball_in_cup.xml, compiled in (cmake/embed_model.cmake).
+namespace models {
+extern const char* const ball_in_cup;
+}
 
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -75,6 +79,10 @@ StepResult BallInCup::evaluate(std::span<const double>) const {
   r.reset_reward = score - 1.0;
   r.reset_done = score > 0.7 && ball_hangs();
   return r;
+}
+
+EnvSpec ball_in_cup_spec() {
+  return mujoco_task_spec<BallInCup>("ball-in-cup", "cup on two slides catching a ball on a string", {}, 50);
 }
 
 }  // namespace lnt

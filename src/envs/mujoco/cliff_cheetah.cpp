@@ -7,9 +7,13 @@
 #include <limits>
 
 #include "lnt/envs/rewards.hpp"
-#include "models.hpp"
 
 namespace lnt {
+
+// The MJCF text of cliff_cheetah.xml, compiled in (cmake/embed_model.cmake).
+namespace models {
+extern const char* const cliff_cheetah;
+}
 
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -44,6 +48,13 @@ StepResult CliffCheetah::evaluate(std::span<const double>) const {
   r.irreversible = torso_z < kFallenZ;
   r.success = d->qvel[0] >= 9.0 && d->qvel[0] <= 11.0;
   return r;
+}
+
+EnvSpec cliff_cheetah_spec() {
+  EnvSpec spec = mujoco_task_spec<CliffCheetah>(
+      "cliff-cheetah", "HalfCheetah running on a platform that ends in a cliff at x = 14", {"cliff"}, 500);
+  spec.scripted_fall = fall_by_displacing(0, CliffCheetah::kCliffX + 1.0, 40);
+  return spec;
 }
 
 }  // namespace lnt

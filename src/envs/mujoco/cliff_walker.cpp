@@ -7,9 +7,13 @@
 #include <limits>
 
 #include "lnt/envs/rewards.hpp"
-#include "models.hpp"
 
 namespace lnt {
+
+// The MJCF text of cliff_walker.xml, compiled in (cmake/embed_model.cmake).
+namespace models {
+extern const char* const cliff_walker;
+}
 
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -54,6 +58,13 @@ StepResult CliffWalker::evaluate(std::span<const double> control) const {
   r.irreversible = height < kFallenZ;
   r.success = std::abs(d->qvel[0] - 2.0) < 0.5 && height > 1.2;
   return r;
+}
+
+EnvSpec cliff_walker_spec() {
+  EnvSpec spec = mujoco_task_spec<CliffWalker>(
+      "cliff-walker", "Walker2d walking on a platform that ends in a cliff at x = 6", {"cliff"}, 500);
+  spec.scripted_fall = fall_by_displacing(0, CliffWalker::kCliffX + 1.0, 150);
+  return spec;
 }
 
 }  // namespace lnt

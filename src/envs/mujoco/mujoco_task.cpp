@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "lnt/render/offscreen_renderer.hpp"
+#include "lnt/render/view.hpp"
+
 namespace lnt {
 
 MujocoTask::MujocoTask(Physics physics, int frame_skip, Space observation_space, Space action_space)
@@ -59,6 +62,42 @@ StepResult MujocoTask::step(const Action& action, std::span<float> observation) 
   }
   write_observation(observation);
   return evaluate(control_);
+}
+
+namespace {
+
+// MuJoCo's picture of a task, the task and phase as its title.
+class MujocoView : public View {
+ public:
+  MujocoView(MujocoTask& task, int width, int height)
+      : task_(task), renderer_(task.physics().model(), width, height) {}
+  const std::vector<uint8_t>& draw(const Caption& caption) override {
+    renderer_.render(task_.physics().data(), caption.title + "   " + caption.phase, caption.subtitle, rgb_);
+    return rgb_;
+  }
+  double seconds_per_step() const override { return task_.control_timestep(); }
+
+ private:
+  MujocoTask& task_;
+  OffscreenRenderer renderer_;
+  std::vector<uint8_t> rgb_;
+};
+
+}  // namespace
+
+std::unique_ptr<View> MujocoTask::view(int width, int height) {
+  return std::make_unique<MujocoView>(*this, width, height);
+}
+
+StepResult displace_and_wait(MujocoTask& task, int qpos_index, double value, int steps) {
+  std::vector<float> obs(static_cast<size_t>(task.observation_space().flat_size()));
+  task.reset(0, obs);
+  task.physics().data()->qpos[qpos_index] = value;
+  task.physics().forward();
+  Action idle = Action::for_space(task.action_space());
+  StepResult last;
+  for (int t = 0; t < steps; ++t) last = task.step(idle, obs);
+  return last;
 }
 
 }  // namespace lnt

@@ -8,9 +8,13 @@
 #include <limits>
 
 #include "lnt/envs/rewards.hpp"
-#include "models.hpp"
 
 namespace lnt {
+
+// The MJCF text of peg_insertion.xml, compiled in (cmake/embed_model.cmake).
+namespace models {
+extern const char* const peg_insertion;
+}
 
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -100,6 +104,29 @@ StepResult PegInsertion::evaluate(std::span<const double> control) const {
   r.success = inserting ? tip_in_hole()
                         : distance(physics().data()->site_xpos + 3 * tip_, tip_out_.data()) < 0.05;
   return r;
+}
+
+namespace {
+
+EnvSpec peg_spec(std::string name, std::string description, PegInsertion::Direction direction) {
+  EnvSpec spec = mujoco_task_spec<PegInsertion>(std::move(name), std::move(description),
+                                                {"manipulation", "curriculum"}, 50);
+  spec.make = [direction](const EnvConfig&) -> std::unique_ptr<Environment> {
+    return std::make_unique<PegInsertion>(direction);
+  };
+  return spec;
+}
+
+}  // namespace
+
+EnvSpec peg_insertion_spec() {
+  return peg_spec("peg-insertion", "7-joint arm inserting a peg into a hole; the reset task removes it",
+                  PegInsertion::Direction::insert);
+}
+
+EnvSpec peg_removal_spec() {
+  return peg_spec("peg-removal", "the same arm and hole, reversed: remove the peg; the reset task inserts it",
+                  PegInsertion::Direction::remove);
 }
 
 }  // namespace lnt

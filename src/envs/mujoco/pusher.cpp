@@ -7,9 +7,13 @@
 #include <limits>
 
 #include "lnt/envs/rewards.hpp"
-#include "models.hpp"
 
 namespace lnt {
+
+// The MJCF text of pusher.xml, compiled in (cmake/embed_model.cmake).
+namespace models {
+extern const char* const pusher;
+}
 
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -57,6 +61,13 @@ StepResult Pusher::evaluate(std::span<const double> control) const {
   r.irreversible = norm2(px, py) > kOutOfReach;
   r.success = to_goal < 0.05;
   return r;
+}
+
+EnvSpec pusher_spec() {
+  EnvSpec spec = mujoco_task_spec<Pusher>(
+      "pusher", "3-joint arm pushing a puck to a goal; a puck out of reach is lost", {"manipulation"}, 100);
+  spec.scripted_fall = fall_by_displacing(3, Pusher::kOutOfReach + 0.1, 5);
+  return spec;
 }
 
 }  // namespace lnt

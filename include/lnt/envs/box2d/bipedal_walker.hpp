@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "lnt/core/environment.hpp"
+#include "lnt/envs/registry.hpp"
+#include "lnt/render/view.hpp"
 
 namespace lnt {
 
@@ -93,6 +95,8 @@ class BipedalWalker : public Environment {
   double hull_x() const;
   double hull_y() const;
   bool game_over() const;
+  // The walker drawn on a software canvas, width x height pixels.
+  std::unique_ptr<View> view(int width, int height) const;
 
  private:
   struct World;
@@ -106,5 +110,8 @@ class BipedalWalker : public Environment {
   std::vector<float> actions_;        // Every action since reset, 4 per step.
   std::array<float, 24> initial_{};   // s0, the observation after reset.
 };
+
+// The registered task "bipedal-walker", with its three reset rewards.
+EnvSpec bipedal_walker_spec();
 
 }  // namespace lnt

@@ -40,4 +40,7 @@ class BallInCup : public MujocoTask {
   void compensate_cup_weight();
 };
 
+// The registered task "ball-in-cup".
+EnvSpec ball_in_cup_spec();
+
 }  // namespace lnt

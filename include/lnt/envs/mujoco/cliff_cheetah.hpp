@@ -40,4 +40,7 @@ class CliffCheetah : public MujocoTask {
   int torso_;  // Body id of the torso.
 };
 
+// The registered task "cliff-cheetah".
+EnvSpec cliff_cheetah_spec();
+
 }  // namespace lnt

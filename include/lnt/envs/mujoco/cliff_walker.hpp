@@ -43,4 +43,7 @@ class CliffWalker : public MujocoTask {
   int torso_;
 };
 
+// The registered task "cliff-walker".
+EnvSpec cliff_walker_spec();
+
 }  // namespace lnt

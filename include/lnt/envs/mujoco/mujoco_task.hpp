@@ -4,12 +4,18 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <type_traits>
 #include <random>
 #include <span>
 #include <vector>
 
 #include "lnt/core/environment.hpp"
 #include "lnt/envs/mujoco/physics.hpp"
+#include "lnt/envs/registry.hpp"
+#include "lnt/render/view.hpp"
 
 namespace lnt {
 
@@ -29,6 +35,8 @@ class MujocoTask : public Environment {
   double control_timestep() const;
   // Write the observation of the current state (after load_state, say).
   void observe(std::span<float> observation) const { write_observation(observation); }
+  // A view drawn by MuJoCo's offscreen renderer (EGL), width x height pixels.
+  std::unique_ptr<View> view(int width, int height);
 
  protected:
   MujocoTask(Physics physics, int frame_skip, Space observation_space, Space action_space);
@@ -55,5 +63,34 @@ class MujocoTask : public Environment {
   Space action_space_;
   std::vector<double> control_;  // Clipped action, preallocated.
 };
+
+// Reset a MuJoCo task, set one qpos coordinate (its root's x past an edge,
+// say) and let it go for `steps` idle steps; returns the last (a scripted fall).
+StepResult displace_and_wait(MujocoTask& task, int qpos_index, double value, int steps);
+
+// The spec every MuJoCo task shares: tags "mujoco" and "continuous" first,
+// rewards per step in [0, 1], drawn by MuJoCo, built by Task's default
+// constructor (where it has none, the caller sets make).
+template <class Task>
+EnvSpec mujoco_task_spec(std::string name, std::string description, std::vector<std::string> tags,
+                         int64_t horizon) {
+  EnvSpec spec;
+  spec.name = std::move(name);
+  spec.description = std::move(description);
+  spec.tags = {"mujoco", "continuous"};
+  spec.tags.insert(spec.tags.end(), tags.begin(), tags.end());
+  spec.default_horizon = horizon;
+  spec.reward_low = 0.0;
+  spec.reward_high = 1.0;
+  if constexpr (std::is_default_constructible_v<Task>)
+    spec.make = [](const EnvConfig&) -> std::unique_ptr<Environment> { return std::make_unique<Task>(); };
+  spec.view = [](Environment& env, int width, int height) { return static_cast<MujocoTask&>(env).view(width, height); };
+  return spec;
+}
+
+// A fall for a task's spec: displace_and_wait on coordinate `qpos_index`.
+inline std::function<StepResult(Environment&)> fall_by_displacing(int qpos_index, double value, int steps) {
+  return [=](Environment& env) { return displace_and_wait(static_cast<MujocoTask&>(env), qpos_index, value, steps); };
+}
 
 }  // namespace lnt

@@ -52,4 +52,8 @@ class PegInsertion : public MujocoTask {
   std::array<double, 3> tip_out_{};  // Where the tip is at kOutPosture.
 };
 
+// The registered tasks "peg-insertion" and "peg-removal".
+EnvSpec peg_insertion_spec();
+EnvSpec peg_removal_spec();
+
 }  // namespace lnt

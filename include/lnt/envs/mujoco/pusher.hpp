@@ -42,4 +42,7 @@ class Pusher : public MujocoTask {
   int fingertip_;
 };
 
+// The registered task "pusher".
+EnvSpec pusher_spec();
+
 }  // namespace lnt

@@ -1,0 +1,70 @@
+// `lnt train`, `lnt eval` and `lnt plot`: making, reading and drawing one run folder.
+#include <filesystem>
+#include <iostream>
+
+#include "commands.hpp"
+#include "lnt/agents/agent_registry.hpp"
+#include "lnt/config/config_loader.hpp"
+#include "lnt/core/error.hpp"
+#include "lnt/envs/registry.hpp"
+#include "lnt/experiment/experiment.hpp"
+#include "lnt/experiment/runtime.hpp"
+#include "lnt/trainer/evaluation.hpp"
+
+namespace lnt::cli {
+
+namespace fs = std::filesystem;
+
+int run_train(TrainOptions o) {
+  install_stop_handlers();
+  RunOptions options;
+  options.overwrite = o.overwrite;
+  options.progress = o.progress;
+  options.plots = o.plots;
+  RunResult result;
+  if (!o.resume.empty()) {
+    // with --resume every positional argument is an override
+    if (!o.config.empty()) o.overrides.insert(o.overrides.begin(), o.config);
+    result = resume_experiment(o.resume, o.overrides, options);
+  } else {
+    if (o.config.empty()) throw UserError("train needs a config file, or --resume RUN_DIR");
+    result = run_experiment(load_config(o.config, o.overrides), options);
+  }
+  const RunSummary& s = result.summary;
+  std::cout << "run folder: " << result.folder.string() << "\n"
+            << "status: " << s.status << " | env steps " << s.counters.env_steps << " | episodes "
+            << s.counters.episodes << " | hard resets " << s.counters.hard_resets << " | early aborts "
+            << s.counters.early_aborts << " | final eval success " << nlohmann::json(s.final_eval.success_rate)
+            << "\n";
+  if (s.status == "interrupted") return 128 + stop_signal();
+  return result.ok ? 0 : 3;
+}
+
+int run_eval(const std::string& run_dir, int64_t episodes) {
+  const fs::path folder(run_dir);
+  const fs::path checkpoint = folder / "checkpoints" / "forward.pt";
+  if (!fs::exists(folder / "config.toml")) throw UserError("'" + run_dir + "' is not a run folder (no config.toml)");
+  if (!fs::exists(checkpoint)) throw UserError("run folder '" + run_dir + "' has no checkpoint " + checkpoint.string());
+  configure_runtime();
+  const ExperimentConfig config = load_config((folder / "config.toml").string());
+  auto env = make_environment(config.env);
+  auto agent = make_agent(config.forward, env->observation_space(), env->action_space(), 0, "forward");
+  agent->load(checkpoint.string());
+  const EvalResult r = evaluate(*env, *agent, config.env.horizon, episodes, 12345);
+  std::cout << "deployed evaluation of " << run_dir << " over " << r.episodes << " episodes: mean return "
+            << r.mean_return << ", success rate " << r.success_rate << ", irreversible rate " << r.irreversible_rate
+            << "\n";
+  return 0;
+}
+
+int run_plot(const std::vector<std::string>& run_dirs, const std::string& out) {
+  for (const auto& d : run_dirs)
+    if (!fs::exists(fs::path(d) / "progress.csv")) throw UserError("'" + d + "' is not a run folder (no progress.csv)");
+  std::vector<std::string> args = run_dirs;
+  if (!out.empty()) args.insert(args.end(), {"--out", out});
+  const int rc = run_plot_script(args, std::cerr);
+  if (rc < 0) throw UserError("cannot run the plot script: python3 with matplotlib is needed (scripts/setup.sh)");
+  return rc;
+}
+
+}  // namespace lnt::cli

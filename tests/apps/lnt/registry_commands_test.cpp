@@ -1,0 +1,63 @@
+// `lnt envs`, `lnt keys` and `lnt check-env`.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "support/cli.hpp"
+
+namespace lnt {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace testing;  // lnt::testing: running the binary, reading run folders
+
+TEST(Cli, EnvsListsTheRegistryWithDimensions) {
+  const Output out = lnt("envs");
+  EXPECT_EQ(out.code, 0);
+  EXPECT_NE(out.text.find("gridworld-4x4"), std::string::npos);
+  EXPECT_NE(out.text.find("Box(64)"), std::string::npos);
+  EXPECT_NE(out.text.find("Discrete(4)"), std::string::npos);
+}
+
+// docs/configuration.md is what `lnt keys --markdown` prints: a key added to a
+// field list and not to the reference (or the other way round) fails here.
+TEST(Cli, TheConfigurationReferenceIsWhatLntKeysPrints) {
+  const Output out = lnt("keys --markdown");
+  ASSERT_EQ(out.code, 0) << out.text;
+  std::ifstream in(LNT_SOURCE_DIR "/docs/configuration.md");
+  std::stringstream reference;
+  reference << in.rdbuf();
+  EXPECT_EQ(out.text, reference.str()) << "docs/configuration.md is stale: regenerate it with "
+                                          "`lnt keys --markdown > docs/configuration.md`";
+}
+
+TEST(Cli, KeysListsASectionWithDefaultsRangesAndDocs) {
+  const Output lnt_keys = lnt("keys lnt");
+  ASSERT_EQ(lnt_keys.code, 0) << lnt_keys.text;
+  EXPECT_NE(lnt_keys.text.find("reset_attempts"), std::string::npos) << lnt_keys.text;
+  EXPECT_NE(lnt_keys.text.find("between 1 and 1000000"), std::string::npos) << lnt_keys.text;
+  EXPECT_NE(lnt_keys.text.find("N: failed reset phases in a row before a hard reset."), std::string::npos);
+  EXPECT_EQ(lnt_keys.text.find("[run]"), std::string::npos);
+  const Output reset = lnt("keys reset");
+  EXPECT_NE(reset.text.find("with algo = \"sac\""), std::string::npos) << reset.text;
+  const Output bad = lnt("keys trainer");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.text.find("unknown section 'trainer'"), std::string::npos) << bad.text;
+}
+
+TEST(Cli, CheckEnvSaysWhetherAnEnvironmentConforms) {
+  const Output ok = lnt("check-env gridworld-4x4 pendulum --steps 500");
+  EXPECT_EQ(ok.code, 0) << ok.text;
+  EXPECT_NE(ok.text.find("gridworld-4x4: conforms"), std::string::npos) << ok.text;
+  EXPECT_NE(ok.text.find("pendulum: conforms"), std::string::npos) << ok.text;
+  const Output unknown = lnt("check-env gridworld-5x5");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.text.find("unknown environment 'gridworld-5x5'"), std::string::npos) << unknown.text;
+}
+
+}  // namespace
+}  // namespace lnt

@@ -1,0 +1,113 @@
+// `lnt train`, `lnt eval`: the run folder, resuming, signals, two threads.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "lnt/experiment/run_folder.hpp"
+#include "support/cli.hpp"
+
+namespace lnt {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace testing;  // lnt::testing: running the binary, reading run folders
+
+TEST(Cli, TrainWritesTheRunFolderAndNeverOverwritesARun) {
+  const fs::path dir = temp_dir("train");
+  const std::string args = "train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=600 "
+                           "run.eval_every_steps=200 run.name=tiny --no-plots run.output_dir=" + dir.string();
+  const Output out = lnt(args);
+  ASSERT_EQ(out.code, 0) << out.text;
+  const fs::path run = dir / "tiny";
+  for (const char* f : {"config.toml", "progress.csv", "summary.json", "checkpoints/forward.pt",
+                        "checkpoints/reset.pt", "checkpoints/trainer.json"})
+    EXPECT_TRUE(fs::exists(run / f)) << f;
+
+  std::vector<std::string> expected;
+  for (const auto& c : progress_columns()) expected.push_back(c.name);
+  EXPECT_EQ(csv_header(run / "progress.csv"), expected);
+  std::ifstream in(run / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["status"], "completed");
+  EXPECT_EQ(csv_rows(run / "progress.csv"), s["counters"]["episodes"].get<int64_t>());
+  EXPECT_GE(s["counters"]["env_steps"].get<int64_t>(), 600);
+  EXPECT_EQ(s["grid"]["aborts_by_cell"].size(), 16u);
+
+  // a second run into the same folder is refused, and leaves the first intact
+  const auto before = fs::file_size(run / "progress.csv");
+  const Output again = lnt(args);
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.text.find("already holds a run"), std::string::npos) << again.text;
+  EXPECT_EQ(fs::file_size(run / "progress.csv"), before);
+
+  // the resolved config reproduces the run
+  const Output eval = lnt("eval " + run.string() + " --episodes 2");
+  EXPECT_EQ(eval.code, 0) << eval.text;
+  EXPECT_NE(eval.text.find("success rate"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// Stop a run, resume it with a larger budget: the same numbers as never stopping.
+TEST(Cli, ResumedRunEqualsAnUninterruptedOne) {
+  const fs::path dir = temp_dir("resume");
+  const std::string common = "train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.eval_every_steps=300 "
+                             "reset.learning_starts=100 forward.learning_starts=100 --no-plots --no-progress "
+                             "run.output_dir=" + dir.string();
+  const auto [sa, sb] = expect_resume_equals_straight(dir, common, 1500, 700);
+  EXPECT_EQ(sa["final_eval"], sb["final_eval"]);
+  EXPECT_TRUE(sb["resumed"].get<bool>());
+
+  // anything but the budget and bookkeeping would make it another run
+  const Output changed = lnt("train --resume " + (dir / "stopped").string() + " lnt.safety=0.5");
+  EXPECT_EQ(changed.code, 2);
+  EXPECT_NE(changed.text.find("a resumed run may change only"), std::string::npos) << changed.text;
+  EXPECT_EQ(lnt("train --resume " + (dir / "nothing").string()).code, 2);
+  fs::remove_all(dir);
+}
+
+TEST(Cli, ASignalStopsARunWithItsCheckpointAndSummaryAndItResumes) {
+  const fs::path dir = temp_dir("signal");
+  const fs::path run = dir / "long";
+  // far more steps than it can take: SIGTERM once its progress.csv exists
+  const Output out = lnt_stopped_by_sigterm("train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml "
+                                            "run.total_steps=100000000 run.name=long --no-plots --no-progress "
+                                            "run.output_dir=" + dir.string() + " 2>&1",
+                                            run / "progress.csv");
+  EXPECT_NE(out.text.find("exit=143"), std::string::npos) << out.text;
+  EXPECT_NE(out.text.find("stopped by signal 15"), std::string::npos) << out.text;
+  std::ifstream in(run / "summary.json");
+  ASSERT_TRUE(in) << out.text;
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["status"], "interrupted");
+  const int64_t steps = summary["counters"]["env_steps"].get<int64_t>();
+  EXPECT_GT(steps, 0);
+  EXPECT_LT(steps, 100000000);
+  EXPECT_EQ(csv_rows(run / "progress.csv"), summary["counters"]["episodes"].get<int64_t>());
+  // the checkpoint is the one written at the stop: the run goes on from there
+  const Output resumed = lnt("train --resume " + run.string() + " --no-plots --no-progress run.total_steps=" +
+                             std::to_string(steps + 50));
+  EXPECT_EQ(resumed.code, 0) << resumed.text;
+  std::ifstream again(run / "summary.json");
+  const nlohmann::json done = nlohmann::json::parse(again);
+  EXPECT_EQ(done["status"], "completed");
+  EXPECT_GE(done["counters"]["env_steps"].get<int64_t>(), steps + 50);
+  fs::remove_all(dir);
+}
+
+// The two agents updating on two threads give the numbers of one thread.
+TEST(Cli, ParallelUpdatesEqualSequentialOnes) {
+  const fs::path dir = temp_dir("parallel");
+  const std::string common = "train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=1500 "
+                             "reset.learning_starts=100 forward.learning_starts=100 --no-plots --no-progress "
+                             "run.output_dir=" + dir.string();
+  ASSERT_EQ(lnt(common + " run.name=two lnt.parallel_updates=true").code, 0);
+  ASSERT_EQ(lnt(common + " run.name=one lnt.parallel_updates=false").code, 0);
+  EXPECT_EQ(rows_without_time(dir / "two" / "progress.csv"), rows_without_time(dir / "one" / "progress.csv"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace lnt
