@@ -135,9 +135,6 @@ class Section : public FieldVisitor {
     if (!holds) fail(key, what);
   }
 
-  // The value of a key without reading it into a field (an agent section's algo, first).
-  const toml::node* peek(const char* key) const { return table_ ? table_->get(key) : nullptr; }
-
   // Report keys of the section that no reader asked for.
   void finish() const {
     if (!table_) return;
