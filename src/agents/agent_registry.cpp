@@ -30,29 +30,9 @@ AgentRegistry& AgentRegistry::global() {
 }
 
 void AgentRegistry::add(AgentSpec spec) {
-  if (find(spec.name)) throw std::invalid_argument("AgentRegistry: '" + spec.name + "' is already registered");
   if (!spec.make || !spec.fields || !spec.defaults || !spec.discount)
-    throw std::invalid_argument("AgentRegistry: '" + spec.name + "' lacks one of defaults, fields, discount, make");
-  specs_.push_back(std::move(spec));
-}
-
-const AgentSpec* AgentRegistry::find(const std::string& name) const {
-  for (const auto& s : specs_)
-    if (s.name == name) return &s;
-  return nullptr;
-}
-
-std::vector<std::string> AgentRegistry::names() const {
-  std::vector<std::string> out;
-  for (const auto& s : specs_) out.push_back(s.name);
-  return out;
-}
-
-const AgentSpec& AgentRegistry::get(const std::string& name) const {
-  if (const AgentSpec* s = find(name)) return *s;
-  std::string known;
-  for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;
-  throw ConfigError("unknown algorithm '" + name + "'; registered: " + known);
+    throw std::invalid_argument("the algorithm '" + spec.name + "' lacks one of defaults, fields, discount, make");
+  Registry::add(std::move(spec));
 }
 
 AgentConfig AgentConfig::of(const std::string& algo, AgentRole role) {

@@ -61,27 +61,9 @@ EnvRegistry& EnvRegistry::global() {
 }
 
 void EnvRegistry::add(EnvSpec spec) {
-  if (find(spec.name)) throw std::invalid_argument("EnvRegistry: '" + spec.name + "' is already registered");
-  if (!spec.make) throw std::invalid_argument("EnvRegistry: '" + spec.name + "' has no factory");
-  if (spec.reset_rewards.empty()) throw std::invalid_argument("EnvRegistry: '" + spec.name + "' has no reset reward");
-  specs_.push_back(std::move(spec));
-}
-
-const EnvSpec* EnvRegistry::find(const std::string& name) const {
-  for (const auto& s : specs_)
-    if (s.name == name) return &s;
-  return nullptr;
-}
-
-const EnvSpec& EnvRegistry::get(const std::string& name) const {
-  if (const EnvSpec* s = find(name)) return *s;
-  throw ConfigError("env.name: unknown environment '" + name + "'; registered: " + names());
-}
-
-std::string EnvRegistry::names() const {
-  std::string out;
-  for (const auto& s : specs_) out += (out.empty() ? "" : ", ") + s.name;
-  return out;
+  if (!spec.make) throw std::invalid_argument("the environment '" + spec.name + "' has no factory");
+  if (spec.reset_rewards.empty()) throw std::invalid_argument("the environment '" + spec.name + "' has no reset reward");
+  Registry::add(std::move(spec));
 }
 
 const EnvSpec& check_env_config(const EnvConfig& config) {

@@ -13,6 +13,7 @@
 
 #include "lnt/config/fields.hpp"
 #include "lnt/core/agent.hpp"
+#include "lnt/core/registry.hpp"
 #include "lnt/core/space.hpp"
 
 namespace lnt {
@@ -54,23 +55,13 @@ AgentSpec agent_spec(std::string name, std::string description) {
   return spec;
 }
 
-class AgentRegistry {
+class AgentRegistry : public Registry<AgentSpec> {
  public:
+  AgentRegistry() : Registry("algorithm", "algo") {}
   // The process-wide registry, with the built-in algorithms.
   static AgentRegistry& global();
-
-  // Register an algorithm; throws std::invalid_argument on a duplicate name.
+  // Register an algorithm; throws std::invalid_argument on a duplicate name or a missing function.
   void add(AgentSpec spec);
-  // The spec of `name`, or nullptr.
-  const AgentSpec* find(const std::string& name) const;
-  // The spec of `name`; throws ConfigError listing the registered names.
-  const AgentSpec& get(const std::string& name) const;
-  // All specs in registration order.
-  const std::vector<AgentSpec>& all() const { return specs_; }
-  std::vector<std::string> names() const;
-
- private:
-  std::vector<AgentSpec> specs_;
 };
 
 // One agent section: the algorithm's name and its settings.

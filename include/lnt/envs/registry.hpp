@@ -12,6 +12,7 @@
 
 #include "lnt/config/fields.hpp"
 #include "lnt/core/environment.hpp"
+#include "lnt/core/registry.hpp"
 #include "lnt/render/view.hpp"
 
 namespace lnt {
@@ -70,24 +71,13 @@ struct EnvSpec {
   double lowest_reset_reward(const std::string& name) const { return reset_reward(name).lowest; }
 };
 
-class EnvRegistry {
+class EnvRegistry : public Registry<EnvSpec> {
  public:
+  EnvRegistry() : Registry("environment", "env.name") {}
   // The process-wide registry, with the built-in environments.
   static EnvRegistry& global();
-
-  // Register an environment; throws std::invalid_argument on a duplicate name.
+  // Register an environment; throws std::invalid_argument on a duplicate name, no factory or no reset reward.
   void add(EnvSpec spec);
-  // The spec of `name`, or nullptr.
-  const EnvSpec* find(const std::string& name) const;
-  // The spec of `name`; throws ConfigError listing the registered names.
-  const EnvSpec& get(const std::string& name) const;
-  // All specs in registration order.
-  const std::vector<EnvSpec>& all() const { return specs_; }
-  // Comma-separated names, for messages.
-  std::string names() const;
-
- private:
-  std::vector<EnvSpec> specs_;
 };
 
 // The one check of an [env] section: a registered name, a reset reward it
