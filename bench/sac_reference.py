@@ -4,12 +4,20 @@
 # usual PyTorch way, for `lnt bench --python` to compare against.
 #
 # Usage: python3 sac_reference.py [--obs 17] [--act 6] [--batch 256] [--seconds 3]
-# Prints one JSON object: {"batch": B, "sac_updates_per_second": U}.
+# Prints one JSON object: {"batch": B, "sac_updates_per_second": U,
+# "torch_threads": T, "openblas_threads": O}. It runs on one thread, as lnt's
+# update does: OpenBLAS keeps a thread pool of its own besides libtorch's, so
+# both are pinned before torch is imported.
 # Needs Debian's python3-torch (the same libtorch as lnt).
 
 import argparse
+import ctypes
 import json
 import math
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
 import time
 
 import torch
@@ -85,6 +93,16 @@ class Sac:
                     tp.mul_(1 - self.tau).add_(p, alpha=self.tau)
 
 
+def openblas_threads():
+    """The threads of the OpenBLAS that torch loaded, or -1 if it is another BLAS."""
+    for name in (None, "libopenblas.so.0"):
+        try:
+            return ctypes.CDLL(name).openblas_get_num_threads()
+        except (OSError, AttributeError):
+            pass
+    return -1
+
+
 def main():
     """Time SAC updates on a preallocated random replay buffer."""
     parser = argparse.ArgumentParser(description=__doc__)
@@ -114,7 +132,8 @@ def main():
         one_update()
         n += 1
     rate = n / (time.perf_counter() - start)
-    print(json.dumps({"batch": args.batch, "sac_updates_per_second": rate}))
+    print(json.dumps({"batch": args.batch, "sac_updates_per_second": rate,
+                      "torch_threads": torch.get_num_threads(), "openblas_threads": openblas_threads()}))
 
 
 if __name__ == "__main__":

@@ -66,17 +66,6 @@ double rate(F&& step, double seconds) {
   return n / seconds_since(start);
 }
 
-// Multiply-adds of a forward pass of an MLP, times two: its FLOPs per sample.
-double mlp_flops(int64_t in, const std::vector<int64_t>& hidden, int64_t out) {
-  double flops = 0;
-  int64_t width = in;
-  for (int64_t h : hidden) {
-    flops += 2.0 * width * h;
-    width = h;
-  }
-  return flops + 2.0 * width * out;
-}
-
 }  // namespace
 
 int run_bench(const BenchOptions& o) {
@@ -109,15 +98,14 @@ int run_bench(const BenchOptions& o) {
           },
           o.seconds);
       row[name + "_updates_per_second"] = one;
+      row[name + "_update_flops"] = forward->update_flops();
       row["lnt_" + name + "_steps_per_second"] = two;
       std::cout << "batch " << std::setw(3) << batch << "  " << name << ": " << std::setw(7) << one
                 << " updates/s (one agent) | LNT, both agents updating every step on two threads: " << std::setw(7)
                 << two << " steps/s\n";
     }
     // share of the GEMM ceiling one SAC update reaches: 4 actor and 7 K critic passes (forward = 1, backward = 2)
-    const double critic = mlp_flops(o.observations + o.actions, o.hidden, 1);
-    const double actor = mlp_flops(o.observations, o.hidden, 2 * o.actions);
-    const double sac_flops = batch * (4.0 * actor + 7.0 * 2.0 * critic);
+    const double sac_flops = row["sac_update_flops"].get<double>();
     const double fraction = row["sac_updates_per_second"].get<double>() * sac_flops / gemm_per_s;
     row["sac_fraction_of_gemm_ceiling"] = fraction;
     std::cout << "           SAC update: " << sac_flops / 1e6 << " MFLOP, " << 100.0 * fraction
@@ -125,7 +113,9 @@ int run_bench(const BenchOptions& o) {
 
     if (o.python) {
       const auto script = plot_script_path().parent_path() / "sac_reference.py";
-      const std::string command = "/usr/bin/python3 '" + script.string() + "' --batch " + std::to_string(batch) +
+      // one thread against one: OpenBLAS would otherwise give the reference a thread pool of its own
+      const std::string command = "OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 /usr/bin/python3 '" + script.string() +
+                                  "' --batch " + std::to_string(batch) +
                                   " --obs " + std::to_string(o.observations) + " --act " +
                                   std::to_string(o.actions) + " --seconds " + std::to_string(o.seconds);
       FILE* pipe = popen(command.c_str(), "r");
@@ -140,6 +130,11 @@ int run_bench(const BenchOptions& o) {
       } else {
         const double ref = parsed["sac_updates_per_second"].get<double>();
         row["python_sac_updates_per_second"] = ref;
+        row["python_torch_threads"] = parsed.value("torch_threads", -1);
+        row["python_openblas_threads"] = parsed.value("openblas_threads", -1);
+        std::cout << "           threads: lnt " << torch::get_num_threads() << " (libtorch) and " << openblas_threads()
+                  << " (OpenBLAS); reference " << row["python_torch_threads"] << " and "
+                  << row["python_openblas_threads"] << "\n";
         std::cout << "           PyTorch reference SAC: " << ref << " updates/s -> lnt " << std::setprecision(2)
                   << row["sac_updates_per_second"].get<double>() / ref << "x; LNT steps/s vs the reference's "
                   << "sequential " << std::setprecision(1) << ref / 2 << " (two updates per step): "

@@ -57,6 +57,8 @@ struct BenchOptions {
   double seconds = 3.0;                  // Measuring time per figure.
   bool python = false;                   // Also run the PyTorch reference (bench/sac_reference.py).
   bool mujoco = false;                   // Instead: simulation speed of the MuJoCo tasks vs mujoco-testspeed.
+  std::string loop;                      // Instead: the training loop of this config, after its warm-up.
+  std::vector<std::string> overrides;    // section.key=value for the loop's config.
   std::string json_out;                  // Also write the figures to this JSON file.
 };
 
@@ -64,6 +66,9 @@ struct BenchOptions {
 int run_bench(const BenchOptions& options);
 // Measure and print the MuJoCo tasks' simulation speed against mujoco-testspeed.
 int run_mujoco_bench(const BenchOptions& options);
+// Time a config's real training loop after its warm-up: steps/s, FLOPs per
+// step, the ceiling of the cores it uses, and where a step's time goes.
+int run_loop_bench(const BenchOptions& options);
 
 // Settings of `lnt render`.
 struct RenderOptions {

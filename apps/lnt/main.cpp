@@ -68,6 +68,8 @@ struct Commands {
     bench_cmd->add_flag("--python", bench.python, "also time the PyTorch reference (needs python3-torch)");
     bench_cmd->add_option("--json", bench.json_out, "write the figures to this file");
     bench_cmd->add_flag("--mujoco", bench.mujoco, "instead: MuJoCo tasks' simulation speed vs mujoco-testspeed");
+    bench_cmd->add_option("--loop", bench.loop, "instead: time this config's training loop after its warm-up");
+    bench_cmd->add_option("overrides", bench.overrides, "section.key=value overrides of the --loop config");
 
     render_cmd = app.add_subcommand("render", "draw a run's forward and reset policies (MP4 or PNG strip), or a task");
     render_cmd->add_option("run_dir", render.run_dir, "run folder");
@@ -102,7 +104,10 @@ struct Commands {
     if (*check_cmd) return lnt::cli::run_check_env(check_names, check_steps);
     if (*plot_cmd) return lnt::cli::run_plot(run_dirs, out);
     if (*sweep_cmd) return lnt::cli::run_sweep(sweep);
-    if (*bench_cmd) return bench.mujoco ? lnt::cli::run_mujoco_bench(bench) : lnt::cli::run_bench(bench);
+    if (*bench_cmd) {
+      if (!bench.loop.empty()) return lnt::cli::run_loop_bench(bench);
+      return bench.mujoco ? lnt::cli::run_mujoco_bench(bench) : lnt::cli::run_bench(bench);
+    }
     if (*render_cmd) return lnt::cli::run_render(render);
     if (*demo_cmd) {
       const std::string dir = lnt::cli::bundled_config_dir();

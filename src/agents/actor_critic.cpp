@@ -82,6 +82,18 @@ void ActorCriticAgent::q_values(std::span<const float> observation, const Action
   std::copy_n(q.data_ptr<float>(), values.size(), values.begin());
 }
 
+int64_t ActorCriticAgent::actor_batches() const {
+  return config_.replay.ensemble_batches == EnsembleBatches::shared ? 1 : config_.replay.ensemble_size;
+}
+
+double ActorCriticAgent::pass_flops(double actor_passes, double critic_passes, int64_t actor_outputs) const {
+  const double actor = mlp_flops(observation_size_, config_.hidden, actor_outputs);
+  const double critic = mlp_flops(observation_size_ + action_size_, config_.hidden, 1);
+  return static_cast<double>(config_.replay.batch_size) *
+         (actor_passes * static_cast<double>(actor_batches()) * actor +
+          critic_passes * static_cast<double>(config_.replay.ensemble_size) * critic);
+}
+
 torch::Tensor ActorCriticAgent::flat(const torch::Tensor& per_member) const {
   if (config_.replay.ensemble_batches == EnsembleBatches::shared) return per_member[0];
   return per_member.reshape({-1, per_member.size(2)});

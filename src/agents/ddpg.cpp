@@ -25,6 +25,11 @@ torch::Tensor DdpgAgent::policy(const torch::Tensor& observations, bool explore)
   return (a + ou_state_).clamp(-1.0, 1.0);
 }
 
+double DdpgAgent::update_flops() const {
+  const double m = static_cast<double>(actor_batches());
+  return pass_flops(4.0, 4.0 * m + 3.0, action_size_);
+}
+
 double DdpgAgent::learn(const ReplayBatch& batch) {
   torch::Tensor target;
   {

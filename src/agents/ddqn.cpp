@@ -74,6 +74,11 @@ void DdqnAgent::observe(const Transition& t) {
   ++observed_;
 }
 
+double DdqnAgent::update_flops() const {
+  return 5.0 * static_cast<double>(config_.replay.ensemble_size * config_.replay.batch_size) *
+         mlp_flops(observation_size_, config_.hidden, num_actions_);
+}
+
 UpdateStats DdqnAgent::update() {
   UpdateStats stats;
   if (buffer_.size() < std::max(config_.replay.learning_starts, int64_t{1}) ||

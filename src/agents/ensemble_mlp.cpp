@@ -43,4 +43,14 @@ void EnsembleMlpImpl::copy_parameters_from(EnsembleMlpImpl& other) {
   for (size_t i = 0; i < mine.size(); ++i) mine[i].copy_(theirs[i]);
 }
 
+double mlp_flops(int64_t inputs, const std::vector<int64_t>& hidden, int64_t outputs) {
+  double flops = 0.0;
+  int64_t width = inputs;
+  for (int64_t h : hidden) {
+    flops += 2.0 * static_cast<double>(width * h);
+    width = h;
+  }
+  return flops + 2.0 * static_cast<double>(width * outputs);
+}
+
 }  // namespace lnt

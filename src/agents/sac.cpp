@@ -53,6 +53,11 @@ SacAgent::Sample SacAgent::sample(const torch::Tensor& observations) {
   return {torch::tanh(u), squashed_gaussian_log_prob(u, mean, log_std)};
 }
 
+double SacAgent::update_flops() const {
+  const double m = static_cast<double>(actor_batches());
+  return pass_flops(4.0, 4.0 * m + 3.0, 2 * action_size_);
+}
+
 torch::Tensor SacAgent::policy(const torch::Tensor& observations, bool explore) {
   if (explore) return sample(observations).action;
   return torch::tanh(gaussian(observations).first);  // the deployed policy: the mode

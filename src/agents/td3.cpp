@@ -19,6 +19,11 @@ torch::Tensor Td3Agent::policy(const torch::Tensor& observations, bool explore) 
   return a;
 }
 
+double Td3Agent::update_flops() const {
+  const double m = static_cast<double>(actor_batches()), d = static_cast<double>(td3_.policy_delay);
+  return pass_flops(1.0 + 3.0 / d, m + 3.0 + 3.0 * m / d, action_size_);
+}
+
 double Td3Agent::learn(const ReplayBatch& batch) {
   // critic target with target policy smoothing
   torch::Tensor target;

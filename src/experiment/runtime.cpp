@@ -47,6 +47,11 @@ std::string blas_backend() {
   return "reference";
 }
 
+int openblas_threads() {
+  if (auto get = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"))) return get();
+  return -1;
+}
+
 std::string configure_runtime() {
   torch::set_num_threads(1);
   // tensors of a few hundred KiB are freed and allocated again at every update:

@@ -1,6 +1,7 @@
 // The Leave No Trace training loop (Algorithm 1 of the spec).
 #include "lnt/trainer/trainer.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -9,6 +10,25 @@
 namespace lnt {
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// Adds the seconds of its scope to *slot, when there is a slot.
+class Stopwatch {
+ public:
+  explicit Stopwatch(double* slot) : slot_(slot), start_(slot ? Clock::now() : Clock::time_point{}) {}
+  ~Stopwatch() {
+    if (slot_) *slot_ += seconds_since(start_);
+  }
+  Stopwatch(const Stopwatch&) = delete;
+  Stopwatch& operator=(const Stopwatch&) = delete;
+
+ private:
+  double* slot_;
+  Clock::time_point start_;
+};
 
 // Running mean of update losses over one phase; NaN when nothing was updated.
 struct LossMean {
@@ -48,7 +68,10 @@ Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_a
 }
 
 void Trainer::hard_reset() {
-  env_.reset(rng_(), observation_);
+  {
+    Stopwatch time(timing(&TrainerProfile::env));
+    env_.reset(rng_(), observation_);
+  }
   at_reset_state_ = true;
   in_irreversible_ = false;
   fresh_start_ = true;
@@ -74,18 +97,27 @@ void Trainer::note_failure(EpisodeRecord& record, const StepResult& result) {
 }
 
 bool Trainer::vetoed(const Action& action) {
-  reset_->q_values(observation_, action, q_values_);
+  {
+    Stopwatch time(timing(&TrainerProfile::query));
+    reset_->q_values(observation_, action, q_values_);
+  }
   return should_abort(config_.abort_rule, q_values_, config_.q_min);
 }
 
 bool Trainer::recoverable() {
   if (!config_.abort_only_if_recoverable) return true;
-  reset_->act(observation_, /*explore=*/false, reset_action_);
+  {
+    Stopwatch time(timing(&TrainerProfile::act));
+    reset_->act(observation_, /*explore=*/false, reset_action_);
+  }
   return !vetoed(reset_action_);
 }
 
 bool Trainer::forward_may_go_on() {
-  forward_.act(observation_, /*explore=*/true, forward_action_);
+  {
+    Stopwatch time(timing(&TrainerProfile::act));
+    forward_.act(observation_, /*explore=*/true, forward_action_);
+  }
   forward_action_pending_ = !vetoed(forward_action_);
   return forward_action_pending_;
 }
@@ -136,7 +168,11 @@ void Trainer::note_stall(EpisodeRecord& record, bool took_a_step) {
     return;
   }
   ++counters_.stalled_episodes_in_a_row;
-  if (reset_ && config_.update_when_idle) reset_->update();
+  if (reset_ && config_.update_when_idle) {
+    const auto start = Clock::now();
+    const UpdateStats stats = reset_->update();
+    note_update(*reset_, stats, seconds_since(start), true);
+  }
   // stuck where a reset phase left the system: a person puts it back at the start
   if (counters_.stalled_episodes_in_a_row >= config_.stall_limit && !fresh_start_) {
     record.hard_reset = true;
@@ -153,7 +189,10 @@ bool Trainer::forward_action_vetoed(EpisodeRecord& record) {
     forward_action_pending_ = false;
     return false;
   }
-  forward_.act(observation_, /*explore=*/true, forward_action_);
+  {
+    Stopwatch time(timing(&TrainerProfile::act));
+    forward_.act(observation_, /*explore=*/true, forward_action_);
+  }
   if (!reset_ || !vetoed(forward_action_) || !recoverable()) return false;
   record.early_abort = true;
   ++counters_.early_aborts;
@@ -167,7 +206,7 @@ void Trainer::step_forward_phase(EpisodeRecord& record) {
     // early abort: the vetoed action is never executed; a truncation for the forward agent, nothing stored
     if (forward_action_vetoed(record)) break;
 
-    const StepResult result = env_.step(forward_action_, next_observation_);
+    const StepResult result = step_environment(forward_action_);
     if (result.failure) {
       note_failure(record, result);
       break;
@@ -207,8 +246,11 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
       done = true;
       break;
     }
-    reset_->act(observation_, config_.explore_in_reset || reset_->warming_up(), reset_action_);
-    const StepResult result = env_.step(reset_action_, next_observation_);
+    {
+      Stopwatch time(timing(&TrainerProfile::act));
+      reset_->act(observation_, config_.explore_in_reset || reset_->warming_up(), reset_action_);
+    }
+    const StepResult result = step_environment(reset_action_);
     if (result.failure) {
       note_failure(record, result);
       break;
@@ -234,22 +276,46 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
   record.reset_loss = loss.value();
 }
 
+StepResult Trainer::step_environment(const Action& action) {
+  Stopwatch time(timing(&TrainerProfile::env));
+  return env_.step(action, next_observation_);
+}
+
+void Trainer::note_update(const Agent& agent, const UpdateStats& stats, double seconds, bool on_main_thread) {
+  if (!profile_) return;
+  const bool forward = &agent == &forward_;
+  (forward ? profile_->forward_update : profile_->reset_update) += seconds;
+  (forward ? profile_->forward_updates : profile_->reset_updates) += stats.updated;
+  if (on_main_thread) profile_->main_update += seconds;
+}
+
 UpdateStats Trainer::update_agents(Agent& mine, Agent* other) {
-  if (!other) return mine.update();
+  auto timed_update = [this](Agent& agent) {
+    const auto start = profile_ ? Clock::now() : Clock::time_point{};
+    const UpdateStats stats = agent.update();
+    if (profile_) note_update(agent, stats, seconds_since(start), true);
+    return stats;
+  };
+  if (!other) return timed_update(mine);
   if (!worker_) {
-    const UpdateStats stats = mine.update();
-    other->update();
+    const UpdateStats stats = timed_update(mine);
+    timed_update(*other);
     return stats;
   }
   worker_->start(*other);
   UpdateStats stats;
   try {
-    stats = mine.update();
+    stats = timed_update(mine);
   } catch (...) {
     worker_->wait();  // never leave the worker running on an agent
     throw;
   }
-  worker_->wait();
+  UpdateStats other_stats;
+  {
+    Stopwatch time(timing(&TrainerProfile::idle));
+    other_stats = worker_->wait();
+  }
+  note_update(*other, other_stats, worker_->seconds(), false);
   return stats;
 }
 

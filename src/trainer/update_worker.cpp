@@ -1,6 +1,8 @@
 // The update worker thread.
 #include "lnt/trainer/update_worker.hpp"
 
+#include <chrono>
+
 #include <torch/torch.h>
 
 namespace lnt {
@@ -33,11 +35,13 @@ void UpdateWorker::loop() {
     const int s = state_.load(std::memory_order_acquire);
     if (s == stopping) return;
     if (s != working) continue;
+    const auto begin = std::chrono::steady_clock::now();
     try {
       result_ = agent_->update();
     } catch (...) {
       error_ = std::current_exception();
     }
+    seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     state_.store(finished, std::memory_order_release);
     state_.notify_one();
   }

@@ -48,6 +48,12 @@ TEST(Ddqn, EpsilonDecaysLinearly) {
   EXPECT_NEAR(agent.epsilon(), 0.1, 1e-12);
 }
 
+// Online and target network on s', online forward and backward on s: five
+// passes of 2 x (2*16 + 16*2) = 128 FLOPs per sample, for each of K members' 16.
+TEST(Ddqn, UpdateFlopsAreFivePassesOfEveryMember) {
+  EXPECT_DOUBLE_EQ(DdqnAgent(small(3), kObs, kAct, 1, "forward").update_flops(), 5.0 * 3 * 16 * 128);
+}
+
 TEST(Ddqn, QValuesReportAllKMembers) {
   DdqnAgent agent(small(4), kObs, kAct, 3, "reset");
   std::vector<float> o{0, 1}, q(4);

@@ -54,6 +54,13 @@ class ActorCriticAgent : public Agent {
   int64_t updates() const { return updates_; }
 
  protected:
+  // The passes of one update, per sample of a member's batch: B * (actor
+  // passes * M * actor FLOPs + critic passes * K critic FLOPs), M the members
+  // whose batches the actor sees (1 with shared batches, K otherwise).
+  double pass_flops(double actor_passes, double critic_passes, int64_t actor_outputs) const;
+  // M: 1 with shared minibatches, K with independent ones.
+  int64_t actor_batches() const;
+
   ActorCriticAgent(const ActorCriticConfig& config, const Space& observation_space, const Space& action_space,
                    uint64_t seed, std::string name);
 

@@ -45,6 +45,9 @@ class DdpgAgent : public ActorCriticAgent {
   DdpgAgent(const DdpgConfig& config, const Space& observation_space, const Space& action_space, uint64_t seed,
             std::string name);
 
+  // The target, the critic step and the actor step through all K critics.
+  double update_flops() const override;
+
  protected:
   torch::Tensor policy(const torch::Tensor& observations, bool explore) override;
   double learn(const ReplayBatch& batch) override;

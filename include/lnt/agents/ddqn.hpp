@@ -55,6 +55,8 @@ class DdqnAgent : public Agent {
   int64_t ensemble_size() const override { return config_.replay.ensemble_size; }
   void q_values(std::span<const float> observation, const Action& action,
                 std::span<float> values) override;
+  // Online and target network on s', online forward and backward on s: five passes of K members.
+  double update_flops() const override;
   void save(const std::string& path) const override;
   void load(const std::string& path) override;
 

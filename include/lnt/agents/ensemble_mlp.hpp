@@ -19,6 +19,10 @@ struct EnsembleMlpOptions {
   uint64_t seed = 0;            // Seed of the initial weights.
 };
 
+// FLOPs of one forward pass of one sample through an MLP of these widths:
+// two per multiply-add.
+double mlp_flops(int64_t inputs, const std::vector<int64_t>& hidden, int64_t outputs);
+
 class EnsembleMlpImpl : public torch::nn::Module {
  public:
   explicit EnsembleMlpImpl(const EnsembleMlpOptions& options);

@@ -62,6 +62,9 @@ class SacAgent : public ActorCriticAgent {
     torch::Tensor log_prob;  // [N]
   };
   Sample sample(const torch::Tensor& observations);
+  // The target (actor and K target critics on s'), the critic step (K forward
+  // and backward) and the actor step (actor and K critics on s, both backward).
+  double update_flops() const override;
 
  protected:
   torch::Tensor policy(const torch::Tensor& observations, bool explore) override;

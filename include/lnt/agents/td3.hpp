@@ -31,6 +31,10 @@ class Td3Agent : public ActorCriticAgent {
   Td3Agent(const Td3Config& config, const Space& observation_space, const Space& action_space, uint64_t seed,
            std::string name);
 
+  // The target and critic step at every update, the actor step (all K critics
+  // evaluated) every policy_delay updates.
+  double update_flops() const override;
+
  protected:
   torch::Tensor policy(const torch::Tensor& observations, bool explore) override;
   double learn(const ReplayBatch& batch) override;

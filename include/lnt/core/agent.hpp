@@ -52,6 +52,10 @@ class Agent {
   // Write the K critic values Q_k(observation, action) into `values` (size K).
   virtual void q_values(std::span<const float> observation, const Action& action,
                         std::span<float> values) = 0;
+  // FLOPs of one update() that takes a gradient step, counted from the
+  // networks, K and the batch (two per multiply-add; a backward pass costs
+  // two forward ones); 0 when not known.
+  virtual double update_flops() const { return 0.0; }
   // Save all learning state (networks, optimiser, replay buffer, generator, counters).
   virtual void save(const std::string& path) const = 0;
   // Load what save() wrote; the agent must have been built with the same config.

@@ -15,6 +15,8 @@ std::string configure_runtime();
 
 // The name of the BLAS libtorch's matrix products go through ("openblas", "reference", ...).
 std::string blas_backend();
+// OpenBLAS's own thread count, or -1 when the BLAS is another one.
+int openblas_threads();
 
 // Let SIGTERM, and SIGINT unless the process was started ignoring it (a
 // background job), ask a running experiment to stop after the current

@@ -130,6 +130,21 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrainerCounters, env_steps, forward_steps, re
                                    simulation_failures, stall_hard_resets, hand_backs, stalled_episodes_in_a_row,
                                    lifetime_forward_reward)
 
+// Where the training loop's time goes, in seconds, while a profile is attached
+// (Trainer::profile). The calling thread's time is env + act + query +
+// main_update + idle + the loop's own bookkeeping.
+struct TrainerProfile {
+  double env = 0.0;             // Environment steps and resets.
+  double act = 0.0;             // Both agents choosing actions.
+  double query = 0.0;           // Reset-critic values for the abort rule.
+  double forward_update = 0.0;  // The forward agent's update() calls, on whichever thread.
+  double reset_update = 0.0;    // The reset agent's update() calls, on whichever thread.
+  double main_update = 0.0;     // The updates run on the calling thread.
+  double idle = 0.0;            // The calling thread waiting for the other thread's update.
+  int64_t forward_updates = 0;  // update() calls that took a gradient step.
+  int64_t reset_updates = 0;
+};
+
 // Runs Algorithm 1 on one environment with a forward agent and, in lnt mode,
 // a reset agent. It holds references: the caller owns env and agents.
 class Trainer {
@@ -148,6 +163,9 @@ class Trainer {
   // training cannot make progress. Away from the start, such a stall is
   // answered with a hard reset instead.
   bool stalled() const { return counters_.stalled_episodes_in_a_row >= config_.stall_limit; }
+
+  // Add the loop's timings to `profile` from now on (nullptr: stop); it must outlive the trainer's use of it.
+  void profile(TrainerProfile* profile) { profile_ = profile; }
 
   // Called at every early abort, with the environment in the state where the
   // forward action was vetoed (a heat map of aborts looks at it there).
@@ -181,6 +199,8 @@ class Trainer {
   // Whether the forward agent's proposed action at the current state passes
   // the abort rule; if so it is kept in forward_action_ for the next episode.
   bool forward_may_go_on();
+  // env_.step into next_observation_, timed.
+  StepResult step_environment(const Action& action);
   // The reset agent's transition for a step, whoever took it.
   Transition reset_transition(const Action& action, const StepResult& result) const;
   // Update `mine` (the agent in control) and, with shared experience, `other` too.
@@ -206,6 +226,11 @@ class Trainer {
   Action reset_action_;
   std::unique_ptr<UpdateWorker> worker_;  // Set when both agents learn at every step.
   std::function<void(const Environment&)> on_early_abort_;
+  TrainerProfile* profile_ = nullptr;
+  // The slot of `field` in the attached profile, or nullptr.
+  double* timing(double TrainerProfile::*field) const { return profile_ ? &(profile_->*field) : nullptr; }
+  // Count and time one update() of `agent` that took `seconds`, on the calling thread or not.
+  void note_update(const Agent& agent, const UpdateStats& stats, double seconds, bool on_main_thread);
 };
 
 }  // namespace lnt

@@ -22,6 +22,8 @@ class UpdateWorker {
   void start(Agent& agent);
   // Wait for the update started last; returns its stats or rethrows its exception.
   UpdateStats wait();
+  // Seconds the update started last took, after wait().
+  double seconds() const { return seconds_; }
 
  private:
   void loop();
@@ -30,6 +32,7 @@ class UpdateWorker {
   std::atomic<int> state_{idle};
   Agent* agent_ = nullptr;
   UpdateStats result_;
+  double seconds_ = 0.0;
   std::exception_ptr error_;
   std::thread thread_;
 };

@@ -30,5 +30,23 @@ TEST(Cli, BenchReportsItsFigures) {
   fs::remove(json);
 }
 
+// The training loop of a config, timed after its warm-up: its figures, in words and in JSON.
+TEST(Cli, BenchLoopTimesAConfigsTrainingLoop) {
+  const fs::path json = fs::temp_directory_path() / ("lnt_bench_loop_" + std::to_string(getpid()) + ".json");
+  const Output out = lnt("bench --loop " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml --seconds 0.5 "
+                         "forward.learning_starts=50 reset.learning_starts=50 --json " + json.string());
+  ASSERT_EQ(out.code, 0) << out.text;
+  for (const char* words : {"steps/s:", "FLOPs per env step:", "reached:", "idle, waiting for the other thread"})
+    EXPECT_NE(out.text.find(words), std::string::npos) << words << "\n" << out.text;
+  std::ifstream in(json);
+  const nlohmann::json report = nlohmann::json::parse(in);
+  EXPECT_GT(report["steps_per_second"].get<double>(), 0.0);
+  EXPECT_GT(report["flops_per_step"].get<double>(), 0.0);
+  EXPECT_EQ(report["threads"], 2);  // shared experience, parallel updates
+  EXPECT_NEAR(report["forward_updates_per_step"].get<double>(), 1.0, 1e-9);
+  fs::remove(json);
+  EXPECT_EQ(lnt("bench --loop /nonexistent.toml").code, 2);
+}
+
 }  // namespace
 }  // namespace lnt

@@ -1,0 +1,38 @@
+// Everything one run holds: its resolved config, the environment and the
+// evaluation environment, the agents, the trainer and the abort map, built
+// from the config before a run folder is touched (so bad input leaves no
+// trace), and the checkpoints of all of it. `lnt train` and `lnt bench
+// --loop` run the same session.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+
+#include "lnt/config/config.hpp"
+#include "lnt/core/agent.hpp"
+#include "lnt/core/environment.hpp"
+#include "lnt/experiment/abort_map.hpp"
+#include "lnt/trainer/trainer.hpp"
+
+namespace lnt {
+
+struct Session {
+  ExperimentConfig config;  // Resolved.
+  TrainerConfig trainer_config;
+  std::unique_ptr<Environment> env, eval_env;
+  std::unique_ptr<Agent> forward, reset;  // reset: lnt mode only.
+  std::unique_ptr<Trainer> trainer;
+  std::unique_ptr<AbortMap> abort_map;
+
+  // Build it all; throws ConfigError for a config the environment or agents reject.
+  explicit Session(const ExperimentConfig& config);
+
+  // Write `folder`/checkpoints whole: into a fresh folder, then swapped in, so
+  // that a run killed while saving keeps its previous checkpoint.
+  void save_checkpoint(const std::filesystem::path& folder, double wall_seconds) const;
+  // Restore `folder`'s checkpoint; returns the wall seconds the run had used.
+  // Throws UserError when there is none or the environment cannot restore its state.
+  double load_checkpoint(const std::filesystem::path& folder);
+};
+
+}  // namespace lnt
