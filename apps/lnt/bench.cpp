@@ -104,7 +104,7 @@ int run_bench(const BenchOptions& o) {
                 << " updates/s (one agent) | LNT, both agents updating every step on two threads: " << std::setw(7)
                 << two << " steps/s\n";
     }
-    // share of the GEMM ceiling one SAC update reaches: 4 actor and 7 K critic passes (forward = 1, backward = 2)
+    // share of the GEMM ceiling one SAC update reaches (its FLOPs: SacAgent::update_flops)
     const double sac_flops = row["sac_update_flops"].get<double>();
     const double fraction = row["sac_updates_per_second"].get<double>() * sac_flops / gemm_per_s;
     row["sac_fraction_of_gemm_ceiling"] = fraction;

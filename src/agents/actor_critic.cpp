@@ -104,6 +104,21 @@ torch::Tensor ActorCriticAgent::critic_values(EnsembleMlp& critics, const torch:
   return critics->forward(torch::cat({observations, actions}, -1)).squeeze(-1);
 }
 
+torch::Tensor ActorCriticAgent::critic_values_for_actor(const torch::Tensor& observations,
+                                                        const torch::Tensor& actions) {
+  // the graph records at this forward pass which inputs need gradients: the weights do not
+  struct Frozen {
+    std::vector<torch::Tensor> weights;
+    explicit Frozen(std::vector<torch::Tensor> w) : weights(std::move(w)) {
+      for (auto& t : weights) t.set_requires_grad(false);
+    }
+    ~Frozen() {
+      for (auto& t : weights) t.set_requires_grad(true);
+    }
+  } frozen(critics_->parameters());
+  return critic_values(critics_, observations, actions);
+}
+
 torch::Tensor ActorCriticAgent::target_minimum(const torch::Tensor& next_observations,
                                                const torch::Tensor& next_actions) {
   // every target critic on every member's batch, then the minimum over critics

@@ -27,7 +27,7 @@ torch::Tensor DdpgAgent::policy(const torch::Tensor& observations, bool explore)
 
 double DdpgAgent::update_flops() const {
   const double m = static_cast<double>(actor_batches());
-  return pass_flops(4.0, 4.0 * m + 3.0, action_size_);
+  return pass_flops(4.0, 3.0 * m + 3.0, action_size_);
 }
 
 double DdpgAgent::learn(const ReplayBatch& batch) {
@@ -41,7 +41,7 @@ double DdpgAgent::learn(const ReplayBatch& batch) {
   const double critic_loss = step_critics(batch, target);
 
   const torch::Tensor obs = flat(batch.observations);
-  actor_.step(-critic_values(critics_, obs, actor_.forward(obs)).mean());
+  actor_.step(-critic_values_for_actor(obs, actor_.forward(obs)).mean());
   soft_update(*actor_.target, *actor_.online);
   soft_update(*target_critics_, *critics_);
   return critic_loss;

@@ -55,7 +55,7 @@ SacAgent::Sample SacAgent::sample(const torch::Tensor& observations) {
 
 double SacAgent::update_flops() const {
   const double m = static_cast<double>(actor_batches());
-  return pass_flops(4.0, 4.0 * m + 3.0, 2 * action_size_);
+  return pass_flops(4.0, 3.0 * m + 3.0, 2 * action_size_);
 }
 
 torch::Tensor SacAgent::policy(const torch::Tensor& observations, bool explore) {
@@ -87,11 +87,11 @@ double SacAgent::learn(const ReplayBatch& batch) {
   // actor: maximise min_k Q_k(s, a) - alpha log pi(a|s), a reparameterised
   const torch::Tensor obs = flat(batch.observations);
   const Sample now = sample(obs);
-  const torch::Tensor q = std::get<0>(critic_values(critics_, obs, now.action).min(0));
+  const torch::Tensor q = std::get<0>(critic_values_for_actor(obs, now.action).min(0));
   const torch::Tensor actor_loss = (alpha * now.log_prob - q).mean();
   actor_optimizer_->zero_grad();
   actor_loss.backward();
-  actor_optimizer_->step();  // the critics' gradients from this pass are cleared by their next step
+  actor_optimizer_->step();
 
   // temperature: keep the policy's entropy near the target
   if (sac_.autotune) {

@@ -21,7 +21,7 @@ torch::Tensor Td3Agent::policy(const torch::Tensor& observations, bool explore) 
 
 double Td3Agent::update_flops() const {
   const double m = static_cast<double>(actor_batches()), d = static_cast<double>(td3_.policy_delay);
-  return pass_flops(1.0 + 3.0 / d, m + 3.0 + 3.0 * m / d, action_size_);
+  return pass_flops(1.0 + 3.0 / d, m + 3.0 + 2.0 * m / d, action_size_);
 }
 
 double Td3Agent::learn(const ReplayBatch& batch) {
@@ -41,7 +41,7 @@ double Td3Agent::learn(const ReplayBatch& batch) {
   // every policy_delay steps: actor on the first critic, then all targets
   if (++critic_steps_ % td3_.policy_delay == 0) {
     const torch::Tensor obs = flat(batch.observations);
-    const torch::Tensor q = critic_values(critics_, obs, actor_.forward(obs))[0];
+    const torch::Tensor q = critic_values_for_actor(obs, actor_.forward(obs))[0];
     actor_.step(-q.mean());
     soft_update(*actor_.target, *actor_.online);
     soft_update(*target_critics_, *critics_);

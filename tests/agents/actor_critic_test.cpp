@@ -117,17 +117,17 @@ TEST(Sac, WithoutEntropyBackupTheCriticsEstimateThePlainReturn) {
 // has 4 outputs: 2 x (3*16 + 16*16 + 16*4)), 672 for a deterministic actor, a
 // critic pass of 704 (2 x (5*16 + 16*16 + 16)).
 TEST(ActorCritic, UpdateFlopsCountEveryPass) {
-  // SAC: 4 actor passes, 7 passes of each critic
-  EXPECT_DOUBLE_EQ(make_agent(config_for("sac", 2), kObs, kAct, 1, "f")->update_flops(), 8.0 * (4 * 736 + 7 * 2 * 704));
-  // TD3: the actor step (3 actor passes, 3 of each critic) every other update
+  // SAC: 4 actor passes; 6 of each critic (target 1, critic step 3, actor step 2: back to the actions only)
+  EXPECT_DOUBLE_EQ(make_agent(config_for("sac", 2), kObs, kAct, 1, "f")->update_flops(), 8.0 * (4 * 736 + 6 * 2 * 704));
+  // TD3: the actor step (3 actor passes, 2 of each critic) every other update
   EXPECT_DOUBLE_EQ(make_agent(config_for("td3", 2), kObs, kAct, 1, "f")->update_flops(),
-                   8.0 * (2.5 * 672 + 5.5 * 2 * 704));
-  EXPECT_DOUBLE_EQ(make_agent(config_for("ddpg", 2), kObs, kAct, 1, "f")->update_flops(), 8.0 * (4 * 672 + 7 * 2 * 704));
+                   8.0 * (2.5 * 672 + 5.0 * 2 * 704));
+  EXPECT_DOUBLE_EQ(make_agent(config_for("ddpg", 2), kObs, kAct, 1, "f")->update_flops(), 8.0 * (4 * 672 + 6 * 2 * 704));
   // independent batches: the actor sees every member's batch, each critic all K of them
   AgentConfig independent = config_for("sac", 2);
   base_of(independent).replay.ensemble_batches = EnsembleBatches::independent;
   EXPECT_DOUBLE_EQ(make_agent(independent, kObs, kAct, 1, "f")->update_flops(),
-                   8.0 * (4 * 2 * 736 + (4 * 2 + 3) * 2 * 704));
+                   8.0 * (4 * 2 * 736 + (3 * 2 + 3) * 2 * 704));
 }
 
 class EveryAlgorithm : public ::testing::TestWithParam<std::string> {};

@@ -74,6 +74,10 @@ class ActorCriticAgent : public Agent {
 
   // Q_k(s, a) of every critic on [M, B, obs] and [M, B, act] (M = 1 or K): [K, B] or [K, M*B].
   torch::Tensor critic_values(EnsembleMlp& critics, const torch::Tensor& observations, const torch::Tensor& actions);
+  // The online critics' values for the actor's loss, [K, M*B]: gradients flow
+  // back to the actions only, none into the critics' own weights (which the
+  // actor step does not change; their next step would clear them).
+  torch::Tensor critic_values_for_actor(const torch::Tensor& observations, const torch::Tensor& actions);
   // min_k of the target critics at (s', a'), laid out like the batch: [K, B].
   torch::Tensor target_minimum(const torch::Tensor& next_observations, const torch::Tensor& next_actions);
   // A gradient step of the critics towards `target` [K, B]; returns the mean loss per member.

@@ -45,7 +45,7 @@ class DdpgAgent : public ActorCriticAgent {
   DdpgAgent(const DdpgConfig& config, const Space& observation_space, const Space& action_space, uint64_t seed,
             std::string name);
 
-  // The target, the critic step and the actor step through all K critics.
+  // The target, the critic step and the actor step through all K critics (back to the actions only).
   double update_flops() const override;
 
  protected:

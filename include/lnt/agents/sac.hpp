@@ -63,7 +63,8 @@ class SacAgent : public ActorCriticAgent {
   };
   Sample sample(const torch::Tensor& observations);
   // The target (actor and K target critics on s'), the critic step (K forward
-  // and backward) and the actor step (actor and K critics on s, both backward).
+  // and backward) and the actor step (actor forward and backward; K critics
+  // forward and back to the actions only).
   double update_flops() const override;
 
  protected:

@@ -32,7 +32,7 @@ class Td3Agent : public ActorCriticAgent {
            std::string name);
 
   // The target and critic step at every update, the actor step (all K critics
-  // evaluated) every policy_delay updates.
+  // evaluated, back to the actions only) every policy_delay updates.
   double update_flops() const override;
 
  protected:
