@@ -97,7 +97,7 @@ void check_rollout(const EnvSpec& spec, const ResetRewardSpec& reward, const Che
 
   a->reset(5, oa.prepare());
   b->reset(5, ob.prepare());
-  if (const std::string p = oa.problem(obs_space); !p.empty()) failures.add("observation", "reset " + p);
+  if (const std::string p = oa.problem(obs_space); !p.empty()) failures.add("observation", "reset() " + p);
   if (!std::equal(oa.values().begin(), oa.values().end(), ob.values().begin()))
     failures.add("determinism", "same seed, different trajectory: reset(5) gives two different observations");
 
@@ -118,7 +118,7 @@ void check_rollout(const EnvSpec& spec, const ResetRewardSpec& reward, const Che
       failures.add("failure", at + "the simulation failed (" + std::string(ra.failure) + ")");
       return;
     }
-    if (const std::string p = oa.problem(obs_space); !p.empty()) failures.add("observation", at + "step " + p);
+    if (const std::string p = oa.problem(obs_space); !p.empty()) failures.add("observation", at + "step() " + p);
     if (!same_outcome(ra, rb) || !std::equal(oa.values().begin(), oa.values().end(), ob.values().begin()))
       failures.add("determinism", at + "same seed and actions, different trajectory");
     if (!std::isfinite(ra.reward) || ra.reward < spec.reward_low || ra.reward > spec.reward_high)
