@@ -68,6 +68,12 @@ double rate(F&& step, double seconds) {
 
 }  // namespace
 
+double gemm_rate(double seconds) {
+  const torch::Tensor x = torch::randn({256, 256}), w = torch::randn({256, 256});
+  torch::Tensor y = torch::empty({256, 256});
+  return rate([&] { torch::mm_out(y, x, w); }, seconds) * 2.0 * 256 * 256 * 256;
+}
+
 int run_bench(const BenchOptions& o) {
   if (const std::string warning = configure_runtime(); !warning.empty()) std::cerr << warning << "\n";
   std::cout << std::fixed << std::setprecision(1) << "lnt bench: obs " << o.observations << ", act " << o.actions
@@ -76,9 +82,7 @@ int run_bench(const BenchOptions& o) {
   std::cout << ", one intra-op thread, BLAS " << blas_backend() << ", " << o.seconds << " s per figure\n\n";
 
   // the single-thread matrix-multiply ceiling, measured as the update is: through libtorch
-  const torch::Tensor x = torch::randn({256, 256}), w = torch::randn({256, 256});
-  torch::Tensor y = torch::empty({256, 256});
-  const double gemm_per_s = rate([&] { torch::mm_out(y, x, w); }, o.seconds) * 2.0 * 256 * 256 * 256;
+  const double gemm_per_s = gemm_rate(o.seconds);
   std::cout << "GEMM 256x256x256: " << gemm_per_s / 1e9 << " GFLOP/s\n\n";
 
   nlohmann::json report{{"gemm_flops_per_second", gemm_per_s}, {"batches", nlohmann::json::array()}};

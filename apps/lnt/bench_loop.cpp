@@ -25,20 +25,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-// FLOP/s of one thread's 256x256x256 matrix products through libtorch.
-double gemm_rate(double seconds) {
-  const torch::Tensor x = torch::randn({256, 256}), w = torch::randn({256, 256});
-  torch::Tensor y = torch::empty({256, 256});
-  for (int i = 0; i < 10; ++i) torch::mm_out(y, x, w);
-  int64_t n = 0;
-  const auto start = Clock::now();
-  while (seconds_since(start) < seconds) {
-    torch::mm_out(y, x, w);
-    ++n;
-  }
-  return static_cast<double>(n) * 2.0 * 256 * 256 * 256 / seconds_since(start);
-}
-
 std::string describe_agent(const std::string& algo, const Agent& agent) {
   std::ostringstream s;
   s << algo << " K=" << agent.ensemble_size() << " (" << std::fixed << std::setprecision(1)

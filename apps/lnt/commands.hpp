@@ -62,6 +62,8 @@ struct BenchOptions {
   std::string json_out;                  // Also write the figures to this JSON file.
 };
 
+// FLOP/s of one thread's 256x256x256 matrix products through libtorch, over about `seconds`.
+double gemm_rate(double seconds);
 // Measure and print learner throughput. Returns the process exit code.
 int run_bench(const BenchOptions& options);
 // Measure and print the MuJoCo tasks' simulation speed against mujoco-testspeed.

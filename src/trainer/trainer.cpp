@@ -168,11 +168,7 @@ void Trainer::note_stall(EpisodeRecord& record, bool took_a_step) {
     return;
   }
   ++counters_.stalled_episodes_in_a_row;
-  if (reset_ && config_.update_when_idle) {
-    const auto start = Clock::now();
-    const UpdateStats stats = reset_->update();
-    note_update(*reset_, stats, seconds_since(start), true);
-  }
+  if (reset_ && config_.update_when_idle) update_agents(*reset_, nullptr);
   // stuck where a reset phase left the system: a person puts it back at the start
   if (counters_.stalled_episodes_in_a_row >= config_.stall_limit && !fresh_start_) {
     record.hard_reset = true;
