@@ -81,7 +81,7 @@ int run_loop_bench(const BenchOptions& o) {
   const double flops_per_step = (forward_flops + reset_flops) / steps;
   const double ceiling = flops_per_step > 0 ? gemm * threads / flops_per_step : 0.0;
   const double bookkeeping = std::max(0.0, wall - p.env - p.act - p.query - p.main_update - p.idle);
-  const double worker_busy = two_threads ? p.forward_update + p.reset_update - p.main_update : 0.0;
+  const double worker_busy = p.worker_busy;
 
   auto ms = [&](double seconds) { return 1e3 * seconds / steps; };
   auto share = [&](double seconds) { return 100.0 * seconds / wall; };
@@ -96,8 +96,9 @@ int run_loop_bench(const BenchOptions& o) {
       {"env", p.env},
       {"act", p.act},
       {"reset-critic query", p.query},
-      {"updates on this thread", p.main_update},
-      {"idle, waiting for the other thread", p.idle},
+      {"updates on this thread", p.main_update - p.main_waiting},
+      {"helping the other thread's update", p.helping},
+      {"idle, waiting for the other thread", p.idle - p.helping + p.main_waiting},
       {"bookkeeping", bookkeeping}};
   for (const auto& [name, seconds] : parts)
     std::cout << "  " << std::left << std::setw(36) << name << std::right << std::setprecision(2) << std::setw(8)
@@ -130,8 +131,9 @@ int run_loop_bench(const BenchOptions& o) {
                      {"query", p.query},
                      {"forward_update", p.forward_update},
                      {"reset_update", p.reset_update},
-                     {"main_thread_updates", p.main_update},
-                     {"idle", p.idle},
+                     {"main_thread_updates", p.main_update - p.main_waiting},
+                     {"helping", p.helping},
+                     {"idle", p.idle - p.helping + p.main_waiting},
                      {"bookkeeping", bookkeeping},
                      {"other_thread_busy", worker_busy}}}};
     std::ofstream(o.json_out) << report.dump(2) << "\n";

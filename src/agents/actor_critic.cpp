@@ -99,44 +99,99 @@ torch::Tensor ActorCriticAgent::flat(const torch::Tensor& per_member) const {
   return per_member.reshape({-1, per_member.size(2)});
 }
 
-torch::Tensor ActorCriticAgent::critic_values(EnsembleMlp& critics, const torch::Tensor& observations,
-                                              const torch::Tensor& actions) {
-  return critics->forward(torch::cat({observations, actions}, -1)).squeeze(-1);
-}
+namespace {
+
+// The critics' values [K, N] at x [N, in] as one node of the actor's graph, whose forward and
+// backward passes run member range by member range through the work share. The gradient it
+// hands back is the per-member gradients summed over members, as an expanded input's would be.
+struct CriticValuesForActor : torch::autograd::Function<CriticValuesForActor> {
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x,
+                               ActorCriticAgent::ActorPass* pass) {
+    ctx->saved_data["pass"] = reinterpret_cast<int64_t>(pass);
+    const int64_t k = pass->critics->members(), n = x.size(0), width = x.size(1);
+    pass->inputs.assign(static_cast<size_t>(k), torch::Tensor());
+    pass->values.assign(static_cast<size_t>(k), torch::Tensor());
+    torch::Tensor q = torch::empty({k, n});
+    const torch::Tensor input = x.detach();
+    for_ranges(pass->work, k, [&](int64_t first, int64_t count) {
+      torch::AutoGradMode grad_mode(true);
+      torch::Tensor leaf = input.unsqueeze(0).expand({count, n, width});
+      leaf.set_requires_grad(true);
+      torch::Tensor values = pass->critics->forward_members(leaf, first, count, WeightGrad::none).squeeze(-1);
+      q.narrow(0, first, count).copy_(values.detach());
+      pass->inputs[first] = std::move(leaf);
+      pass->values[first] = std::move(values);
+    });
+    // the ranges this pass was cut into, in order: the backward pass goes through the same graphs
+    pass->firsts.clear();
+    for (int64_t m = 0; m < k; ++m)
+      if (pass->values[m].defined()) pass->firsts.push_back(m);
+    return q;
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grads) {
+    auto* pass = reinterpret_cast<ActorCriticAgent::ActorPass*>(ctx->saved_data["pass"].toInt());
+    const torch::Tensor& grad = grads[0];  // [K, N]
+    const int64_t k = pass->critics->members();
+    torch::Tensor per_member = torch::empty({k, grad.size(1), pass->inputs[0].size(2)});
+    const auto ranges = static_cast<int64_t>(pass->firsts.size());
+    for_ranges(pass->work, ranges, [&](int64_t first_range, int64_t range_count) {
+      for (int64_t r = first_range; r < first_range + range_count; ++r) {
+        const int64_t first = pass->firsts[r], count = pass->values[first].size(0);
+        const auto g =
+            torch::autograd::grad({pass->values[first]}, {pass->inputs[first]}, {grad.narrow(0, first, count)});
+        per_member.narrow(0, first, count).copy_(g[0]);
+      }
+    });
+    pass->inputs.clear();
+    pass->values.clear();
+    return {per_member.sum({0}, /*keepdim=*/true).squeeze(0), torch::Tensor()};
+  }
+};
+
+}  // namespace
 
 torch::Tensor ActorCriticAgent::critic_values_for_actor(const torch::Tensor& observations,
                                                         const torch::Tensor& actions) {
-  // the graph records at this forward pass which inputs need gradients: the weights do not
-  struct Frozen {
-    std::vector<torch::Tensor> weights;
-    explicit Frozen(std::vector<torch::Tensor> w) : weights(std::move(w)) {
-      for (auto& t : weights) t.set_requires_grad(false);
-    }
-    ~Frozen() {
-      for (auto& t : weights) t.set_requires_grad(true);
-    }
-  } frozen(critics_->parameters());
-  return critic_values(critics_, observations, actions);
+  actor_pass_.critics = critics_.get();
+  actor_pass_.work = work_;
+  return CriticValuesForActor::apply(torch::cat({observations, actions}, -1), &actor_pass_);
 }
 
 torch::Tensor ActorCriticAgent::target_minimum(const torch::Tensor& next_observations,
                                                const torch::Tensor& next_actions) {
   // every target critic on every member's batch, then the minimum over critics
   const int64_t k = config_.replay.ensemble_size, b = config_.replay.batch_size;
-  const torch::Tensor q = critic_values(target_critics_, next_observations, next_actions);  // [K, M*B]
-  const torch::Tensor lowest = std::get<0>(q.min(0));                                     // [M*B]
+  const torch::Tensor x = torch::cat({next_observations, next_actions}, -1);  // [M*B, in]
+  torch::Tensor q = torch::empty({k, x.size(0)});                             // [K, M*B]
+  for_ranges(work_, k, [&](int64_t first, int64_t count) {
+    torch::NoGradGuard no_grad;
+    q.narrow(0, first, count).copy_(target_critics_->forward_members(x, first, count, WeightGrad::none).squeeze(-1));
+  });
+  const torch::Tensor lowest = std::get<0>(q.min(0));  // [M*B]
   if (config_.replay.ensemble_batches == EnsembleBatches::shared) return lowest.unsqueeze(0).expand({k, b});
   return lowest.view({k, b});
 }
 
 double ActorCriticAgent::step_critics(const ReplayBatch& batch, const torch::Tensor& target) {
-  const torch::Tensor q = critic_values(critics_, batch.observations, batch.actions);  // [K, B]
-  // mean over the batch, summed over members: each member's gradient is its own loss's
-  const torch::Tensor loss = (q - target).pow(2).mean(1).sum();
+  const int64_t k = config_.replay.ensemble_size;
+  const torch::Tensor x = torch::cat({batch.observations, batch.actions}, -1);  // [K, B, in]
   critic_optimizer_->zero_grad();
-  loss.backward();
+  for (auto& p : critics_->parameters())
+    if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
+  torch::Tensor losses = torch::empty({k});
+  // member by member: mean over the batch; each member's gradient is its own loss's
+  for_ranges(work_, k, [&](int64_t first, int64_t count) {
+    torch::AutoGradMode grad_mode(true);
+    const torch::Tensor q =
+        critics_->forward_members(x.narrow(0, first, count), first, count, WeightGrad::accumulate).squeeze(-1);
+    const torch::Tensor loss = (q - target.narrow(0, first, count)).pow(2).mean(1);  // [count]
+    loss.sum().backward();
+    losses.narrow(0, first, count).copy_(loss.detach());
+  });
   critic_optimizer_->step();
-  return loss.item<double>() / static_cast<double>(config_.replay.ensemble_size);
+  return losses.sum().item<double>() / static_cast<double>(k);
 }
 
 void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double tau) {

@@ -35,6 +35,31 @@ torch::Tensor EnsembleMlpImpl::forward(const torch::Tensor& x) {
   return h;
 }
 
+namespace {
+// Members [first, first + count) of a stacked parameter, as a tensor that shares its storage.
+torch::Tensor member_view(const torch::Tensor& parameter, int64_t first, int64_t count, WeightGrad grad) {
+  torch::Tensor view = parameter.detach().narrow(0, first, count);
+  if (grad == WeightGrad::accumulate) {
+    if (!parameter.grad().defined())
+      throw std::logic_error("EnsembleMlp::forward_members: the weights' gradients must be defined");
+    view.set_requires_grad(true);
+    view.mutable_grad() = parameter.grad().narrow(0, first, count);  // backward adds into these members' slice
+  }
+  return view;
+}
+}  // namespace
+
+torch::Tensor EnsembleMlpImpl::forward_members(const torch::Tensor& x, int64_t first, int64_t count, WeightGrad grad) {
+  if (first < 0 || count < 1 || first + count > options_.members)
+    throw std::invalid_argument("EnsembleMlp::forward_members: members out of range");
+  torch::Tensor h = x.dim() == 2 ? x.unsqueeze(0).expand({count, x.size(0), x.size(1)}) : x;
+  for (size_t l = 0; l < weights_.size(); ++l) {
+    h = torch::baddbmm(member_view(biases_[l], first, count, grad), h, member_view(weights_[l], first, count, grad));
+    if (l + 1 < weights_.size()) h = torch::relu(h);
+  }
+  return h;
+}
+
 void EnsembleMlpImpl::copy_parameters_from(EnsembleMlpImpl& other) {
   torch::NoGradGuard no_grad;
   auto mine = parameters();

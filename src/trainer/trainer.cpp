@@ -64,7 +64,17 @@ Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_a
   forward_action_ = Action::for_space(env_.action_space());
   reset_action_ = Action::for_space(env_.action_space());
   if (reset_) q_values_.assign(static_cast<size_t>(reset_->ensemble_size()), 0.0f);
-  if (reset_ && config_.share_experience && config_.parallel_updates) worker_ = std::make_unique<UpdateWorker>();
+  if (reset_ && config_.share_experience && config_.parallel_updates) {
+    worker_ = std::make_unique<UpdateWorker>();
+    forward_.share_work(worker_.get());  // whichever update ends first helps the other
+    reset_->share_work(worker_.get());
+  }
+}
+
+Trainer::~Trainer() {
+  if (!worker_) return;
+  forward_.share_work(nullptr);
+  reset_->share_work(nullptr);
 }
 
 void Trainer::hard_reset() {
@@ -285,6 +295,15 @@ void Trainer::note_update(const Agent& agent, const UpdateStats& stats, double s
   if (on_main_thread) profile_->main_update += seconds;
 }
 
+double Trainer::typical_update_seconds(const Agent& agent) const {
+  return update_seconds_[&agent == &forward_ ? 0 : 1];
+}
+
+void Trainer::note_update_seconds(const Agent& agent, double seconds) {
+  double& typical = update_seconds_[&agent == &forward_ ? 0 : 1];
+  typical = typical == 0.0 ? seconds : 0.9 * typical + 0.1 * seconds;  // a running mean of the recent ones
+}
+
 UpdateStats Trainer::update_agents(Agent& mine, Agent* other) {
   auto timed_update = [this](Agent& agent) {
     const auto start = profile_ ? Clock::now() : Clock::time_point{};
@@ -298,10 +317,21 @@ UpdateStats Trainer::update_agents(Agent& mine, Agent* other) {
     timed_update(*other);
     return stats;
   }
-  worker_->start(*other);
+  // the thread of the shorter update (as the last ones went) first helps the longer one for half
+  // the difference, then runs its own; whichever ends first then helps the other to its end
+  const double mine_takes = typical_update_seconds(mine), other_takes = typical_update_seconds(*other);
+  const double head_start = 0.5 * std::abs(mine_takes - other_takes);
+  const UpdateWorker::ThreadTimes main_before = worker_->times(0), worker_before = worker_->times(1);
+  worker_->start(*other, other_takes < mine_takes ? head_start : 0.0);
   UpdateStats stats;
   try {
+    if (mine_takes < other_takes) {
+      Stopwatch time(timing(&TrainerProfile::idle));
+      worker_->help_for(head_start);
+    }
+    const auto start = Clock::now();
     stats = timed_update(mine);
+    if (stats.updated) note_update_seconds(mine, seconds_since(start));
   } catch (...) {
     worker_->wait();  // never leave the worker running on an agent
     throw;
@@ -312,6 +342,15 @@ UpdateStats Trainer::update_agents(Agent& mine, Agent* other) {
     other_stats = worker_->wait();
   }
   note_update(*other, other_stats, worker_->seconds(), false);
+  if (other_stats.updated) note_update_seconds(*other, worker_->seconds());
+  if (profile_) {
+    const UpdateWorker::ThreadTimes& main = worker_->times(0);
+    const UpdateWorker::ThreadTimes& worker = worker_->times(1);
+    profile_->main_waiting += main.waiting - main_before.waiting;
+    profile_->helping += main.helping - main_before.helping;
+    profile_->worker_busy += worker_->seconds() - (worker.waiting - worker_before.waiting) +
+                             (worker.helping - worker_before.helping);
+  }
   return stats;
 }
 

@@ -1,49 +1,166 @@
-// The update worker thread.
+// The update worker thread and the sharing of ranges between it and the
+// calling thread.
 #include "lnt/trainer/update_worker.hpp"
 
 #include <chrono>
 
-#include <torch/torch.h>
-
 namespace lnt {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+}  // namespace
 
 UpdateWorker::UpdateWorker() : thread_([this] { loop(); }) {}
 
 UpdateWorker::~UpdateWorker() {
   state_.store(stopping, std::memory_order_release);
-  state_.notify_one();
+  signal();
   thread_.join();
 }
 
-void UpdateWorker::start(Agent& agent) {
+void UpdateWorker::signal() {
+  events_.fetch_add(1, std::memory_order_acq_rel);
+  events_.notify_all();
+}
+
+int UpdateWorker::slot_of_this_thread() const { return std::this_thread::get_id() == thread_.get_id() ? 1 : 0; }
+
+void UpdateWorker::start(Agent& agent, double help_first) {
   agent_ = &agent;
+  help_first_ = help_first;
   error_ = nullptr;
   state_.store(working, std::memory_order_release);
-  state_.notify_one();
+  signal();
+}
+
+void UpdateWorker::help_for(double seconds) {
+  if (seconds <= 0.0) return;
+  const auto begin = Clock::now();
+  help(0, [&] { return state_.load(std::memory_order_acquire) == finished || seconds_since(begin) >= seconds; },
+       /*timed=*/true);
 }
 
 UpdateStats UpdateWorker::wait() {
-  state_.wait(working, std::memory_order_acquire);
-  state_.store(idle, std::memory_order_relaxed);
+  help(0, [this] { return state_.load(std::memory_order_acquire) == finished; }, /*timed=*/false);
+  state_.store(idle, std::memory_order_release);
+  signal();
   if (error_) std::rethrow_exception(error_);
   return result_;
 }
 
+std::optional<RangeTask> UpdateWorker::claim(Job& job, bool halve, int64_t& first, int64_t& count) {
+  std::lock_guard<std::mutex> lock(job.mutex);
+  if (!job.task || job.next >= job.size) return std::nullopt;
+  const int64_t left = job.size - job.next;
+  first = job.next;
+  count = halve ? (left + 1) / 2 : left;
+  job.next += count;
+  return job.task;
+}
+
+void UpdateWorker::run(Job& job, RangeTask task, int64_t first, int64_t count, double* seconds) {
+  const auto begin = seconds ? Clock::now() : Clock::time_point{};
+  try {
+    task(first, count);
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(job.mutex);
+    if (!job.error) job.error = std::current_exception();
+  }
+  if (seconds) *seconds += seconds_since(begin);  // before the release below: the job's owner may read it then
+  job.done.fetch_add(count, std::memory_order_acq_rel);
+  signal();
+}
+
+template <class Stop>
+void UpdateWorker::help(int me, Stop stop, bool timed) {
+  Job& other = jobs_[1 - me];
+  helping_[me].store(true, std::memory_order_release);
+  struct Helping {
+    std::atomic<bool>& flag;
+    ~Helping() { flag.store(false, std::memory_order_release); }
+  } helping{helping_[me]};
+  for (;;) {
+    const uint32_t seen = events_.load(std::memory_order_acquire);
+    if (stop()) return;
+    int64_t first = 0, count = 0;
+    if (const auto task = claim(other, /*halve=*/true, first, count)) {
+      run(other, *task, first, count, &times_[me].helping);
+      continue;
+    }
+    if (timed)
+      std::this_thread::yield();  // no event marks the end of the time: look again
+    else
+      events_.wait(seen, std::memory_order_acquire);
+  }
+}
+
+void UpdateWorker::for_ranges(int64_t n, RangeTask task) {
+  if (n <= 0) return;
+  const int me = slot_of_this_thread();
+  Job& job = jobs_[me];
+  {
+    std::lock_guard<std::mutex> lock(job.mutex);
+    job.task = task;
+    job.size = n;
+    job.next = 0;
+    job.error = nullptr;
+    job.done.store(0, std::memory_order_release);
+  }
+  signal();
+  // halves while the other thread helps, whole ranges otherwise: a cut costs a pass's fixed overhead
+  // (measured on the cheetah: cutting while the other thread still ran its own update, into halves or
+  // into single members, cost more than it saved, most at batch 64)
+  int64_t first = 0, count = 0;
+  for (;;) {
+    const bool other_helps = helping_[1 - me].load(std::memory_order_acquire);
+    if (!claim(job, other_helps, first, count)) break;
+    run(job, task, first, count);
+  }
+  if (job.done.load(std::memory_order_acquire) < n) {  // the other thread still runs a range of this job
+    const auto begin = Clock::now();
+    for (;;) {
+      const uint32_t seen = events_.load(std::memory_order_acquire);
+      if (job.done.load(std::memory_order_acquire) >= n) break;
+      events_.wait(seen, std::memory_order_acquire);
+    }
+    times_[me].waiting += seconds_since(begin);
+  }
+  std::exception_ptr error;
+  {
+    std::lock_guard<std::mutex> lock(job.mutex);
+    job.task.reset();
+    job.size = job.next = 0;
+    error = job.error;
+    job.error = nullptr;
+  }
+  if (error) std::rethrow_exception(error);
+}
+
 void UpdateWorker::loop() {
   for (;;) {
-    state_.wait(idle, std::memory_order_acquire);
+    const uint32_t seen = events_.load(std::memory_order_acquire);
     const int s = state_.load(std::memory_order_acquire);
     if (s == stopping) return;
-    if (s != working) continue;
-    const auto begin = std::chrono::steady_clock::now();
+    if (s != working) {
+      events_.wait(seen, std::memory_order_acquire);
+      continue;
+    }
+    if (help_first_ > 0.0) {
+      const auto begin = Clock::now();
+      help(1, [&] { return seconds_since(begin) >= help_first_; }, /*timed=*/true);
+    }
+    const auto begin = Clock::now();
     try {
       result_ = agent_->update();
     } catch (...) {
       error_ = std::current_exception();
     }
-    seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    seconds_ = seconds_since(begin);
     state_.store(finished, std::memory_order_release);
-    state_.notify_one();
+    signal();
+    // help the calling thread's update until it has collected this one
+    help(1, [this] { return state_.load(std::memory_order_acquire) != finished; }, /*timed=*/false);
   }
 }
 

@@ -3,15 +3,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <numbers>
 #include <random>
+#include <thread>
 
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/agents/ddpg.hpp"
 #include "lnt/agents/sac.hpp"
 #include "lnt/agents/td3.hpp"
 #include "lnt/core/error.hpp"
+#include "lnt/trainer/update_worker.hpp"
+#include "support/scripted.hpp"
 
 namespace lnt {
 namespace {
@@ -228,6 +232,91 @@ TEST_P(EveryAlgorithm, SaveLoadContinueIsBitIdentical) {
   straight->act(obs, true, aa);  // the exploration noise continues identically too
   resumed->act(obs, true, ab);
   EXPECT_EQ(aa.values, ab.values);
+}
+
+// Cuts every range into single members and runs them last first, on this thread.
+class MemberByMember : public WorkShare {
+ public:
+  void for_ranges(int64_t n, RangeTask task) override {
+    for (int64_t m = n - 1; m >= 0; --m) task(m, 1);
+  }
+};
+
+// Runs the odd members on a thread of their own while this thread runs the even ones, at once.
+class OddMembersElsewhere : public WorkShare {
+ public:
+  void for_ranges(int64_t n, RangeTask task) override {
+    std::exception_ptr error;
+    std::thread other([&] {
+      try {
+        for (int64_t m = 1; m < n; m += 2) task(m, 1);
+      } catch (...) {
+        error = std::current_exception();
+      }
+    });
+    std::exception_ptr mine;
+    try {
+      for (int64_t m = 0; m < n; m += 2) task(m, 1);
+    } catch (...) {
+      mine = std::current_exception();
+    }
+    other.join();
+    if (mine) std::rethrow_exception(mine);
+    if (error) std::rethrow_exception(error);
+  }
+};
+
+// The critics' passes shared member range by member range, on one thread or two, give the
+// numbers of the whole ensemble on one thread, bit for bit, with shared and independent batches.
+TEST_P(EveryAlgorithm, SharedCriticWorkGivesTheNumbersOfOneThread) {
+  torch::set_num_threads(1);
+  for (const EnsembleBatches batches : {EnsembleBatches::shared, EnsembleBatches::independent}) {
+    AgentConfig config = config_for(GetParam(), 5);
+    base_of(config).replay.ensemble_batches = batches;
+    auto whole = make_agent(config, kObs, kAct, 5, "forward");
+    auto cut = make_agent(config, kObs, kAct, 5, "forward");
+    auto concurrent = make_agent(config, kObs, kAct, 5, "forward");
+    auto helped = make_agent(config, kObs, kAct, 5, "forward");
+    MemberByMember member_by_member;
+    OddMembersElsewhere odd_members_elsewhere;
+    UpdateWorker worker;
+    testing::ScriptedAgent idle([](float) { return int64_t{0}; });  // its update returns at once: the worker helps
+    cut->share_work(&member_by_member);
+    concurrent->share_work(&odd_members_elsewhere);
+    helped->share_work(&worker);
+    const std::vector<Agent*> sharing{cut.get(), concurrent.get(), helped.get()};
+    std::mt19937_64 rng(9);
+    std::vector<float> o(3), next(3);
+    Action a = Action::for_space(kAct), other = Action::for_space(kAct);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    for (int i = 0; i < 60; ++i) {
+      for (auto& x : o) x = u(rng);
+      for (auto& x : next) x = u(rng);
+      whole->act(o, true, a);
+      for (Agent* agent : sharing) {
+        agent->act(o, true, other);
+        ASSERT_EQ(a.values, other.values) << "step " << i;
+      }
+      const double reward = a.values[0] - o[0];
+      whole->observe({o, a, reward, next, i % 9 == 0});
+      for (Agent* agent : sharing) agent->observe({o, a, reward, next, i % 9 == 0});
+      const UpdateStats expected = whole->update();
+      ASSERT_EQ(cut->update().loss, expected.loss) << "step " << i;
+      ASSERT_EQ(concurrent->update().loss, expected.loss) << "step " << i;
+      worker.start(idle);
+      while (!worker.helping(1)) std::this_thread::yield();  // ranges are cut only for a thread that helps
+      const UpdateStats helped_stats = helped->update();
+      worker.wait();
+      ASSERT_EQ(helped_stats.loss, expected.loss) << "step " << i;
+    }
+    std::vector<float> q_whole(5), q(5);
+    whole->q_values(o, a, q_whole);
+    for (Agent* agent : sharing) {
+      agent->q_values(o, a, q);
+      EXPECT_EQ(q, q_whole);
+    }
+    helped->share_work(nullptr);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Algorithms, EveryAlgorithm, ::testing::Values("sac", "td3", "ddpg"),

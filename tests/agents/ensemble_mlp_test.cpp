@@ -45,6 +45,29 @@ TEST(EnsembleMlp, MemberEqualsItsOwnPlainNetwork) {
   }
 }
 
+// Members taken range by range compute, bit for bit, what the whole ensemble does, and
+// their gradients add into the ensemble's own, member by member the same.
+TEST(EnsembleMlp, MemberRangesGiveTheWholeEnsemblesValuesAndGradients) {
+  torch::set_num_threads(1);
+  EnsembleMlp whole(EnsembleMlpOptions{5, 24, 1, {64, 64}, 3}), cut(EnsembleMlpOptions{5, 24, 1, {64, 64}, 3});
+  const torch::Tensor x = torch::randn({5, 32, 24}), target = torch::randn({5, 32, 1});
+  const torch::Tensor y = whole->forward(x);
+  (y - target).pow(2).mean(1).sum().backward();
+  for (auto& p : cut->parameters()) p.mutable_grad() = torch::zeros_like(p);
+  for (const auto& [first, count] : std::vector<std::pair<int64_t, int64_t>>{{3, 2}, {0, 1}, {1, 2}}) {
+    const torch::Tensor part = cut->forward_members(x.narrow(0, first, count), first, count, WeightGrad::accumulate);
+    EXPECT_TRUE(torch::equal(part, y.narrow(0, first, count))) << "members " << first << "+" << count;
+    (part - target.narrow(0, first, count)).pow(2).mean(1).sum().backward();
+  }
+  const auto w = whole->parameters(), c = cut->parameters();
+  for (size_t i = 0; i < w.size(); ++i) EXPECT_TRUE(torch::equal(w[i].grad(), c[i].grad())) << "parameter " << i;
+  // without gradients to the weights, the inputs still get theirs
+  const torch::Tensor input = torch::randn({7, 24}).requires_grad_();
+  cut->forward_members(input, 2, 3, WeightGrad::none).sum().backward();
+  EXPECT_TRUE(input.grad().defined());
+  EXPECT_THROW(cut->forward_members(input, 4, 2, WeightGrad::none), std::invalid_argument);
+}
+
 TEST(EnsembleMlp, CopyParameters) {
   EnsembleMlp a(EnsembleMlpOptions{2, 3, 2, {4}, 5}), b(EnsembleMlpOptions{2, 3, 2, {4}, 6});
   b->copy_parameters_from(*a);

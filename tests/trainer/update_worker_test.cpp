@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "support/scripted.hpp"
 
@@ -53,6 +55,81 @@ TEST(UpdateWorker, RethrowsTheUpdatesExceptionAndGoesOn) {
   agent.fail = false;
   worker.start(agent);
   EXPECT_EQ(worker.wait().loss, 2.0);
+}
+
+// The calling thread's update shares n pieces; the worker, its own update done, takes some.
+class SharingAgent : public testing::ScriptedAgent {
+ public:
+  SharingAgent(UpdateWorker& work, int64_t n) : ScriptedAgent([](float) { return int64_t{0}; }), work_(work), n_(n) {}
+  UpdateStats update() override {
+    const auto owner = std::this_thread::get_id();
+    taken.assign(static_cast<size_t>(n_), 0);
+    threads.assign(static_cast<size_t>(n_), std::thread::id());
+    work_.for_ranges(n_, [&](int64_t first, int64_t count) {
+      for (int64_t i = first; i < first + count; ++i) {
+        ++taken[i];
+        threads[i] = std::this_thread::get_id();
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        if (fail_elsewhere && std::this_thread::get_id() != owner)
+          throw std::runtime_error("piece " + std::to_string(i) + " failed");
+      }
+    });
+    return {true, 0.0};
+  }
+  std::vector<int> taken;
+  std::vector<std::thread::id> threads;
+  bool fail_elsewhere = false;  // Pieces throw on the other thread.
+
+ private:
+  UpdateWorker& work_;
+  int64_t n_;
+};
+
+TEST(UpdateWorker, SharesRangesEachPieceOnceAndTheIdleThreadHelps) {
+  UpdateWorker worker;
+  SharingAgent sharing(worker, 16);
+  ThreadRecordingAgent quick;
+  worker.start(quick);
+  while (!worker.helping(1)) std::this_thread::yield();  // ranges are cut only for a thread that helps
+  sharing.update();
+  worker.wait();
+  EXPECT_EQ(sharing.taken, std::vector<int>(16, 1));
+  int on_worker = 0;
+  for (const auto& id : sharing.threads) on_worker += id == quick.thread;
+  EXPECT_GT(on_worker, 0) << "the worker, idle, took no piece";
+  EXPECT_LT(on_worker, 16) << "the calling thread took no piece";
+  EXPECT_GT(worker.times(1).helping, 0.0);
+}
+
+TEST(UpdateWorker, ARangeThatThrowsOnTheOtherThreadIsRethrownToItsOwner) {
+  UpdateWorker worker;
+  SharingAgent sharing(worker, 16);
+  ThreadRecordingAgent quick;
+  sharing.fail_elsewhere = true;
+  worker.start(quick);
+  while (!worker.helping(1)) std::this_thread::yield();
+  EXPECT_THROW(sharing.update(), std::runtime_error);
+  worker.wait();
+  // without a thread to help, the owner runs every piece itself
+  sharing.fail_elsewhere = false;
+  sharing.update();
+  EXPECT_EQ(sharing.taken, std::vector<int>(16, 1));
+  for (const auto& id : sharing.threads) EXPECT_EQ(id, std::this_thread::get_id());
+}
+
+// A head start of helping ends by the clock even when no work comes to take.
+TEST(UpdateWorker, HeadStartsEndByTheClockWithNothingToTake) {
+  UpdateWorker worker;
+  ThreadRecordingAgent quick;
+  const auto begin = std::chrono::steady_clock::now();
+  worker.start(quick, /*help_first=*/0.02);  // the caller shares nothing
+  worker.wait();
+  EXPECT_EQ(quick.updates, 1);
+  worker.start(quick);
+  worker.help_for(0.02);  // ends early: the worker's update is done
+  worker.wait();
+  EXPECT_EQ(quick.updates, 2);
+  EXPECT_GE(std::chrono::steady_clock::now() - begin, std::chrono::milliseconds(20));
 }
 
 }  // namespace

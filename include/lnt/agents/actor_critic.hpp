@@ -48,6 +48,8 @@ class ActorCriticAgent : public Agent {
   UpdateStats update() final;
   int64_t ensemble_size() const final { return config_.replay.ensemble_size; }
   void q_values(std::span<const float> observation, const Action& action, std::span<float> values) final;
+  // The critics' passes of an update are shared with `work` member range by member range.
+  void share_work(WorkShare* work) final { work_ = work; }
   void save(const std::string& path) const final;
   void load(const std::string& path) final;
 
@@ -72,11 +74,10 @@ class ActorCriticAgent : public Agent {
   virtual void save_algorithm(torch::serialize::OutputArchive& archive) const = 0;
   virtual void load_algorithm(torch::serialize::InputArchive& archive) = 0;
 
-  // Q_k(s, a) of every critic on [M, B, obs] and [M, B, act] (M = 1 or K): [K, B] or [K, M*B].
-  torch::Tensor critic_values(EnsembleMlp& critics, const torch::Tensor& observations, const torch::Tensor& actions);
   // The online critics' values for the actor's loss, [K, M*B]: gradients flow
   // back to the actions only, none into the critics' own weights (which the
-  // actor step does not change; their next step would clear them).
+  // actor step does not change; their next step would clear them). Forward
+  // and back, the members' passes are shared with the work share.
   torch::Tensor critic_values_for_actor(const torch::Tensor& observations, const torch::Tensor& actions);
   // min_k of the target critics at (s', a'), laid out like the batch: [K, B].
   torch::Tensor target_minimum(const torch::Tensor& next_observations, const torch::Tensor& next_actions);
@@ -97,8 +98,20 @@ class ActorCriticAgent : public Agent {
   EnsembleMlp critics_;
   EnsembleMlp target_critics_;
   std::unique_ptr<torch::optim::Adam> critic_optimizer_;
+  WorkShare* work_ = nullptr;
+
+ public:
+  // The graphs of one actor pass through the critics, per member range (indexed by its first
+  // member), kept from the forward pass to the backward one.
+  struct ActorPass {
+    EnsembleMlpImpl* critics = nullptr;
+    WorkShare* work = nullptr;
+    std::vector<torch::Tensor> inputs, values;  // [count, N, in] leaves and their [count, N] values
+    std::vector<int64_t> firsts;                // The first member of each range, in order.
+  };
 
  private:
+  ActorPass actor_pass_;
   void to_unit(std::span<const float> env_action, float* unit) const;
 
   torch::Tensor action_low_, action_scale_;  // env action = low + (unit + 1) * scale

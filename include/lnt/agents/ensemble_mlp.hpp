@@ -19,6 +19,13 @@ struct EnsembleMlpOptions {
   uint64_t seed = 0;            // Seed of the initial weights.
 };
 
+// What a pass through some members of an ensemble does with their weights.
+enum class WeightGrad {
+  none,        // No gradient reaches the weights (the inputs may still carry one).
+  accumulate,  // Gradients add into the weights' .grad() (which must be defined):
+               // passes through disjoint members may run on different threads at once.
+};
+
 // FLOPs of one forward pass of one sample through an MLP of these widths:
 // two per multiply-add.
 double mlp_flops(int64_t inputs, const std::vector<int64_t>& hidden, int64_t outputs);
@@ -30,6 +37,10 @@ class EnsembleMlpImpl : public torch::nn::Module {
   // x: [K, B, inputs] (each member its own batch) or [B, inputs] (one batch
   // for all members). Returns [K, B, outputs].
   torch::Tensor forward(const torch::Tensor& x);
+  // Members [first, first + count) alone: x is [count, B, inputs] or [B, inputs];
+  // returns [count, B, outputs], member by member the numbers forward() gives.
+  torch::Tensor forward_members(const torch::Tensor& x, int64_t first, int64_t count, WeightGrad grad);
+  int64_t members() const { return options_.members; }
 
   // Copy all parameters from another ensemble of the same shape.
   void copy_parameters_from(EnsembleMlpImpl& other);

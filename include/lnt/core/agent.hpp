@@ -7,6 +7,7 @@
 #include <string>
 
 #include "lnt/core/space.hpp"
+#include "lnt/core/work_share.hpp"
 
 namespace lnt {
 
@@ -56,6 +57,10 @@ class Agent {
   // networks, K and the batch (two per multiply-add; a backward pass costs
   // two forward ones); 0 when not known.
   virtual double update_flops() const { return 0.0; }
+  // A thread that may take on parts of update() while it is otherwise idle
+  // (nullptr: none). The agent's numbers must not depend on whether it does.
+  // Agents that split nothing ignore it.
+  virtual void share_work(WorkShare* work) { (void)work; }
   // Save all learning state (networks, optimiser, replay buffer, generator, counters).
   virtual void save(const std::string& path) const = 0;
   // Load what save() wrote; the agent must have been built with the same config.

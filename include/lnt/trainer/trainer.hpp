@@ -139,8 +139,11 @@ struct TrainerProfile {
   double query = 0.0;           // Reset-critic values for the abort rule.
   double forward_update = 0.0;  // The forward agent's update() calls, on whichever thread.
   double reset_update = 0.0;    // The reset agent's update() calls, on whichever thread.
-  double main_update = 0.0;     // The updates run on the calling thread.
-  double idle = 0.0;            // The calling thread waiting for the other thread's update.
+  double main_update = 0.0;     // The updates run on the calling thread, whole.
+  double main_waiting = 0.0;    //   of which waiting for the parts the other thread took on.
+  double idle = 0.0;            // The calling thread on the other thread's update, before its own or after:
+  double helping = 0.0;         //   of which running parts of it.
+  double worker_busy = 0.0;     // The other thread running updates or their parts, waits excluded.
   int64_t forward_updates = 0;  // update() calls that took a gradient step.
   int64_t reset_updates = 0;
 };
@@ -152,6 +155,9 @@ class Trainer {
   // `reset_agent` must be non-null in lnt mode and is ignored otherwise.
   Trainer(const TrainerConfig& config, Environment& env, Agent& forward_agent,
           Agent* reset_agent, uint64_t seed);
+  ~Trainer();
+  Trainer(const Trainer&) = delete;
+  Trainer& operator=(const Trainer&) = delete;
 
   // One forward episode, then the reset phase or hard reset its mode calls for.
   EpisodeRecord run_episode();
@@ -225,6 +231,10 @@ class Trainer {
   Action forward_action_;
   Action reset_action_;
   std::unique_ptr<UpdateWorker> worker_;  // Set when both agents learn at every step.
+  // The agents' recent update times on two threads (forward, reset): who helps whom first.
+  double typical_update_seconds(const Agent& agent) const;
+  void note_update_seconds(const Agent& agent, double seconds);
+  double update_seconds_[2] = {0.0, 0.0};
   std::function<void(const Environment&)> on_early_abort_;
   TrainerProfile* profile_ = nullptr;
   // The slot of `field` in the attached profile, or nullptr.

@@ -97,15 +97,24 @@ TEST(Cli, ASignalStopsARunWithItsCheckpointAndSummaryAndItResumes) {
   fs::remove_all(dir);
 }
 
-// The two agents updating on two threads give the numbers of one thread.
+// The two agents updating on two threads, sharing the critics' work, give the numbers of one thread:
+// DDQN on the gridworld, SAC with K = 5 reset critics on the cheetah.
 TEST(Cli, ParallelUpdatesEqualSequentialOnes) {
   const fs::path dir = temp_dir("parallel");
-  const std::string common = "train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=1500 "
-                             "reset.learning_starts=100 forward.learning_starts=100 --no-plots --no-progress "
-                             "run.output_dir=" + dir.string();
-  ASSERT_EQ(lnt(common + " run.name=two lnt.parallel_updates=true").code, 0);
-  ASSERT_EQ(lnt(common + " run.name=one lnt.parallel_updates=false").code, 0);
-  EXPECT_EQ(rows_without_time(dir / "two" / "progress.csv"), rows_without_time(dir / "one" / "progress.csv"));
+  const std::vector<std::string> runs{
+      LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=1500",
+      LNT_SOURCE_DIR "/configs/cliff-cheetah-lnt.toml run.total_steps=700 env.horizon=50 forward.hidden=[32,32] "
+                     "reset.hidden=[32,32] forward.batch_size=16 reset.batch_size=16"};
+  for (const std::string& run : runs) {
+    const std::string common = "train " + run +
+                               " reset.learning_starts=100 forward.learning_starts=100 --no-plots --no-progress "
+                               "--overwrite run.output_dir=" + dir.string();
+    ASSERT_EQ(lnt(common + " run.name=two lnt.parallel_updates=true").code, 0) << run;
+    ASSERT_EQ(lnt(common + " run.name=one lnt.parallel_updates=false").code, 0) << run;
+    const auto rows = rows_without_time(dir / "two" / "progress.csv");
+    EXPECT_GE(rows.size(), 5u) << run;
+    EXPECT_EQ(rows, rows_without_time(dir / "one" / "progress.csv")) << run;
+  }
   fs::remove_all(dir);
 }
 
