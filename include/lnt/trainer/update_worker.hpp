@@ -1,7 +1,8 @@
 // A worker thread that runs one agent's update while the calling thread runs
 // the other's: the two agents of Leave No Trace learn at once on two cores.
 // Whichever thread finishes first helps the other with the work its agent
-// shares (WorkShare): the members of a critic ensemble, cut into ranges.
+// shares (WorkShare): the members of a critic ensemble, cut into ranges; a
+// thread may also help for a while before it starts its own update.
 // Hand-offs by atomics (C++20 wait/notify); no allocation per step.
 #pragma once
 
@@ -43,7 +44,7 @@ class UpdateWorker final : public WorkShare {
     double waiting = 0.0;  // In for_ranges(), waiting for ranges the other thread runs.
   };
   const ThreadTimes& times(int slot) const { return times_[slot]; }
-  // Whether a thread waits to take ranges of the other's job (it has finished its own update).
+  // Whether a thread waits to take ranges of the other's job (before or after its own update).
   bool helping(int slot) const { return helping_[slot].load(std::memory_order_acquire); }
 
   // Called from the worker thread or the thread that calls start(): the other
