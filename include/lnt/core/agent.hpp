@@ -34,7 +34,8 @@ struct UpdateStats {
   double loss = 0.0;     // The critic loss of that step (mean over the ensemble).
 };
 
-// A learning agent. Not thread-safe; one agent is driven by one thread at a time.
+// A learning agent. Not thread-safe: one thread at a time drives an agent (while
+// it updates, the pieces it shares through share_work() may run on another).
 class Agent {
  public:
   virtual ~Agent() = default;
