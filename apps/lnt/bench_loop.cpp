@@ -81,7 +81,6 @@ int run_loop_bench(const BenchOptions& o) {
   const double flops_per_step = (forward_flops + reset_flops) / steps;
   const double ceiling = flops_per_step > 0 ? gemm * threads / flops_per_step : 0.0;
   const double bookkeeping = std::max(0.0, wall - p.env - p.act - p.query - p.main_update - p.idle);
-  const double worker_busy = p.worker_busy;
 
   auto ms = [&](double seconds) { return 1e3 * seconds / steps; };
   auto share = [&](double seconds) { return 100.0 * seconds / wall; };
@@ -107,7 +106,7 @@ int run_loop_bench(const BenchOptions& o) {
             << ms(p.reset_update)
             << " ms per step (on whichever thread)";
   if (two_threads)
-    std::cout << std::setprecision(1) << "; the other thread is busy " << share(worker_busy) << "% of the time";
+    std::cout << std::setprecision(1) << "; the other thread is busy " << share(p.worker_busy) << "% of the time";
   std::cout << "\n";
 
   if (!o.json_out.empty()) {
@@ -135,7 +134,7 @@ int run_loop_bench(const BenchOptions& o) {
                      {"helping", p.helping},
                      {"idle", p.idle - p.helping + p.main_waiting},
                      {"bookkeeping", bookkeeping},
-                     {"other_thread_busy", worker_busy}}}};
+                     {"other_thread_busy", p.worker_busy}}}};
     std::ofstream(o.json_out) << report.dump(2) << "\n";
     std::cout << "wrote " << o.json_out << "\n";
   }

@@ -288,8 +288,12 @@ StepResult Trainer::step_environment(const Action& action) {
 }
 
 void Trainer::note_update(const Agent& agent, const UpdateStats& stats, double seconds, bool on_main_thread) {
-  if (!profile_) return;
   const bool forward = &agent == &forward_;
+  if (stats.updated) {  // a running mean of the recent update times: who helps whom first
+    double& typical = update_seconds_[forward ? 0 : 1];
+    typical = typical == 0.0 ? seconds : 0.9 * typical + 0.1 * seconds;
+  }
+  if (!profile_) return;
   (forward ? profile_->forward_update : profile_->reset_update) += seconds;
   (forward ? profile_->forward_updates : profile_->reset_updates) += stats.updated;
   if (on_main_thread) profile_->main_update += seconds;
@@ -299,16 +303,11 @@ double Trainer::typical_update_seconds(const Agent& agent) const {
   return update_seconds_[&agent == &forward_ ? 0 : 1];
 }
 
-void Trainer::note_update_seconds(const Agent& agent, double seconds) {
-  double& typical = update_seconds_[&agent == &forward_ ? 0 : 1];
-  typical = typical == 0.0 ? seconds : 0.9 * typical + 0.1 * seconds;  // a running mean of the recent ones
-}
-
 UpdateStats Trainer::update_agents(Agent& mine, Agent* other) {
   auto timed_update = [this](Agent& agent) {
-    const auto start = profile_ ? Clock::now() : Clock::time_point{};
+    const auto start = Clock::now();
     const UpdateStats stats = agent.update();
-    if (profile_) note_update(agent, stats, seconds_since(start), true);
+    note_update(agent, stats, seconds_since(start), true);
     return stats;
   };
   if (!other) return timed_update(mine);
@@ -329,9 +328,7 @@ UpdateStats Trainer::update_agents(Agent& mine, Agent* other) {
       Stopwatch time(timing(&TrainerProfile::idle));
       worker_->help_for(head_start);
     }
-    const auto start = Clock::now();
     stats = timed_update(mine);
-    if (stats.updated) note_update_seconds(mine, seconds_since(start));
   } catch (...) {
     worker_->wait();  // never leave the worker running on an agent
     throw;
@@ -342,7 +339,6 @@ UpdateStats Trainer::update_agents(Agent& mine, Agent* other) {
     other_stats = worker_->wait();
   }
   note_update(*other, other_stats, worker_->seconds(), false);
-  if (other_stats.updated) note_update_seconds(*other, worker_->seconds());
   if (profile_) {
     const UpdateWorker::ThreadTimes& main = worker_->times(0);
     const UpdateWorker::ThreadTimes& worker = worker_->times(1);

@@ -231,15 +231,15 @@ class Trainer {
   Action forward_action_;
   Action reset_action_;
   std::unique_ptr<UpdateWorker> worker_;  // Set when both agents learn at every step.
-  // The agents' recent update times on two threads (forward, reset): who helps whom first.
+  // The agents' recent update times (forward, reset): who helps whom first.
   double typical_update_seconds(const Agent& agent) const;
-  void note_update_seconds(const Agent& agent, double seconds);
   double update_seconds_[2] = {0.0, 0.0};
   std::function<void(const Environment&)> on_early_abort_;
   TrainerProfile* profile_ = nullptr;
   // The slot of `field` in the attached profile, or nullptr.
   double* timing(double TrainerProfile::*field) const { return profile_ ? &(profile_->*field) : nullptr; }
-  // Count and time one update() of `agent` that took `seconds`, on the calling thread or not.
+  // One update() of `agent` that took `seconds`, on the calling thread or not: its running mean
+  // of update times, and the attached profile.
   void note_update(const Agent& agent, const UpdateStats& stats, double seconds, bool on_main_thread);
 };
 
