@@ -53,7 +53,9 @@ add_custom_target(lnt_share ALL
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/bench/sac_reference.py
           ${CMAKE_BINARY_DIR}/share/lnt/sac_reference.py
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/configs ${CMAKE_BINARY_DIR}/share/lnt/configs
-  COMMENT "Copying the plot script and configs beside the binary")
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/experiments
+          ${CMAKE_BINARY_DIR}/share/lnt/experiments
+  COMMENT "Copying the plot script, configs and experiments beside the binary")
 target_compile_definitions(lnt PRIVATE
   LNT_INSTALLED_PLOT_SCRIPT="${CMAKE_INSTALL_FULL_DATADIR}/lnt/lnt_plot.py")
 
@@ -79,7 +81,7 @@ install(TARGETS lnt EXPORT lntTargets
 install(TARGETS lnt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/lnt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${LNT_PLOT_SCRIPT} bench/sac_reference.py DESTINATION ${CMAKE_INSTALL_DATADIR}/lnt)
-install(DIRECTORY configs DESTINATION ${CMAKE_INSTALL_DATADIR}/lnt)
+install(DIRECTORY configs experiments DESTINATION ${CMAKE_INSTALL_DATADIR}/lnt)
 install(EXPORT lntTargets NAMESPACE lnt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lnt)
 configure_package_config_file(cmake/lntConfig.cmake.in
   ${CMAKE_BINARY_DIR}/lntConfig.cmake

@@ -6,9 +6,14 @@
 #   RUN_DIR/plots/aborts_heatmap.png  early aborts per grid cell (grid envs)
 # and, given several run folders, comparison plots in OUT_DIR:
 #   compare_training.png, compare_final.png (one curve / bar per config group),
-#   compare_episodes.png (steps and reward per episode and per life).
+#   compare_episodes.png (steps and reward per episode and per life);
+# and, given an experiment's results (`lnt sweep`'s experiment.json), its figures in OUT_DIR:
+#   metrics.png    each metric against the grid value: mean, sd error bars and every seed
+#   curves.png     learning curves per cell (config x grid value) against env steps
+#   trade_off.png  one metric against another per cell (the experiment's trade_off)
 #
 # Usage: python3 lnt_plot.py RUN_DIR [RUN_DIR ...] [--out OUT_DIR]
+#        python3 lnt_plot.py --experiment EXPERIMENT_JSON --out OUT_DIR
 # Needs python3 with numpy and matplotlib (Debian: python3-matplotlib).
 # Errors print one "error: ..." line and exit with status 2.
 
@@ -78,14 +83,19 @@ def parse_number(text, path, line, column):
         raise PlotError(f"{path}: line {line}: column {column} is not a number: {text!r}") from None
 
 
-def read_summary(path):
-    """Read and check summary.json."""
+def read_json(path):
+    """Parse a JSON file; a missing or malformed one is a PlotError naming it."""
     if not path.is_file():
         raise PlotError(f"{path}: no such file")
     try:
-        summary = json.loads(path.read_text())
+        return json.loads(path.read_text())
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
         raise PlotError(f"{path}: malformed JSON ({exc})") from None
+
+
+def read_summary(path):
+    """Read and check summary.json."""
+    summary = read_json(path)
     problem = summary_problem(summary)
     if problem:
         raise PlotError(f"{path}: malformed summary: {problem}")
@@ -459,13 +469,209 @@ def write_comparison(runs, out_dir):
     plot_compare_episodes(groups, colours, out_dir / "compare_episodes.png")
 
 
+# ----------------------------------------------------------------------------- experiments
+
+
+def read_experiment(path):
+    """Read experiment.json (or sweep.json with a grid) as `lnt sweep` writes it."""
+    path = Path(path)
+    report = read_json(path)
+    for key in ("experiment", "cells"):
+        if key not in report:
+            raise PlotError(f'{path}: no "{key}": not the results of an experiment')
+    return report
+
+
+def experiment_subtitle(e):
+    """Seeds, budget and tier, for every figure's title."""
+    tier = f", tier {e['tier']}" if e.get("tier") else ""
+    return f"{e['seeds']} seed{'' if e['seeds'] == 1 else 's'}, {e['total_steps']:,} env steps per run{tier}"
+
+
+def series_of(report):
+    """Cells as series over the first grid axis: {series label: [(x index, cell)]}, plus baseline cells."""
+    axes = report["experiment"]["grid"]
+    first = axes[0] if axes else None
+    series, baselines = {}, []
+    for cell in report["cells"]:
+        if cell["baseline"] or first is None or first["key"] not in cell["grid"]:
+            baselines.append(cell)
+            continue
+        rest = [f"{a['key'].split('.')[-1]}={cell['grid'][a['key']]}" for a in axes[1:] if a["key"] in cell["grid"]]
+        label = " ".join([cell["config"]] + rest)
+        series.setdefault(label, []).append((first["values"].index(cell["grid"][first["key"]]), cell))
+    return first, series, baselines
+
+
+def metric_panels(count):
+    """A figure with `count` panels in up to three columns."""
+    cols = min(3, count)
+    rows = (count + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 4.2 * rows + 0.8), layout="constrained", squeeze=False)
+    for ax in axes.flat[count:]:
+        ax.set_visible(False)
+    return fig, list(axes.flat[:count])
+
+
+def draw_metric(ax, metric, first, series, baselines, colours):
+    """One metric: per series mean with sd error bars over the grid value, each seed a dot; baselines as bands."""
+    name = metric["name"]
+    title = metric["label"]
+    if first is None:  # no grid: one point per cell, coloured by mode
+        cells = baselines
+        xs = np.arange(len(cells))
+        modes = group_colours(dict.fromkeys(c.get("mode", c["cell"]) for c in cells))
+        for x, cell in zip(xs, cells):
+            m = cell["metrics"].get(name)
+            if not m:
+                continue
+            colour = modes[cell.get("mode", cell["cell"])]
+            ax.errorbar([x], [m["mean"]], yerr=[m["sd"]], fmt="o", color=colour, capsize=4)
+            ax.plot(np.full(len(m["values"]), x) + 0.08, m["values"], ".", color=colour, alpha=0.5)
+        for mode, colour in modes.items():
+            ax.plot([], [], "o", color=colour, label=mode)
+        ax.set_xticks(xs, [c["cell"] for c in cells], rotation=25, ha="right", fontsize="small")
+    else:
+        offsets = np.linspace(-0.1, 0.1, len(series)) if len(series) > 1 else [0.0]
+        for offset, (label, points) in zip(offsets, series.items()):
+            points = [(i, c["metrics"][name]) for i, c in sorted(points, key=lambda p: p[0]) if c["metrics"].get(name)]
+            if not points:
+                continue
+            xs = np.array([i for i, _ in points]) + offset
+            means = [m["mean"] for _, m in points]
+            ax.errorbar(xs, means, yerr=[m["sd"] for _, m in points], fmt="-o", color=colours[label], capsize=4,
+                        label=label)
+            for x, (_, m) in zip(xs, points):
+                ax.plot(np.full(len(m["values"]), x) + 0.04, m["values"], ".", color=colours[label], alpha=0.45)
+        means = [m["mean"] for points in series.values() for _, c in points for m in [c["metrics"].get(name)] if m]
+        low, high = (min(means), max(means)) if means else (0.0, 0.0)
+        span = max(high - low, 1e-9 + 0.05 * max(abs(low), abs(high)))
+        notes = []
+        for cell in baselines:
+            m = cell["metrics"].get(name)
+            if not m:
+                continue
+            colour = colours[cell["cell"]]
+            if means and not low - 3 * span <= m["mean"] <= high + 3 * span:
+                # far off the grid's values: a line would squash them; its value is written instead
+                notes.append(f"{cell['config']} {m['mean']:.4g} ± {m['sd']:.2g}")
+                ax.plot([], [], color=colour, linestyle="--", label=f"{cell['cell']} (baseline)")
+                continue
+            ax.axhline(m["mean"], color=colour, linestyle="--", linewidth=1.2, label=f"{cell['cell']} (baseline)")
+            ax.axhspan(m["mean"] - m["sd"], m["mean"] + m["sd"], color=colour, alpha=0.12, linewidth=0)
+        if notes:
+            title = f"{metric['label']}\n(off the scale: {'; '.join(notes)})"
+        ax.set_xticks(range(len(first["values"])), first["values"])
+        ax.set_xlabel(first["key"])
+    ax.set_title(title, fontsize="medium")
+    ax.set_ylabel("\n".join(wrap(metric["doc"], 42)), fontsize="small")
+    ax.grid(True, alpha=0.3)
+
+
+def wrap(text, width):
+    """Split text into lines of at most about width characters."""
+    lines, line = [], ""
+    for word in text.split():
+        if line and len(line) + 1 + len(word) > width:
+            lines.append(line)
+            line = word
+        else:
+            line = f"{line} {word}".strip()
+    return lines + ([line] if line else [])
+
+
+def plot_experiment_metrics(report, colours, path):
+    """metrics.png: every metric of the experiment against the grid value."""
+    e = report["experiment"]
+    first, series, baselines = series_of(report)
+    fig, axes = metric_panels(len(e["metrics"]))
+    for ax, metric in zip(axes, e["metrics"]):
+        draw_metric(ax, metric, first, series, baselines, colours)
+    handles, labels = axes[0].get_legend_handles_labels()
+    if handles:
+        axes[-1].legend(handles, labels, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small", frameon=False)
+    fig.suptitle(f"{e['title']}\nmean and sd over seeds (error bars), each seed a dot; {experiment_subtitle(e)}")
+    save(fig, path)
+
+
+def plot_experiment_curves(report, runs_by_cell, colours, path):
+    """curves.png: the training panels with one mean curve and min-max band per cell."""
+    e = report["experiment"]
+    runs = [r for members in runs_by_cell.values() for r in members]
+    steps = np.linspace(0, min(r["progress"]["env_steps"][-1] for r in runs), COMPARE_POINTS)
+    fig, reward_ax, resets_ax, falls_ax = training_figure()
+    for cell, members in runs_by_cell.items():
+        draw_group_training(reward_ax, resets_ax, falls_ax, steps, members, colours[cell], group_label(cell, members))
+    style_panels(reward_ax, resets_ax, falls_ax)
+    key = [Line2D([], [], color="grey", label="forward episodes (moving avg.)"),
+           Line2D([], [], color="grey", linestyle="--", label="deployed evaluation\n(return / horizon)"),
+           Rectangle((0, 0), 1, 1, color="grey", alpha=0.3, label="min-max over seeds")]
+    handles, _ = reward_ax.get_legend_handles_labels()
+    reward_ax.legend(handles=handles + key, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
+    fig.suptitle(f"{e['title']}: learning curves, mean (line) and min-max (band)\n{experiment_subtitle(e)}")
+    save(fig, path)
+
+
+def plot_experiment_trade_off(report, colours, path):
+    """trade_off.png: the experiment's two trade-off metrics per cell, mean and sd both ways."""
+    e = report["experiment"]
+    names = e["trade_off"]
+    docs = {m["name"]: m for m in e["metrics"]}
+    fig, ax = plt.subplots(figsize=(8.5, 6), layout="constrained")
+    first, series, baselines = series_of(report)
+    groups = list(series.items()) + [(c["cell"], [(None, c)]) for c in baselines]
+    for label, points in groups:
+        xs, ys = [], []
+        for index, cell in sorted(points, key=lambda p: -1 if p[0] is None else p[0]):
+            mx, my = cell["metrics"].get(names[0]), cell["metrics"].get(names[1])
+            if not mx or not my:
+                continue
+            ax.errorbar(mx["mean"], my["mean"], xerr=mx["sd"], yerr=my["sd"], fmt="o", color=colours[label], capsize=3)
+            if index is not None:
+                ax.annotate(f"{first['key'].split('.')[-1]}={first['values'][index]}", (mx["mean"], my["mean"]),
+                            textcoords="offset points", xytext=(6, 6), fontsize="small")
+            xs.append(mx["mean"])
+            ys.append(my["mean"])
+        ax.plot(xs, ys, "-" if len(xs) > 1 else "o", color=colours[label], alpha=0.6, label=label)
+    ax.set_xlabel(docs[names[0]]["doc"] if names[0] in docs else names[0])
+    ax.set_ylabel(docs[names[1]]["doc"] if names[1] in docs else names[1])
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small", frameon=False)
+    ax.set_title(f"{e['title']}: {names[1]} against {names[0]}\nmean and sd over seeds; {experiment_subtitle(e)}",
+                 fontsize="medium")
+    save(fig, path)
+
+
+def write_experiment(json_path, out_dir):
+    """The figures of an experiment: metrics, learning curves and the trade-off."""
+    report = read_experiment(json_path)
+    base = Path(json_path).parent
+    if not report["cells"]:
+        print("warning: no run of the experiment has finished; no figures", file=sys.stderr)
+        return
+    first, series, baselines = series_of(report)
+    colours = group_colours(list(series) + [c["cell"] for c in baselines])  # per series in metrics, trade-off
+    cell_colours = group_colours([c["cell"] for c in report["cells"]])  # per cell in the curves
+    plot_experiment_metrics(report, colours, out_dir / "metrics.png")
+    runs_by_cell = {}
+    for cell in report["cells"]:
+        members = [run for run in (load_run(base / name) for name in cell["runs"]) if has_rows(run)]
+        if members:
+            runs_by_cell[cell["cell"]] = members
+    if runs_by_cell:
+        plot_experiment_curves(report, runs_by_cell, cell_colours, out_dir / "curves.png")
+    if report["experiment"].get("trade_off"):
+        plot_experiment_trade_off(report, colours, out_dir / "trade_off.png")
+
+
 # ----------------------------------------------------------------------------- command line
 
 
 def parse_args(argv):
     """The command line: run folders and --out."""
     parser = argparse.ArgumentParser(description="Plot lnt run folders; compare several into --out.")
-    parser.add_argument("run_dirs", nargs="+", metavar="RUN_DIR", help="a run folder (progress.csv, summary.json)")
+    parser.add_argument("run_dirs", nargs="*", metavar="RUN_DIR", help="a run folder (progress.csv, summary.json)")
+    parser.add_argument("--experiment", metavar="EXPERIMENT_JSON", help="an experiment's results: its figures")
     parser.add_argument("--out", metavar="OUT_DIR", help="folder for comparison plots (needed with several runs)")
     parser.add_argument("--compare-only", action="store_true", help="write the comparison plots only")
     return parser.parse_args(argv)
@@ -483,6 +689,13 @@ def main(argv=None):
     """Load every run folder, then write the single-run and comparison plots."""
     args = parse_args(argv)
     try:
+        if args.experiment:
+            if not args.out:
+                raise PlotError("--out OUT_DIR is needed with --experiment")
+            write_experiment(args.experiment, Path(args.out))
+            return 0
+        if not args.run_dirs:
+            raise PlotError("give run folders, or --experiment EXPERIMENT_JSON")
         if len(args.run_dirs) > 1 and not args.out:
             raise PlotError("--out OUT_DIR is needed when several run folders are given")
         runs = [run for run in map(load_run, args.run_dirs) if has_rows(run)]

@@ -37,16 +37,19 @@ int run_check_env(const std::vector<std::string>& names, int64_t steps);
 
 // Settings of `lnt sweep` (and `lnt demo`, a sweep over the bundled 4x4 configs).
 struct SweepOptions {
-  std::vector<std::string> configs;    // Config files, one group of runs each.
+  std::vector<std::string> configs;    // Config files, one group of runs each; or one experiment file.
   std::vector<std::string> overrides;  // key=value applied to every run.
-  int seeds = 3;                       // Seeds 0 .. seeds-1 per config.
+  std::vector<std::string> grid;       // key=v1,v2,...: one grid axis each.
+  std::string tier;                    // Budget tier of an experiment file; empty: its default.
+  int seeds = 0;                       // Seeds 0 .. seeds-1 per cell; 0: the experiment's (3 for configs).
   int jobs = 2;                        // Runs at once (one process each).
-  std::string out = "runs/sweep";      // Folder of the runs, the table and the comparison plots.
-  bool overwrite = false;              // Reuse run folders that already hold runs.
+  std::string out;                     // Folder of the runs and results; empty: runs/sweep or runs/NAME/TIER.
+  bool overwrite = false;              // Start every run again, even those finished.
 };
 
-// Run every config with every seed, then print and write the comparison table
-// and plots. Returns the process exit code.
+// Run every cell (config x grid values) with every seed, skipping runs
+// finished before and resuming interrupted ones; then print and write the
+// comparison table and figures. Returns the process exit code.
 int run_sweep(const SweepOptions& options);
 
 // Settings of `lnt bench`.

@@ -14,11 +14,12 @@ namespace {
 constexpr int kUserErrorExit = 2;
 
 void add_sweep_options(CLI::App* cmd, lnt::cli::SweepOptions& o) {
-  cmd->add_option("--seeds", o.seeds, "seeds per config")->check(CLI::Range(1, 1000));
+  cmd->add_option("--seeds", o.seeds, "seeds per cell (default: the experiment's, or 3)")->check(CLI::Range(1, 1000));
   cmd->add_option("--jobs", o.jobs, "runs at once")->check(CLI::Range(1, 64));
-  cmd->add_option("--out", o.out, "output folder")->capture_default_str();
+  cmd->add_option("--out", o.out, "output folder (default: runs/sweep, or runs/NAME/TIER for an experiment)");
   cmd->add_option("--set", o.overrides, "section.key=value applied to every run");
-  cmd->add_flag("--overwrite", o.overwrite, "reuse run folders that already hold runs");
+  cmd->add_option("--grid", o.grid, "section.key=v1,v2,...: run every value (repeat for a grid)");
+  cmd->add_flag("--overwrite", o.overwrite, "start every run again, even those finished");
 }
 
 // Every subcommand's options, filled in by parsing.
@@ -83,8 +84,10 @@ struct Commands {
         ->check(CLI::Range(int64_t{1}, int64_t{100000}));
     render_cmd->add_option("--seed", render.seed, "seed of the initial state");
 
-    sweep_cmd = app.add_subcommand("sweep", "run configs over seeds and compare them");
-    sweep_cmd->add_option("configs", sweep.configs, "config files")->required();
+    sweep_cmd = app.add_subcommand("sweep", "run configs, or an experiment file's grid, over seeds and compare them");
+    sweep_cmd->add_option("configs", sweep.configs, "config files, or one experiment file (experiments/*.toml)")
+        ->required();
+    sweep_cmd->add_option("--tier", sweep.tier, "budget tier of the experiment file (quick, local, paper, ...)");
     add_sweep_options(sweep_cmd, sweep);
     demo.out = "runs/demo";
     demo_cmd = app.add_subcommand("demo", "LNT, status quo and forward-only on the 4x4 gridworld, 3 seeds each");

@@ -17,6 +17,7 @@ namespace fs = std::filesystem;
 
 int run_train(TrainOptions o) {
   install_stop_handlers();
+  stop_when_parent_dies();
   RunOptions options;
   options.overwrite = o.overwrite;
   options.progress = o.progress;

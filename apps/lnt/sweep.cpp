@@ -1,31 +1,36 @@
-// `lnt sweep` and `lnt demo`: run configs over seeds as child processes, a few
-// at a time, then print a comparison table and write it with comparison plots.
+// `lnt sweep` and `lnt demo`: run configs, or an experiment file's grid at one
+// budget tier, over seeds as child processes, a few at a time; skip the runs
+// already finished and resume the interrupted ones from their checkpoints;
+// then print a comparison table and write it with figures.
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
-#include <csignal>
+#include <chrono>
 #include <cmath>
+#include <csignal>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
-#include <functional>
-#include <optional>
-#include <thread>
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "lnt/experiment/run_summary.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/experiment/experiment.hpp"
+#include "lnt/experiment/experiment_plan.hpp"
 #include "lnt/experiment/run_folder.hpp"
+#include "lnt/experiment/run_metrics.hpp"
+#include "lnt/experiment/run_summary.hpp"
 #include "lnt/experiment/runtime.hpp"
 
 extern char** environ;
@@ -33,13 +38,22 @@ extern char** environ;
 namespace lnt::cli {
 namespace fs = std::filesystem;
 
+std::string bundled_config_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path beside = exe.parent_path().parent_path() / "share" / "lnt" / "configs";
+  if (!ec && fs::exists(beside, ec)) return beside.string();
+  return "configs";
+}
+
 namespace {
 
+// One planned run and how this sitting makes it.
 struct Job {
-  std::string group;  // Config stem.
-  int seed = 0;
-  std::string name;   // Run folder name.
-  std::vector<std::string> argv;
+  PlannedRun run;
+  enum class Start { fresh, resume, restart, finished } start = Start::fresh;
+  std::vector<std::string> argv;      // `lnt train ...`; empty when finished.
+  std::vector<std::string> fallback;  // A fresh start, should resuming fail.
 };
 
 // Mean and sample standard deviation.
@@ -65,92 +79,73 @@ std::string format(const Stat& s, int precision) {
   return o.str();
 }
 
-// A value as a TOML basic string, so that an override keeps it a string
-// whatever it looks like ("2024-06-01", "10", "true").
-std::string toml_string(const std::string& value) {
-  std::string out = "\"";
-  for (char c : value) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-// A per-run figure the comparison table reports; nullopt where it does not apply.
-struct Metric {
-  std::string name;    // Key in sweep.json and sweep.csv.
-  std::string header;  // Column title of the table.
-  int precision;
-  int width;
-  std::function<std::optional<double>(const RunSummary& summary)> value;
-};
-
-std::optional<double> hard_resets(const RunSummary& s) { return static_cast<double>(s.counters.hard_resets); }
-
-const std::vector<Metric>& metrics() {
-  using S = const RunSummary&;
-  static const std::vector<Metric> list{
-      {"hard_resets", "hard resets", 1, 18, hard_resets},
-      {"hard_resets_per_episode", "per episode", 2, 14, [](S s) { return s.hard_resets_per_episode(); }},
-      {"early_aborts", "early aborts", 1, 18, [](S s) { return static_cast<double>(s.counters.early_aborts); }},
-      {"irreversible_visits", "irreversible", 1, 16,
-       [](S s) { return static_cast<double>(s.counters.irreversible_visits); }},
-      {"eval_success", "eval success", 2, 14, [](S s) { return s.final_eval.success_rate; }},
-      {"eval_return", "eval return", 1, 16, [](S s) { return s.final_eval.mean_return; }},
-      {"reward_per_step", "reward/step", 3, 16, [](S s) { return s.lifetime_reward_per_step; }},
-      {"fraction_aborts_next_to_absorbing", "aborts near abs.", 2, 16,
-       [](S s) -> std::optional<double> {
-         if (!s.grid || s.counters.early_aborts == 0) return std::nullopt;
-         return s.grid->fraction_aborts_next_to_absorbing;
-       }},
-  };
-  return list;
-}
-
-std::vector<double> values_of(const std::vector<RunSummary>& summaries,
-                              const std::function<std::optional<double>(const RunSummary&)>& value) {
+std::vector<double> values_of(const std::vector<RunSummary>& summaries, const RunMetric& metric) {
   std::vector<double> out;
   for (const auto& s : summaries)
-    if (const auto v = value(s)) out.push_back(*v);
+    if (const auto v = metric.value(s)) out.push_back(*v);
   return out;
 }
 
-pid_t spawn(const Job& job, const fs::path& log_path) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  std::vector<char*> args;
-  for (const auto& a : job.argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  // a process group of its own: a Ctrl-C reaches the sweep, which passes on one SIGTERM
-  posix_spawnattr_t attributes;
-  posix_spawnattr_init(&attributes);
-  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
-  posix_spawnattr_setpgroup(&attributes, 0);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, args[0], &actions, &attributes, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attributes);
-  return rc == 0 ? pid : -1;
+// What the sweep runs: an experiment file at a tier, or configs from the command line.
+struct Sweep {
+  ExperimentSpec spec;
+  const ExperimentTier* tier = nullptr;
+  bool from_file = false;
+  fs::path out;
+};
+
+Sweep describe(const SweepOptions& options) {
+  Sweep sweep;
+  const bool file = options.configs.size() == 1 && is_experiment_file(options.configs.front());
+  if (file) {
+    sweep.spec = load_experiment_spec(options.configs.front());
+    sweep.from_file = true;
+    const std::string tier = options.tier.empty() ? sweep.spec.default_tier : options.tier;
+    sweep.tier = sweep.spec.find_tier(tier);
+    if (!sweep.tier) {
+      std::vector<std::string> names;
+      for (const auto& t : sweep.spec.tiers) names.push_back(t.name);
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw ConfigError(options.configs.front() + ": unknown tier '" + tier + "'; its tiers: " + list);
+    }
+  } else {
+    for (const auto& c : options.configs)
+      if (is_experiment_file(c))
+        throw UserError("'" + c + "' is an experiment file: give it alone (lnt sweep " + c + " [--tier T])");
+    if (!options.tier.empty()) throw UserError("--tier needs an experiment file (experiments/*.toml)");
+    sweep.spec.name = "sweep";
+    sweep.spec.configs = options.configs;
+    sweep.spec.metrics = default_table_metrics();
+    sweep.spec.seeds = 3;
+  }
+  if (options.seeds > 0) {
+    sweep.spec.seeds = options.seeds;
+    static ExperimentTier override_tier;  // the tier, with the seeds the command line gave
+    if (sweep.tier) {
+      override_tier = *sweep.tier;
+      override_tier.seeds = options.seeds;
+      sweep.tier = &override_tier;
+    }
+  }
+  for (const auto& g : options.grid) {
+    GridAxis axis = parse_grid_option(g);
+    auto same = std::find_if(sweep.spec.grid.begin(), sweep.spec.grid.end(),
+                             [&](const GridAxis& a) { return a.key == axis.key; });
+    if (same != sweep.spec.grid.end())
+      *same = std::move(axis);
+    else
+      sweep.spec.grid.push_back(std::move(axis));
+  }
+  sweep.out = !options.out.empty() ? fs::path(options.out)
+              : sweep.from_file     ? fs::path("runs") / sweep.spec.name / sweep.tier->name
+                                    : fs::path("runs/sweep");
+  return sweep;
 }
-
-}  // namespace
-
-std::string bundled_config_dir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  const fs::path beside = exe.parent_path().parent_path() / "share" / "lnt" / "configs";
-  if (!ec && fs::exists(beside, ec)) return beside.string();
-  return "configs";
-}
-
-namespace {
 
 // Two threads per run pay only while a core is free for each: with more runs
 // at once, every hand-off between them waits for the scheduler. Returns the
-// overrides every run gets.
+// overrides every run gets on top of the plan's.
 std::vector<std::string> thread_policy(const SweepOptions& options) {
   std::vector<std::string> common = options.overrides;
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
@@ -164,66 +159,134 @@ std::vector<std::string> thread_policy(const SweepOptions& options) {
   return common;
 }
 
-// Every config x seed as one `lnt train` job, each exact config validated
-// before anything starts.
-std::vector<Job> plan_jobs(const SweepOptions& options, const std::vector<std::string>& common,
-                           const fs::path& self) {
-  std::vector<Job> jobs;
-  std::vector<std::string> groups_seen;
-  for (const auto& config : options.configs) {
-    const std::string group = fs::path(config).stem().string();
-    if (std::find(groups_seen.begin(), groups_seen.end(), group) != groups_seen.end())
-      throw UserError("two configs are named '" + group + "'; their runs would share folders: rename one");
-    groups_seen.push_back(group);
-    for (int seed = 0; seed < options.seeds; ++seed) {
-      Job job;
-      job.group = group;
-      job.seed = seed;
-      job.name = group + "-seed" + std::to_string(seed);
-      std::vector<std::string> overrides = common;
-      overrides.insert(overrides.end(), {"run.seed=" + std::to_string(seed), "run.output_dir=" + toml_string(options.out),
-                                         "run.name=" + toml_string(job.name)});
-      load_config(config, overrides);
-      job.argv = {self.string(), "train", config};
-      job.argv.insert(job.argv.end(), overrides.begin(), overrides.end());
-      if (options.overwrite) job.argv.push_back("--overwrite");
-      jobs.push_back(std::move(job));
-    }
+// The first line in which two resolved configs differ, for the message.
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::stringstream x(a), y(b);
+  std::string p, q;
+  while (true) {
+    const bool more_x = static_cast<bool>(std::getline(x, p)), more_y = static_cast<bool>(std::getline(y, q));
+    if (!more_x && !more_y) return "";
+    if (!more_x || !more_y || p != q) return "it has '" + (more_x ? p : "") + "', this sweep '" + (more_y ? q : "") + "'";
   }
-  return jobs;
 }
 
-// Run the jobs as child processes, `parallel` at a time; a stop signal
-// passes one SIGTERM to each running run and starts no more. Returns each
-// job's exit code.
-std::vector<int> run_pool(const std::vector<Job>& jobs, int parallel, const fs::path& logs) {
+// How a planned run is made in this sitting, from what its folder holds.
+// A folder of another config is an error: the sweep must not mix runs.
+Job plan_job(PlannedRun run, const fs::path& out, const fs::path& self, bool overwrite) {
+  Job job;
+  const fs::path folder = out / run.name;
+  std::vector<std::string> fresh = {self.string(), "train", run.config};
+  fresh.insert(fresh.end(), run.overrides.begin(), run.overrides.end());
+  std::error_code ec;
+  if (overwrite || !fs::exists(folder, ec)) {
+    job.start = Job::Start::fresh;
+    job.argv = fresh;
+    if (overwrite) job.argv.push_back("--overwrite");
+  } else if (!fs::exists(folder / "config.toml", ec)) {
+    job.start = Job::Start::restart;  // stopped before it wrote anything worth keeping
+    job.argv = fresh;
+    job.argv.push_back("--overwrite");
+  } else {
+    const std::string planned = to_toml(load_config(run.config, run.overrides));
+    std::string saved;
+    try {
+      saved = to_toml(load_config((folder / "config.toml").string()));
+    } catch (const ConfigError& e) {
+      throw UserError("run folder '" + folder.string() + "' holds a config lnt cannot read (" + e.what() +
+                      "); give --overwrite to start its runs again, or another --out");
+    }
+    if (saved != planned)
+      throw UserError("run folder '" + folder.string() + "' holds a run of another config: " +
+                      first_difference(saved, planned) + "; give --overwrite to start its runs again, or another --out");
+    std::optional<RunSummary> summary;
+    if (fs::exists(folder / "summary.json", ec)) {
+      try {
+        summary = read_run_summary(folder);
+      } catch (const UserError&) {
+      }
+    }
+    if (summary && summary->status != "interrupted") {
+      job.start = Job::Start::finished;
+    } else if (fs::exists(folder / "checkpoints" / "trainer.json", ec)) {
+      job.start = Job::Start::resume;
+      job.argv = {self.string(), "train", "--resume", folder.string()};
+      job.fallback = fresh;
+      job.fallback.push_back("--overwrite");
+    } else {
+      job.start = Job::Start::restart;
+      job.argv = fresh;
+      job.argv.push_back("--overwrite");
+    }
+  }
+  job.run = std::move(run);
+  return job;
+}
+
+pid_t spawn(const std::vector<std::string>& argv, const fs::path& log_path) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  // appended to: a resumed run's log keeps its first part
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  // a process group of its own: a Ctrl-C reaches the sweep, which passes on one SIGTERM
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, args[0], &actions, &attributes, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
+  return rc == 0 ? pid : -1;
+}
+
+void log_line(const fs::path& log_path, const std::string& line) {
+  std::ofstream(log_path, std::ios::app) << "lnt sweep: " << line << "\n";
+}
+
+// Run the jobs that are not finished as child processes, `parallel` at a
+// time; a resume that fails starts its run again from scratch. A stop signal
+// passes one SIGTERM to each running run and starts no more; should the sweep
+// itself be killed, its runs get a SIGHUP ($LNT_PARENT_PID). Returns
+// each job's exit code (0 for those finished before).
+std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const fs::path& logs) {
   std::map<pid_t, size_t> running;
-  std::vector<int> exit_codes(jobs.size(), -1);
+  std::vector<int> exit_codes(jobs.size(), 0);
+  std::vector<size_t> queue;
+  for (size_t i = 0; i < jobs.size(); ++i)
+    if (jobs[i].start != Job::Start::finished) queue.push_back(i);
   size_t next = 0, finished = 0;
   const auto start = std::chrono::steady_clock::now();
   install_stop_handlers();
+  setenv("LNT_PARENT_PID", std::to_string(getpid()).c_str(), 1);
   bool stopping = false;
-  while (finished < jobs.size()) {
+  while (finished < queue.size()) {
     if (stop_signal() && !stopping) {
       // each running run stops after its episode, with its checkpoint and summary; none starts
       stopping = true;
       for (const auto& [pid, job] : running) kill(pid, SIGTERM);
-      finished += jobs.size() - next;
-      next = jobs.size();
+      for (; next < queue.size(); ++next, ++finished) exit_codes[queue[next]] = 128 + stop_signal();
       std::cout << "sweep: stopped by signal " << stop_signal() << "; waiting for " << running.size()
-                << " running runs to write their checkpoints (lnt train --resume continues each)\n"
+                << " running runs to write their checkpoints (the same command continues the sweep)\n"
                 << std::flush;
       if (running.empty()) break;
     }
-    while (next < jobs.size() && static_cast<int>(running.size()) < parallel) {
-      const pid_t pid = spawn(jobs[next], logs / (jobs[next].name + ".log"));
+    while (next < queue.size() && static_cast<int>(running.size()) < parallel) {
+      const size_t i = queue[next++];
+      const fs::path log = logs / (jobs[i].run.name + ".log");
+      if (jobs[i].start == Job::Start::resume) log_line(log, "resuming from the last checkpoint");
+      if (jobs[i].start == Job::Start::restart) log_line(log, "no checkpoint yet: starting the run again");
+      const pid_t pid = spawn(jobs[i].argv, log);
       if (pid < 0) {
-        exit_codes[next] = 127;
+        exit_codes[i] = 127;
         ++finished;
       } else {
-        running[pid] = next;
+        running[pid] = i;
       }
-      ++next;
     }
     if (running.empty()) continue;
     int status = 0;
@@ -239,9 +302,23 @@ std::vector<int> run_pool(const std::vector<Job>& jobs, int parallel, const fs::
     const size_t i = it->second;
     running.erase(it);
     exit_codes[i] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    Job& job = jobs[i];
+    if (exit_codes[i] != 0 && !stopping && !job.fallback.empty()) {
+      // a checkpoint that cannot be read: the same seed from scratch gives the same run
+      const fs::path log = logs / (job.run.name + ".log");
+      log_line(log, "resuming failed (exit " + std::to_string(exit_codes[i]) + "): starting the run again");
+      job.argv = std::move(job.fallback);
+      job.fallback.clear();
+      const pid_t again = spawn(job.argv, log);
+      if (again >= 0) {
+        running[again] = i;
+        continue;
+      }
+      exit_codes[i] = 127;
+    }
     ++finished;
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cout << "  [" << finished << "/" << jobs.size() << "] " << jobs[i].name
+    std::cout << "  [" << finished << "/" << queue.size() << "] " << job.run.name
               << (exit_codes[i] == 0  ? " done"
                   : stopping          ? " stopped (exit " + std::to_string(exit_codes[i]) + ")"
                                       : " FAILED (exit " + std::to_string(exit_codes[i]) + ", see log)")
@@ -251,12 +328,14 @@ std::vector<int> run_pool(const std::vector<Job>& jobs, int parallel, const fs::
   return exit_codes;
 }
 
-// The summaries of the finished runs, by config in the order given.
+// The finished runs' summaries, by cell in the order planned.
 struct Results {
-  std::vector<std::string> groups;
-  std::map<std::string, std::vector<RunSummary>> by_group;
+  std::vector<std::string> cells;
+  std::map<std::string, std::vector<RunSummary>> by_cell;
+  std::map<std::string, std::vector<std::string>> folders_by_cell;
+  std::map<std::string, const PlannedRun*> first_run;
   std::vector<std::string> run_folders;
-  bool all_ok = true;
+  std::vector<std::string> missing;  // Runs that did not finish: stopped, failed.
 
   // The task a run solved: runs compare with the status quo of the same task and budget.
   static std::string task_of(const RunSummary& s) {
@@ -265,11 +344,12 @@ struct Results {
       for (const auto& row : s.grid->cells) task += "|" + row;
     return task;
   }
-  // Mean hard resets of the status-quo config of that task, 0 if there is none.
+  // Mean hard resets of the status-quo cell of that task, 0 if there is none.
   double status_quo_resets(const std::string& task) const {
-    for (const auto& g : groups) {
-      const RunSummary& first = by_group.at(g).front();
-      if (first.mode == "status_quo" && task_of(first) == task) return stat(values_of(by_group.at(g), hard_resets)).mean;
+    for (const auto& c : cells) {
+      const RunSummary& first = by_cell.at(c).front();
+      if (first.mode == "status_quo" && task_of(first) == task)
+        return stat(values_of(by_cell.at(c), *find_run_metric("hard_resets"))).mean;
     }
     return 0.0;
   }
@@ -278,95 +358,215 @@ struct Results {
 Results gather(const std::vector<Job>& jobs, const std::vector<int>& exit_codes, const fs::path& out,
                nlohmann::json& report) {
   Results r;
+  for (const Job& job : jobs) r.first_run.emplace(job.run.cell, &job.run);
   for (size_t i = 0; i < jobs.size(); ++i) {
-    if (exit_codes[i] != 0 || !fs::exists(out / jobs[i].name / "summary.json")) {
-      r.all_ok = false;
+    const PlannedRun& run = jobs[i].run;
+    const fs::path folder = out / run.name;
+    std::optional<RunSummary> s;
+    if (exit_codes[i] == 0 && fs::exists(folder / "summary.json")) s = read_run_summary(folder);
+    if (!s || s->status == "failed" || s->status == "interrupted") {
+      r.missing.push_back(run.name + (s ? " (" + s->status + ")" : ""));
       continue;
     }
-    const RunSummary s = read_run_summary(out / jobs[i].name);
-    if (std::find(r.groups.begin(), r.groups.end(), jobs[i].group) == r.groups.end()) r.groups.push_back(jobs[i].group);
-    r.by_group[jobs[i].group].push_back(s);
-    report["runs"].push_back(s);
-    r.run_folders.push_back((out / jobs[i].name).string());
+    if (!r.by_cell.count(run.cell)) r.cells.push_back(run.cell);
+    r.by_cell[run.cell].push_back(*s);
+    r.folders_by_cell[run.cell].push_back(run.name);
+    report["runs"].push_back(*s);
+    r.run_folders.push_back(folder.string());
   }
   return r;
 }
 
-// One line per config: mean +- sd over seeds of each metric; "vs s.quo"
-// against the status-quo config of the same task and budget, if there is one.
-// Printed, and written to table.txt, sweep.csv and sweep.json.
-void write_tables(const Results& r, const fs::path& out, nlohmann::json& report) {
+std::optional<double> vs_status_quo(const Results& r, const std::string& cell) {
+  const std::vector<RunSummary>& runs = r.by_cell.at(cell);
+  const double resets = stat(values_of(runs, *find_run_metric("hard_resets"))).mean;
+  const double reference = r.status_quo_resets(Results::task_of(runs.front()));
+  if (!(reference > 0)) return std::nullopt;
+  return resets / reference - 1.0;
+}
+
+nlohmann::json or_null(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
+
+// One line per cell: mean +- sd over seeds of each metric; "vs s.quo"
+// against the status-quo cell of the same task and budget, if there is one.
+// Printed, and written to table.txt, NAME.csv and NAME.json.
+std::string write_tables(const Sweep& sweep, const Results& r, const std::string& name, nlohmann::json& report) {
+  std::vector<const RunMetric*> metrics;
+  for (const auto& m : sweep.spec.metrics) metrics.push_back(find_run_metric(m));
+  size_t width = 30;
+  for (const auto& c : r.cells) width = std::max(width, c.size() + 2);
   std::ostringstream table;
-  std::ofstream csv(out / "sweep.csv");
-  table << std::left << std::setw(30) << "config" << std::setw(6) << "runs" << std::setw(10) << "vs s.quo";
-  csv << "config,runs,hard_resets_vs_status_quo";
-  for (const Metric& m : metrics()) {
-    table << std::setw(m.width) << m.header;
-    csv << ',' << m.name << "_mean," << m.name << "_sd";
+  std::ofstream csv(sweep.out / (name + ".csv"));
+  table << std::left << std::setw(static_cast<int>(width)) << "config" << std::setw(6) << "runs" << std::setw(10)
+        << "vs s.quo";
+  csv << "config,runs";
+  for (const GridAxis& axis : sweep.spec.grid) csv << ',' << axis.key;
+  csv << ",hard_resets_vs_status_quo";
+  for (const RunMetric* m : metrics) {
+    table << std::setw(m->width) << m->header;
+    csv << ',' << m->name << "_mean," << m->name << "_sd";
   }
   table << '\n';
   csv << '\n';
-  for (const auto& g : r.groups) {
-    const std::vector<RunSummary>& runs = r.by_group.at(g);
-    const double resets = stat(values_of(runs, hard_resets)).mean;
-    const double reference = r.status_quo_resets(Results::task_of(runs.front()));
-    const double vs = reference > 0 ? resets / reference - 1.0 : NAN;
+  report["cells"] = nlohmann::json::array();
+  for (const auto& c : r.cells) {
+    const std::vector<RunSummary>& runs = r.by_cell.at(c);
+    const PlannedRun& planned = *r.first_run.at(c);
+    const std::optional<double> vs = vs_status_quo(r, c);
     std::ostringstream vs_text;
-    if (std::isfinite(vs)) vs_text << std::fixed << std::setprecision(0) << 100.0 * vs << "%";
-    table << std::setw(30) << g << std::setw(6) << runs.size() << std::setw(10)
-          << (std::isfinite(vs) ? vs_text.str() : "-");
-    csv << g << ',' << runs.size() << ',' << (std::isfinite(vs) ? std::to_string(vs) : "");
-    nlohmann::json group{{"runs", runs.size()},
-                         {"hard_resets_vs_status_quo", std::isfinite(vs) ? nlohmann::json(vs) : nlohmann::json()}};
-    for (const Metric& m : metrics()) {
-      const std::vector<double> v = values_of(runs, m.value);
+    if (vs) vs_text << std::fixed << std::setprecision(0) << 100.0 * *vs << "%";
+    table << std::setw(static_cast<int>(width)) << c << std::setw(6) << runs.size() << std::setw(10)
+          << (vs ? vs_text.str() : "-");
+    csv << c << ',' << runs.size();
+    nlohmann::json grid = nlohmann::json::object();
+    for (const GridAxis& axis : sweep.spec.grid) {
+      std::string label;
+      for (const auto& [key, value] : planned.grid)
+        if (key == axis.key) label = value;
+      csv << ',' << label;
+      if (!label.empty()) grid[axis.key] = label;
+    }
+    csv << ',' << (vs ? std::to_string(*vs) : "");
+    nlohmann::json group{{"runs", runs.size()}, {"hard_resets_vs_status_quo", or_null(vs)}};
+    nlohmann::json cell{{"cell", c},
+                        {"config", planned.config_name},
+                        {"baseline", planned.baseline},
+                        {"env", runs.front().env},
+                        {"mode", runs.front().mode},
+                        {"grid", grid},
+                        {"runs", r.folders_by_cell.at(c)},
+                        {"hard_resets_vs_status_quo", or_null(vs)},
+                        {"metrics", nlohmann::json::object()}};
+    for (const RunMetric* m : metrics) {
+      const std::vector<double> v = values_of(runs, *m);
       const Stat st = stat(v);
-      table << std::setw(m.width) << (v.empty() ? "-" : format(st, m.precision));
+      table << std::setw(m->width) << (v.empty() ? "-" : format(st, m->precision));
       csv << ',' << (v.empty() ? "" : std::to_string(st.mean)) << ',' << (v.empty() ? "" : std::to_string(st.sd));
-      group[m.name + "_mean"] = v.empty() ? nlohmann::json() : nlohmann::json(st.mean);
-      group[m.name + "_sd"] = v.empty() ? nlohmann::json() : nlohmann::json(st.sd);
+      group[std::string(m->name) + "_mean"] = v.empty() ? nlohmann::json() : nlohmann::json(st.mean);
+      group[std::string(m->name) + "_sd"] = v.empty() ? nlohmann::json() : nlohmann::json(st.sd);
+      cell["metrics"][m->name] = v.empty() ? nlohmann::json() : nlohmann::json{{"mean", st.mean}, {"sd", st.sd}, {"values", v}};
     }
     table << '\n';
     csv << '\n';
-    report["groups"][g] = group;
+    report["groups"][c] = group;
+    report["cells"].push_back(cell);
   }
-  write_file_atomically(out / "sweep.json", report.dump(2) + "\n");
-  std::cout << "\n" << table.str();
-  std::ofstream(out / "table.txt") << table.str();
+  write_file_atomically(sweep.out / (name + ".json"), report.dump(2) + "\n");
+  std::ofstream(sweep.out / "table.txt") << table.str();
+  return table.str();
 }
 
-void write_comparison_plots(const Results& r, const fs::path& out) {
+// What the experiment is, for experiment.json and the figures' titles.
+nlohmann::json describe_json(const Sweep& sweep, const std::vector<Job>& jobs) {
+  const ExperimentSpec& s = sweep.spec;
+  nlohmann::json grid = nlohmann::json::array();
+  for (const GridAxis& a : s.grid) grid.push_back({{"key", a.key}, {"values", a.labels}});
+  nlohmann::json metrics = nlohmann::json::array();
+  for (const auto& m : s.metrics) {
+    const RunMetric* metric = find_run_metric(m);
+    metrics.push_back({{"name", metric->name}, {"label", metric->header}, {"doc", metric->doc}});
+  }
+  int seeds = 0;
+  for (const Job& job : jobs) seeds = std::max(seeds, job.run.seed + 1);
+  int64_t steps = 0;
+  if (!jobs.empty()) steps = load_config(jobs.front().run.config, jobs.front().run.overrides).run.total_steps;
+  return {{"name", s.name},
+          {"title", s.title},
+          {"paper", s.paper},
+          {"file", s.file.string()},
+          {"tier", sweep.tier ? sweep.tier->name : ""},
+          {"tier_description", sweep.tier ? sweep.tier->description : ""},
+          {"seeds", seeds},
+          {"total_steps", steps},
+          {"grid", grid},
+          {"metrics", metrics},
+          {"trade_off", s.trade_off}};
+}
+
+// Each sitting of the sweep adds a line: the wall time of a tier spread over several sittings.
+double record_sitting(const fs::path& out, double seconds, size_t ran, size_t planned) {
+  const fs::path path = out / "sittings.csv";
+  const bool fresh = !fs::exists(path);
+  {
+    std::ofstream csv(path, std::ios::app);
+    if (fresh) csv << "ended_utc,wall_seconds,runs_made,runs_planned\n";
+    const std::time_t now = std::time(nullptr);
+    char stamp[32];
+    std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+    csv << stamp << ',' << std::fixed << std::setprecision(1) << seconds << ',' << ran << ',' << planned << '\n';
+  }
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  double total = 0;
+  while (std::getline(in, line)) {
+    const auto a = line.find(','), b = line.find(',', a + 1);
+    if (a != std::string::npos && b != std::string::npos) total += std::atof(line.substr(a + 1, b - a - 1).c_str());
+  }
+  return total;
+}
+
+void write_figures(const Sweep& sweep, const Results& r, const std::string& name) {
   if (r.run_folders.empty()) return;
-  std::vector<std::string> args = r.run_folders;
-  args.insert(args.end(), {"--out", (out / "plots").string(), "--compare-only"});
+  std::vector<std::string> args;
+  if (sweep.from_file || !sweep.spec.grid.empty()) {
+    args = {"--experiment", (sweep.out / (name + ".json")).string(), "--out", (sweep.out / "plots").string()};
+  } else {
+    args = r.run_folders;
+    args.insert(args.end(), {"--out", (sweep.out / "plots").string(), "--compare-only"});
+  }
   if (run_plot_script(args, std::cerr) == 0)
-    std::cout << "\ncomparison plots in " << (out / "plots").string() << ", table in " << (out / "table.txt").string()
-              << "\n";
+    std::cout << "\n" << (sweep.from_file ? "figures" : "comparison plots") << " in " << (sweep.out / "plots").string()
+              << ", table in " << (sweep.out / "table.txt").string() << "\n";
 }
 
 }  // namespace
 
 int run_sweep(const SweepOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw UserError("cannot find the lnt binary itself: " + ec.message());
-  const std::vector<Job> jobs = plan_jobs(options, thread_policy(options), self);
-  const fs::path out(options.out);
-  fs::create_directories(out / "logs", ec);
-  if (ec) throw UserError("cannot create '" + out.string() + "': " + ec.message());
+  const Sweep sweep = describe(options);
+  // every run's exact config is checked, and every folder read, before anything starts
+  std::vector<PlannedRun> planned = plan_runs(sweep.spec, sweep.tier, thread_policy(options), sweep.out);
+  std::stable_sort(planned.begin(), planned.end(),
+                   [](const PlannedRun& a, const PlannedRun& b) { return a.seed < b.seed; });
+  std::vector<Job> jobs;
+  for (auto& run : planned) jobs.push_back(plan_job(std::move(run), sweep.out, self, options.overwrite));
+  fs::create_directories(sweep.out / "logs", ec);
+  if (ec) throw UserError("cannot create '" + sweep.out.string() + "': " + ec.message());
 
-  std::cout << "sweep: " << jobs.size() << " runs, " << options.jobs << " at a time, in " << out.string()
-            << " (logs in " << (out / "logs").string() << ")\n"
+  size_t done = 0, resumed = 0;
+  for (const Job& job : jobs) {
+    done += job.start == Job::Start::finished;
+    resumed += job.start == Job::Start::resume;
+  }
+  std::cout << "sweep: " << jobs.size() << " runs";
+  if (sweep.from_file) std::cout << " of " << sweep.spec.name << " (tier " << sweep.tier->name << ")";
+  if (done || resumed) std::cout << ", " << done << " finished before, " << resumed << " to resume";
+  std::cout << ", " << options.jobs << " at a time, in " << sweep.out.string() << " (logs in "
+            << (sweep.out / "logs").string() << ")\n"
             << std::flush;
-  const std::vector<int> exit_codes = run_pool(jobs, options.jobs, out / "logs");
+  std::vector<int> exit_codes = run_pool(jobs, options.jobs, sweep.out / "logs");
 
+  const std::string name = sweep.from_file ? "experiment" : "sweep";
   nlohmann::json report{{"runs", nlohmann::json::array()}, {"groups", nlohmann::json::object()}};
-  const Results results = gather(jobs, exit_codes, out, report);
-  write_tables(results, out, report);
-  write_comparison_plots(results, out);
+  if (sweep.from_file || !sweep.spec.grid.empty()) report["experiment"] = describe_json(sweep, jobs);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double total = record_sitting(sweep.out, seconds, jobs.size() - done, jobs.size());
+  if (report.contains("experiment")) report["experiment"]["wall_seconds_all_sittings"] = total;
+  const Results results = gather(jobs, exit_codes, sweep.out, report);
+  std::cout << "\n" << write_tables(sweep, results, name, report);
+  if (!sweep.spec.paper.empty()) std::cout << "paper: " << sweep.spec.paper << "\n";
+  write_figures(sweep, results, name);
+  if (sweep.from_file)
+    std::cout << "wall time of this tier over all sittings: " << std::fixed << std::setprecision(0) << total
+              << " s (" << (sweep.out / "sittings.csv").string() << ")\n";
   if (stop_signal()) return 128 + stop_signal();
-  if (!results.all_ok) {
-    std::cerr << "error: some runs failed; see their logs in " << (out / "logs").string() << "\n";
+  if (!results.missing.empty()) {
+    std::cerr << "error: " << results.missing.size() << " runs did not finish (first: " << results.missing.front()
+              << "); see their logs in " << (sweep.out / "logs").string() << "\n";
     return 1;
   }
   return 0;

@@ -3,8 +3,12 @@
 
 #include <dlfcn.h>
 #include <malloc.h>
+#include <sys/prctl.h>
+#include <unistd.h>
 
 #include <csignal>
+#include <cstdlib>
+#include <string>
 
 #include <torch/torch.h>
 
@@ -38,6 +42,30 @@ void install_stop_handlers() {
 }
 
 int stop_signal() { return g_stop_signal; }
+
+namespace {
+
+// The parent died: stop as for a first SIGTERM, however often this comes.
+extern "C" void on_parent_death(int signal) {
+  if (g_stop_signal == 0) g_stop_signal = signal;
+}
+
+}  // namespace
+
+void stop_when_parent_dies() {
+  const char* parent = std::getenv("LNT_PARENT_PID");
+  if (!parent) return;
+  // SIGHUP, not SIGTERM: the kernel may send the parent-death signal more than
+  // once (measured: twice under load), and a second SIGTERM means "stop now"
+  struct sigaction action {};
+  action.sa_handler = on_parent_death;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;
+  sigaction(SIGHUP, &action, nullptr);
+  prctl(PR_SET_PDEATHSIG, SIGHUP);
+  // the parent may have died before the line above: then no signal would come
+  if (std::to_string(getppid()) != parent) raise(SIGHUP);
+}
 
 std::string blas_backend() {
   // OpenBLAS exports its own entry points; the reference BLAS does not.

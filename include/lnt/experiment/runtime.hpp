@@ -27,4 +27,9 @@ void install_stop_handlers();
 // The signal that asked for a stop, or 0.
 int stop_signal();
 
+// When $LNT_PARENT_PID names this process's parent (`lnt sweep` sets it for
+// its runs), a SIGHUP comes when the parent dies, even by SIGKILL, and the run
+// stops as for a first SIGTERM: cleanly, checkpointed.
+void stop_when_parent_dies();
+
 }  // namespace lnt

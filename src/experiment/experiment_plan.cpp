@@ -1,0 +1,398 @@
+// Experiment files and their expansion into runs.
+#include "lnt/experiment/experiment_plan.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "lnt/config/config_loader.hpp"
+#include "lnt/core/error.hpp"
+#include "lnt/experiment/run_metrics.hpp"
+
+namespace lnt {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string join(const std::vector<std::string>& items, const std::string& separator = ", ") {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : separator) + item;
+  return out;
+}
+
+// Reads one experiment file, naming it and the key in every error.
+class SpecReader {
+ public:
+  explicit SpecReader(fs::path file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& what) const { throw ConfigError(file_.string() + ": " + what); }
+
+  toml::table parse() const {
+    std::error_code ec;
+    if (!fs::exists(file_, ec)) throw ConfigError("experiment file '" + file_.string() + "' does not exist");
+    if (fs::is_directory(file_, ec)) throw ConfigError("experiment file '" + file_.string() + "' is a folder");
+    try {
+      return toml::parse_file(file_.string());
+    } catch (const toml::parse_error& e) {
+      const auto& where = e.source().begin;
+      throw ConfigError(file_.string() + ":" + std::to_string(where.line) + ":" + std::to_string(where.column) +
+                        ": malformed TOML: " + std::string(e.description()));
+    }
+  }
+
+  // Refuse keys of `table` outside `allowed` (a typo would otherwise be ignored).
+  void only_keys(const toml::table& table, const std::string& where, const std::vector<std::string>& allowed) const {
+    for (const auto& [key, node] : table) {
+      const std::string k(key.str());
+      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+        fail("unknown key '" + where + k + "'; allowed: " + join(allowed));
+    }
+  }
+
+  const toml::table& table(const toml::table& parent, const std::string& key, const std::string& where) const {
+    const toml::node* node = parent.get(key);
+    if (!node || !node->is_table()) fail("'" + where + key + "' must be a table [" + where + key + "]");
+    return *node->as_table();
+  }
+
+  std::string string(const toml::table& t, const std::string& key, const std::string& where,
+                     const std::string& fallback) const {
+    const toml::node* node = t.get(key);
+    if (!node) return fallback;
+    if (!node->is_string()) fail("'" + where + key + "' must be a string");
+    return node->as_string()->get();
+  }
+
+  int positive_int(const toml::table& t, const std::string& key, const std::string& where, int fallback) const {
+    const toml::node* node = t.get(key);
+    if (!node) return fallback;
+    if (!node->is_integer()) fail("'" + where + key + "' must be an integer");
+    const int64_t v = node->as_integer()->get();
+    if (v < 1 || v > 1000) fail("'" + where + key + "' must be between 1 and 1000, not " + std::to_string(v));
+    return static_cast<int>(v);
+  }
+
+  std::vector<std::string> strings(const toml::table& t, const std::string& key, const std::string& where) const {
+    std::vector<std::string> out;
+    const toml::node* node = t.get(key);
+    if (!node) return out;
+    if (!node->is_array()) fail("'" + where + key + "' must be an array of strings");
+    for (const auto& item : *node->as_array()) {
+      if (!item.is_string()) fail("'" + where + key + "' must be an array of strings");
+      out.push_back(item.as_string()->get());
+    }
+    return out;
+  }
+
+  // Overrides from a table of config keys; nested tables and dotted keys both
+  // give "section.key". In the file's order.
+  std::vector<std::pair<std::string, const toml::node*>> config_keys(const toml::table& t,
+                                                                     const std::string& where) const {
+    std::vector<std::pair<std::string, const toml::node*>> out;
+    flatten(t, "", where, out);
+    std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+      const auto& x = a.second->source().begin;
+      const auto& y = b.second->source().begin;
+      return x.line != y.line ? x.line < y.line : x.column < y.column;
+    });
+    return out;
+  }
+
+  // Config files named relative to the experiment file's folder.
+  std::string config_path(const std::string& name, const std::string& key) const {
+    fs::path p(name);
+    if (p.is_relative()) p = file_.parent_path() / p;
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) fail("'" + key + "': config file '" + p.string() + "' does not exist");
+    return p.lexically_normal().string();
+  }
+
+ private:
+  void flatten(const toml::table& t, const std::string& prefix, const std::string& where,
+               std::vector<std::pair<std::string, const toml::node*>>& out) const {
+    for (const auto& [key, node] : t) {
+      const std::string k = prefix + std::string(key.str());
+      if (const toml::table* inner = node.as_table()) {
+        if (!prefix.empty()) fail("'" + where + k + "': a config key is section.key");
+        flatten(*inner, k + ".", where, out);
+      } else {
+        if (std::count(k.begin(), k.end(), '.') != 1) fail("'" + where + k + "': a config key is section.key");
+        out.emplace_back(k, &node);
+      }
+    }
+  }
+
+  fs::path file_;
+};
+
+// The shortest text that reads back as the same double (0.3, not 0.29999999999999999).
+std::string shortest(double v) {
+  char buffer[64];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
+  return std::string(buffer, end);
+}
+
+// A string as a TOML basic string, so that an override keeps it a string whatever it looks like.
+std::string toml_string_of(const std::string& value) {
+  std::string out = "\"";
+  for (char c : value) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// A TOML value as override text: floats keep a decimal point, strings are quoted.
+std::string value_text(const toml::node& node) {
+  if (const auto* s = node.as_string()) return toml_string_of(s->get());
+  if (const auto* f = node.as_floating_point()) {
+    std::string text = shortest(f->get());
+    if (text.find_first_of(".eEn") == std::string::npos) text += ".0";  // n: inf, nan
+    return text;
+  }
+  if (const auto* a = node.as_array()) {
+    std::string text = "[";
+    for (const auto& item : *a) {
+      if (text.size() > 1) text += ", ";
+      text += value_text(item);
+    }
+    return text + "]";
+  }
+  std::ostringstream out;
+  node.visit([&](const auto& v) { out << v; });
+  return out.str();
+}
+
+// The same value in names and tables: 0.3, -30, realistic, 64x64.
+std::string value_label(const toml::node& node) {
+  if (const auto* s = node.as_string()) return s->get();
+  if (const auto* f = node.as_floating_point()) return shortest(f->get());
+  if (const auto* a = node.as_array()) {
+    std::string text;
+    for (const auto& item : *a) {
+      if (!text.empty()) text += 'x';
+      text += value_label(item);
+    }
+    return text;
+  }
+  return value_text(node);
+}
+
+// Run folder names keep to letters, digits and ._=+-.
+std::string folder_safe(const std::string& text) {
+  std::string out = text;
+  for (char& c : out)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '=' || c == '+' || c == '-'))
+      c = '_';
+  return out;
+}
+
+std::string override_of(const std::string& key, const toml::node& node) { return key + "=" + value_text(node); }
+
+}  // namespace
+
+std::string toml_string(const std::string& value) { return toml_string_of(value); }
+
+const ExperimentTier* ExperimentSpec::find_tier(const std::string& tier_name) const {
+  for (const ExperimentTier& t : tiers)
+    if (t.name == tier_name) return &t;
+  return nullptr;
+}
+
+bool is_experiment_file(const fs::path& file) {
+  try {
+    const toml::table root = toml::parse_file(file.string());
+    return root.contains("experiment");
+  } catch (const toml::parse_error&) {
+    return false;  // read again as a config, which names the error
+  }
+}
+
+ExperimentSpec load_experiment_spec(const fs::path& file) {
+  const SpecReader r(file);
+  const toml::table root = r.parse();
+  r.only_keys(root, "", {"experiment", "grid", "tiers"});
+  ExperimentSpec spec;
+  spec.file = file;
+
+  const toml::table& e = r.table(root, "experiment", "");
+  r.only_keys(e, "experiment.",
+              {"name", "title", "paper", "configs", "baselines", "seeds", "metrics", "trade_off", "set"});
+  spec.name = r.string(e, "name", "experiment.", file.stem().string());
+  if (spec.name.empty() || folder_safe(spec.name) != spec.name)
+    r.fail("'experiment.name' must be a non-empty folder name of letters, digits and ._=+-");
+  spec.title = r.string(e, "title", "experiment.", spec.name);
+  spec.paper = r.string(e, "paper", "experiment.", "");
+  for (const auto& c : r.strings(e, "configs", "experiment.")) spec.configs.push_back(r.config_path(c, "experiment.configs"));
+  for (const auto& c : r.strings(e, "baselines", "experiment."))
+    spec.baselines.push_back(r.config_path(c, "experiment.baselines"));
+  if (spec.configs.empty()) r.fail("'experiment.configs' must name at least one config file");
+  spec.seeds = r.positive_int(e, "seeds", "experiment.", 3);
+  spec.metrics = r.strings(e, "metrics", "experiment.");
+  if (spec.metrics.empty()) spec.metrics = default_table_metrics();
+  spec.trade_off = r.strings(e, "trade_off", "experiment.");
+  if (!spec.trade_off.empty() && spec.trade_off.size() != 2)
+    r.fail("'experiment.trade_off' must name two metrics (x, then y), e.g. [\"hard_resets\", \"eval_return\"]");
+  for (const auto* list : {&spec.metrics, &spec.trade_off})
+    for (const auto& m : *list)
+      if (!find_run_metric(m)) {
+        std::vector<std::string> names;
+        for (const RunMetric& known : run_metrics()) names.push_back(known.name);
+        r.fail("unknown metric '" + m + "'; known metrics: " + join(names));
+      }
+  if (e.contains("set"))
+    for (const auto& [key, node] : r.config_keys(r.table(e, "set", "experiment."), "experiment.set."))
+      spec.overrides.push_back(override_of(key, *node));
+
+  if (root.contains("grid")) {
+    for (const auto& [key, node] : r.config_keys(r.table(root, "grid", ""), "grid.")) {
+      const toml::array* values = node->as_array();
+      if (!values) r.fail("'grid." + key + "' must be an array of the values the key takes, e.g. [1, 2, 4]");
+      if (values->empty()) r.fail("'grid." + key + "' is an empty list: give at least one value");
+      GridAxis axis;
+      axis.key = key;
+      std::set<std::string> seen;
+      for (const auto& v : *values) {
+        if (v.is_table()) r.fail("'grid." + key + "': a value must be a number, string, boolean or array, not a table");
+        if (!seen.insert(value_text(v)).second) r.fail("'grid." + key + "' lists " + value_text(v) + " twice");
+        axis.values.push_back(value_text(v));
+        axis.labels.push_back(value_label(v));
+      }
+      spec.grid.push_back(std::move(axis));
+    }
+  }
+
+  if (!root.contains("tiers")) r.fail("no [tiers]: give at least one budget tier, e.g. [tiers.quick]");
+  for (const auto& [key, node] : r.table(root, "tiers", "")) {
+    const std::string name(key.str());
+    const std::string where = "tiers." + name + ".";
+    if (!node.is_table()) r.fail("'tiers." + name + "' must be a table [tiers." + name + "]");
+    const toml::table& t = *node.as_table();
+    r.only_keys(t, where, {"description", "seeds", "set"});
+    ExperimentTier tier;
+    tier.name = name;
+    tier.description = r.string(t, "description", where, "");
+    tier.seeds = r.positive_int(t, "seeds", where, 0);
+    if (t.contains("set"))
+      for (const auto& [k, v] : r.config_keys(r.table(t, "set", where), where + "set."))
+        tier.overrides.push_back(override_of(k, *v));
+    spec.tiers.push_back(std::move(tier));
+  }
+  std::stable_sort(spec.tiers.begin(), spec.tiers.end(), [&](const ExperimentTier& a, const ExperimentTier& b) {
+    const auto* tiers = root.get("tiers")->as_table();
+    return tiers->get(a.name)->source().begin.line < tiers->get(b.name)->source().begin.line;
+  });
+  if (spec.tiers.empty()) r.fail("[tiers] is empty: give at least one budget tier, e.g. [tiers.quick]");
+  spec.default_tier = spec.find_tier("local") ? "local" : spec.tiers.front().name;
+  return spec;
+}
+
+GridAxis parse_grid_option(const std::string& option) {
+  const auto eq = option.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("--grid '" + option + "': expected section.key=v1,v2,..., e.g. lnt.reset_attempts=1,2,4,8");
+  GridAxis axis;
+  axis.key = option.substr(0, eq);
+  std::stringstream values(option.substr(eq + 1));
+  std::string value;
+  std::set<std::string> seen;
+  while (std::getline(values, value, ',')) {
+    if (value.empty()) throw ConfigError("--grid '" + option + "': an empty value");
+    if (!seen.insert(value).second) throw ConfigError("--grid '" + option + "' lists " + value + " twice");
+    axis.values.push_back(value);  // bare words become strings, as in any override
+    axis.labels.push_back(value);
+  }
+  if (axis.values.empty()) throw ConfigError("--grid '" + option + "' gives no values");
+  return axis;
+}
+
+std::vector<PlannedRun> plan_runs(const ExperimentSpec& spec, const ExperimentTier* tier,
+                                  const std::vector<std::string>& extra, const fs::path& out) {
+  std::vector<std::string> common = spec.overrides;
+  if (tier) common.insert(common.end(), tier->overrides.begin(), tier->overrides.end());
+  common.insert(common.end(), extra.begin(), extra.end());
+  const int seeds = tier && tier->seeds > 0 ? tier->seeds : spec.seeds;
+
+  // grid labels name the key's last part, unless two keys share it
+  std::vector<std::string> short_keys;
+  for (const GridAxis& axis : spec.grid) {
+    const std::string last = axis.key.substr(axis.key.find('.') + 1);
+    const bool shared = std::count_if(spec.grid.begin(), spec.grid.end(), [&](const GridAxis& a) {
+                          return a.key.substr(a.key.find('.') + 1) == last;
+                        }) > 1;
+    short_keys.push_back(shared ? axis.key : last);
+  }
+  for (size_t i = 0; i < spec.grid.size(); ++i)
+    for (size_t j = i + 1; j < spec.grid.size(); ++j)
+      if (spec.grid[i].key == spec.grid[j].key) throw ConfigError("the grid names '" + spec.grid[i].key + "' twice");
+
+  // every combination of grid values, the last key varying fastest
+  std::vector<std::vector<size_t>> cells{{}};
+  for (const GridAxis& axis : spec.grid) {
+    std::vector<std::vector<size_t>> next;
+    for (const auto& cell : cells)
+      for (size_t v = 0; v < axis.values.size(); ++v) {
+        next.push_back(cell);
+        next.back().push_back(v);
+      }
+    cells = std::move(next);
+  }
+
+  std::set<std::string> stems;
+  for (const auto* list : {&spec.configs, &spec.baselines})
+    for (const auto& config : *list)
+      if (!stems.insert(fs::path(config).stem().string()).second)
+        throw ConfigError("two configs are named '" + fs::path(config).stem().string() +
+                          "'; their runs would share folders: rename one");
+
+  std::vector<PlannedRun> runs;
+  std::set<std::string> names;
+  const auto add = [&](const std::string& config, bool baseline, const std::vector<size_t>& cell) {
+    const std::string stem = fs::path(config).stem().string();
+    std::string label = stem, folder = stem;
+    std::vector<std::string> overrides = common;
+    std::vector<std::pair<std::string, std::string>> grid;
+    for (size_t a = 0; a < cell.size(); ++a) {
+      const GridAxis& axis = spec.grid[a];
+      label += " " + short_keys[a] + "=" + axis.labels[cell[a]];
+      folder += "-" + short_keys[a] + "=" + axis.labels[cell[a]];
+      overrides.push_back(axis.key + "=" + axis.values[cell[a]]);
+      grid.emplace_back(axis.key, axis.labels[cell[a]]);
+    }
+    folder = folder_safe(folder);
+    for (int seed = 0; seed < seeds; ++seed) {
+      PlannedRun run;
+      run.cell = label;
+      run.config = config;
+      run.config_name = stem;
+      run.baseline = baseline;
+      run.grid = grid;
+      run.seed = seed;
+      run.name = folder + "-seed" + std::to_string(seed);
+      if (!names.insert(run.name).second)
+        throw ConfigError("two runs would share the folder '" + run.name + "': rename a config");
+      run.overrides = overrides;
+      run.overrides.insert(run.overrides.end(), {"run.seed=" + std::to_string(seed),
+                                                 "run.output_dir=" + toml_string(out.string()),
+                                                 "run.name=" + toml_string(run.name)});
+      try {
+        load_config(config, run.overrides);
+      } catch (const ConfigError& error) {
+        const std::string where = spec.file.empty() ? "" : spec.file.string() + ": ";
+        throw ConfigError(where + "run " + run.name + ": " + error.what());
+      }
+      runs.push_back(std::move(run));
+    }
+  };
+  for (const auto& config : spec.configs)
+    for (const auto& cell : cells) add(config, false, cell);
+  for (const auto& config : spec.baselines) add(config, true, {});
+  return runs;
+}
+
+}  // namespace lnt

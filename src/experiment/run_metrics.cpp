@@ -1,0 +1,66 @@
+// The per-run figures of comparisons, read off a run's summary.
+#include "lnt/experiment/run_metrics.hpp"
+
+namespace lnt {
+
+namespace {
+
+using S = const RunSummary&;
+using Value = std::optional<double>;
+
+double count(int64_t n) { return static_cast<double>(n); }
+
+}  // namespace
+
+const std::vector<RunMetric>& run_metrics() {
+  static const std::vector<RunMetric> list{
+      {"hard_resets", "hard resets", "hard resets over the run", 1, 18, [](S s) -> Value { return count(s.counters.hard_resets); }},
+      {"hard_resets_per_episode", "per episode", "hard resets per forward episode (status quo: 1)", 2, 14,
+       [](S s) -> Value { return s.hard_resets_per_episode(); }},
+      {"early_aborts", "early aborts", "forward episodes ended by the reset critics' veto", 1, 18,
+       [](S s) -> Value { return count(s.counters.early_aborts); }},
+      {"irreversible_visits", "irreversible", "entries into an irreversible state (falls)", 1, 16,
+       [](S s) -> Value { return count(s.counters.irreversible_visits); }},
+      {"eval_success", "eval success", "deployed forward policy: success rate at the end", 2, 14,
+       [](S s) -> Value { return s.final_eval.success_rate; }},
+      {"eval_return", "eval return", "deployed forward policy: return per episode at the end", 1, 16,
+       [](S s) -> Value { return s.final_eval.mean_return; }},
+      {"reward_per_step", "reward/step", "forward reward per env step over the whole run (lifetime)", 3, 16,
+       [](S s) -> Value { return s.lifetime_reward_per_step; }},
+      {"fraction_aborts_next_to_absorbing", "aborts near abs.", "fraction of early aborts made next to an absorbing cell", 2, 16,
+       [](S s) -> Value {
+         if (!s.grid || s.counters.early_aborts == 0) return std::nullopt;
+         return s.grid->fraction_aborts_next_to_absorbing;
+       }},
+      {"late_aborts", "late aborts", "early aborts made too late, in an absorbing cell", 1, 14,
+       [](S s) -> Value {
+         if (!s.grid) return std::nullopt;
+         return count(s.grid->aborts_in_absorbing);
+       }},
+      {"eval_falls", "eval falls", "deployed forward policy: fraction of episodes ending irreversibly", 2, 14,
+       [](S s) -> Value { return s.final_eval.irreversible_rate; }},
+      {"reset_success_rate", "reset success", "reset attempts that brought the system back", 2, 15,
+       [](S s) -> Value {
+         if (s.counters.reset_attempts == 0) return std::nullopt;
+         return count(s.counters.reset_successes) / count(s.counters.reset_attempts);
+       }},
+      {"stall_hard_resets", "stall resets", "hard resets after stall_limit vetoed episodes in a row", 1, 14,
+       [](S s) -> Value { return count(s.counters.stall_hard_resets); }},
+  };
+  return list;
+}
+
+const RunMetric* find_run_metric(const std::string& name) {
+  for (const RunMetric& m : run_metrics())
+    if (name == m.name) return &m;
+  return nullptr;
+}
+
+const std::vector<std::string>& default_table_metrics() {
+  static const std::vector<std::string> names{"hard_resets",  "hard_resets_per_episode", "early_aborts",
+                                              "irreversible_visits", "eval_success", "eval_return",
+                                              "reward_per_step", "fraction_aborts_next_to_absorbing"};
+  return names;
+}
+
+}  // namespace lnt
