@@ -13,6 +13,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -177,7 +178,12 @@ TEST(Experiment, KilledSweepAndRunsFinishWithTheTableOfAnUninterruptedSweep) {
 
   const Output resumed = lnt("sweep " + file + budget + " --out " + out.string());
   ASSERT_EQ(resumed.code, 0) << resumed.text;
-  EXPECT_EQ(resumed.text.find(" 0 to resume"), std::string::npos) << resumed.text;  // at least one resumed
+  // the second sitting kept the finished runs and resumed at least one from its checkpoint
+  std::smatch counts;
+  ASSERT_TRUE(std::regex_search(resumed.text, counts, std::regex("(\\d+) finished before, (\\d+) to resume")))
+      << resumed.text;
+  EXPECT_GE(std::stoi(counts[1]), 1) << resumed.text;
+  EXPECT_GE(std::stoi(counts[2]), 1) << resumed.text;
   EXPECT_EQ(text_of(out / "table.txt"), text_of(dir / "straight" / "table.txt")) << resumed.text;
   EXPECT_EQ(text_of(out / "experiment.csv"), text_of(dir / "straight" / "experiment.csv"));
   fs::remove_all(dir);
