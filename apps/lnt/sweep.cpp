@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <csignal>
 #include <ctime>
 #include <filesystem>
@@ -385,6 +386,9 @@ std::optional<double> vs_status_quo(const Results& r, const std::string& cell) {
   return resets / reference - 1.0;
 }
 
+// A metric's column: its width, and a space at least after its title.
+int column_width(const RunMetric& m) { return std::max(m.width, static_cast<int>(std::strlen(m.header)) + 1); }
+
 nlohmann::json or_null(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
 
 // One line per cell: mean +- sd over seeds of each metric; "vs s.quo"
@@ -403,7 +407,7 @@ std::string write_tables(const Sweep& sweep, const Results& r, const std::string
   for (const GridAxis& axis : sweep.spec.grid) csv << ',' << axis.key;
   csv << ",hard_resets_vs_status_quo";
   for (const RunMetric* m : metrics) {
-    table << std::setw(m->width) << m->header;
+    table << std::setw(column_width(*m)) << m->header;
     csv << ',' << m->name << "_mean," << m->name << "_sd";
   }
   table << '\n';
@@ -440,7 +444,7 @@ std::string write_tables(const Sweep& sweep, const Results& r, const std::string
     for (const RunMetric* m : metrics) {
       const std::vector<double> v = values_of(runs, *m);
       const Stat st = stat(v);
-      table << std::setw(m->width) << (v.empty() ? "-" : format(st, m->precision));
+      table << std::setw(column_width(*m)) << (v.empty() ? "-" : format(st, m->precision));
       csv << ',' << (v.empty() ? "" : std::to_string(st.mean)) << ',' << (v.empty() ? "" : std::to_string(st.sd));
       group[std::string(m->name) + "_mean"] = v.empty() ? nlohmann::json() : nlohmann::json(st.mean);
       group[std::string(m->name) + "_sd"] = v.empty() ? nlohmann::json() : nlohmann::json(st.sd);
