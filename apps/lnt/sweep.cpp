@@ -90,7 +90,7 @@ std::vector<double> values_of(const std::vector<RunSummary>& summaries, const Ru
 // What the sweep runs: an experiment file at a tier, or configs from the command line.
 struct Sweep {
   ExperimentSpec spec;
-  const ExperimentTier* tier = nullptr;
+  std::optional<ExperimentTier> tier;  // With the command line's seeds, if given.
   bool from_file = false;
   fs::path out;
 };
@@ -102,14 +102,13 @@ Sweep describe(const SweepOptions& options) {
     sweep.spec = load_experiment_spec(options.configs.front());
     sweep.from_file = true;
     const std::string tier = options.tier.empty() ? sweep.spec.default_tier : options.tier;
-    sweep.tier = sweep.spec.find_tier(tier);
-    if (!sweep.tier) {
-      std::vector<std::string> names;
-      for (const auto& t : sweep.spec.tiers) names.push_back(t.name);
+    const ExperimentTier* found = sweep.spec.find_tier(tier);
+    if (!found) {
       std::string list;
-      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      for (const auto& t : sweep.spec.tiers) list += (list.empty() ? "" : ", ") + t.name;
       throw ConfigError(options.configs.front() + ": unknown tier '" + tier + "'; its tiers: " + list);
     }
+    sweep.tier = *found;
   } else {
     for (const auto& c : options.configs)
       if (is_experiment_file(c))
@@ -122,12 +121,7 @@ Sweep describe(const SweepOptions& options) {
   }
   if (options.seeds > 0) {
     sweep.spec.seeds = options.seeds;
-    static ExperimentTier override_tier;  // the tier, with the seeds the command line gave
-    if (sweep.tier) {
-      override_tier = *sweep.tier;
-      override_tier.seeds = options.seeds;
-      sweep.tier = &override_tier;
-    }
+    if (sweep.tier) sweep.tier->seeds = options.seeds;
   }
   for (const auto& g : options.grid) {
     GridAxis axis = parse_grid_option(g);
@@ -188,10 +182,15 @@ Job plan_job(PlannedRun run, const fs::path& out, const fs::path& self, bool ove
     job.argv = fresh;
     job.argv.push_back("--overwrite");
   } else {
-    const std::string planned = to_toml(load_config(run.config, run.overrides));
+    // the same run wherever the folder is reached from: output_dir is left out
+    const auto resolved = [](ExperimentConfig config) {
+      config.run.output_dir = ".";
+      return to_toml(config);
+    };
+    const std::string planned = resolved(load_config(run.config, run.overrides));
     std::string saved;
     try {
-      saved = to_toml(load_config((folder / "config.toml").string()));
+      saved = resolved(load_config((folder / "config.toml").string()));
     } catch (const ConfigError& e) {
       throw UserError("run folder '" + folder.string() + "' holds a config lnt cannot read (" + e.what() +
                       "); give --overwrite to start its runs again, or another --out");
@@ -203,7 +202,7 @@ Job plan_job(PlannedRun run, const fs::path& out, const fs::path& self, bool ove
     if (fs::exists(folder / "summary.json", ec)) {
       try {
         summary = read_run_summary(folder);
-      } catch (const UserError&) {
+      } catch (const UserError&) {  // unreadable: the run is made again, from its checkpoint if it has one
       }
     }
     if (summary && summary->status != "interrupted") {
@@ -533,7 +532,8 @@ int run_sweep(const SweepOptions& options) {
   if (ec) throw UserError("cannot find the lnt binary itself: " + ec.message());
   const Sweep sweep = describe(options);
   // every run's exact config is checked, and every folder read, before anything starts
-  std::vector<PlannedRun> planned = plan_runs(sweep.spec, sweep.tier, thread_policy(options), sweep.out);
+  std::vector<PlannedRun> planned =
+      plan_runs(sweep.spec, sweep.tier ? &*sweep.tier : nullptr, thread_policy(options), sweep.out);
   std::stable_sort(planned.begin(), planned.end(),
                    [](const PlannedRun& a, const PlannedRun& b) { return a.seed < b.seed; });
   std::vector<Job> jobs;
