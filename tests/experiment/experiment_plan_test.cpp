@@ -98,6 +98,19 @@ TEST_F(ExperimentPlan, ExpandsConfigsTimesGridTimesSeedsThenBaselines) {
   EXPECT_EQ(plan_runs(spec, spec.find_tier("quick"), {}, "out").size(), 4u + 1u);  // the tier's one seed
 }
 
+TEST_F(ExperimentPlan, NumbersKeepTheirTypeAndPrintShortest) {
+  const ExperimentSpec spec = load_experiment_spec(write(
+      "[experiment]\nconfigs = [\"configs/grid-lnt.toml\"]\n[grid]\n\"lnt.safety\" = [0.1, 0.3]\n"
+      "\"lnt.q_min\" = [-30.0, -2.5e-3]\n\"forward.hidden\" = [[64, 64], [8]]\n[tiers.quick]\n"));
+  EXPECT_EQ(spec.grid[0].values, (std::vector<std::string>{"0.1", "0.3"}));  // not 0.29999999999999999
+  EXPECT_EQ(spec.grid[1].values, (std::vector<std::string>{"-30.0", "-0.0025"}));  // still floats
+  EXPECT_EQ(spec.grid[1].labels, (std::vector<std::string>{"-30", "-0.0025"}));
+  EXPECT_EQ(spec.grid[2].values, (std::vector<std::string>{"[64, 64]", "[8]"}));
+  EXPECT_EQ(spec.grid[2].labels, (std::vector<std::string>{"64x64", "8"}));
+  const std::vector<PlannedRun> runs = plan_runs(spec, nullptr, {}, "out");
+  EXPECT_EQ(runs.front().name, "grid-lnt-safety=0.1-q_min=-30-hidden=64x64-seed0");
+}
+
 TEST_F(ExperimentPlan, ACommandLineGridAxisTakesBareWordsAsStrings) {
   const GridAxis axis = parse_grid_option("lnt.abort_rule=optimistic,realistic");
   EXPECT_EQ(axis.key, "lnt.abort_rule");
