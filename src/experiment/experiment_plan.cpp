@@ -2,8 +2,8 @@
 #include "lnt/experiment/experiment_plan.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
-#include <fstream>
 #include <set>
 #include <sstream>
 
