@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -65,12 +66,15 @@ TEST_P(QuickTier, RunsEveryCellAndWritesTheTableAndFigures) {
   for (const auto& axis : e["grid"]) cells *= axis["values"].size();
   ASSERT_FALSE(report["cells"].empty());
   size_t grid_cells = 0;
+  std::set<std::string> configs;
   for (const auto& cell : report["cells"]) {
     EXPECT_EQ(cell["runs"].size(), 1u) << cell["cell"];
     for (const auto& metric : e["metrics"]) EXPECT_TRUE(cell["metrics"].contains(metric["name"])) << cell["cell"];
-    grid_cells += cell["baseline"] ? 0 : 1;
+    if (cell["baseline"]) continue;
+    ++grid_cells;
+    configs.insert(cell["config"].get<std::string>());
   }
-  EXPECT_EQ(grid_cells % cells, 0u);
+  EXPECT_EQ(grid_cells, configs.size() * cells);
   EXPECT_EQ(report["runs"].size(), report["cells"].size());
   EXPECT_EQ(csv_rows(dir / "out" / "experiment.csv"), static_cast<int64_t>(report["cells"].size()));
   EXPECT_NE(text_of(dir / "out" / "table.txt").find("hard resets"), std::string::npos);
