@@ -328,12 +328,16 @@ std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const fs::path& 
   return exit_codes;
 }
 
+// A cell's finished runs: their summaries and folder names, with its first planned run.
+struct Cell {
+  const PlannedRun* planned;
+  std::vector<RunSummary> runs;
+  std::vector<std::string> folders;
+};
+
 // The finished runs' summaries, by cell in the order planned.
 struct Results {
-  std::vector<std::string> cells;
-  std::map<std::string, std::vector<RunSummary>> by_cell;
-  std::map<std::string, std::vector<std::string>> folders_by_cell;
-  std::map<std::string, const PlannedRun*> first_run;
+  std::vector<Cell> cells;
   std::vector<std::string> run_folders;
   std::vector<std::string> missing;  // Runs that did not finish: stopped, failed.
 
@@ -346,10 +350,10 @@ struct Results {
   }
   // Mean hard resets of the status-quo cell of that task, 0 if there is none.
   double status_quo_resets(const std::string& task) const {
-    for (const auto& c : cells) {
-      const RunSummary& first = by_cell.at(c).front();
+    for (const Cell& c : cells) {
+      const RunSummary& first = c.runs.front();
       if (first.mode == "status_quo" && task_of(first) == task)
-        return stat(values_of(by_cell.at(c), *find_run_metric("hard_resets"))).mean;
+        return stat(values_of(c.runs, *find_run_metric("hard_resets"))).mean;
     }
     return 0.0;
   }
@@ -358,7 +362,6 @@ struct Results {
 Results gather(const std::vector<Job>& jobs, const std::vector<int>& exit_codes, const fs::path& out,
                nlohmann::json& report) {
   Results r;
-  for (const Job& job : jobs) r.first_run.emplace(job.run.cell, &job.run);
   for (size_t i = 0; i < jobs.size(); ++i) {
     const PlannedRun& run = jobs[i].run;
     const fs::path folder = out / run.name;
@@ -368,17 +371,18 @@ Results gather(const std::vector<Job>& jobs, const std::vector<int>& exit_codes,
       r.missing.push_back(run.name + (s ? " (" + s->status + ")" : ""));
       continue;
     }
-    if (!r.by_cell.count(run.cell)) r.cells.push_back(run.cell);
-    r.by_cell[run.cell].push_back(*s);
-    r.folders_by_cell[run.cell].push_back(run.name);
+    auto cell = std::find_if(r.cells.begin(), r.cells.end(), [&](const Cell& c) { return c.planned->cell == run.cell; });
+    if (cell == r.cells.end()) cell = r.cells.insert(r.cells.end(), Cell{&run, {}, {}});
+    cell->runs.push_back(*s);
+    cell->folders.push_back(run.name);
     report["runs"].push_back(*s);
     r.run_folders.push_back(folder.string());
   }
   return r;
 }
 
-std::optional<double> vs_status_quo(const Results& r, const std::string& cell) {
-  const std::vector<RunSummary>& runs = r.by_cell.at(cell);
+std::optional<double> vs_status_quo(const Results& r, const Cell& cell) {
+  const std::vector<RunSummary>& runs = cell.runs;
   const double resets = stat(values_of(runs, *find_run_metric("hard_resets"))).mean;
   const double reference = r.status_quo_resets(Results::task_of(runs.front()));
   if (!(reference > 0)) return std::nullopt;
@@ -397,7 +401,7 @@ std::string write_tables(const Sweep& sweep, const Results& r, const std::string
   std::vector<const RunMetric*> metrics;
   for (const auto& m : sweep.spec.metrics) metrics.push_back(find_run_metric(m));
   size_t width = 30;
-  for (const auto& c : r.cells) width = std::max(width, c.size() + 2);
+  for (const Cell& c : r.cells) width = std::max(width, c.planned->cell.size() + 2);
   std::ostringstream table;
   std::ofstream csv(sweep.out / (name + ".csv"));
   table << std::left << std::setw(static_cast<int>(width)) << "config" << std::setw(6) << "runs" << std::setw(10)
@@ -412,10 +416,11 @@ std::string write_tables(const Sweep& sweep, const Results& r, const std::string
   table << '\n';
   csv << '\n';
   report["cells"] = nlohmann::json::array();
-  for (const auto& c : r.cells) {
-    const std::vector<RunSummary>& runs = r.by_cell.at(c);
-    const PlannedRun& planned = *r.first_run.at(c);
-    const std::optional<double> vs = vs_status_quo(r, c);
+  for (const Cell& cell_runs : r.cells) {
+    const std::vector<RunSummary>& runs = cell_runs.runs;
+    const PlannedRun& planned = *cell_runs.planned;
+    const std::string& c = planned.cell;
+    const std::optional<double> vs = vs_status_quo(r, cell_runs);
     std::ostringstream vs_text;
     if (vs) vs_text << std::fixed << std::setprecision(0) << 100.0 * *vs << "%";
     table << std::setw(static_cast<int>(width)) << c << std::setw(6) << runs.size() << std::setw(10)
@@ -437,7 +442,7 @@ std::string write_tables(const Sweep& sweep, const Results& r, const std::string
                         {"env", runs.front().env},
                         {"mode", runs.front().mode},
                         {"grid", grid},
-                        {"runs", r.folders_by_cell.at(c)},
+                        {"runs", cell_runs.folders},
                         {"hard_resets_vs_status_quo", or_null(vs)},
                         {"metrics", nlohmann::json::object()}};
     for (const RunMetric* m : metrics) {
