@@ -13,6 +13,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -101,31 +102,34 @@ INSTANTIATE_TEST_SUITE_P(Experiments, QuickTier, ::testing::ValuesIn(experiment_
                            return n;
                          });
 
+// A process's state letter and parent from /proc/PID/stat; nullopt once it is gone.
+std::optional<std::pair<char, pid_t>> state_and_parent(const std::string& pid) {
+  std::ifstream stat("/proc/" + pid + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return std::nullopt;
+  std::istringstream rest(line.substr(line.rfind(')') + 2));  // after the command name
+  char state = 0;
+  pid_t ppid = 0;
+  rest >> state >> ppid;
+  return std::make_pair(state, ppid);
+}
+
 // The lnt train processes a sweep started (their parent is the sweep).
 std::vector<pid_t> children_of(pid_t parent) {
   std::vector<pid_t> out;
   for (const auto& entry : fs::directory_iterator("/proc")) {
     const std::string name = entry.path().filename().string();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream stat(entry.path() / "stat");
-    std::string line;
-    if (!std::getline(stat, line)) continue;
-    const auto close = line.rfind(')');
-    std::istringstream rest(line.substr(close + 2));
-    char state;
-    pid_t ppid = 0;
-    rest >> state >> ppid;
-    if (ppid == parent) out.push_back(std::stoi(name));
+    const auto process = state_and_parent(name);
+    if (process && process->second == parent) out.push_back(std::stoi(name));
   }
   return out;
 }
 
 // Whether a process is gone or a zombie.
 bool ended(pid_t pid) {
-  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-  std::string line;
-  if (!std::getline(stat, line)) return true;
-  return line.substr(line.rfind(')') + 2, 1) == "Z";
+  const auto process = state_and_parent(std::to_string(pid));
+  return !process || process->first == 'Z';
 }
 
 // A run folder with a checkpoint and no summary: a run that is going.
