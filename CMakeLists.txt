@@ -10,6 +10,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(LNT_BUILD_TESTS "Build the GoogleTest suite" ON)
+# CI builds the unit tests once more with AddressSanitizer and
+# UndefinedBehaviorSanitizer (.ci/run); any finding fails the test.
+option(LNT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(LNT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -21,6 +28,7 @@ find_package(CLI11 REQUIRED)
 find_package(mujoco REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(box2d REQUIRED)
+find_package(ZLIB REQUIRED)
 include(cmake/embed_model.cmake)
 
 # The library: everything but the command line. Every source under src/ is
@@ -38,7 +46,7 @@ target_include_directories(lnt PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(lnt PUBLIC torch nlohmann_json::nlohmann_json mujoco::mujoco
-                          PRIVATE tomlplusplus::tomlplusplus OpenGL::EGL box2d::box2d ${CMAKE_DL_LIBS})
+                          PRIVATE tomlplusplus::tomlplusplus OpenGL::EGL box2d::box2d ZLIB::ZLIB ${CMAKE_DL_LIBS})
 target_compile_options(lnt PRIVATE -Wall -Wextra)
 # LibTorch's headers dominate the build: parse them once per target.
 target_precompile_headers(lnt PRIVATE <torch/torch.h>)

@@ -10,6 +10,7 @@ packages=(
   libtomlplusplus-dev            # configs
   libcli11-dev                   # command line
   nlohmann-json3-dev             # summaries, checkpoints
+  zlib1g-dev                     # checkpoint checksums (CRC-32)
   libgtest-dev                   # tests
   libmujoco-dev libqhull-dev     # MuJoCo physics
   libbox2d-dev                   # Box2D physics (bipedal-walker)

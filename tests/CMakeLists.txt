@@ -43,7 +43,9 @@ foreach(label unit learning cli)
   target_compile_definitions(${target} PRIVATE
     LNT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LNT_BINARY="$<TARGET_FILE:lnt_cli>")
-  add_dependencies(${target} lnt_cli)
+  if(NOT label STREQUAL unit)
+    add_dependencies(${target} lnt_cli)  # they run the binary
+  endif()
   if(label STREQUAL unit)
     foreach(file ${LNT_UNIT_TESTS})
       lnt_add_test_file(${target} ${label} ${file})

@@ -14,6 +14,7 @@ struct TrainOptions {
   std::string config;                  // Config file; empty with resume.
   std::vector<std::string> overrides;  // section.key=value.
   std::string resume;                  // Run folder to continue from its last checkpoint.
+  bool resume_previous = false;        // From the checkpoint before the last (a damaged latest).
   bool overwrite = false;              // Reuse a run folder that already holds a run.
   bool progress = true;                // Progress lines.
   bool plots = true;                   // Plots at the end.

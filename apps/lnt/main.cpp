@@ -40,6 +40,8 @@ struct Commands {
     train_cmd = app.add_subcommand("train", "train from a TOML config, with key=value overrides");
     train_cmd->add_option("config", train.config, "config file (TOML)");
     train_cmd->add_option("--resume", train.resume, "continue the run in this folder from its last checkpoint");
+    train_cmd->add_flag("--resume-previous", train.resume_previous,
+                        "with --resume: continue from the checkpoint before the last (when the last is damaged)");
     train_cmd->add_option("overrides", train.overrides, "section.key=value overrides");
     train_cmd->add_flag("--overwrite", train.overwrite, "reuse a run folder that already holds a run");
     train_cmd->add_flag("--no-progress", no_progress, "no progress lines");

@@ -7,12 +7,15 @@
 #include <functional>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
+#include "lnt/experiment/checkpoint_store.hpp"
+#include "lnt/experiment/folder_lock.hpp"
 #include "lnt/experiment/runtime.hpp"
 #include "lnt/render/canvas.hpp"
 #include "lnt/render/offscreen_renderer.hpp"
@@ -60,6 +63,7 @@ Scene load_scene(const RenderOptions& o) {
   const fs::path checkpoints = o.checkpoint.empty() ? folder / "checkpoints" : fs::path(o.checkpoint);
   if (!fs::exists(checkpoints / "forward.pt"))
     throw UserError("render: no checkpoint " + (checkpoints / "forward.pt").string());
+  verify_checkpoint(checkpoints);
   auto probe = make_environment(scene.env_config);
   scene.forward = make_agent(config.forward, probe->observation_space(), probe->action_space(), 0, "forward");
   scene.forward->load((checkpoints / "forward.pt").string());
@@ -120,6 +124,13 @@ void write_strip(const RenderOptions& o, int64_t moments, const std::function<vo
 int run_render(const RenderOptions& o) {
   configure_runtime();
   if (o.run_dir.empty() == o.env.empty()) throw UserError("render: give a run folder or --env NAME, not both");
+  // drawing into a run folder makes render one of its writers
+  std::optional<FolderLock> lock;
+  if (!o.run_dir.empty()) {
+    const fs::path folder = fs::weakly_canonical(o.run_dir), out_dir = fs::weakly_canonical(fs::absolute(o.out)).parent_path();
+    const auto [end, rest] = std::mismatch(folder.begin(), folder.end(), out_dir.begin(), out_dir.end());
+    if (end == folder.end() && fs::exists(folder / "config.toml")) lock.emplace(folder, "lnt render");
+  }
   Scene scene = load_scene(o);
   const EnvSpec& spec = check_env_config(scene.env_config);
   if (!spec.view) throw UserError("render: '" + spec.name + "' does not say how it is drawn (EnvSpec::view); nothing to draw");

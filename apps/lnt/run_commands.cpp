@@ -7,6 +7,7 @@
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/envs/registry.hpp"
+#include "lnt/experiment/checkpoint_store.hpp"
 #include "lnt/experiment/experiment.hpp"
 #include "lnt/experiment/runtime.hpp"
 #include "lnt/trainer/evaluation.hpp"
@@ -23,10 +24,12 @@ int run_train(TrainOptions o) {
   options.progress = o.progress;
   options.plots = o.plots;
   RunResult result;
+  if (o.resume_previous && o.resume.empty()) throw UserError("--resume-previous needs --resume RUN_DIR");
   if (!o.resume.empty()) {
     // with --resume every positional argument is an override
     if (!o.config.empty()) o.overrides.insert(o.overrides.begin(), o.config);
-    result = resume_experiment(o.resume, o.overrides, options);
+    result = resume_experiment(o.resume, o.overrides, options,
+                               o.resume_previous ? CheckpointGeneration::previous : CheckpointGeneration::latest);
   } else {
     if (o.config.empty()) throw UserError("train needs a config file, or --resume RUN_DIR");
     result = run_experiment(load_config(o.config, o.overrides), options);
@@ -37,8 +40,10 @@ int run_train(TrainOptions o) {
             << s.counters.episodes << " | hard resets " << s.counters.hard_resets << " | early aborts "
             << s.counters.early_aborts << " | final eval success " << nlohmann::json(s.final_eval.success_rate)
             << "\n";
-  if (s.status == "interrupted") return 128 + stop_signal();
-  return result.ok ? 0 : 3;
+  // exit codes: 0 done, 1 a file could not be written, 2 bad input, 3 the run failed, 128+N signal N
+  if (s.status == "interrupted" && stop_signal()) return 128 + stop_signal();
+  if (s.status == "failed") return 3;
+  return result.ok ? 0 : 1;
 }
 
 int run_eval(const std::string& run_dir, int64_t episodes) {
@@ -46,6 +51,7 @@ int run_eval(const std::string& run_dir, int64_t episodes) {
   const fs::path checkpoint = folder / "checkpoints" / "forward.pt";
   if (!fs::exists(folder / "config.toml")) throw UserError("'" + run_dir + "' is not a run folder (no config.toml)");
   if (!fs::exists(checkpoint)) throw UserError("run folder '" + run_dir + "' has no checkpoint " + checkpoint.string());
+  verify_checkpoint(checkpoint.parent_path());
   configure_runtime();
   const ExperimentConfig config = load_config((folder / "config.toml").string());
   auto env = make_environment(config.env);

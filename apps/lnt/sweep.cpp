@@ -29,6 +29,7 @@
 #include "lnt/core/error.hpp"
 #include "lnt/experiment/experiment.hpp"
 #include "lnt/experiment/experiment_plan.hpp"
+#include "lnt/experiment/folder_lock.hpp"
 #include "lnt/experiment/run_folder.hpp"
 #include "lnt/experiment/run_metrics.hpp"
 #include "lnt/experiment/run_summary.hpp"
@@ -53,8 +54,8 @@ namespace {
 struct Job {
   PlannedRun run;
   enum class Start { fresh, resume, restart, finished } start = Start::fresh;
-  std::vector<std::string> argv;      // `lnt train ...`; empty when finished.
-  std::vector<std::string> fallback;  // A fresh start, should resuming fail.
+  std::vector<std::string> argv;                   // `lnt train ...`; empty when finished.
+  std::vector<std::vector<std::string>> fallbacks;  // Tried in turn should resuming fail.
 };
 
 // Mean and sample standard deviation.
@@ -210,8 +211,9 @@ Job plan_job(PlannedRun run, const fs::path& out, const fs::path& self, bool ove
     } else if (fs::exists(folder / "checkpoints" / "trainer.json", ec)) {
       job.start = Job::Start::resume;
       job.argv = {self.string(), "train", "--resume", folder.string()};
-      job.fallback = fresh;
-      job.fallback.push_back("--overwrite");
+      // a damaged latest checkpoint: the one before it; neither readable: the same seed from scratch
+      job.fallbacks = {{self.string(), "train", "--resume", folder.string(), "--resume-previous"}, fresh};
+      job.fallbacks.back().push_back("--overwrite");
     } else {
       job.start = Job::Start::restart;
       job.argv = fresh;
@@ -249,7 +251,8 @@ void log_line(const fs::path& log_path, const std::string& line) {
 }
 
 // Run the jobs that are not finished as child processes, `parallel` at a
-// time; a resume that fails starts its run again from scratch. A stop signal
+// time; a resume refused for a damaged checkpoint tries the one before it,
+// then starts its run again from scratch. A stop signal
 // passes one SIGTERM to each running run and starts no more; should the sweep
 // itself be killed, its runs get a SIGHUP ($LNT_PARENT_PID). Returns
 // each job's exit code (0 for those finished before).
@@ -303,12 +306,14 @@ std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const fs::path& 
     running.erase(it);
     exit_codes[i] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     Job& job = jobs[i];
-    if (exit_codes[i] != 0 && !stopping && !job.fallback.empty()) {
-      // a checkpoint that cannot be read: the same seed from scratch gives the same run
+    // exit 2: the checkpoint could not be read (not a full disk, exit 1, where starting again would lose it)
+    if (exit_codes[i] == 2 && !stopping && !job.fallbacks.empty()) {
       const fs::path log = logs / (job.run.name + ".log");
-      log_line(log, "resuming failed (exit " + std::to_string(exit_codes[i]) + "): starting the run again");
-      job.argv = std::move(job.fallback);
-      job.fallback.clear();
+      job.argv = std::move(job.fallbacks.front());
+      job.fallbacks.erase(job.fallbacks.begin());
+      const bool fresh = job.fallbacks.empty();
+      log_line(log, "resuming failed (exit " + std::to_string(exit_codes[i]) + "): " +
+                        (fresh ? "starting the run again" : "resuming from the previous checkpoint"));
       const pid_t again = spawn(job.argv, log);
       if (again >= 0) {
         running[again] = i;
@@ -541,6 +546,8 @@ int run_sweep(const SweepOptions& options) {
       plan_runs(sweep.spec, sweep.tier ? &*sweep.tier : nullptr, thread_policy(options), sweep.out);
   std::stable_sort(planned.begin(), planned.end(),
                    [](const PlannedRun& a, const PlannedRun& b) { return a.seed < b.seed; });
+  // one sweep at a time in an out folder: its runs' folders are read and written from here on
+  const FolderLock lock(sweep.out, "lnt sweep");
   std::vector<Job> jobs;
   for (auto& run : planned) jobs.push_back(plan_job(std::move(run), sweep.out, self, options.overwrite));
   fs::create_directories(sweep.out / "logs", ec);

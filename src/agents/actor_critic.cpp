@@ -226,7 +226,7 @@ void ActorCriticAgent::save(const std::string& path) const {
   out.write("algorithm", algorithm);
   archive::write_rng(out, "rng", rng_);
   out.write("counters", torch::tensor({observed_, updates_}, torch::kLong));
-  out.save_to(path);
+  archive::save_file(out, path);
 }
 
 void ActorCriticAgent::load(const std::string& path) {

@@ -1,9 +1,25 @@
 // Checkpoint archive helpers.
 #include "lnt/agents/archive.hpp"
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 #include <sstream>
 
+#include "lnt/core/error.hpp"
+
 namespace lnt::archive {
+
+void save_file(torch::serialize::OutputArchive& archive, const std::string& path) {
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  const std::string data = std::move(bytes).str();
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw IoError("cannot write '" + path + "': " + std::strerror(errno));
+  errno = 0;
+  out.write(data.data(), static_cast<std::streamsize>(data.size()));
+  if (!out.flush()) throw IoError("cannot write '" + path + "': " + std::strerror(errno ? errno : EIO));
+}
 
 void write_rng(torch::serialize::OutputArchive& archive, const std::string& key, const std::mt19937_64& rng) {
   std::ostringstream state;

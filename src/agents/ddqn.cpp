@@ -123,7 +123,7 @@ void DdqnAgent::save(const std::string& path) const {
   archive::write(out, "buffer", buffer_);
   archive::write_rng(out, "rng", rng_);
   out.write("counters", torch::tensor({explore_steps_, observed_, updates_}, torch::kLong));
-  out.save_to(path);
+  archive::save_file(out, path);
 }
 
 void DdqnAgent::load(const std::string& path) {

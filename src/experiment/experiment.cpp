@@ -14,6 +14,7 @@
 
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
+#include "lnt/experiment/folder_lock.hpp"
 #include "lnt/experiment/run_folder.hpp"
 #include "lnt/experiment/runtime.hpp"
 #include "lnt/experiment/session.hpp"
@@ -108,6 +109,7 @@ class RunLoop {
     const TrainerCounters& c = session_.trainer->counters();
     next_eval_ = next_multiple(c.env_steps, config_.run.eval_every_steps);
     next_checkpoint_ = next_multiple(c.env_steps, config_.run.checkpoint_every_steps);
+    checkpoint_steps_ = resumed ? c.env_steps : -1;
   }
 
   // Train to the budget, or until a signal, a stall or a numerical error;
@@ -127,17 +129,41 @@ class RunLoop {
       status_ = "failed";
       message_ = e.what();
       log_ << "error: " << message_ << "\n";
+    } catch (const IoError& e) {
+      stop_on_write_failure(e);
     }
     // final deployed evaluation, checkpoint and summary: written whatever happened above
     last_eval_ = evaluate_policy();
-    if (status_ != "failed") session_.save_checkpoint(folder_, clock_.seconds());
+    if (status_ != "failed" && !write_failed_) {
+      try {
+        session_.save_checkpoint(folder_, clock_.seconds());
+      } catch (const IoError& e) {
+        stop_on_write_failure(e);
+      }
+    }
     if (options_.progress) print_progress();
     return summary(resumed);
   }
 
+  // True when a file could not be written and the run stopped on it.
+  bool write_failed() const { return write_failed_; }
+
  private:
   const TrainerCounters& counters() const { return session_.trainer->counters(); }
   std::string tag() const { return "[" + config_.run.name + "]"; }
+
+  // A file could not be written (a full disk): the run stops at once, no
+  // checkpoint is attempted, and the last complete one is where it resumes.
+  void stop_on_write_failure(const IoError& e) {
+    write_failed_ = true;
+    status_ = "interrupted";
+    message_ = std::string(e.what()) +
+               (checkpoint_steps_ < 0 ? std::string("; no checkpoint was written yet: make room, then start the run again")
+                                      : "; the checkpoint of step " + std::to_string(checkpoint_steps_) +
+                                            " and the rows before it are kept: make room, then lnt train --resume " +
+                                            folder_.string() + " continues the run");
+    log_ << "error: " << message_ << "\n";
+  }
 
   bool within_budget() const {
     return counters().env_steps < config_.run.total_steps &&
@@ -172,6 +198,7 @@ class RunLoop {
   void checkpoint_if_due() {
     if (next_checkpoint_ <= 0 || counters().env_steps < next_checkpoint_) return;
     session_.save_checkpoint(folder_, clock_.seconds());
+    checkpoint_steps_ = counters().env_steps;
     next_checkpoint_ = next_multiple(counters().env_steps, config_.run.checkpoint_every_steps);
   }
 
@@ -248,6 +275,8 @@ class RunLoop {
   ProgressCsv csv_;
   uint64_t eval_seed_;
   int64_t next_eval_ = 0, next_checkpoint_ = 0;
+  int64_t checkpoint_steps_ = -1;  // Env steps of the last checkpoint written or resumed from; -1: none.
+  bool write_failed_ = false;
   std::optional<EvalResult> last_eval_;
   Clock::time_point last_progress_ = Clock::now();
   std::string status_ = "completed", message_;
@@ -259,10 +288,17 @@ RunResult train(Session& session, const std::filesystem::path& folder, bool resu
   std::ostream& log = options.log ? *options.log : std::cerr;
   RunResult result;
   result.folder = folder;
-  result.summary = RunLoop(session, folder, resumed, wall_offset, options).run(resumed);
-  result.ok = result.summary.status != "failed";
-  write_file_atomically(folder / "summary.json", nlohmann::json(result.summary).dump(2) + "\n");
-  if (options.plots) {
+  RunLoop loop(session, folder, resumed, wall_offset, options);
+  result.summary = loop.run(resumed);
+  result.ok = result.summary.status != "failed" && !loop.write_failed();
+  try {
+    write_file_atomically(folder / "summary.json", nlohmann::json(result.summary).dump(2) + "\n");
+  } catch (const IoError& e) {
+    log << "error: " << e.what() << "\n";
+    result.ok = false;
+    return result;
+  }
+  if (options.plots && !loop.write_failed()) {
     const int rc = run_plot_script({folder.string()}, log);
     if (rc > 0) log << "warning: the plot script failed (exit " << rc << "); the run's data is complete\n";
   }
@@ -276,17 +312,19 @@ RunResult run_experiment(const ExperimentConfig& config, const RunOptions& optio
   if (const std::string warning = configure_runtime(); !warning.empty()) log << warning << "\n";
   Session session(config);
   const std::filesystem::path folder = std::filesystem::path(session.config.run.output_dir) / session.config.run.name;
+  const FolderLock lock(folder, "lnt train");  // before anything in the folder is looked at
   prepare_run_folder(folder, options.overwrite);
   write_file_atomically(folder / "config.toml", to_toml(session.config));
   return train(session, folder, /*resumed=*/false, 0.0, options);
 }
 
 RunResult resume_experiment(const std::filesystem::path& folder, const std::vector<std::string>& overrides,
-                            const RunOptions& options) {
+                            const RunOptions& options, CheckpointGeneration from) {
   std::ostream& log = options.log ? *options.log : std::cerr;
   const auto config_path = folder / "config.toml";
   if (!std::filesystem::exists(config_path))
     throw UserError("'" + folder.string() + "' is not a run folder (no config.toml)");
+  const FolderLock lock(folder, "lnt train --resume");
   const ExperimentConfig saved = load_config(config_path.string());
   const ExperimentConfig config = load_config(config_path.string(), overrides);
   // only the budget and the bookkeeping may change: anything else would not be the same run
@@ -302,7 +340,12 @@ RunResult resume_experiment(const std::filesystem::path& folder, const std::vect
 
   if (const std::string warning = configure_runtime(); !warning.empty()) log << warning << "\n";
   Session session(config);
-  const double wall = session.load_checkpoint(folder);
+  const double wall = session.load_checkpoint(folder, from);
+  if (from == CheckpointGeneration::previous) {
+    promote_previous_checkpoint(folder);
+    log << "resuming from the previous checkpoint (step " << session.trainer->counters().env_steps
+        << "); the damaged latest one is kept in " << (folder / "checkpoints.damaged").string() << "\n";
+  }
   truncate_progress(folder / "progress.csv", session.trainer->counters().episodes);
   write_file_atomically(config_path, to_toml(config));
   return train(session, folder, /*resumed=*/true, wall, options);

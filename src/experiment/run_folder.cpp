@@ -1,7 +1,11 @@
 // Run folder files.
 #include "lnt/experiment/run_folder.hpp"
 
+#include <stdio.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 
 #include "lnt/core/error.hpp"
 
@@ -71,9 +75,10 @@ void prepare_run_folder(const std::filesystem::path& folder, bool overwrite) {
     fs::remove(folder / "progress.csv", ec);
     fs::remove(folder / "summary.json", ec);
     fs::remove_all(folder / "plots", ec);
-    fs::remove_all(folder / "checkpoints", ec);
+    for (const char* dir : {"checkpoints", "checkpoints.previous", "checkpoints.tmp", "checkpoints.damaged"})
+      fs::remove_all(folder / dir, ec);
   }
-  fs::create_directories(folder / "checkpoints", ec);
+  fs::create_directories(folder, ec);
   if (ec) throw UserError("cannot create run folder '" + folder.string() + "': " + ec.message());
 }
 
@@ -81,23 +86,35 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   const std::filesystem::path tmp = path.string() + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw UserError("cannot write '" + tmp.string() + "'");
+    if (!out) throw IoError("cannot write '" + path.string() + "': " + std::strerror(errno));
     out << content;
-    if (!out.flush()) throw UserError("cannot write '" + tmp.string() + "'");
+    if (!out.flush()) {
+      const int error = errno;
+      out.close();
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw IoError("cannot write '" + path.string() + "': " + std::strerror(error));
+    }
   }
-  std::filesystem::rename(tmp, path);
+  if (::rename(tmp.c_str(), path.c_str()) != 0)
+    throw IoError("cannot rename '" + tmp.string() + "' to '" + path.string() + "': " + std::strerror(errno));
 }
 
-ProgressCsv::ProgressCsv(const std::filesystem::path& path, bool append) {
+ProgressCsv::ProgressCsv(const std::filesystem::path& path, bool append) : path_(path) {
   const bool had_rows = append && std::filesystem::exists(path);
   out_.open(path, append ? std::ios::app : std::ios::trunc);
-  if (!out_) throw UserError("cannot write '" + path.string() + "'");
+  if (!out_) throw IoError("cannot write '" + path.string() + "': " + std::strerror(errno));
   if (!had_rows) {
     const auto& cols = progress_columns();
     for (size_t i = 0; i < cols.size(); ++i) out_ << (i ? "," : "") << cols[i].name;
     out_ << '\n';
-    out_.flush();
+    flush();
   }
+}
+
+void ProgressCsv::flush() {
+  errno = 0;
+  if (!out_.flush()) throw IoError("cannot write '" + path_.string() + "': " + std::strerror(errno ? errno : EIO));
 }
 
 void ProgressCsv::write(const EpisodeRecord& record, const TrainerCounters& counters,
@@ -109,7 +126,7 @@ void ProgressCsv::write(const EpisodeRecord& record, const TrainerCounters& coun
     columns[i].write(out_, row);
   }
   out_ << '\n';
-  out_.flush();
+  flush();
 }
 
 }  // namespace lnt

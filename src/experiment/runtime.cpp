@@ -39,6 +39,8 @@ void install_stop_handlers() {
   struct sigaction previous {};
   sigaction(SIGINT, nullptr, &previous);
   if (previous.sa_handler != SIG_IGN) sigaction(SIGINT, &action, nullptr);
+  // past the file size limit (ulimit -f) a write fails, and the run names the file, instead of dying
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 
 int stop_signal() { return g_stop_signal; }

@@ -68,7 +68,7 @@ TEST(ProgressCsv, EveryColumnIsDocumentedAndWrittenInOrder) {
 TEST(RunFolder, ARunIsOverwrittenOnlyWhenAsked) {
   const fs::path dir = fresh_dir("prepare");
   prepare_run_folder(dir, false);
-  EXPECT_TRUE(fs::is_directory(dir / "checkpoints"));
+  EXPECT_TRUE(fs::is_directory(dir));
   write_file_atomically(dir / "summary.json", "{}\n");
   EXPECT_THROW(prepare_run_folder(dir, false), UserError);
   EXPECT_TRUE(fs::exists(dir / "summary.json"));  // nothing written is lost
@@ -84,7 +84,7 @@ TEST(RunFolder, AtomicWritesLeaveNoTemporaryFile) {
   write_file_atomically(dir / "a.txt", "two");
   EXPECT_EQ(read(dir / "a.txt"), "two");
   EXPECT_FALSE(fs::exists(dir / "a.txt.tmp"));
-  EXPECT_THROW(write_file_atomically(dir / "missing" / "b.txt", "x"), UserError);
+  EXPECT_THROW(write_file_atomically(dir / "missing" / "b.txt", "x"), IoError);
   fs::remove_all(dir);
 }
 

@@ -24,6 +24,11 @@ void read(torch::serialize::InputArchive& archive, const std::string& key, T& it
   item.load(sub);
 }
 
+// Write a whole archive to `path`, through memory. A write that fails (a full
+// disk) throws IoError naming the file; libtorch's own file writer would
+// throw from its destructor instead and end the process.
+void save_file(torch::serialize::OutputArchive& archive, const std::string& path);
+
 void write_rng(torch::serialize::OutputArchive& archive, const std::string& key, const std::mt19937_64& rng);
 void read_rng(torch::serialize::InputArchive& archive, const std::string& key, std::mt19937_64& rng);
 

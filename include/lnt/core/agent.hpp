@@ -63,6 +63,7 @@ class Agent {
   // Agents that split nothing ignore it.
   virtual void share_work(WorkShare* work) { (void)work; }
   // Save all learning state (networks, optimiser, replay buffer, generator, counters).
+  // Throws IoError naming the file when it cannot be written (a full disk).
   virtual void save(const std::string& path) const = 0;
   // Load what save() wrote; the agent must have been built with the same config.
   virtual void load(const std::string& path) = 0;

@@ -1,6 +1,8 @@
 // Error types: a user mistake (bad config, unknown name, missing file) is a
 // lnt::UserError with one message naming the problem; the CLI turns it into exit 2.
 // A diverging learner is a NumericalError: the run stops, its files kept.
+// A file that cannot be written (a full disk) is an IoError naming the file:
+// the run stops, its last complete checkpoint and the rows before it kept.
 #pragma once
 
 #include <stdexcept>
@@ -22,6 +24,12 @@ class ConfigError : public UserError {
 
 // A loss or value that stopped being finite; the message names the agent and update.
 class NumericalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A file that could not be written or renamed; the message names it and says why.
+class IoError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "lnt/config/config.hpp"
+#include "lnt/experiment/checkpoint_store.hpp"
 #include "lnt/experiment/run_summary.hpp"
 
 namespace lnt {
@@ -34,10 +35,14 @@ struct RunResult {
 RunResult run_experiment(const ExperimentConfig& config, const RunOptions& options = {});
 
 // Continue a run from its last checkpoint (config.toml and checkpoints/ in
-// `folder`), e.g. with a larger run.total_steps; progress.csv is appended to.
-// With one thread and a fixed seed the numbers equal those of a run never stopped.
+// `folder`), e.g. with a larger run.total_steps; progress.csv is cut to the
+// checkpoint's episodes and appended to. With one thread and a fixed seed the
+// numbers equal those of a run never stopped. `from` previous: from the
+// generation before the latest, which becomes the latest (the damaged one is
+// kept as checkpoints.damaged/). Both take the run folder's lock (folder_lock.hpp).
 RunResult resume_experiment(const std::filesystem::path& folder, const std::vector<std::string>& overrides,
-                            const RunOptions& options = {});
+                            const RunOptions& options = {},
+                            CheckpointGeneration from = CheckpointGeneration::latest);
 
 // Run the plot script with the given arguments (run folders, --out ...).
 // Returns its exit code; -1 when python3 or the script cannot be found.

@@ -37,9 +37,11 @@ const std::vector<ProgressColumn>& progress_columns();
 void prepare_run_folder(const std::filesystem::path& folder, bool overwrite);
 
 // Write a whole file at once: to a temporary name, then renamed into place.
+// Throws IoError naming the file when it cannot be written.
 void write_file_atomically(const std::filesystem::path& path, const std::string& content);
 
-// Appends one flushed row per forward episode to progress.csv.
+// Appends one flushed row per forward episode to progress.csv; throws
+// IoError naming the file when a row cannot be written.
 class ProgressCsv {
  public:
   // Opens `path`; writes the header unless appending to an existing file.
@@ -49,6 +51,9 @@ class ProgressCsv {
              const std::optional<EvalResult>& eval, double wall_seconds);
 
  private:
+  void flush();
+
+  std::filesystem::path path_;
   std::ofstream out_;
 };
 

@@ -22,7 +22,8 @@ int openblas_threads();
 // background job), ask a running experiment to stop after the current
 // episode, with its checkpoint, summary and plots written as at the end of a
 // run. A second signal ends the process at once. Blocking calls such as
-// waitpid return with EINTR when one arrives.
+// waitpid return with EINTR when one arrives. SIGXFSZ is ignored: a file
+// growing past `ulimit -f` fails to write (IoError) instead of killing the run.
 void install_stop_handlers();
 // The signal that asked for a stop, or 0.
 int stop_signal();

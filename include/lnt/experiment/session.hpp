@@ -12,6 +12,7 @@
 #include "lnt/core/agent.hpp"
 #include "lnt/core/environment.hpp"
 #include "lnt/experiment/abort_map.hpp"
+#include "lnt/experiment/checkpoint_store.hpp"
 #include "lnt/trainer/trainer.hpp"
 
 namespace lnt {
@@ -27,12 +28,17 @@ struct Session {
   // Build it all; throws ConfigError for a config the environment or agents reject.
   explicit Session(const ExperimentConfig& config);
 
-  // Write `folder`/checkpoints whole: into a fresh folder, then swapped in, so
-  // that a run killed while saving keeps its previous checkpoint.
+  // Write a new checkpoint generation of `folder` (checkpoint_store.hpp).
+  // Throws IoError naming the file that could not be written; the generations
+  // already there are untouched then.
   void save_checkpoint(const std::filesystem::path& folder, double wall_seconds) const;
-  // Restore `folder`'s checkpoint; returns the wall seconds the run had used.
-  // Throws UserError when there is none or the environment cannot restore its state.
-  double load_checkpoint(const std::filesystem::path& folder);
+  // Restore a checkpoint generation of `folder`, verified against its
+  // manifest; returns the wall seconds the run had used. Throws
+  // CheckpointError naming a damaged file (and, for the latest, whether the
+  // previous generation can be resumed instead), UserError when the
+  // environment cannot restore its state.
+  double load_checkpoint(const std::filesystem::path& folder,
+                         CheckpointGeneration generation = CheckpointGeneration::latest);
 };
 
 }  // namespace lnt

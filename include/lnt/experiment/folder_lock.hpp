@@ -1,0 +1,37 @@
+// One writer per folder: an exclusive flock(2) on FOLDER/lnt.lock, held for
+// the lock's lifetime. The kernel releases it when its holder dies, however
+// it dies, so a killed run never leaves its folder locked. `lnt train`,
+// `--resume` and `render` lock the run folder they write into, `lnt sweep` its
+// out folder.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "lnt/core/error.hpp"
+
+namespace lnt {
+
+// Another process holds the folder; the message names it.
+class FolderBusy : public UserError {
+ public:
+  using UserError::UserError;
+};
+
+class FolderLock {
+ public:
+  // Lock `folder` (created if missing) for `purpose` ("lnt train", ...).
+  // Throws FolderBusy naming the process that holds it, without waiting.
+  FolderLock(const std::filesystem::path& folder, const std::string& purpose);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+  // The lock file's name inside the folder.
+  static constexpr const char* kFileName = "lnt.lock";
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace lnt
