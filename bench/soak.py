@@ -2,6 +2,7 @@
 """Soak benchmark: one long `lnt train`, its resident memory sampled as it runs.
 
     bench/soak.py LNT_BINARY CONFIG [key=value ...] [--every SECONDS]
+    bench/soak.py --report RUN_DIR      # the figures again, from its soak.csv
 
 Writes soak.csv (seconds, env_steps, rss_mib) into the run folder and prints
 the RSS at 10%, 50% and 100% of the run's env steps, the env step at which
@@ -42,6 +43,13 @@ def buffers_full_at(folder, config):
 
 def main():
     args = sys.argv[1:]
+    if args[:1] == ["--report"] and len(args) == 2:
+        folder = Path(args[1])
+        rows = list(csv.DictReader(open(folder / "soak.csv")))
+        table = [(float(r["seconds"]), int(r["env_steps"]), float(r["rss_mib"])) for r in rows]
+        table = [r for r in table if r[2] == r[2]]
+        report(folder, tomllib.load(open(folder / "config.toml", "rb")), table)
+        return
     every = 1.0
     if "--every" in args:
         i = args.index("--every")
@@ -55,9 +63,11 @@ def main():
     while process.poll() is None:
         time.sleep(every)
         try:
-            samples.append((time.monotonic() - start, rss_mib(process.pid)))
+            rss = rss_mib(process.pid)
         except OSError:
             break
+        if rss == rss:  # a process that is exiting has no VmRSS any more
+            samples.append((time.monotonic() - start, rss))
     out = process.stdout.read()
     if process.returncode != 0:
         sys.exit(f"soak: lnt train exited {process.returncode}\n{out}")
@@ -77,8 +87,12 @@ def main():
         f.write("seconds,env_steps,rss_mib\n")
         for t, s, rss in table:
             f.write(f"{t:.1f},{s},{rss:.1f}\n")
-    total = steps[-1]
-    print(f"soak: {folder}: {total} env steps in {samples[-1][0]:.0f} s, {len(table)} samples")
+    report(folder, config, table)
+
+
+def report(folder, config, table):
+    total = table[-1][1]
+    print(f"soak: {folder}: {total} env steps in {table[-1][0]:.0f} s, {len(table)} samples")
     for share in (0.1, 0.5, 1.0):
         at = min(table, key=lambda r: abs(r[1] - share * total))
         print(f"  RSS at {share:>4.0%} of the run (step {at[1]}): {at[2]:.1f} MiB")
@@ -92,8 +106,7 @@ def main():
     my = sum(r for _, r in after) / n
     slope = sum((s - mx) * (r - my) for s, r in after) / sum((s - mx) ** 2 for s, _ in after)
     print(f"  buffers full at step {full}; RSS after that: {min(r for _, r in after):.1f}-{max(r for _, r in after):.1f} MiB, "
-          f"slope {slope * 1e5:+.2f} MiB per 100,000 env steps over {n} samples")
-
+          f"slope {slope * 1e5:+.3f} MiB per 100,000 env steps over {n} samples")
 
 if __name__ == "__main__":
     main()
