@@ -2,7 +2,6 @@
 // (obs 17, act 6 by default), one agent and two agents learning at once, the
 // machine's single-thread matrix-multiply ceiling, and, with --python, the
 // PyTorch reference of the same SAC update measured in the same run.
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +15,7 @@
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/agents/sac.hpp"
 #include "lnt/agents/td3.hpp"
+#include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/experiment/experiment.hpp"
 #include "lnt/experiment/runtime.hpp"
@@ -23,12 +23,6 @@
 
 namespace lnt::cli {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // An agent of `algo` with its replay buffer filled with random transitions.
 std::unique_ptr<Agent> filled_agent(const std::string& algo, const BenchOptions& o, int64_t batch, uint64_t seed) {

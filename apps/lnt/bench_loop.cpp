@@ -2,7 +2,6 @@
 // with its K, batches and threads, timed after its warm-up against the matrix
 // multiply ceiling of the cores it uses, with where a step's time goes.
 #include <algorithm>
-#include <chrono>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -13,6 +12,7 @@
 
 #include "commands.hpp"
 #include "lnt/config/config_loader.hpp"
+#include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/experiment/runtime.hpp"
 #include "lnt/experiment/session.hpp"
@@ -20,10 +20,6 @@
 namespace lnt::cli {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 std::string describe_agent(const std::string& algo, const Agent& agent) {
   std::ostringstream s;

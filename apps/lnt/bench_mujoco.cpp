@@ -6,7 +6,6 @@
 // trajectories never reset: one long run from the initial state.
 #include <mujoco/mujoco.h>
 
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -18,14 +17,13 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/envs/mujoco/mujoco_task.hpp"
 #include "lnt/envs/registry.hpp"
 
 namespace lnt::cli {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 // Env steps per second over about `seconds`; actions drawn as testspeed draws
 // its controls (normal noise of `noise` standard deviation, clipped to the
@@ -50,7 +48,7 @@ double env_steps_per_second(MujocoTask& env, double noise, double seconds, doubl
       if (r.failure) env.reset(static_cast<uint64_t>(steps), obs);
       ++steps;
     }
-    elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    elapsed = seconds_since(start);
   }
   contacts = contact_sum / static_cast<double>(steps);
   return static_cast<double>(steps) / elapsed;
@@ -72,7 +70,7 @@ double raw_steps_per_second(MujocoTask& env, double noise, double seconds) {
       for (int j = 0; j < m->nu; ++j) d->ctrl[j] = normal(rng);
       mj_step(m, d);
     }
-    elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    elapsed = seconds_since(start);
   }
   return static_cast<double>(steps) / elapsed;
 }

@@ -26,6 +26,7 @@
 
 #include "commands.hpp"
 #include "lnt/config/config_loader.hpp"
+#include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/experiment/experiment.hpp"
 #include "lnt/experiment/experiment_plan.hpp"
@@ -263,7 +264,7 @@ std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const fs::path& 
   for (size_t i = 0; i < jobs.size(); ++i)
     if (jobs[i].start != Job::Start::finished) queue.push_back(i);
   size_t next = 0, finished = 0;
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   install_stop_handlers();
   setenv("LNT_PARENT_PID", std::to_string(getpid()).c_str(), 1);
   bool stopping = false;
@@ -322,7 +323,7 @@ std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const fs::path& 
       exit_codes[i] = 127;
     }
     ++finished;
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double t = seconds_since(start);
     std::cout << "  [" << finished << "/" << queue.size() << "] " << job.run.name
               << (exit_codes[i] == 0  ? " done"
                   : stopping          ? " stopped (exit " + std::to_string(exit_codes[i]) + ")"
@@ -536,7 +537,7 @@ void write_figures(const Sweep& sweep, const Results& r, const std::string& name
 }  // namespace
 
 int run_sweep(const SweepOptions& options) {
-  const auto started = std::chrono::steady_clock::now();
+  const auto started = Clock::now();
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw UserError("cannot find the lnt binary itself: " + ec.message());
@@ -569,7 +570,7 @@ int run_sweep(const SweepOptions& options) {
   const std::string name = sweep.from_file ? "experiment" : "sweep";
   nlohmann::json report{{"runs", nlohmann::json::array()}, {"groups", nlohmann::json::object()}};
   if (sweep.from_file || !sweep.spec.grid.empty()) report["experiment"] = describe_json(sweep, jobs);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double seconds = seconds_since(started);
   const double total = record_sitting(sweep.out, seconds, jobs.size() - done, jobs.size());
   if (report.contains("experiment")) report["experiment"]["wall_seconds_all_sittings"] = total;
   const Results results = gather(jobs, exit_codes, sweep.out, report);

@@ -1,6 +1,7 @@
 // Spaces and actions.
 #include "lnt/core/space.hpp"
 
+#include <limits>
 #include <stdexcept>
 
 namespace lnt {
@@ -26,6 +27,10 @@ Space Space::box(std::vector<float> low, std::vector<float> high) {
 Space Space::box(int64_t dim, float low, float high) {
   return box(std::vector<float>(static_cast<size_t>(dim), low),
              std::vector<float>(static_cast<size_t>(dim), high));
+}
+
+Space Space::unbounded_box(int64_t dim) {
+  return box(dim, -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity());
 }
 
 int64_t Space::flat_size() const {

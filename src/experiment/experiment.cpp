@@ -3,7 +3,6 @@
 
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -13,6 +12,7 @@
 #include <sstream>
 
 #include "lnt/config/config_loader.hpp"
+#include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/experiment/folder_lock.hpp"
 #include "lnt/experiment/run_folder.hpp"
@@ -25,11 +25,6 @@
 #endif
 
 namespace lnt {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-}  // namespace
 
 std::filesystem::path plot_script_path() {
   namespace fs = std::filesystem;
@@ -89,7 +84,7 @@ void truncate_progress(const std::filesystem::path& path, int64_t episodes) {
 struct RunClock {
   double offset = 0.0;
   Clock::time_point start = Clock::now();
-  double seconds() const { return offset + std::chrono::duration<double>(Clock::now() - start).count(); }
+  double seconds() const { return offset + seconds_since(start); }
 };
 
 // The training loop of one run: episodes, periodic evaluations and
@@ -220,9 +215,7 @@ class RunLoop {
   }
 
   void print_progress_if_due() {
-    if (!options_.progress ||
-        std::chrono::duration<double>(Clock::now() - last_progress_).count() < config_.run.progress_every_seconds)
-      return;
+    if (!options_.progress || seconds_since(last_progress_) < config_.run.progress_every_seconds) return;
     print_progress();
     last_progress_ = Clock::now();
   }

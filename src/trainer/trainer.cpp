@@ -1,19 +1,16 @@
 // The Leave No Trace training loop (Algorithm 1 of the spec).
 #include "lnt/trainer/trainer.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
+#include "lnt/core/clock.hpp"
+
 namespace lnt {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 // Adds the seconds of its scope to *slot, when there is a slot.
 class Stopwatch {

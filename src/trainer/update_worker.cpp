@@ -2,14 +2,9 @@
 // calling thread.
 #include "lnt/trainer/update_worker.hpp"
 
-#include <chrono>
+#include "lnt/core/clock.hpp"
 
 namespace lnt {
-
-namespace {
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-}  // namespace
 
 UpdateWorker::UpdateWorker() : thread_([this] { loop(); }) {}
 

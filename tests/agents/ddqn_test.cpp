@@ -11,8 +11,8 @@
 namespace lnt {
 namespace {
 
-const Space kObs = Space::box(2, 0.0f, 1.0f);
-const Space kAct = Space::discrete(2);
+const Space kUnitSquare = Space::box(2, 0.0f, 1.0f);
+const Space kTwoActions = Space::discrete(2);
 
 DdqnConfig small(int64_t k = 1) {
   DdqnConfig c;
@@ -32,7 +32,7 @@ TEST(Ddqn, EpsilonDecaysLinearly) {
   c.epsilon_start = 0.5;
   c.epsilon_end = 0.1;
   c.epsilon_decay_steps = 4;
-  DdqnAgent agent(c, kObs, kAct, 1, "forward");
+  DdqnAgent agent(c, kUnitSquare, kTwoActions, 1, "forward");
   std::vector<float> o{1, 0};
   Action a;
   std::vector<double> eps;
@@ -51,11 +51,11 @@ TEST(Ddqn, EpsilonDecaysLinearly) {
 // Online and target network on s', online forward and backward on s: five
 // passes of 2 x (2*16 + 16*2) = 128 FLOPs per sample, for each of K members' 16.
 TEST(Ddqn, UpdateFlopsAreFivePassesOfEveryMember) {
-  EXPECT_DOUBLE_EQ(DdqnAgent(small(3), kObs, kAct, 1, "forward").update_flops(), 5.0 * 3 * 16 * 128);
+  EXPECT_DOUBLE_EQ(DdqnAgent(small(3), kUnitSquare, kTwoActions, 1, "forward").update_flops(), 5.0 * 3 * 16 * 128);
 }
 
 TEST(Ddqn, QValuesReportAllKMembers) {
-  DdqnAgent agent(small(4), kObs, kAct, 3, "reset");
+  DdqnAgent agent(small(4), kUnitSquare, kTwoActions, 3, "reset");
   std::vector<float> o{0, 1}, q(4);
   agent.q_values(o, Action{1, {}}, q);
   const torch::Tensor all = agent.all_q_values(o);
@@ -69,7 +69,7 @@ TEST(Ddqn, QValuesReportAllKMembers) {
 // -1.5 and stays in A; with gamma 0.5, Q(A,0) = -1 and Q(A,1) = -1.5 + 0.5 * -1 = -2.
 // State B loops forever at -1: Q(B, .) = -1 / (1 - 0.5) = -2.
 TEST(Ddqn, LearnsKnownValuesWithTerminalsAndBootstrapping) {
-  DdqnAgent agent(small(2), kObs, kAct, 5, "forward");
+  DdqnAgent agent(small(2), kUnitSquare, kTwoActions, 5, "forward");
   std::vector<float> a{1, 0}, b{0, 1};
   std::mt19937_64 rng(0);
   for (int i = 0; i < 3000; ++i) {
@@ -93,7 +93,7 @@ TEST(Ddqn, LearnsKnownValuesWithTerminalsAndBootstrapping) {
 }
 
 TEST(Ddqn, NonFiniteLossIsReportedWithTheAgentName) {
-  DdqnAgent agent(small(), kObs, kAct, 1, "reset");
+  DdqnAgent agent(small(), kUnitSquare, kTwoActions, 1, "reset");
   std::vector<float> o{1, 0};
   for (int i = 0; i < 16; ++i) agent.observe({o, Action{0, {}}, std::nan(""), o, false});
   try {
@@ -108,7 +108,7 @@ TEST(Ddqn, RejectsAReplayBufferLargerThanTheMachine) {
   DdqnConfig c = small();
   c.replay.buffer_size = int64_t{1} << 40;
   try {
-    DdqnAgent agent(c, kObs, kAct, 1, "reset");
+    DdqnAgent agent(c, kUnitSquare, kTwoActions, 1, "reset");
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("reset.buffer_size = 1099511627776 needs"), std::string::npos) << e.what();
@@ -116,7 +116,7 @@ TEST(Ddqn, RejectsAReplayBufferLargerThanTheMachine) {
 }
 
 TEST(Ddqn, RejectsBoxActions) {
-  EXPECT_THROW(DdqnAgent(small(), kObs, Space::box(2, -1, 1), 1, "forward"), ConfigError);
+  EXPECT_THROW(DdqnAgent(small(), kUnitSquare, Space::box(2, -1, 1), 1, "forward"), ConfigError);
 }
 
 void feed(DdqnAgent& agent, std::mt19937_64& rng, int n) {
@@ -135,17 +135,17 @@ void feed(DdqnAgent& agent, std::mt19937_64& rng, int n) {
 TEST(Ddqn, SaveLoadContinueIsBitIdentical) {
   torch::set_num_threads(1);
   const auto path = (std::filesystem::temp_directory_path() / "lnt_ddqn_test.pt").string();
-  DdqnAgent straight(small(3), kObs, kAct, 11, "forward");
+  DdqnAgent straight(small(3), kUnitSquare, kTwoActions, 11, "forward");
   std::mt19937_64 data_a(4);
   feed(straight, data_a, 100);
   straight.save(path);
   feed(straight, data_a, 100);
 
-  DdqnAgent resumed(small(3), kObs, kAct, 999, "forward");  // other seed: everything comes from the file
+  DdqnAgent resumed(small(3), kUnitSquare, kTwoActions, 999, "forward");  // other seed: everything comes from the file
   resumed.load(path);
   std::mt19937_64 skip(4);
   {
-    DdqnAgent scratch(small(3), kObs, kAct, 11, "forward");
+    DdqnAgent scratch(small(3), kUnitSquare, kTwoActions, 11, "forward");
     feed(scratch, skip, 100);  // advance the data stream exactly as before the save
   }
   feed(resumed, skip, 100);

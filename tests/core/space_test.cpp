@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace lnt {
 namespace {
 
@@ -17,6 +19,13 @@ TEST(Space, DiscreteAndBoxSizes) {
   EXPECT_EQ(b.describe(), "Box(3)");
   EXPECT_EQ(Action::for_space(b).values.size(), 3u);
   EXPECT_TRUE(Action::for_space(d).values.empty());
+}
+
+TEST(Space, AnUnboundedBoxSpansEveryFloat) {
+  const Space u = Space::unbounded_box(2);
+  EXPECT_EQ(u.flat_size(), 2);
+  EXPECT_EQ(u.low, std::vector<float>(2, -std::numeric_limits<float>::infinity()));
+  EXPECT_EQ(u.high, std::vector<float>(2, std::numeric_limits<float>::infinity()));
 }
 
 TEST(Space, RejectsEmptyOrMismatched) {

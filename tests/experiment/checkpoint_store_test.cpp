@@ -3,32 +3,20 @@
 #include "lnt/experiment/checkpoint_store.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+
+#include "support/files.hpp"
 
 namespace lnt {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("lnt_checkpoint_test_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using testing::temp_dir;
+using testing::read_file;
 
 void write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-
-std::string read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Stage and commit a generation whose files hold `tag`.
 void save_generation(const fs::path& run, const std::string& tag) {
@@ -50,7 +38,7 @@ std::string damage(const fs::path& dir) {
 }
 
 TEST(CheckpointStore, Crc32IsZlibsOfTheWholeFile) {
-  const fs::path dir = fresh_dir("crc");
+  const fs::path dir = temp_dir("checkpoint_crc");
   write(dir / "digits", "123456789");  // the standard check value of CRC-32
   EXPECT_EQ(file_crc32(dir / "digits"), 0xCBF43926u);
   write(dir / "empty", "");
@@ -59,7 +47,7 @@ TEST(CheckpointStore, Crc32IsZlibsOfTheWholeFile) {
 }
 
 TEST(CheckpointStore, EachSaveKeepsTheGenerationBefore) {
-  const fs::path run = fresh_dir("generations");
+  const fs::path run = temp_dir("checkpoint_generations");
   const fs::path latest = checkpoint_dir(run, CheckpointGeneration::latest),
                  previous = checkpoint_dir(run, CheckpointGeneration::previous);
   save_generation(run, "1");
@@ -67,8 +55,8 @@ TEST(CheckpointStore, EachSaveKeepsTheGenerationBefore) {
   EXPECT_FALSE(fs::exists(previous));
   save_generation(run, "2");
   save_generation(run, "3");
-  EXPECT_EQ(read(latest / "forward.pt"), "forward weights 3");
-  EXPECT_EQ(read(previous / "forward.pt"), "forward weights 2");
+  EXPECT_EQ(read_file(latest / "forward.pt"), "forward weights 3");
+  EXPECT_EQ(read_file(previous / "forward.pt"), "forward weights 2");
   EXPECT_TRUE(verify_checkpoint(latest));
   EXPECT_TRUE(verify_checkpoint(previous));
   EXPECT_FALSE(fs::exists(run / "checkpoints.tmp"));
@@ -76,15 +64,15 @@ TEST(CheckpointStore, EachSaveKeepsTheGenerationBefore) {
 }
 
 TEST(CheckpointStore, AKilledSaveLeavesBothGenerationsWhole) {
-  const fs::path run = fresh_dir("killed_save");
+  const fs::path run = temp_dir("checkpoint_killed_save");
   save_generation(run, "1");
   save_generation(run, "2");
   // a save killed half-way: its staging folder stays behind, unfinished
   write(begin_checkpoint(run) / "forward.pt", "half");
-  EXPECT_EQ(read(checkpoint_dir(run, CheckpointGeneration::latest) / "forward.pt"), "forward weights 2");
+  EXPECT_EQ(read_file(checkpoint_dir(run, CheckpointGeneration::latest) / "forward.pt"), "forward weights 2");
   EXPECT_TRUE(verify_checkpoint(checkpoint_dir(run, CheckpointGeneration::latest)));
   save_generation(run, "3");  // the next save discards it
-  EXPECT_EQ(read(checkpoint_dir(run, CheckpointGeneration::previous) / "forward.pt"), "forward weights 2");
+  EXPECT_EQ(read_file(checkpoint_dir(run, CheckpointGeneration::previous) / "forward.pt"), "forward weights 2");
   abandon_checkpoint(run);
   EXPECT_FALSE(fs::exists(run / "checkpoints.tmp"));
   fs::remove_all(run);
@@ -92,10 +80,10 @@ TEST(CheckpointStore, AKilledSaveLeavesBothGenerationsWhole) {
 
 TEST(CheckpointStore, AFlippedCutOrMissingByteIsFoundNamingTheFile) {
   for (const char* name : {"forward.pt", "reset.pt", "trainer.json"}) {
-    const fs::path run = fresh_dir("damage");
+    const fs::path run = temp_dir("checkpoint_damage");
     save_generation(run, "1");
     const fs::path dir = checkpoint_dir(run, CheckpointGeneration::latest), file = dir / name;
-    std::string bytes = read(file);
+    std::string bytes = read_file(file);
     bytes[bytes.size() / 2] ^= 0x01;  // one bit
     write(file, bytes);
     EXPECT_NE(damage(dir).find(file.string() + "' is damaged: its CRC-32 is"), std::string::npos) << damage(dir);
@@ -113,7 +101,7 @@ TEST(CheckpointStore, AFlippedCutOrMissingByteIsFoundNamingTheFile) {
 }
 
 TEST(CheckpointStore, AManifestMustBeWholeUnlessAnOlderLntWroteTheCheckpoint) {
-  const fs::path run = fresh_dir("manifest");
+  const fs::path run = temp_dir("checkpoint_manifest");
   save_generation(run, "1");
   const fs::path dir = checkpoint_dir(run, CheckpointGeneration::latest);
   write(dir / kCheckpointManifest, "{\"format\": 1, \"files\": {\"forward.pt\": ");
@@ -127,12 +115,12 @@ TEST(CheckpointStore, AManifestMustBeWholeUnlessAnOlderLntWroteTheCheckpoint) {
 }
 
 TEST(CheckpointStore, ThePreviousGenerationCanReplaceADamagedLatest) {
-  const fs::path run = fresh_dir("promote");
+  const fs::path run = temp_dir("checkpoint_promote");
   save_generation(run, "1");
   save_generation(run, "2");
   promote_previous_checkpoint(run);
-  EXPECT_EQ(read(checkpoint_dir(run, CheckpointGeneration::latest) / "forward.pt"), "forward weights 1");
-  EXPECT_EQ(read(run / "checkpoints.damaged" / "forward.pt"), "forward weights 2");
+  EXPECT_EQ(read_file(checkpoint_dir(run, CheckpointGeneration::latest) / "forward.pt"), "forward weights 1");
+  EXPECT_EQ(read_file(run / "checkpoints.damaged" / "forward.pt"), "forward weights 2");
   EXPECT_FALSE(fs::exists(checkpoint_dir(run, CheckpointGeneration::previous)));
   fs::remove_all(run);
 }

@@ -9,16 +9,13 @@
 #include <csignal>
 #include <filesystem>
 
+#include "support/files.hpp"
+
 namespace lnt {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("lnt_folder_lock_test_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
+using testing::temp_dir;
 
 // What FolderLock's constructor throws, or "" when it takes the lock.
 std::string lock_refusal(const fs::path& dir) {
@@ -31,7 +28,7 @@ std::string lock_refusal(const fs::path& dir) {
 }
 
 TEST(FolderLock, ASecondWriterIsRefusedNamingTheHolder) {
-  const fs::path dir = fresh_dir("lock");
+  const fs::path dir = temp_dir("folder_lock_lock");
   {
     FolderLock first(dir, "first writer");
     const std::string refusal = lock_refusal(dir);
@@ -44,7 +41,7 @@ TEST(FolderLock, ASecondWriterIsRefusedNamingTheHolder) {
 }
 
 TEST(FolderLock, AKilledHolderLeavesTheFolderFree) {
-  const fs::path dir = fresh_dir("killed_holder");
+  const fs::path dir = temp_dir("folder_lock_killed_holder");
   int ready[2];
   ASSERT_EQ(pipe(ready), 0);
   const pid_t child = fork();

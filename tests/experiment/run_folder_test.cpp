@@ -7,31 +7,20 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "lnt/core/error.hpp"
 #include "lnt/experiment/run_summary.hpp"
+#include "support/files.hpp"
 
 namespace lnt {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("lnt_run_folder_test_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
-
-std::string read(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::temp_dir;
+using testing::read_file;
 
 TEST(ProgressCsv, EveryColumnIsDocumentedAndWrittenInOrder) {
-  const fs::path dir = fresh_dir("csv");
+  const fs::path dir = temp_dir("run_folder_csv");
   fs::create_directories(dir);
   EpisodeRecord record;
   record.episode = 3;
@@ -55,18 +44,18 @@ TEST(ProgressCsv, EveryColumnIsDocumentedAndWrittenInOrder) {
     EXPECT_GT(std::string(c.doc).size(), 10u) << c.name;
     header += (header.empty() ? "" : ",") + std::string(c.name);
   }
-  EXPECT_EQ(read(dir / "progress.csv"), header + "\n" +
+  EXPECT_EQ(read_file(dir / "progress.csv"), header + "\n" +
                                             "3,10,4,2,-1.5,1,0,0,0,0,0,1,0,0,-0.5,7,0.5,0.25,,1.5\n"
                                             "3,10,4,2,-1.5,1,0,0,0,0,0,1,0,0,-0.5,,,0.25,,2\n");
   {
     ProgressCsv again(dir / "progress.csv", true);  // appending: no second header
   }
-  EXPECT_EQ(read(dir / "progress.csv").find(header, 1), std::string::npos);
+  EXPECT_EQ(read_file(dir / "progress.csv").find(header, 1), std::string::npos);
   fs::remove_all(dir);
 }
 
 TEST(RunFolder, ARunIsOverwrittenOnlyWhenAsked) {
-  const fs::path dir = fresh_dir("prepare");
+  const fs::path root = temp_dir("run_folder_prepare"), dir = root / "run";
   prepare_run_folder(dir, false);
   EXPECT_TRUE(fs::is_directory(dir));
   write_file_atomically(dir / "summary.json", "{}\n");
@@ -74,22 +63,22 @@ TEST(RunFolder, ARunIsOverwrittenOnlyWhenAsked) {
   EXPECT_TRUE(fs::exists(dir / "summary.json"));  // nothing written is lost
   prepare_run_folder(dir, true);
   EXPECT_FALSE(fs::exists(dir / "summary.json"));
-  fs::remove_all(dir);
+  fs::remove_all(root);
 }
 
 TEST(RunFolder, AtomicWritesLeaveNoTemporaryFile) {
-  const fs::path dir = fresh_dir("atomic");
+  const fs::path dir = temp_dir("run_folder_atomic");
   fs::create_directories(dir);
   write_file_atomically(dir / "a.txt", "one");
   write_file_atomically(dir / "a.txt", "two");
-  EXPECT_EQ(read(dir / "a.txt"), "two");
+  EXPECT_EQ(read_file(dir / "a.txt"), "two");
   EXPECT_FALSE(fs::exists(dir / "a.txt.tmp"));
   EXPECT_THROW(write_file_atomically(dir / "missing" / "b.txt", "x"), IoError);
   fs::remove_all(dir);
 }
 
 TEST(RunSummary, RoundTripsThroughSummaryJson) {
-  const fs::path dir = fresh_dir("summary");
+  const fs::path dir = temp_dir("run_folder_summary");
   fs::create_directories(dir);
   RunSummary s;
   s.status = "interrupted";

@@ -18,6 +18,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/files.hpp"
+
 namespace lnt::testing {
 
 namespace fs = std::filesystem;
@@ -37,13 +39,6 @@ inline Output lnt(const std::string& args, const std::filesystem::path& cwd = {}
   while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) text.append(buffer.data(), n);
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
-}
-
-inline fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("lnt_test_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
 }
 
 inline std::vector<std::string> csv_header(const fs::path& file) {

@@ -23,6 +23,8 @@ struct Space {
   static Space box(std::vector<float> low, std::vector<float> high);
   // A box of `dim` dimensions, each in [low, high].
   static Space box(int64_t dim, float low, float high);
+  // A box of `dim` dimensions without bounds (each in [-inf, inf]).
+  static Space unbounded_box(int64_t dim);
 
   // Number of floats an element of the space occupies (1 for discrete).
   int64_t flat_size() const;

@@ -4,7 +4,6 @@
 #include <mujoco/mujoco.h>
 
 #include <cmath>
-#include <limits>
 
 #include "lnt/envs/rewards.hpp"
 
@@ -16,7 +15,6 @@ extern const char* const ball_in_cup;
 }
 
 namespace {
-constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr double kBallReferenceZ = -0.25;  // The ball body's position when its z joint is 0.
 constexpr double kCupInnerHalfWidth = 0.055;
 constexpr double kCupFloorTop = 0.005, kCupRimZ = 0.085;
@@ -24,7 +22,7 @@ constexpr double kHangingBelow = -0.15;  // Ball below the cup by more than half
 }  // namespace
 
 BallInCup::BallInCup()
-    : MujocoTask(Physics::from_xml(models::ball_in_cup, "ball_in_cup"), 4, Space::box(8, -kInf, kInf),
+    : MujocoTask(Physics::from_xml(models::ball_in_cup, "ball_in_cup"), 4, Space::unbounded_box(8),
                  Space::box(2, -1.0f, 1.0f)) {
   compensate_cup_weight();
 }

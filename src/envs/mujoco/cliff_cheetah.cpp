@@ -4,7 +4,6 @@
 #include <mujoco/mujoco.h>
 
 #include <cmath>
-#include <limits>
 
 #include "lnt/envs/rewards.hpp"
 
@@ -15,12 +14,8 @@ namespace models {
 extern const char* const cliff_cheetah;
 }
 
-namespace {
-constexpr float kInf = std::numeric_limits<float>::infinity();
-}
-
 CliffCheetah::CliffCheetah()
-    : MujocoTask(Physics::from_xml(models::cliff_cheetah, "cliff_cheetah"), 5, Space::box(18, -kInf, kInf),
+    : MujocoTask(Physics::from_xml(models::cliff_cheetah, "cliff_cheetah"), 5, Space::unbounded_box(18),
                  Space::box(6, -1.0f, 1.0f)),
       torso_(physics().body("torso")) {}
 

@@ -16,13 +16,12 @@ extern const char* const cliff_walker;
 }
 
 namespace {
-constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr double kVelocityClip = 10.0;
 
 Space walker_observation_space() {
-  std::vector<float> low(18, -kInf), high(18, kInf);
-  for (int i = 9; i < 18; ++i) low[i] = -kVelocityClip, high[i] = kVelocityClip;
-  return Space::box(low, high);
+  Space space = Space::unbounded_box(18);
+  for (int i = 9; i < 18; ++i) space.low[i] = -kVelocityClip, space.high[i] = kVelocityClip;
+  return space;
 }
 }  // namespace
 

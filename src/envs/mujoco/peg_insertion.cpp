@@ -5,7 +5,6 @@
 #include <mujoco/mujoco.h>
 
 #include <cmath>
-#include <limits>
 
 #include "lnt/envs/rewards.hpp"
 
@@ -17,7 +16,6 @@ extern const char* const peg_insertion;
 }
 
 namespace {
-constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr double kTipClearance = 0.014;  // Peg radius and 2 mm between the tip and the hole's floor.
 
 double distance(const double* a, const double* b) {
@@ -26,7 +24,7 @@ double distance(const double* a, const double* b) {
 }  // namespace
 
 PegInsertion::PegInsertion(Direction direction)
-    : MujocoTask(Physics::from_xml(models::peg_insertion, "peg_insertion"), 5, Space::box(14, -kInf, kInf),
+    : MujocoTask(Physics::from_xml(models::peg_insertion, "peg_insertion"), 5, Space::unbounded_box(14),
                  Space::box(7, -2.0f, 2.0f)),
       direction_(direction),
       tip_(physics().site("peg_tip")),

@@ -4,7 +4,6 @@
 #include <mujoco/mujoco.h>
 
 #include <cmath>
-#include <limits>
 
 #include "lnt/envs/rewards.hpp"
 
@@ -16,12 +15,11 @@ extern const char* const pusher;
 }
 
 namespace {
-constexpr float kInf = std::numeric_limits<float>::infinity();
 double norm2(double x, double y) { return std::sqrt(x * x + y * y); }
 }  // namespace
 
 Pusher::Pusher()
-    : MujocoTask(Physics::from_xml(models::pusher, "pusher"), 5, Space::box(10, -kInf, kInf),
+    : MujocoTask(Physics::from_xml(models::pusher, "pusher"), 5, Space::unbounded_box(10),
                  Space::box(3, -2.0f, 2.0f)),
       fingertip_(physics().site("fingertip")) {}
 

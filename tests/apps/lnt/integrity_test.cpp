@@ -62,11 +62,11 @@ TEST(Integrity, AFlippedByteInAnyCheckpointFileIsRefusedNamingIt) {
 TEST(Integrity, ADamagedLatestCheckpointFallsBackToThePreviousOne) {
   const fs::path dir = temp_dir("previous");
   const std::string common = kGridworld + "run.checkpoint_every_steps=300 run.output_dir=" + dir.string();
-  ASSERT_EQ(lnt(common + " run.name=straight run.total_steps=1500").code, 0);
+  ASSERT_EQ(lnt(common + " run.name=straight run.total_steps=900").code, 0);
   ASSERT_EQ(lnt(common + " run.name=stopped run.total_steps=700").code, 0);
   const fs::path run = dir / "stopped";
   flip_byte(run / "checkpoints" / "reset.pt");
-  const Output resumed = lnt("train --resume " + run.string() + " --resume-previous run.total_steps=1500 --no-plots");
+  const Output resumed = lnt("train --resume " + run.string() + " --resume-previous run.total_steps=900 --no-plots");
   ASSERT_EQ(resumed.code, 0) << resumed.text;
   EXPECT_NE(resumed.text.find("resuming from the previous checkpoint (step 6"), std::string::npos) << resumed.text;
   EXPECT_TRUE(fs::exists(run / "checkpoints.damaged" / "reset.pt"));
@@ -141,7 +141,7 @@ TEST(Integrity, TwoSweepsCannotShareAnOutFolder) {
 // checkpoint and rows, and, with room again, resumes to the run never stopped.
 TEST(Integrity, AFullDiskStopsARunWithItsLastCheckpointWhichResumes) {
   const fs::path dir = temp_dir("full_disk");
-  const std::string common = kGridworld + "run.checkpoint_every_steps=2000 run.total_steps=6000 run.output_dir=" +
+  const std::string common = kGridworld + "run.checkpoint_every_steps=1000 run.total_steps=3000 run.output_dir=" +
                              dir.string();
   ASSERT_EQ(lnt(common + " run.name=straight").code, 0);
   const fs::path run = dir / "full", manifest = run / "checkpoints" / "manifest.json";
@@ -155,7 +155,7 @@ TEST(Integrity, AFullDiskStopsARunWithItsLastCheckpointWhichResumes) {
   EXPECT_FALSE(fs::exists(run / "checkpoints.tmp"));  // the failed save's part is removed
   const nlohmann::json stopped = summary_of(run);
   EXPECT_EQ(stopped["status"], "interrupted");
-  EXPECT_LT(stopped["counters"]["env_steps"].get<int64_t>(), 6000);
+  EXPECT_LT(stopped["counters"]["env_steps"].get<int64_t>(), 3000);
   const Output resumed = lnt("train --resume " + run.string() + " --no-plots");
   ASSERT_EQ(resumed.code, 0) << resumed.text;
   EXPECT_EQ(rows_without_time(run / "progress.csv"), rows_without_time(dir / "straight" / "progress.csv"));
