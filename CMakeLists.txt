@@ -10,11 +10,14 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(LNT_BUILD_TESTS "Build the GoogleTest suite" ON)
+# A build from scratch (the README's, CI's) is a unity build: a few large
+# translation units build in under half the time of one per source. For an
+# edit-compile loop, configure with -DCMAKE_UNITY_BUILD=OFF (docs/architecture.md).
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON CACHE BOOL "Build each target from a few large translation units")
+endif()
 # CI builds the unit tests once more with AddressSanitizer and
-# UndefinedBehaviorSanitizer (.ci/run); any finding fails the test. That tree
-# is always built from scratch, so the library and the unit tests are unity
-# builds there: a few large translation units build in under half the time of
-# one per source (docs/architecture.md).
+# UndefinedBehaviorSanitizer (.ci/run); any finding fails the test.
 option(LNT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(LNT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1)
@@ -53,7 +56,7 @@ target_link_libraries(lnt PUBLIC torch nlohmann_json::nlohmann_json mujoco::mujo
 target_compile_options(lnt PRIVATE -Wall -Wextra)
 # LibTorch's headers dominate the build: parse them once per target.
 target_precompile_headers(lnt PRIVATE <torch/torch.h>)
-set_target_properties(lnt PROPERTIES POSITION_INDEPENDENT_CODE ON UNITY_BUILD ${LNT_SANITIZE})
+set_target_properties(lnt PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The plot script ships with the library; the binary finds it beside itself
 # (build tree) or under share/lnt (install tree).

@@ -55,7 +55,6 @@ foreach(label unit learning cli)
   endif()
 endforeach()
 target_precompile_headers(lnt_unit_tests PRIVATE <torch/torch.h> <gtest/gtest.h>)
-set_target_properties(lnt_unit_tests PROPERTIES UNITY_BUILD ${LNT_SANITIZE})  # see LNT_SANITIZE
 
 # The installed package works for a user's own environment outside the tree.
 add_test(NAME InstalledPackage.CustomEnvironmentBuildsAndTrains

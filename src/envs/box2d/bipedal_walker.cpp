@@ -16,24 +16,6 @@ using C = BipedalWalkerConstants;
 constexpr double kPi = std::numbers::pi;
 constexpr uint16_t kTerrainCategory = 0x0001, kBodyCategory = 0x0020;
 
-// Which lower legs touch the ground, and whether the hull did.
-struct ContactDetector : b2ContactListener {
-  b2Body* hull = nullptr;
-  std::array<b2Body*, 2> lower{};
-  std::array<bool, 2> ground_contact{};
-  bool game_over = false;
-
-  void BeginContact(b2Contact* contact) override { touch(contact, true); }
-  void EndContact(b2Contact* contact) override { touch(contact, false); }
-  void touch(b2Contact* contact, bool begin) {
-    b2Body* a = contact->GetFixtureA()->GetBody();
-    b2Body* b = contact->GetFixtureB()->GetBody();
-    if (begin && (a == hull || b == hull)) game_over = true;
-    for (size_t i = 0; i < 2; ++i)
-      if (a == lower[i] || b == lower[i]) ground_contact[i] = begin;
-  }
-};
-
 // The nearest terrain hit along a ray, as a fraction of its length.
 struct LidarCallback : b2RayCastCallback {
   float fraction = 1.0f;
@@ -58,6 +40,24 @@ double smooth_l1(std::span<const double> a, std::span<const double> b) {
 }
 
 struct BipedalWalker::World {
+  // Which lower legs touch the ground, and whether the hull did.
+  struct ContactDetector : b2ContactListener {
+    b2Body* hull = nullptr;
+    std::array<b2Body*, 2> lower{};
+    std::array<bool, 2> ground_contact{};
+    bool game_over = false;
+
+    void BeginContact(b2Contact* contact) override { touch(contact, true); }
+    void EndContact(b2Contact* contact) override { touch(contact, false); }
+    void touch(b2Contact* contact, bool begin) {
+      b2Body* a = contact->GetFixtureA()->GetBody();
+      b2Body* b = contact->GetFixtureB()->GetBody();
+      if (begin && (a == hull || b == hull)) game_over = true;
+      for (size_t i = 0; i < 2; ++i)
+        if (a == lower[i] || b == lower[i]) ground_contact[i] = begin;
+    }
+  };
+
   b2World world{b2Vec2(0.0f, -10.0f)};
   ContactDetector contacts;
   std::vector<std::array<double, 2>> terrain;
