@@ -18,6 +18,7 @@ packages=(
   ffmpeg                         # videos and images of rollouts
   libmujoco-samples              # mujoco-testspeed, for lnt bench --mujoco
   python3-matplotlib             # plots
+  slurm-wlm munge                # the Slurm backend's test cluster (scripts/slurm_cluster.sh)
 )
 if [ "${1:-}" = "--with-reference" ]; then
   packages+=(python3-torch)       # the PyTorch reference of lnt bench
