@@ -107,11 +107,21 @@ TEST(Integrity, ASecondWriterIsRefusedAndAKilledOneLeavesTheFolderFree) {
   const Output out = lnt(first + " 2>&1 & pid=$!; for i in $(seq 300); do [ -s " + started.string() +
                          " ] && break; sleep 0.1; done; echo first=$pid; " + lnt_binary + " " + first +
                          " --overwrite 2>&1; echo second=$?; " + lnt_binary + " train --resume " +
-                         (dir / "long").string() + " 2>&1; echo resume=$?; kill -KILL $pid; wait $pid; echo killed=$?");
+                         (dir / "long").string() + " 2>&1; echo resume=$?; echo render:; " + lnt_binary + " render " +
+                         (dir / "long").string() + " --out " + (dir / "long" / "strip.png").string() +
+                         " 2>&1; echo render=$?; kill -KILL $pid; wait $pid; echo killed=$?");
   const size_t at = out.text.find("first=") + 6;
   const std::string pid = out.text.substr(at, out.text.find('\n', at) - at);
   EXPECT_NE(out.text.find("second=2"), std::string::npos) << out.text;
   EXPECT_NE(out.text.find("resume=2"), std::string::npos) << out.text;
+  // drawing into the folder makes render one of its writers
+  const size_t render_at = out.text.find("render:");
+  ASSERT_NE(render_at, std::string::npos) << out.text;
+  EXPECT_NE(out.text.substr(render_at, out.text.find("render=", render_at) - render_at).find("is in use by another process"),
+            std::string::npos)
+      << out.text;
+  EXPECT_NE(out.text.find("render=2"), std::string::npos) << out.text;
+  EXPECT_FALSE(fs::exists(dir / "long" / "strip.png"));
   EXPECT_NE(out.text.find("killed=137"), std::string::npos) << out.text;
   EXPECT_NE(out.text.find("'" + (dir / "long").string() + "' is in use by another process (process " + pid +
                           ", lnt train: "),
