@@ -531,6 +531,7 @@ def draw_metric(ax, metric, first, series, baselines, colours):
         for mode, colour in modes.items():
             ax.plot([], [], "o", color=colour, label=mode)
         ax.set_xticks(xs, [c["cell"] for c in cells], rotation=25, ha="right", fontsize="small")
+        ax.set_xlim(-0.5, len(cells) - 0.5)  # every cell's slot, when only some have a value
     else:
         offsets = np.linspace(-0.1, 0.1, len(series)) if len(series) > 1 else [0.0]
         for offset, (label, points) in zip(offsets, series.items()):

@@ -3,7 +3,9 @@
 #              environments, the agents, configs and run-folder files;
 #   learning - tiny-budget learning runs end to end;
 #   cli      - the lnt binary's commands, exit codes and messages, and the
-#              installed package building a user's own environment.
+#              installed package building a user's own environment;
+#   slurm    - the Slurm backend on a one-node cluster of this
+#              machine, which a ctest fixture starts and stops.
 # `ctest -L unit` is the quick loop; the README's test command runs them all.
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -14,6 +16,8 @@ file(GLOB_RECURSE LNT_UNIT_TESTS CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/config/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/experiment/*_test.cpp)
 list(FILTER LNT_UNIT_TESTS EXCLUDE REGEX "experiment/experiment_test\\.cpp$")
 file(GLOB LNT_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/lnt/*_test.cpp)
+list(FILTER LNT_CLI_TESTS EXCLUDE REGEX "apps/lnt/slurm_test\\.cpp$")
+set(LNT_SLURM_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/lnt/slurm_test.cpp)
 set(LNT_LEARNING_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/experiment/experiment_test.cpp)
 
 # One ctest test per unit test file (its suites, in one process: loading
@@ -34,7 +38,19 @@ function(lnt_add_test_file target label file)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${file})  # a new suite is seen
 endfunction()
 
-foreach(label unit learning cli)
+# The Slurm tests' cluster: its own folder and ports, so that it stays clear
+# of another build's, and of a cluster the machine already runs.
+set(LNT_SLURM_DIR ${CMAKE_BINARY_DIR}/slurm-cluster)
+string(MD5 build_hash ${CMAKE_BINARY_DIR})
+string(SUBSTRING ${build_hash} 0 4 build_hash)
+math(EXPR LNT_SLURM_PORT "17000 + 2 * (0x${build_hash} % 1000)")
+add_test(NAME SlurmCluster.Start COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm_cluster.sh start ${LNT_SLURM_DIR})
+add_test(NAME SlurmCluster.Stop COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm_cluster.sh stop ${LNT_SLURM_DIR})
+set_tests_properties(SlurmCluster.Start PROPERTIES FIXTURES_SETUP slurm LABELS slurm
+                     ENVIRONMENT LNT_SLURM_PORT=${LNT_SLURM_PORT})
+set_tests_properties(SlurmCluster.Stop PROPERTIES FIXTURES_CLEANUP slurm LABELS slurm)
+
+foreach(label unit learning cli slurm)
   string(TOUPPER ${label} upper)
   set(target lnt_${label}_tests)
   add_executable(${target} ${LNT_${upper}_TESTS})
@@ -50,6 +66,9 @@ foreach(label unit learning cli)
     foreach(file ${LNT_UNIT_TESTS})
       lnt_add_test_file(${target} ${label} ${file})
     endforeach()
+  elseif(label STREQUAL slurm)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slurm FIXTURES_REQUIRED slurm
+                         ENVIRONMENT SLURM_CONF=${LNT_SLURM_DIR}/slurm.conf TIMEOUT 900)
   else()
     gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
   endif()

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "lnt/experiment/slurm_job.hpp"
+
 namespace lnt::cli {
 
 // Settings of `lnt train`.
@@ -46,11 +48,17 @@ struct SweepOptions {
   int jobs = 2;                        // Runs at once (one process each).
   std::string out;                     // Folder of the runs and results; empty: runs/sweep or runs/NAME/TIER.
   bool overwrite = false;              // Start every run again, even those finished.
+  std::string backend = "local";       // local: child processes here; slurm: one job array.
+  SlurmOptions slurm;                  // --slurm-* flags, over the experiment file's [slurm].
+  std::string status;                  // Instead: the state of each run of the sweep in this folder.
+  std::string collect;                 // Instead: the table and figures of the sweep in this folder.
+  int task = -1;                       // Instead: make run number `task` of the sweep in `out` (a Slurm task).
 };
 
 // Run every cell (config x grid values) with every seed, skipping runs
 // finished before and resuming interrupted ones; then print and write the
-// comparison table and figures. Returns the process exit code.
+// comparison table and figures. Or submit them to Slurm, or show their
+// state, collect their table, or make one of them. Returns the exit code.
 int run_sweep(const SweepOptions& options);
 
 // Settings of `lnt bench`.

@@ -22,6 +22,40 @@ void add_sweep_options(CLI::App* cmd, lnt::cli::SweepOptions& o) {
   cmd->add_flag("--overwrite", o.overwrite, "start every run again, even those finished");
 }
 
+// Flags of the Slurm backend, as text until parsed: unset ones stay unset.
+struct SlurmFlags {
+  std::string partition, time, mem, account;
+  int cpus_per_task = 0, max_running = 0;
+  std::vector<std::string> extra;
+
+  void add(CLI::App* cmd) {
+    cmd->add_option("--slurm-partition", partition, "Slurm: partition (sbatch --partition)");
+    cmd->add_option("--slurm-time", time, "Slurm: time limit of each run, e.g. 1-00:00:00 (sbatch --time)");
+    cmd->add_option("--slurm-cpus-per-task", cpus_per_task, "Slurm: CPUs of each run (default 2)")
+        ->check(CLI::Range(1, 1024));
+    cmd->add_option("--slurm-mem", mem, "Slurm: memory of each run, e.g. 8G (sbatch --mem)");
+    cmd->add_option("--slurm-account", account, "Slurm: account to charge (sbatch --account)");
+    cmd->add_option("--slurm-max-running", max_running, "Slurm: runs at once at most (--array=...%N)")
+        ->check(CLI::Range(1, 100000));
+    cmd->add_option("--slurm-extra", extra, "Slurm: one more #SBATCH option, e.g. --qos=long (repeat)");
+  }
+  lnt::SlurmOptions options() const {
+    lnt::SlurmOptions o;
+    if (!partition.empty()) o.partition = partition;
+    if (!time.empty()) o.time = time;
+    if (!mem.empty()) o.mem = mem;
+    if (!account.empty()) o.account = account;
+    if (cpus_per_task > 0) o.cpus_per_task = cpus_per_task;
+    if (max_running > 0) o.max_running = max_running;
+    o.extra = extra;
+    return o;
+  }
+  bool any() const {
+    return !partition.empty() || !time.empty() || !mem.empty() || !account.empty() || cpus_per_task > 0 ||
+           max_running > 0 || !extra.empty();
+  }
+};
+
 // Every subcommand's options, filled in by parsing.
 struct Commands {
   lnt::cli::TrainOptions train;
@@ -31,6 +65,7 @@ struct Commands {
   int64_t episodes = 10, check_steps = 10000;
   bool markdown = false;
   lnt::cli::SweepOptions sweep, demo;
+  SlurmFlags slurm;
   lnt::cli::BenchOptions bench;
   lnt::cli::RenderOptions render;
   CLI::App *train_cmd, *eval_cmd, *envs_cmd, *keys_cmd, *check_cmd, *plot_cmd, *bench_cmd, *render_cmd, *sweep_cmd,
@@ -87,10 +122,16 @@ struct Commands {
     render_cmd->add_option("--seed", render.seed, "seed of the initial state");
 
     sweep_cmd = app.add_subcommand("sweep", "run configs, or an experiment file's grid, over seeds and compare them");
-    sweep_cmd->add_option("configs", sweep.configs, "config files, or one experiment file (experiments/*.toml)")
-        ->required();
+    sweep_cmd->add_option("configs", sweep.configs, "config files, or one experiment file (experiments/*.toml)");
     sweep_cmd->add_option("--tier", sweep.tier, "budget tier of the experiment file (quick, local, paper, ...)");
     add_sweep_options(sweep_cmd, sweep);
+    sweep_cmd->add_option("--backend", sweep.backend, "local: child processes here; slurm: one job array (sbatch)")
+        ->check(CLI::IsMember({"local", "slurm"}));
+    slurm.add(sweep_cmd);
+    sweep_cmd->add_option("--status", sweep.status, "instead: the state of each run of the sweep in this folder");
+    sweep_cmd->add_option("--collect", sweep.collect, "instead: the table and figures of the sweep in this folder");
+    sweep_cmd->add_option("--task", sweep.task, "instead: make run number N of the sweep in --out (a Slurm task)")
+        ->check(CLI::Range(0, 10000000));
     demo.out = "runs/demo";
     demo_cmd = app.add_subcommand("demo", "LNT, status quo and forward-only on the 4x4 gridworld, 3 seeds each");
     add_sweep_options(demo_cmd, demo);
@@ -108,7 +149,11 @@ struct Commands {
     if (*keys_cmd) return lnt::cli::run_keys(keys_section, markdown);
     if (*check_cmd) return lnt::cli::run_check_env(check_names, check_steps);
     if (*plot_cmd) return lnt::cli::run_plot(run_dirs, out);
-    if (*sweep_cmd) return lnt::cli::run_sweep(sweep);
+    if (*sweep_cmd) {
+      if (slurm.any() && sweep.backend != "slurm") throw lnt::UserError("--slurm-* options need --backend slurm");
+      sweep.slurm = slurm.options();
+      return lnt::cli::run_sweep(sweep);
+    }
     if (*bench_cmd) {
       if (!bench.loop.empty()) return lnt::cli::run_loop_bench(bench);
       return bench.mujoco ? lnt::cli::run_mujoco_bench(bench) : lnt::cli::run_bench(bench);

@@ -89,6 +89,36 @@ class SpecReader {
     return out;
   }
 
+  // A [slurm] table: submission options, checked here so that a typo fails before sbatch runs.
+  SlurmOptions slurm(const toml::table& t, const std::string& where) const {
+    only_keys(t, where, slurm_option_keys());
+    SlurmOptions o;
+    const auto text = [&](const char* key, std::optional<std::string>& field) {
+      if (t.contains(key)) field = string(t, key, where, "");
+    };
+    text("partition", o.partition);
+    text("time", o.time);
+    text("mem", o.mem);
+    text("account", o.account);
+    const auto count = [&](const char* key, std::optional<int>& field) {
+      const toml::node* node = t.get(key);
+      if (!node) return;
+      if (!node->is_integer()) fail("'" + where + key + "' must be an integer");
+      const int64_t v = node->as_integer()->get();
+      if (v < 1 || v > 100000) fail("'" + where + key + "' must be between 1 and 100000, not " + std::to_string(v));
+      field = static_cast<int>(v);
+    };
+    count("cpus_per_task", o.cpus_per_task);
+    count("max_running", o.max_running);
+    o.extra = strings(t, "extra", where);
+    try {
+      check_slurm_options(o, where);
+    } catch (const ConfigError& e) {
+      fail(e.what());
+    }
+    return o;
+  }
+
   // Overrides from a table of config keys; nested tables and dotted keys both
   // give "section.key". In the file's order.
   std::vector<std::pair<std::string, const toml::node*>> config_keys(const toml::table& t,
@@ -216,7 +246,7 @@ bool is_experiment_file(const fs::path& file) {
 ExperimentSpec load_experiment_spec(const fs::path& file) {
   const SpecReader r(file);
   const toml::table root = r.parse();
-  r.only_keys(root, "", {"experiment", "grid", "tiers"});
+  r.only_keys(root, "", {"experiment", "grid", "tiers", "slurm"});
   ExperimentSpec spec;
   spec.file = file;
 
@@ -267,13 +297,15 @@ ExperimentSpec load_experiment_spec(const fs::path& file) {
     }
   }
 
+  if (root.contains("slurm")) spec.slurm = r.slurm(r.table(root, "slurm", ""), "slurm.");
+
   if (!root.contains("tiers")) r.fail("no [tiers]: give at least one budget tier, e.g. [tiers.quick]");
   for (const auto& [key, node] : r.table(root, "tiers", "")) {
     const std::string name(key.str());
     const std::string where = "tiers." + name + ".";
     if (!node.is_table()) r.fail("'tiers." + name + "' must be a table [tiers." + name + "]");
     const toml::table& t = *node.as_table();
-    r.only_keys(t, where, {"description", "seeds", "set"});
+    r.only_keys(t, where, {"description", "seeds", "set", "slurm"});
     ExperimentTier tier;
     tier.name = name;
     tier.description = r.string(t, "description", where, "");
@@ -281,6 +313,7 @@ ExperimentSpec load_experiment_spec(const fs::path& file) {
     if (t.contains("set"))
       for (const auto& [k, v] : r.config_keys(r.table(t, "set", where), where + "set."))
         tier.overrides.push_back(override_of(k, *v));
+    if (t.contains("slurm")) tier.slurm = r.slurm(r.table(t, "slurm", where), where + "slurm.");
     spec.tiers.push_back(std::move(tier));
   }
   std::stable_sort(spec.tiers.begin(), spec.tiers.end(), [&](const ExperimentTier& a, const ExperimentTier& b) {

@@ -3,11 +3,14 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
 namespace lnt {
@@ -54,6 +57,26 @@ FolderLock::FolderLock(const std::filesystem::path& folder, const std::string& p
   if (::ftruncate(fd_, 0) == 0) {
     [[maybe_unused]] const ssize_t written = ::pwrite(fd_, text.data(), text.size(), 0);
   }
+}
+
+bool FolderLock::is_held(const std::filesystem::path& folder) {
+  struct stat st {};
+  if (::stat((folder / kFileName).c_str(), &st) != 0) return false;
+  // "1: FLOCK  ADVISORY  WRITE 1234 08:01:5678 0 EOF": device (hex major:minor) and inode
+  std::ostringstream id;
+  id << std::hex << std::setfill('0') << std::setw(2) << major(st.st_dev) << ':' << std::setw(2) << minor(st.st_dev)
+     << ':' << std::dec << st.st_ino;
+  std::ifstream locks("/proc/locks");
+  std::string line;
+  while (std::getline(locks, line)) {
+    std::istringstream fields(line);
+    std::string number, kind, mode, access, pid, where;
+    fields >> number >> kind;
+    if (kind == "->") fields >> kind;  // a process waiting for the lock
+    fields >> mode >> access >> pid >> where;
+    if (kind == "FLOCK" && where == id.str()) return true;
+  }
+  return false;
 }
 
 FolderLock::~FolderLock() {

@@ -158,6 +158,28 @@ TEST_F(ExperimentPlan, MalformedFilesNameTheFileAndTheKey) {
   EXPECT_NE(message(head + "[tiers.quick]\nsteps = 5\n").find("unknown key 'tiers.quick.steps'"), std::string::npos);
   EXPECT_NE(message("[experiment]\n" + tier).find("at least one config"), std::string::npos);
   EXPECT_EQ(message(head + tier), "no error");
+  // [slurm] and a tier's slurm table: their keys and values are checked too
+  EXPECT_NE(message(head + "[slurm]\nqos = \"high\"\n" + tier).find("unknown key 'slurm.qos'"), std::string::npos);
+  EXPECT_NE(message(head + "[slurm]\ntime = \"2h\"\n" + tier).find("slurm.time '2h'"), std::string::npos);
+  EXPECT_NE(message(head + "[slurm]\ncpus_per_task = \"2\"\n" + tier).find("'slurm.cpus_per_task' must be an integer"),
+            std::string::npos);
+  EXPECT_NE(message(head + "[tiers.quick.slurm]\nmem = \"lots\"\n").find("tiers.quick.slurm.mem 'lots'"),
+            std::string::npos);
+}
+
+TEST_F(ExperimentPlan, SlurmOptionsOfTheFileAndItsTierMerge) {
+  const ExperimentSpec spec = load_experiment_spec(write(
+      "[experiment]\nconfigs = [\"configs/grid-lnt.toml\"]\n"
+      "[slurm]\npartition = \"cpu\"\ntime = \"0-04:00:00\"\nextra = [\"--qos=normal\"]\n"
+      "[tiers.quick]\n[tiers.paper]\nslurm = { time = \"2-00:00:00\", mem = \"8G\", extra = [\"--nice=10\"] }\n"));
+  SlurmOptions merged = spec.slurm;
+  merged.merge(spec.find_tier("paper")->slurm);
+  EXPECT_EQ(merged.partition, "cpu");
+  EXPECT_EQ(merged.time, "2-00:00:00");
+  EXPECT_EQ(merged.mem, "8G");
+  EXPECT_EQ(merged.cpus(), 2);
+  EXPECT_EQ(merged.extra, (std::vector<std::string>{"--qos=normal", "--nice=10"}));
+  EXPECT_FALSE(spec.find_tier("quick")->slurm.time.has_value());
 }
 
 }  // namespace

@@ -40,6 +40,35 @@ TEST(FolderLock, ASecondWriterIsRefusedNamingTheHolder) {
   fs::remove_all(dir);
 }
 
+TEST(FolderLock, WhetherItIsHeldIsAskedWithoutTakingIt) {
+  const fs::path dir = temp_dir("folder_lock_held");
+  EXPECT_FALSE(FolderLock::is_held(dir));  // no lock file yet
+  {
+    FolderLock lock(dir, "holder");
+    EXPECT_TRUE(FolderLock::is_held(dir));
+    EXPECT_TRUE(FolderLock::is_held(dir));  // asking twice took nothing
+  }
+  EXPECT_FALSE(FolderLock::is_held(dir));  // the file stays, unlocked
+  EXPECT_TRUE(fs::exists(dir / FolderLock::kFileName));
+  // held by another process
+  const pid_t child = fork();
+  if (child == 0) {
+    FolderLock lock(dir, "child");
+    sleep(30);
+    _exit(0);
+  }
+  bool seen = false;
+  for (int i = 0; i < 100 && !seen; ++i) {
+    seen = FolderLock::is_held(dir);
+    if (!seen) usleep(20000);
+  }
+  EXPECT_TRUE(seen);
+  kill(child, SIGKILL);
+  waitpid(child, nullptr, 0);
+  EXPECT_FALSE(FolderLock::is_held(dir));
+  fs::remove_all(dir);
+}
+
 TEST(FolderLock, AKilledHolderLeavesTheFolderFree) {
   const fs::path dir = temp_dir("folder_lock_killed_holder");
   int ready[2];

@@ -1,4 +1,4 @@
-// Helpers of the tests that run the lnt binary: run it, make a scratch
+// Helpers of the tests that run the lnt binary: run it (or a shell command), make a scratch
 // folder, read a run folder's progress.csv, and the resume and signal checks
 // several commands share.
 #pragma once
@@ -29,16 +29,21 @@ struct Output {
   std::string text;
 };
 
-// Run the lnt binary with arguments (shell syntax), capturing stdout and stderr.
-inline Output lnt(const std::string& args, const std::filesystem::path& cwd = {}) {
-  std::string command = std::string(LNT_BINARY) + " " + args + " 2>&1";
-  if (!cwd.empty()) command = "cd '" + cwd.string() + "' && " + command;
-  FILE* pipe = popen(command.c_str(), "r");
+// Run a shell command, capturing stdout and stderr.
+inline Output shell(const std::string& command) {
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
   std::string text;
   std::array<char, 4096> buffer{};
   while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) text.append(buffer.data(), n);
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+}
+
+// Run the lnt binary with arguments (shell syntax), capturing stdout and stderr.
+inline Output lnt(const std::string& args, const std::filesystem::path& cwd = {}) {
+  std::string command = std::string(LNT_BINARY) + " " + args;
+  if (!cwd.empty()) command = "cd '" + cwd.string() + "' && " + command;
+  return shell(command);
 }
 
 inline std::vector<std::string> csv_header(const fs::path& file) {

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "lnt/experiment/slurm_job.hpp"
+
 namespace lnt {
 
 // One grid dimension: a config key and the values it takes (override text, in TOML syntax).
@@ -25,6 +27,7 @@ struct ExperimentTier {
   std::string description;
   int seeds = 0;                       // 0: the experiment's.
   std::vector<std::string> overrides;  // key=value for every run of the tier.
+  SlurmOptions slurm;                  // On top of the experiment's [slurm], for `--backend slurm`.
 };
 
 // What an experiment file declares.
@@ -41,6 +44,7 @@ struct ExperimentSpec {
   std::vector<std::string> overrides;  // key=value for every run.
   std::vector<std::string> trade_off;  // Two metrics plotted against each other, or empty.
   std::vector<ExperimentTier> tiers;   // In the file's order.
+  SlurmOptions slurm;                  // [slurm]: submission options of `--backend slurm`.
   std::string default_tier;            // "local" if there is one, else the first.
 
   const ExperimentTier* find_tier(const std::string& name) const;

@@ -27,6 +27,11 @@ class FolderLock {
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
 
+  // Whether a process holds `folder`'s lock now, asked without taking it (from
+  // /proc/locks: a run starting at this moment is not refused for it). A
+  // lock held on another machine of a network filesystem is not seen.
+  static bool is_held(const std::filesystem::path& folder);
+
   // The lock file's name inside the folder.
   static constexpr const char* kFileName = "lnt.lock";
 

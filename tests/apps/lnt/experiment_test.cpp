@@ -31,11 +31,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace testing;  // lnt::testing: running the binary, reading run folders
 
-std::string text_of(const fs::path& file) {
-  std::ifstream in(file);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 nlohmann::json json_of(const fs::path& file) {
   std::ifstream in(file);
   return nlohmann::json::parse(in);
@@ -78,19 +73,19 @@ TEST_P(QuickTier, RunsEveryCellAndWritesTheTableAndFigures) {
   EXPECT_EQ(grid_cells, configs.size() * cells);
   EXPECT_EQ(report["runs"].size(), report["cells"].size());
   EXPECT_EQ(csv_rows(dir / "out" / "experiment.csv"), static_cast<int64_t>(report["cells"].size()));
-  EXPECT_NE(text_of(dir / "out" / "table.txt").find("hard resets"), std::string::npos);
+  EXPECT_NE(read_file(dir / "out" / "table.txt").find("hard resets"), std::string::npos);
   for (const char* figure : {"metrics.png", "curves.png"})
     EXPECT_GT(fs::file_size(dir / "out" / "plots" / figure), 10000u) << figure << "\n" << sweep.text;
   EXPECT_EQ(fs::exists(dir / "out" / "plots" / "trade_off.png"), !e["trade_off"].empty());
 
   // a second sitting finds everything done: no run is made again
-  const std::string table = text_of(dir / "out" / "table.txt");
+  const std::string table = read_file(dir / "out" / "table.txt");
   const Output again = lnt("sweep " + file.string() + " --tier quick --out " + (dir / "out").string());
   ASSERT_EQ(again.code, 0) << again.text;
   EXPECT_NE(again.text.find(std::to_string(report["cells"].size()) + " finished before, 0 to resume"),
             std::string::npos)
       << again.text;
-  EXPECT_EQ(text_of(dir / "out" / "table.txt"), table);
+  EXPECT_EQ(read_file(dir / "out" / "table.txt"), table);
   fs::remove_all(dir);
 }
 
@@ -192,8 +187,8 @@ TEST(Experiment, KilledSweepAndRunsFinishWithTheTableOfAnUninterruptedSweep) {
       << resumed.text;
   EXPECT_GE(std::stoi(counts[1]), 1) << resumed.text;
   EXPECT_GE(std::stoi(counts[2]), 1) << resumed.text;
-  EXPECT_EQ(text_of(out / "table.txt"), text_of(dir / "straight" / "table.txt")) << resumed.text;
-  EXPECT_EQ(text_of(out / "experiment.csv"), text_of(dir / "straight" / "experiment.csv"));
+  EXPECT_EQ(read_file(out / "table.txt"), read_file(dir / "straight" / "table.txt")) << resumed.text;
+  EXPECT_EQ(read_file(out / "experiment.csv"), read_file(dir / "straight" / "experiment.csv"));
   fs::remove_all(dir);
 }
 

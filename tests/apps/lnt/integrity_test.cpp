@@ -90,8 +90,7 @@ TEST(Integrity, ASweepResumesADamagedRunFromItsPreviousCheckpoint) {
   flip_byte(run / "checkpoints" / "trainer.json");
   const Output again = lnt(sweep);
   EXPECT_EQ(again.code, 0) << again.text;
-  std::ifstream log(dir / "out" / "logs" / "gridworld4x4-lnt-seed0.log");
-  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  const std::string text = read_file(dir / "out" / "logs" / "gridworld4x4-lnt-seed0.log");
   EXPECT_NE(text.find("resuming failed (exit 2): resuming from the previous checkpoint"), std::string::npos) << text;
   EXPECT_EQ(text.find("starting the run again"), std::string::npos) << text;
   EXPECT_EQ(summary_of(run)["status"], "completed");

@@ -28,10 +28,7 @@ TEST(Cli, EnvsListsTheRegistryWithDimensions) {
 TEST(Cli, TheConfigurationReferenceIsWhatLntKeysPrints) {
   const Output out = lnt("keys --markdown");
   ASSERT_EQ(out.code, 0) << out.text;
-  std::ifstream in(LNT_SOURCE_DIR "/docs/configuration.md");
-  std::stringstream reference;
-  reference << in.rdbuf();
-  EXPECT_EQ(out.text, reference.str()) << "docs/configuration.md is stale: regenerate it with "
+  EXPECT_EQ(out.text, read_file(LNT_SOURCE_DIR "/docs/configuration.md")) << "docs/configuration.md is stale: regenerate it with "
                                           "`lnt keys --markdown > docs/configuration.md`";
 }
 

@@ -60,8 +60,7 @@ TEST(Cli, ASignalStopsASweepAndEachRunItStarted) {
                                               " > " + (dir / "sweep.txt").string() + " 2>&1",
                                               out / "gridworld4x4-lnt-seed0" / "progress.csv");
   EXPECT_NE(sweep.text.find("exit=143"), std::string::npos) << sweep.text;
-  std::ifstream log(dir / "sweep.txt");
-  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  const std::string text = read_file(dir / "sweep.txt");
   EXPECT_NE(text.find("stopped by signal 15"), std::string::npos) << text;
   EXPECT_NE(text.find("gridworld4x4-lnt-seed0 stopped (exit 143)"), std::string::npos) << text;
   std::ifstream in(out / "gridworld4x4-lnt-seed0" / "summary.json");

@@ -1,0 +1,62 @@
+// What a sweep makes: the experiment (an experiment file at a tier, or configs
+// from the command line), its runs in order, and how each run is made in this
+// sitting from what its folder holds (fresh, resumed, started again, or
+// finished before). The plan is also written to OUT/sweep-plan.json, so that
+// `--status`, `--collect` and a Slurm task find the same runs from the folder.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "lnt/experiment/experiment_plan.hpp"
+
+namespace lnt::cli {
+
+// What the sweep runs: an experiment file at a tier, or configs from the command line.
+struct Sweep {
+  ExperimentSpec spec;
+  std::optional<ExperimentTier> tier;  // With the command line's seeds, if given.
+  bool from_file = false;
+  std::filesystem::path out;
+  std::vector<std::string> overrides;  // Every run's, on top of the plan's: --set and the thread policy.
+  std::vector<PlannedRun> runs;        // By seed, then cell: the order they start in, and Slurm's array index.
+
+  // The name of its report files: experiment.json or sweep.json, ...
+  std::string report_name() const { return from_file ? "experiment" : "sweep"; }
+};
+
+// The experiment the options name, with its tier, seeds, grid and out folder; no runs yet.
+Sweep describe_sweep(const SweepOptions& options);
+// Expand it into its runs; `overrides` are every run's. Every run's exact
+// config is loaded, so that a bad key fails before any run starts.
+void plan_sweep(Sweep& sweep, const std::vector<std::string>& overrides);
+
+// Two threads per run pay only while a core is free for each. Returns the
+// overrides every run gets: the user's, and one thread per run when `cores`
+// per run are fewer than 2 (unless the user chose).
+std::vector<std::string> thread_policy(const std::vector<std::string>& user_overrides, double cores_per_run);
+
+// Write OUT/sweep-plan.json: what `read_plan` needs to find the same runs.
+void write_plan(const Sweep& sweep, const SweepOptions& options, const std::string& backend);
+// The sweep planned in `folder` by an earlier `lnt sweep`; throws UserError
+// when there is none, or when its files have changed since.
+Sweep read_plan(const std::filesystem::path& folder, std::string* backend = nullptr);
+
+// How a planned run is made in this sitting.
+struct Job {
+  PlannedRun run;
+  enum class Start { fresh, resume, restart, finished } start = Start::fresh;
+  std::vector<TrainOptions> attempts;  // Tried in turn while resuming fails for a damaged checkpoint.
+};
+
+// From what the run's folder holds. A folder of another config is a UserError:
+// a sweep must not mix runs. With `overwrite`, every run starts again.
+Job plan_job(PlannedRun run, const std::filesystem::path& out, bool overwrite);
+
+// `lnt train ...` of an attempt, for a child process.
+std::vector<std::string> train_argv(const std::filesystem::path& self, const TrainOptions& attempt);
+
+}  // namespace lnt::cli

@@ -1,0 +1,288 @@
+// The sweep's table, JSON, CSV and figures from its runs' folders.
+#include "sweep_report.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "lnt/config/config_loader.hpp"
+#include "lnt/core/error.hpp"
+#include "lnt/experiment/experiment.hpp"
+#include "lnt/experiment/run_folder.hpp"
+#include "lnt/experiment/run_metrics.hpp"
+#include "lnt/experiment/run_summary.hpp"
+
+namespace lnt::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Mean and sample standard deviation.
+struct Stat {
+  double mean = 0, sd = 0;
+};
+
+Stat stat(const std::vector<double>& v) {
+  Stat s;
+  if (v.empty()) return s;
+  for (double x : v) s.mean += x;
+  s.mean /= v.size();
+  if (v.size() > 1) {
+    for (double x : v) s.sd += (x - s.mean) * (x - s.mean);
+    s.sd = std::sqrt(s.sd / (v.size() - 1));
+  }
+  return s;
+}
+
+std::string format(const Stat& s, int precision) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(precision) << s.mean << " +- " << s.sd;
+  return o.str();
+}
+
+std::vector<double> values_of(const std::vector<RunSummary>& summaries, const RunMetric& metric) {
+  std::vector<double> out;
+  for (const auto& s : summaries)
+    if (const auto v = metric.value(s)) out.push_back(*v);
+  return out;
+}
+
+// A cell's finished runs: their summaries and folder names, with its first planned run.
+struct Cell {
+  const PlannedRun* planned;
+  std::vector<RunSummary> runs;
+  std::vector<std::string> folders;
+};
+
+// The finished runs' summaries, by cell in the order planned.
+struct Results {
+  std::vector<Cell> cells;
+  std::vector<std::string> run_folders;
+  std::vector<std::string> missing;  // Runs that did not finish: stopped, failed.
+
+  // The task a run solved: runs compare with the status quo of the same task and budget.
+  static std::string task_of(const RunSummary& s) {
+    std::string task = s.env + "|" + std::to_string(s.horizon) + "|" + std::to_string(s.total_steps);
+    if (s.grid)
+      for (const auto& row : s.grid->cells) task += "|" + row;
+    return task;
+  }
+  // Mean hard resets of the status-quo cell of that task, 0 if there is none.
+  double status_quo_resets(const std::string& task) const {
+    for (const Cell& c : cells) {
+      const RunSummary& first = c.runs.front();
+      if (first.mode == "status_quo" && task_of(first) == task)
+        return stat(values_of(c.runs, *find_run_metric("hard_resets"))).mean;
+    }
+    return 0.0;
+  }
+};
+
+Results gather(const std::vector<PlannedRun>& runs, const std::vector<int>* exit_codes, const fs::path& out,
+               nlohmann::json& report) {
+  Results r;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const PlannedRun& run = runs[i];
+    const fs::path folder = out / run.name;
+    std::optional<RunSummary> s;
+    std::error_code ec;
+    if ((!exit_codes || (*exit_codes)[i] == 0) && fs::exists(folder / "summary.json", ec)) {
+      try {
+        s = read_run_summary(folder);
+      } catch (const UserError&) {  // unreadable: missing, as a run that did not finish
+      }
+    }
+    if (!s || s->status == "failed" || s->status == "interrupted") {
+      r.missing.push_back(run.name + (s ? " (" + s->status + ")" : ""));
+      continue;
+    }
+    auto cell = std::find_if(r.cells.begin(), r.cells.end(), [&](const Cell& c) { return c.planned->cell == run.cell; });
+    if (cell == r.cells.end()) cell = r.cells.insert(r.cells.end(), Cell{&run, {}, {}});
+    cell->runs.push_back(*s);
+    cell->folders.push_back(run.name);
+    report["runs"].push_back(*s);
+    r.run_folders.push_back(folder.string());
+  }
+  return r;
+}
+
+std::optional<double> vs_status_quo(const Results& r, const Cell& cell) {
+  const std::vector<RunSummary>& runs = cell.runs;
+  const double resets = stat(values_of(runs, *find_run_metric("hard_resets"))).mean;
+  const double reference = r.status_quo_resets(Results::task_of(runs.front()));
+  if (!(reference > 0)) return std::nullopt;
+  return resets / reference - 1.0;
+}
+
+// A metric's column: its width, and a space at least after its title.
+int column_width(const RunMetric& m) { return std::max(m.width, static_cast<int>(std::strlen(m.header)) + 1); }
+
+nlohmann::json or_null(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
+
+// One line per cell: mean +- sd over seeds of each metric; "vs s.quo"
+// against the status-quo cell of the same task and budget, if there is one.
+// Printed, and written to table.txt, NAME.csv and NAME.json.
+std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& report) {
+  const std::string name = sweep.report_name();
+  std::vector<const RunMetric*> metrics;
+  for (const auto& m : sweep.spec.metrics) metrics.push_back(find_run_metric(m));
+  size_t width = 30;
+  for (const Cell& c : r.cells) width = std::max(width, c.planned->cell.size() + 2);
+  std::ostringstream table;
+  std::ofstream csv(sweep.out / (name + ".csv"));
+  table << std::left << std::setw(static_cast<int>(width)) << "config" << std::setw(6) << "runs" << std::setw(10)
+        << "vs s.quo";
+  csv << "config,runs";
+  for (const GridAxis& axis : sweep.spec.grid) csv << ',' << axis.key;
+  csv << ",hard_resets_vs_status_quo";
+  for (const RunMetric* m : metrics) {
+    table << std::setw(column_width(*m)) << m->header;
+    csv << ',' << m->name << "_mean," << m->name << "_sd";
+  }
+  table << '\n';
+  csv << '\n';
+  report["cells"] = nlohmann::json::array();
+  for (const Cell& cell_runs : r.cells) {
+    const std::vector<RunSummary>& runs = cell_runs.runs;
+    const PlannedRun& planned = *cell_runs.planned;
+    const std::string& c = planned.cell;
+    const std::optional<double> vs = vs_status_quo(r, cell_runs);
+    std::ostringstream vs_text;
+    if (vs) vs_text << std::fixed << std::setprecision(0) << 100.0 * *vs << "%";
+    table << std::setw(static_cast<int>(width)) << c << std::setw(6) << runs.size() << std::setw(10)
+          << (vs ? vs_text.str() : "-");
+    csv << c << ',' << runs.size();
+    nlohmann::json grid = nlohmann::json::object();
+    for (const GridAxis& axis : sweep.spec.grid) {
+      std::string label;
+      for (const auto& [key, value] : planned.grid)
+        if (key == axis.key) label = value;
+      csv << ',' << label;
+      if (!label.empty()) grid[axis.key] = label;
+    }
+    csv << ',' << (vs ? std::to_string(*vs) : "");
+    nlohmann::json group{{"runs", runs.size()}, {"hard_resets_vs_status_quo", or_null(vs)}};
+    nlohmann::json cell{{"cell", c},
+                        {"config", planned.config_name},
+                        {"baseline", planned.baseline},
+                        {"env", runs.front().env},
+                        {"mode", runs.front().mode},
+                        {"grid", grid},
+                        {"runs", cell_runs.folders},
+                        {"hard_resets_vs_status_quo", or_null(vs)},
+                        {"metrics", nlohmann::json::object()}};
+    for (const RunMetric* m : metrics) {
+      const std::vector<double> v = values_of(runs, *m);
+      const Stat st = stat(v);
+      table << std::setw(column_width(*m)) << (v.empty() ? "-" : format(st, m->precision));
+      csv << ',' << (v.empty() ? "" : std::to_string(st.mean)) << ',' << (v.empty() ? "" : std::to_string(st.sd));
+      group[std::string(m->name) + "_mean"] = v.empty() ? nlohmann::json() : nlohmann::json(st.mean);
+      group[std::string(m->name) + "_sd"] = v.empty() ? nlohmann::json() : nlohmann::json(st.sd);
+      cell["metrics"][m->name] = v.empty() ? nlohmann::json() : nlohmann::json{{"mean", st.mean}, {"sd", st.sd}, {"values", v}};
+    }
+    table << '\n';
+    csv << '\n';
+    report["groups"][c] = group;
+    report["cells"].push_back(cell);
+  }
+  write_file_atomically(sweep.out / (name + ".json"), report.dump(2) + "\n");
+  std::ofstream(sweep.out / "table.txt") << table.str();
+  return table.str();
+}
+
+// What the experiment is, for experiment.json and the figures' titles.
+nlohmann::json describe_json(const Sweep& sweep) {
+  const ExperimentSpec& s = sweep.spec;
+  nlohmann::json grid = nlohmann::json::array();
+  for (const GridAxis& a : s.grid) grid.push_back({{"key", a.key}, {"values", a.labels}});
+  nlohmann::json metrics = nlohmann::json::array();
+  for (const auto& m : s.metrics) {
+    const RunMetric* metric = find_run_metric(m);
+    metrics.push_back({{"name", metric->name}, {"label", metric->header}, {"doc", metric->doc}});
+  }
+  int seeds = 0;
+  for (const PlannedRun& run : sweep.runs) seeds = std::max(seeds, run.seed + 1);
+  int64_t steps = 0;
+  if (!sweep.runs.empty()) steps = load_config(sweep.runs.front().config, sweep.runs.front().overrides).run.total_steps;
+  return {{"name", s.name},
+          {"title", s.title},
+          {"paper", s.paper},
+          {"file", s.file.string()},
+          {"tier", sweep.tier ? sweep.tier->name : ""},
+          {"tier_description", sweep.tier ? sweep.tier->description : ""},
+          {"seeds", seeds},
+          {"total_steps", steps},
+          {"grid", grid},
+          {"metrics", metrics},
+          {"trade_off", s.trade_off}};
+}
+
+}  // namespace
+
+double sittings_total(const fs::path& out) {
+  std::ifstream in(out / "sittings.csv");
+  std::string line;
+  std::getline(in, line);
+  double total = 0;
+  while (std::getline(in, line)) {
+    const auto a = line.find(','), b = line.find(',', a + 1);
+    if (a != std::string::npos && b != std::string::npos) total += std::atof(line.substr(a + 1, b - a - 1).c_str());
+  }
+  return total;
+}
+
+// Each sitting of the sweep adds a line: the wall time of a tier spread over several sittings.
+double record_sitting(const fs::path& out, double seconds, size_t ran, size_t planned) {
+  const fs::path path = out / "sittings.csv";
+  const bool fresh = !fs::exists(path);
+  {
+    std::ofstream csv(path, std::ios::app);
+    if (fresh) csv << "ended_utc,wall_seconds,runs_made,runs_planned\n";
+    const std::time_t now = std::time(nullptr);
+    char stamp[32];
+    std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+    csv << stamp << ',' << std::fixed << std::setprecision(1) << seconds << ',' << ran << ',' << planned << '\n';
+  }
+  return sittings_total(out);
+}
+
+namespace {
+
+void write_figures(const Sweep& sweep, const Results& r) {
+  const std::string name = sweep.report_name();
+  if (r.run_folders.empty()) return;
+  std::vector<std::string> args;
+  if (sweep.from_file || !sweep.spec.grid.empty()) {
+    args = {"--experiment", (sweep.out / (name + ".json")).string(), "--out", (sweep.out / "plots").string()};
+  } else {
+    args = r.run_folders;
+    args.insert(args.end(), {"--out", (sweep.out / "plots").string(), "--compare-only"});
+  }
+  if (run_plot_script(args, std::cerr) == 0)
+    std::cout << "\n" << (sweep.from_file ? "figures" : "comparison plots") << " in " << (sweep.out / "plots").string()
+              << ", table in " << (sweep.out / "table.txt").string() << "\n";
+}
+
+}  // namespace
+
+std::vector<std::string> report_sweep(const Sweep& sweep, const std::vector<int>* exit_codes,
+                                      std::optional<double> wall_seconds) {
+  nlohmann::json report{{"runs", nlohmann::json::array()}, {"groups", nlohmann::json::object()}};
+  if (sweep.from_file || !sweep.spec.grid.empty()) {
+    report["experiment"] = describe_json(sweep);
+    if (wall_seconds) report["experiment"]["wall_seconds_all_sittings"] = *wall_seconds;
+  }
+  const Results results = gather(sweep.runs, exit_codes, sweep.out, report);
+  std::cout << "\n" << write_tables(sweep, results, report);
+  if (!sweep.spec.paper.empty()) std::cout << "paper: " << sweep.spec.paper << "\n";
+  write_figures(sweep, results);
+  return results.missing;
+}
+
+}  // namespace lnt::cli

@@ -1,0 +1,28 @@
+// What a sweep shows once its runs are done: the finished runs' summaries by
+// cell, one table line per cell (mean +- sd over seeds, hard resets against the
+// status quo of the same task), written as table.txt, NAME.csv and NAME.json,
+// and the figures. The same from a local sweep, a Slurm one or `--collect`.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sweep_plan.hpp"
+
+namespace lnt::cli {
+
+// Read the runs' folders and write the table, JSON, CSV and figures; prints
+// the table. `exit_codes`, when given, are this sitting's (a run that did not
+// exit 0 is missing). `wall_seconds` is the tier's total over its sittings.
+// Returns the runs that did not finish, with their status if they have one.
+std::vector<std::string> report_sweep(const Sweep& sweep, const std::vector<int>* exit_codes,
+                                      std::optional<double> wall_seconds);
+
+// Add this sitting's line to OUT/sittings.csv; returns the total over all of them.
+double record_sitting(const std::filesystem::path& out, double seconds, size_t ran, size_t planned);
+// The total of OUT/sittings.csv's lines, 0 if there is none.
+double sittings_total(const std::filesystem::path& out);
+
+}  // namespace lnt::cli

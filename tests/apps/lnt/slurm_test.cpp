@@ -1,0 +1,164 @@
+// `lnt sweep --backend slurm` on a real one-node Slurm cluster (started by
+// scripts/slurm_cluster.sh as a ctest fixture, SLURM_CONF in the
+// environment): a sweep of more tasks than CPUs, one task requeued while it
+// runs and then killed with SIGKILL and requeued, one stopped by the time
+// limit's signal; its collected table equals the local sweep's digit for digit. And
+// bad input refused before anything is submitted.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <regex>
+#include <thread>
+
+#include "support/cli.hpp"
+
+namespace lnt {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace testing;  // lnt::testing: running the binary, reading run folders
+
+// Poll `done` every 0.2 s for at most `seconds`.
+bool wait_until(const std::function<bool()>& done, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  return done();
+}
+
+// squeue's state of one array task ("" once it left the queue).
+std::string task_state(const std::string& task) {
+  const Output q = shell("squeue -h -r -j " + task + " -o %T");
+  return q.code == 0 ? q.text.substr(0, q.text.find('\n')) : "";
+}
+
+// After a requeue the task waits two minutes (Slurm's BeginTime): let it start now.
+void start_now(const std::string& task) {
+  ASSERT_TRUE(wait_until([&] { return task_state(task) == "PENDING"; }, 60)) << task << ": " << task_state(task);
+  const Output update = shell("scontrol update JobId=" + task + " StartTime=now");
+  EXPECT_EQ(update.code, 0) << update.text;
+}
+
+const std::string kConfigs = LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml " LNT_SOURCE_DIR
+                                            "/configs/gridworld4x4-status_quo.toml";
+// long enough to act on each run while it goes, with a periodic checkpoint to resume from
+const std::string kRuns =
+    " --seeds 2 --set run.total_steps=30000 run.checkpoint_every_steps=2000 --set lnt.parallel_updates=false";
+
+TEST(Slurm, ASweepSurvivesRequeueTimeLimitAndKillAndCollectsTheLocalTable) {
+  const fs::path dir = temp_dir("slurm_sweep");
+  const fs::path out = dir / "slurm";
+  // 4 tasks of 1 CPU on a node of fewer CPUs than tasks: Slurm queues the rest
+  const Output submit = lnt("sweep " + kConfigs + kRuns + " --backend slurm --slurm-cpus-per-task 1 --out " + out.string());
+  ASSERT_EQ(submit.code, 0) << submit.text;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(submit.text, m, std::regex("submitted job ([0-9]+)"))) << submit.text;
+  const std::string job = m[1];
+  const auto task = [&](int i) { return job + "_" + std::to_string(i); };
+  const auto checkpointed = [&](const std::string& run) {
+    return fs::exists(out / run / "checkpoints" / "trainer.json");
+  };
+
+  // --status while it runs: the queue's and the folders' word
+  ASSERT_TRUE(wait_until([&] {
+    const std::string status = lnt("sweep --status " + out.string()).text;
+    return std::regex_search(status, std::regex("gridworld4x4-lnt-seed0 +running .*" + task(0) + " RUNNING")) &&
+           std::regex_search(status, std::regex("gridworld4x4-status_quo-seed1 +pending .*" + task(3) + " PENDING"));
+  }, 60)) << lnt("sweep --status " + out.string()).text;
+
+  // task 0: requeued while it runs (Slurm signals every process of it)
+  ASSERT_TRUE(wait_until([&] { return checkpointed("gridworld4x4-lnt-seed0"); }, 120));
+  EXPECT_EQ(shell("scontrol requeue " + task(0)).code, 0);
+  start_now(task(0));
+  // task 2: the time limit's warning, USR1 to the batch shell only: it puts the task back in the queue itself
+  ASSERT_TRUE(wait_until([&] { return checkpointed("gridworld4x4-lnt-seed1"); }, 120));
+  const Output warned = shell("scancel --batch --signal=USR1 " + task(2));
+  EXPECT_EQ(warned.code, 0) << warned.text;
+  start_now(task(2));
+  // task 0 again, resumed: SIGKILL, no checkpoint on the way out; the task fails and is requeued by hand
+  const std::string task0 = "'[s]weep --task 0 --out " + out.string() + "'";  // [s]: not this shell itself
+  ASSERT_TRUE(wait_until([&] { return task_state(task(0)) == "RUNNING" && shell("pgrep -f " + task0).code == 0; }, 120));
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const Output killed = shell("pkill -KILL -f " + task0);
+  EXPECT_EQ(killed.code, 0) << killed.text;
+  ASSERT_TRUE(wait_until([&] { return task_state(task(0)) != "RUNNING"; }, 60));
+  EXPECT_EQ(shell("scontrol requeue " + task(0)).code, 0);
+  start_now(task(0));
+
+  ASSERT_TRUE(wait_until([&] {
+    const Output status = lnt("sweep --status " + out.string());
+    return status.text.find("4 runs: 4 finished") != std::string::npos;
+  }, 300)) << lnt("sweep --status " + out.string()).text;
+  const Output collected = lnt("sweep --collect " + out.string());
+  ASSERT_EQ(collected.code, 0) << collected.text;
+
+  // each interruption was resumed from a checkpoint, not started again: task 0 twice
+  const std::string log0 = read_file(out / "logs" / "gridworld4x4-lnt-seed0.log");
+  const size_t first = log0.find("resuming from the last checkpoint");
+  ASSERT_NE(first, std::string::npos) << log0;
+  EXPECT_NE(log0.find("resuming from the last checkpoint", first + 1), std::string::npos) << log0;
+  EXPECT_NE(read_file(out / "logs" / "gridworld4x4-lnt-seed1.log").find("resuming from the last checkpoint"),
+            std::string::npos);
+  EXPECT_NE(read_file(out / "logs" / ("slurm-" + task(2) + ".out")).find("back in the queue"), std::string::npos);
+
+  // the same sweep, locally: the same table, CSV and rows digit for digit
+  const Output local = lnt("sweep " + kConfigs + kRuns + " --jobs 2 --out " + (dir / "local").string());
+  ASSERT_EQ(local.code, 0) << local.text;
+  EXPECT_EQ(read_file(out / "table.txt"), read_file(dir / "local" / "table.txt"));
+  EXPECT_EQ(read_file(out / "sweep.csv"), read_file(dir / "local" / "sweep.csv"));
+  for (const char* run : {"gridworld4x4-lnt-seed0", "gridworld4x4-status_quo-seed0", "gridworld4x4-lnt-seed1",
+                          "gridworld4x4-status_quo-seed1"})
+    EXPECT_EQ(rows_without_time(out / run / "progress.csv"), rows_without_time(dir / "local" / run / "progress.csv"))
+        << run;
+  std::cout << "slurm table:\n" << read_file(out / "table.txt") << "local table:\n"
+            << read_file(dir / "local" / "table.txt");
+
+  // the same command again: every run is finished, nothing is submitted
+  const Output again = lnt("sweep " + kConfigs + kRuns + " --backend slurm --slurm-cpus-per-task 1 --out " + out.string());
+  EXPECT_EQ(again.code, 0) << again.text;
+  EXPECT_NE(again.text.find("nothing to submit"), std::string::npos) << again.text;
+  fs::remove_all(dir);
+}
+
+TEST(Slurm, BadInputIsRefusedBeforeAnythingIsSubmitted) {
+  const fs::path dir = temp_dir("slurm_bad");
+  const std::string config = LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml --seeds 1 --backend slurm";
+  const auto refused = [&](const std::string& args, const std::string& message, int code = 2) {
+    const Output o = lnt(args);
+    EXPECT_EQ(o.code, code) << args << "\n" << o.text;
+    EXPECT_NE(o.text.find(message), std::string::npos) << args << "\n" << o.text;
+  };
+  const std::string out = " --out " + (dir / "out").string();
+  refused("sweep " + config + " --out relative/folder", "is relative");
+  refused("sweep " + config + " --slurm-qos high" + out, "--slurm-qos");
+  refused("sweep " + config + " --slurm-time 2h" + out, "--slurm-time '2h'");
+  refused("sweep " + config + " --slurm-extra=--array=0-9" + out, "lnt sets --array itself");
+  refused("sweep " + config + " --slurm-extra='--comment=a;b'" + out, "without spaces or shell characters");
+  refused("sweep " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml --slurm-time 10" + out, "need --backend slurm");
+  // no sbatch on the PATH
+  const Output no_sbatch = shell("PATH=/nonexistent " LNT_BINARY " sweep " + config + out);
+  EXPECT_EQ(no_sbatch.code, 2) << no_sbatch.text;
+  EXPECT_NE(no_sbatch.text.find("no sbatch on the PATH"), std::string::npos) << no_sbatch.text;
+  EXPECT_FALSE(fs::exists(dir / "out")) << "nothing is written before the checks pass";
+  // an unknown option in an experiment file's [slurm]
+  const fs::path file = dir / "bad.toml";
+  std::ofstream(file) << "[experiment]\nconfigs = [\"" LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml\"]\n"
+                      << "[slurm]\nqos = \"high\"\n[tiers.quick]\n";
+  refused("sweep " + file.string() + " --backend slurm" + out, "unknown key 'slurm.qos'");
+  // sbatch itself refuses: its stderr is shown, and the job script is kept to read
+  refused("sweep " + config + " --slurm-partition nosuch" + out, "sbatch failed", 1);
+  refused("sweep " + config + " --slurm-partition nosuch" + out, "partition", 1);
+  EXPECT_TRUE(fs::exists(dir / "out" / "slurm" / "sweep.sbatch"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "slurm" / "jobs.csv"));
+  // --status and --collect of a folder that holds no sweep
+  refused("sweep --status " + dir.string(), "holds no sweep");
+  refused("sweep --collect " + dir.string(), "holds no sweep");
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace lnt
