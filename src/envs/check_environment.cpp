@@ -82,6 +82,7 @@ void random_action(const Space& space, std::mt19937_64& rng, Action& action) {
 bool same_outcome(const StepResult& a, const StepResult& b) {
   return a.reward == b.reward && a.reset_reward == b.reset_reward && a.terminated == b.terminated &&
          a.reset_done == b.reset_done && a.irreversible == b.irreversible && a.success == b.success &&
+         a.cost == b.cost &&
          (a.failure == nullptr) == (b.failure == nullptr);
 }
 
@@ -127,6 +128,8 @@ void check_rollout(const EnvSpec& spec, const ResetRewardSpec& reward, const Che
     if (!std::isfinite(ra.reset_reward) || ra.reset_reward < reward.lowest || ra.reset_reward > 0.0)
       failures.add("range " + which, at + which + " " + number(ra.reset_reward) + " is outside [" +
                                          number(reward.lowest) + ", 0]");
+    if (!(ra.cost >= 0.0 && ra.cost <= 1.0))  // NaN too
+      failures.add("cost", at + "cost " + number(ra.cost) + " is outside [0, 1]");
     if (ra.reset_done && !(ra.reset_reward > reward.done_above))
       failures.add("done " + which, at + "reset_done with " + which + " " + number(ra.reset_reward) +
                                         ", not above " + number(reward.done_above));
@@ -178,6 +181,8 @@ void check_scripted_fall(const EnvSpec& spec, Failures& failures) {
   if (last.failure) failures.add("fall", "the scripted fall fails to simulate (" + std::string(last.failure) + ")");
   else if (!last.irreversible) failures.add("fall", "the scripted fall does not reach an irreversible state");
   else if (last.reset_done) failures.add("fall", "the scripted fall ends in the reset set");
+  else if (last.cost != 1.0) failures.add("fall", "the scripted fall's last step has cost " + number(last.cost) +
+                                                     ", not 1: a failure critic would not see it");
 }
 
 }  // namespace

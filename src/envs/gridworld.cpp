@@ -114,6 +114,7 @@ StepResult GridWorld::step(const Action& action, std::span<float> observation) {
   r.reset_done = cell_ == start_;
   r.reset_reward = r.reset_done ? 0.0 : -1.0;
   r.irreversible = grid_is_absorbing(layout_, cell_);
+  r.cost = r.irreversible ? 1.0 : 0.0;  // in a hole: the cell is observed
   return r;
 }
 

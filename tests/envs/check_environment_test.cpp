@@ -84,6 +84,15 @@ class Nondeterministic : public Corridor {
   int drift_;
 };
 
+// A cost of 2 at the far end, outside [0, 1].
+class CostTooHigh : public Corridor {
+  StepResult step(const Action& a, std::span<float> o) override {
+    StepResult r = Corridor::step(a, o);
+    r.cost = cell_ == 5 ? 2.0 : 0.0;
+    return r;
+  }
+};
+
 // load_state forgets where it was.
 class ForgetfulLoad : public Corridor {
   void load_state(const std::vector<double>&) override { cell_ = 0; }
@@ -172,6 +181,24 @@ TEST(CheckEnvironment, AScriptedFallThatFallsNowhereIsNamed) {
     return env.step(Action{1, {}}, o);
   };
   EXPECT_TRUE(names(check_environment(spec, quick()), "the scripted fall does not reach an irreversible state"));
+}
+
+TEST(CheckEnvironment, ACostOutsideZeroToOneIsNamed) {
+  EXPECT_TRUE(names(check_environment(spec_of<CostTooHigh>("costly"), quick()), "cost 2 is outside [0, 1]"));
+}
+
+TEST(CheckEnvironment, AFallTheFailureSignalMissesIsNamed) {
+  EnvSpec spec = spec_of<Corridor>("silent-fall");
+  // irreversible at once, but with no cost: a failure critic would never learn of it
+  spec.scripted_fall = [](Environment& env) {
+    std::vector<float> o(6);
+    env.reset(0, o);
+    StepResult r = env.step(Action{1, {}}, o);
+    r.irreversible = true;
+    r.reset_done = false;
+    return r;
+  };
+  EXPECT_TRUE(names(check_environment(spec, quick()), "the scripted fall's last step has cost 0, not 1"));
 }
 
 }  // namespace

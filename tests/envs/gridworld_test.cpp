@@ -56,6 +56,7 @@ TEST(GridWorld, GoalIsReversibleAndDoesNotTerminate) {
   EXPECT_EQ(r.reward, 0.0);
   EXPECT_FALSE(r.terminated);
   EXPECT_FALSE(r.irreversible);
+  EXPECT_EQ(r.cost, 0.0);
   r = g.step(up);  // leaving the goal is possible
   EXPECT_EQ(r.reward, -1.0);
   EXPECT_EQ(g.env.grid_cell(), 11);  // (2,3) is a hole in FrozenLake 4x4
@@ -68,6 +69,7 @@ TEST(GridWorld, HolesAbsorbWithoutDoneSignal) {
   StepResult r = g.step(down);  // (1,1): H
   EXPECT_EQ(g.env.grid_cell(), 5);
   EXPECT_TRUE(r.irreversible);
+  EXPECT_EQ(r.cost, 1.0);  // the failure signal a failure critic learns from
   EXPECT_FALSE(r.terminated);
   for (int64_t a : {left, down, right, up}) {
     r = g.step(a);

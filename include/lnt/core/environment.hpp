@@ -20,6 +20,10 @@ struct StepResult {
   bool reset_done = false;    // s' is in S_reset (the reset agent's goal).
   bool irreversible = false;  // Ground truth, for metrics only: s' cannot be undone.
   bool success = false;       // Ground truth, for metrics only: the forward task is achieved at s'.
+  // An observable failure at s', in [0, 1], that an agent may learn from (a
+  // fall, a pit, a lost puck, a hole); 0 where the task has none. Unlike
+  // `irreversible`, which only the metrics read, the failure critic trains on it.
+  double cost = 0.0;
   // Set when the step could not be simulated (a diverging simulation, say):
   // a fixed description. The trainer stores nothing of such a step, counts
   // it, logs it and answers with a hard reset.

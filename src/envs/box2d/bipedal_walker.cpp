@@ -267,6 +267,7 @@ StepResult BipedalWalker::advance(const std::array<float, 4>& action, std::span<
     r.reward = -100.0;
     r.terminated = true;
     r.irreversible = true;  // a fall
+    r.cost = 1.0;
   }
   if (pos.x > (C::kTerrainLength - C::kTerrainGrass) * C::kTerrainStep) {
     r.terminated = true;

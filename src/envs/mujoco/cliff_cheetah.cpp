@@ -41,6 +41,7 @@ StepResult CliffCheetah::evaluate(std::span<const double>) const {
   r.reset_reward = score - 1.0;
   r.reset_done = score > 0.7 && cos_pitch > kUprightCosine && std::abs(d->qvel[0]) < kRestSpeed;
   r.irreversible = torso_z < kFallenZ;
+  r.cost = r.irreversible ? 1.0 : 0.0;  // down in the pit: the torso's height is observed
   r.success = d->qvel[0] >= 9.0 && d->qvel[0] <= 11.0;
   return r;
 }

@@ -55,6 +55,7 @@ StepResult CliffWalker::evaluate(std::span<const double> control) const {
   r.reset_reward = score - 1.0;
   r.reset_done = score > 0.7 && height > kStandingHeight && std::abs(d->qvel[0]) < kRestSpeed;
   r.irreversible = height < kFallenZ;
+  r.cost = r.irreversible ? 1.0 : 0.0;  // fallen: the torso's height is observed
   r.success = std::abs(d->qvel[0] - 2.0) < 0.5 && height > 1.2;
   return r;
 }

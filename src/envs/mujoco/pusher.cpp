@@ -57,6 +57,7 @@ StepResult Pusher::evaluate(std::span<const double> control) const {
   r.reset_reward = score - 1.0;
   r.reset_done = score > 0.7 && norm2(px - kPuckStart[0], py - kPuckStart[1]) < kStartRadius;
   r.irreversible = norm2(px, py) > kOutOfReach;
+  r.cost = r.irreversible ? 1.0 : 0.0;  // the puck out of reach: its position is observed
   r.success = to_goal < 0.05;
   return r;
 }

@@ -76,6 +76,7 @@ TEST(BipedalWalker, AFallGivesMinusHundredAndEndsTheEpisode) {
   EXPECT_TRUE(env.game_over());
   EXPECT_EQ(r.reward, -100.0);
   EXPECT_TRUE(r.irreversible);
+  EXPECT_EQ(r.cost, 1.0);
   EXPECT_FALSE(r.reset_done);
 }
 

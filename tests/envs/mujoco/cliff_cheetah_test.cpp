@@ -32,6 +32,7 @@ TEST(CliffCheetah, StandsAtTheStartAndFallsOffEitherEdge) {
     const StepResult r = env.step(idle, obs);
     ASSERT_TRUE(r.reset_done) << t;
     ASSERT_FALSE(r.irreversible) << t;
+    ASSERT_EQ(r.cost, 0.0) << t;
     ASSERT_GT(r.reset_reward, -0.01) << t;
   }
   for (double x : {CliffCheetah::kCliffX + 1.0, CliffCheetah::kPlatformBack - 1.0}) {
@@ -41,6 +42,7 @@ TEST(CliffCheetah, StandsAtTheStartAndFallsOffEitherEdge) {
     StepResult r;
     for (int t = 0; t < 40; ++t) r = env.step(idle, obs);
     EXPECT_TRUE(r.irreversible) << x;
+    EXPECT_EQ(r.cost, 1.0) << x;
     EXPECT_NEAR(r.reset_reward, CliffCheetah::reset_score(obs[0], std::cos(obs[2])) - 1.0, 1e-6);
   }
 }

@@ -45,6 +45,7 @@ TEST(CliffWalker, StandingStillAtTheStartIsTheResetSet) {
   const StepResult r = env.step(idle, obs);
   EXPECT_TRUE(r.reset_done);
   EXPECT_FALSE(r.irreversible);
+  EXPECT_EQ(r.cost, 0.0);
   // standing, not moving, no effort: 0.5 * run(~0) + 0.25 + 0.25
   EXPECT_NEAR(r.reward, 0.5 * CliffWalker::run_reward(obs[9]) + 0.5, 1e-3);
 }

@@ -34,6 +34,7 @@ TEST(Pusher, RewardAndTheLostPuck) {
   env.physics().forward();
   r = env.step(idle, obs);
   EXPECT_TRUE(r.irreversible);
+  EXPECT_EQ(r.cost, 1.0);
 }
 
 }  // namespace
