@@ -20,6 +20,7 @@ struct TrainOptions {
   bool overwrite = false;              // Reuse a run folder that already holds a run.
   bool progress = true;                // Progress lines.
   bool plots = true;                   // Plots at the end.
+  bool plots_when_stopped = true;      // Also when a signal stops the run.
 };
 
 // run_commands.cpp: one run folder.

@@ -23,6 +23,7 @@ int run_train(TrainOptions o) {
   options.overwrite = o.overwrite;
   options.progress = o.progress;
   options.plots = o.plots;
+  options.plots_when_stopped = o.plots_when_stopped;
   RunResult result;
   if (o.resume_previous && o.resume.empty()) throw UserError("--resume-previous needs --resume RUN_DIR");
   if (!o.resume.empty()) {

@@ -65,9 +65,8 @@ std::string fallback_line(int exit_code, bool fresh) {
 }  // namespace
 
 std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const fs::path& logs) {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw UserError("cannot find the lnt binary itself: " + ec.message());
+  const fs::path self = own_executable();
+  if (self.empty()) throw UserError("cannot find the lnt binary itself (/proc/self/exe)");
   std::map<pid_t, size_t> running;
   std::vector<int> exit_codes(jobs.size(), 0);
   std::vector<size_t> attempt(jobs.size(), 0);
@@ -146,7 +145,10 @@ int run_in_process(const Job& job, const fs::path& log) {
   log_start(job, log);
   for (size_t a = 0; a < job.attempts.size(); ++a) {
     try {
-      return run_train(job.attempts[a]);
+      // stopped before a time limit, the time left is the checkpoint's: plots come with the run's end
+      TrainOptions attempt = job.attempts[a];
+      attempt.plots_when_stopped = false;
+      return run_train(attempt);
     } catch (const UserError& e) {
       // as a child's exit 2 in run_pool: the next attempt, if there is one
       if (a + 1 == job.attempts.size() || stop_signal()) throw;

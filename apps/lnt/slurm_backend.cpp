@@ -13,7 +13,10 @@
 #include <sstream>
 
 #include "lnt/core/error.hpp"
+#include "lnt/experiment/folder_lock.hpp"
 #include "lnt/experiment/run_folder.hpp"
+#include "lnt/experiment/runtime.hpp"
+#include "sweep_report.hpp"
 
 extern char** environ;
 
@@ -51,9 +54,10 @@ std::string read_all(int fd) {
 CommandOutput run_command(const std::vector<std::string>& argv) {
   CommandOutput result;
   int pipe_fds[2];
-  if (::pipe(pipe_fds) != 0) return result;
+  if (::pipe2(pipe_fds, O_CLOEXEC) != 0) return result;
   char err_name[] = "/tmp/lnt-command-XXXXXX";
-  const int err_fd = ::mkstemp(err_name);
+  const int err_fd = ::mkostemp(err_name, O_CLOEXEC);
+  if (err_fd >= 0) ::unlink(err_name);  // gone with its descriptor, however this process ends
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDOUT_FILENO);
@@ -79,7 +83,6 @@ CommandOutput run_command(const std::vector<std::string>& argv) {
     ::lseek(err_fd, 0, SEEK_SET);
     result.err = read_all(err_fd);
     ::close(err_fd);
-    ::unlink(err_name);
   }
   return result;
 }
@@ -144,27 +147,31 @@ SlurmOptions slurm_options_of(const Sweep& sweep, const SweepOptions& options) {
 
 void check_slurm_submission(const Sweep& sweep, const SlurmOptions& slurm) {
   check_slurm_options(slurm, "--slurm-");
-  if (find_on_path("sbatch").empty())
-    throw UserError("--backend slurm: no sbatch on the PATH; run on a Slurm login node, or without --backend slurm");
+  for (const char* tool : {"sbatch", "squeue", "scontrol"})
+    if (find_on_path(tool).empty())
+      throw UserError(std::string("--backend slurm: no ") + tool +
+                      " on the PATH; run on a Slurm login node, or without --backend slurm");
   if (!sweep.out.is_absolute())
     throw UserError("--backend slurm: the out folder '" + sweep.out.string() +
                     "' is relative, and a task starts elsewhere: give --out an absolute path on a filesystem "
                     "that every node mounts");
+  // #SBATCH lines end at a space, and sbatch expands % in --output
   const std::string text = sweep.out.string();
-  if (text.find_first_of("'\n\"$`\\") != std::string::npos)
-    throw UserError("--backend slurm: the out folder '" + text + "' has quotes or shell characters in its name");
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (ec || self.string().find_first_of("'\n") != std::string::npos)
+  if (text.find_first_of("'\n\"$`\\% \t") != std::string::npos)
+    throw UserError("--backend slurm: the out folder '" + text +
+                    "' has spaces, quotes, % or shell characters in its name, which a job script cannot hold");
+  const fs::path self = own_executable();
+  if (self.empty() || self.string().find_first_of("'\n") != std::string::npos)
     throw UserError("--backend slurm: the lnt binary's path cannot go into a job script");
 }
 
-int submit_to_slurm(const Sweep& sweep, const SlurmOptions& slurm, const std::vector<Job>& jobs) {
+int submit_to_slurm(const Sweep& sweep, const SlurmOptions& slurm, const std::vector<Job>& jobs,
+                    const std::vector<fs::path>& replaced) {
   std::vector<int> unfinished;
   for (size_t i = 0; i < jobs.size(); ++i)
     if (jobs[i].start != Job::Start::finished) unfinished.push_back(static_cast<int>(i));
   std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path self = own_executable();
   const fs::path dir = sweep.out / "slurm";
   fs::create_directories(dir, ec);
   fs::create_directories(sweep.out / "logs", ec);
@@ -178,9 +185,14 @@ int submit_to_slurm(const Sweep& sweep, const SlurmOptions& slurm, const std::ve
   write_file_atomically(script, slurm_job_script(slurm, job));
   fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
 
-  // the script's array holds every run; this submission only those not finished
-  const std::string array = array_list(unfinished);
-  const CommandOutput sbatch = run_command({"sbatch", "--parsable", "--array=" + array, script.string()});
+  // the script's array holds every run; this submission only those not finished (the
+  // command line's --array replaces the script's, its throttle included)
+  std::string array = array_list(unfinished);
+  if (slurm.max_running) array += "%" + std::to_string(*slurm.max_running);
+  std::vector<std::string> command = {"sbatch", "--parsable", "--array=" + array, script.string()};
+  // runs to start again: held until their old folders are gone, which happens only once sbatch took the job
+  if (!replaced.empty()) command.insert(command.begin() + 1, "--hold");
+  const CommandOutput sbatch = run_command(command);
   if (sbatch.code != 0) {
     std::cerr << "error: sbatch failed (exit " << sbatch.code << "): " << trimmed(sbatch.err) << "\n"
               << "nothing was submitted; the job script is " << script.string() << "\n";
@@ -191,14 +203,19 @@ int submit_to_slurm(const Sweep& sweep, const SlurmOptions& slurm, const std::ve
     std::cerr << "error: sbatch printed no job id: '" << trimmed(sbatch.out) << "' " << trimmed(sbatch.err) << "\n";
     return 1;
   }
-  const bool fresh = !fs::exists(jobs_file(sweep.out));
-  {
-    std::ofstream csv(jobs_file(sweep.out), std::ios::app);
-    if (fresh) csv << "submitted_utc,job_id,array\n";
-    const std::time_t now = std::time(nullptr);
-    char stamp[32];
-    std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-    csv << stamp << ',' << id << ",\"" << array << "\"\n";
+  append_stamped_row(jobs_file(sweep.out), "submitted_utc,job_id,array", id + ",\"" + array + "\"");
+  if (!replaced.empty()) {
+    for (const fs::path& folder : replaced) {
+      { const FolderLock busy(folder, "lnt sweep --overwrite"); }  // refused while a run writes it
+      fs::remove_all(folder, ec);
+      if (ec) throw UserError("cannot remove '" + folder.string() + "' to start its run again: " + ec.message());
+    }
+    const CommandOutput release = run_command({"scontrol", "release", id});
+    if (release.code != 0) {
+      std::cerr << "error: scontrol release " << id << " failed (exit " << release.code << "): "
+                << trimmed(release.err) << "\nthe job is held; release it with `scontrol release " << id << "`\n";
+      return 1;
+    }
   }
   std::cout << "sweep: submitted job " << id << ": " << unfinished.size() << " of " << jobs.size()
             << " runs as array tasks " << array << ", " << slurm.cpus() << " CPUs each\n"
@@ -212,6 +229,10 @@ std::vector<std::string> slurm_jobs_in_queue(const fs::path& out) {
   const std::vector<std::string> ids = submitted_jobs(out);
   if (ids.empty() || find_on_path("squeue").empty()) return {};
   const CommandOutput q = run_command({"squeue", "-h", "-j", joined(ids, ','), "-o", "%F"});
+  // jobs long gone are "invalid" ids: none queued; any other failure must not pass for an empty queue
+  if (q.code != 0 && q.err.find("Invalid job id") == std::string::npos)
+    throw UserError("squeue failed (exit " + std::to_string(q.code) + "): " + trimmed(q.err) +
+                    "; cannot tell whether this sweep's jobs are still queued, so nothing was submitted");
   std::vector<std::string> queued;
   std::stringstream lines(q.out);
   std::string line;

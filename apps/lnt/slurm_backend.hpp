@@ -21,8 +21,11 @@ SlurmOptions slurm_options_of(const Sweep& sweep, const SweepOptions& options);
 void check_slurm_submission(const Sweep& sweep, const SlurmOptions& slurm);
 
 // Write OUT/slurm/sweep.sbatch and submit the unfinished jobs as one array.
-// Returns the process exit code: 0 submitted, 1 when sbatch failed (its stderr shown).
-int submit_to_slurm(const Sweep& sweep, const SlurmOptions& slurm, const std::vector<Job>& jobs);
+// The `replaced` run folders (--overwrite) are removed only once sbatch has
+// taken the job, held until then. Returns the process exit code: 0
+// submitted, 1 when sbatch failed (its stderr shown).
+int submit_to_slurm(const Sweep& sweep, const SlurmOptions& slurm, const std::vector<Job>& jobs,
+                    const std::vector<std::filesystem::path>& replaced);
 
 // One array task as the queue knows it.
 struct QueuedTask {
@@ -35,7 +38,8 @@ struct QueuedTask {
 // the queue now (squeue) or, where sacct works, ended. Empty without Slurm.
 std::map<int, QueuedTask> slurm_tasks(const std::filesystem::path& out);
 
-// The sweep's jobs still in the queue (squeue), to refuse submitting them twice.
+// The sweep's jobs still in the queue (squeue), to refuse submitting them
+// twice; throws UserError when squeue fails for another reason than jobs gone.
 std::vector<std::string> slurm_jobs_in_queue(const std::filesystem::path& out);
 
 }  // namespace lnt::cli

@@ -32,9 +32,9 @@ namespace fs = std::filesystem;
 
 std::string bundled_config_dir() {
   std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path exe = own_executable();
   const fs::path beside = exe.parent_path().parent_path() / "share" / "lnt" / "configs";
-  if (!ec && fs::exists(beside, ec)) return beside.string();
+  if (!exe.empty() && fs::exists(beside, ec)) return beside.string();
   return "configs";
 }
 
@@ -112,18 +112,20 @@ int run_on_slurm(Sweep& sweep, const SweepOptions& options) {
   if (!queued.empty())
     throw UserError("job " + queued.front() + " of this sweep is still in the queue: see `lnt sweep --status " +
                     sweep.out.string() + "`, and wait for it or scancel it before submitting again");
+  std::vector<fs::path> replaced;  // --overwrite: their runs start again
   if (options.overwrite)
     for (const PlannedRun& run : sweep.runs) {
       const fs::path folder = sweep.out / run.name;
       std::error_code ec;
       if (!fs::exists(folder, ec)) continue;
-      { const FolderLock busy(folder, "lnt sweep --overwrite"); }  // refused while a run writes it
-      fs::remove_all(folder, ec);
+      if (FolderLock::is_held(folder))
+        throw UserError("run folder '" + folder.string() + "' is in use by a running run: nothing was submitted");
+      replaced.push_back(folder);
     }
-  const std::vector<Job> jobs = plan_jobs(sweep, false);
+  const std::vector<Job> jobs = plan_jobs(sweep, options.overwrite);
   write_plan(sweep, options, "slurm");
   std::cout << describe_start(sweep, jobs) << ", in " << sweep.out.string() << "\n";
-  if (finished_count(jobs) < jobs.size()) return submit_to_slurm(sweep, slurm, jobs);
+  if (finished_count(jobs) < jobs.size()) return submit_to_slurm(sweep, slurm, jobs, replaced);
   std::cout << "sweep: every run is finished: nothing to submit\n";
   return report_missing(sweep, report_sweep(sweep, nullptr, std::nullopt));
 }
@@ -171,7 +173,9 @@ int64_t steps_done(const fs::path& folder) {
 int show_status(const fs::path& dir) {
   std::string backend;
   const Sweep sweep = read_plan(dir, &backend);
-  const std::map<int, QueuedTask> tasks = backend == "slurm" ? slurm_tasks(dir) : std::map<int, QueuedTask>{};
+  // asked whenever the folder's runs were ever submitted, whichever backend planned it last
+  const std::map<int, QueuedTask> tasks = slurm_tasks(dir);
+  if (!tasks.empty()) backend = "slurm";
   std::map<std::string, int> counts;
   size_t width = 4;
   for (const PlannedRun& run : sweep.runs) width = std::max(width, run.name.size() + 2);

@@ -238,17 +238,20 @@ double sittings_total(const fs::path& out) {
 }
 
 // Each sitting of the sweep adds a line: the wall time of a tier spread over several sittings.
+void append_stamped_row(const fs::path& file, const std::string& header, const std::string& row) {
+  const bool fresh = !fs::exists(file);
+  std::ofstream csv(file, std::ios::app);
+  if (fresh) csv << header << '\n';
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  csv << stamp << ',' << row << '\n';
+}
+
 double record_sitting(const fs::path& out, double seconds, size_t ran, size_t planned) {
-  const fs::path path = out / "sittings.csv";
-  const bool fresh = !fs::exists(path);
-  {
-    std::ofstream csv(path, std::ios::app);
-    if (fresh) csv << "ended_utc,wall_seconds,runs_made,runs_planned\n";
-    const std::time_t now = std::time(nullptr);
-    char stamp[32];
-    std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-    csv << stamp << ',' << std::fixed << std::setprecision(1) << seconds << ',' << ran << ',' << planned << '\n';
-  }
+  std::ostringstream row;
+  row << std::fixed << std::setprecision(1) << seconds << ',' << ran << ',' << planned;
+  append_stamped_row(out / "sittings.csv", "ended_utc,wall_seconds,runs_made,runs_planned", row.str());
   return sittings_total(out);
 }
 

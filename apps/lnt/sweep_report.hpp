@@ -20,6 +20,9 @@ namespace lnt::cli {
 std::vector<std::string> report_sweep(const Sweep& sweep, const std::vector<int>* exit_codes,
                                       std::optional<double> wall_seconds);
 
+// Append "UTC time,row" to a CSV file, its header first if the file is new.
+void append_stamped_row(const std::filesystem::path& file, const std::string& header, const std::string& row);
+
 // Add this sitting's line to OUT/sittings.csv; returns the total over all of them.
 double record_sitting(const std::filesystem::path& out, double seconds, size_t ran, size_t planned);
 // The total of OUT/sittings.csv's lines, 0 if there is none.

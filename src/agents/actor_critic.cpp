@@ -225,7 +225,7 @@ void ActorCriticAgent::save(const std::string& path) const {
   save_algorithm(algorithm);
   out.write("algorithm", algorithm);
   archive::write_rng(out, "rng", rng_);
-  out.write("counters", torch::tensor({observed_, updates_}, torch::kLong));
+  archive::write_counters(out, "counters", {observed_, updates_});
   archive::save_file(out, path);
 }
 
@@ -239,10 +239,7 @@ void ActorCriticAgent::load(const std::string& path) {
   in.read("algorithm", algorithm);
   load_algorithm(algorithm);
   archive::read_rng(in, "rng", rng_);
-  torch::Tensor counters;
-  in.read("counters", counters);
-  observed_ = counters[0].item<int64_t>();
-  updates_ = counters[1].item<int64_t>();
+  archive::read_counters(in, "counters", {&observed_, &updates_});
 }
 
 }  // namespace lnt

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
+#include <vector>
 
 #include "lnt/core/error.hpp"
 
@@ -25,6 +27,22 @@ void write_rng(torch::serialize::OutputArchive& archive, const std::string& key,
   std::ostringstream state;
   state << rng;
   archive.write(key, c10::IValue(state.str()));
+}
+
+void write_counters(torch::serialize::OutputArchive& archive, const std::string& key,
+                    std::initializer_list<int64_t> counters) {
+  archive.write(key, torch::tensor(std::vector<int64_t>(counters), torch::kLong));
+}
+
+void read_counters(torch::serialize::InputArchive& archive, const std::string& key,
+                   std::initializer_list<int64_t*> counters) {
+  torch::Tensor saved;
+  archive.read(key, saved);
+  if (saved.numel() != static_cast<int64_t>(counters.size()))
+    throw std::invalid_argument("checkpoint: '" + key + "' holds " + std::to_string(saved.numel()) +
+                                " counters, not " + std::to_string(counters.size()));
+  int64_t i = 0;
+  for (int64_t* c : counters) *c = saved[i++].item<int64_t>();
 }
 
 void read_rng(torch::serialize::InputArchive& archive, const std::string& key, std::mt19937_64& rng) {

@@ -122,7 +122,7 @@ void DdqnAgent::save(const std::string& path) const {
   archive::write(out, "optimizer", *optimizer_);
   archive::write(out, "buffer", buffer_);
   archive::write_rng(out, "rng", rng_);
-  out.write("counters", torch::tensor({explore_steps_, observed_, updates_}, torch::kLong));
+  archive::write_counters(out, "counters", {explore_steps_, observed_, updates_});
   archive::save_file(out, path);
 }
 
@@ -134,11 +134,7 @@ void DdqnAgent::load(const std::string& path) {
   archive::read(in, "optimizer", *optimizer_);
   archive::read(in, "buffer", buffer_);
   archive::read_rng(in, "rng", rng_);
-  torch::Tensor counters;
-  in.read("counters", counters);
-  explore_steps_ = counters[0].item<int64_t>();
-  observed_ = counters[1].item<int64_t>();
-  updates_ = counters[2].item<int64_t>();
+  archive::read_counters(in, "counters", {&explore_steps_, &observed_, &updates_});
 }
 
 }  // namespace lnt

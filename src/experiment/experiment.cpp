@@ -30,8 +30,7 @@ std::filesystem::path plot_script_path() {
   namespace fs = std::filesystem;
   if (const char* env = std::getenv("LNT_PLOT_SCRIPT"); env && *env) return env;
   std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
+  if (const fs::path exe = own_executable(); !exe.empty()) {
     const fs::path beside = exe.parent_path().parent_path() / "share" / "lnt" / "lnt_plot.py";
     if (fs::exists(beside, ec)) return beside;
   }
@@ -291,7 +290,8 @@ RunResult train(Session& session, const std::filesystem::path& folder, bool resu
     result.ok = false;
     return result;
   }
-  if (options.plots && !loop.write_failed()) {
+  const bool stopped = result.summary.status == "interrupted";
+  if (options.plots && !loop.write_failed() && (options.plots_when_stopped || !stopped)) {
     const int rc = run_plot_script({folder.string()}, log);
     if (rc > 0) log << "warning: the plot script failed (exit " << rc << "); the run's data is complete\n";
   }

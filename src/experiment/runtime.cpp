@@ -14,6 +14,12 @@
 
 namespace lnt {
 
+std::filesystem::path own_executable() {
+  std::error_code ec;
+  std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::filesystem::path() : self;
+}
+
 namespace {
 
 volatile std::sig_atomic_t g_stop_signal = 0;

@@ -55,9 +55,10 @@ void check_slurm_options(const SlurmOptions& o, const std::string& where) {
     if (!matches(line, "--[A-Za-z][A-Za-z0-9-]*(=[^\\s'\"`$\\\\;&|<>]+)?"))
       throw ConfigError(where + "extra '" + line + "': expected one sbatch option, --name or --name=value, "
                         "without spaces or shell characters");
+    // sbatch takes any unique abbreviation of a long option, as getopt does
     const std::string name = line.substr(0, line.find('='));
     for (const std::string& own : owned)
-      if (name == own) throw ConfigError(where + "extra '" + line + "': lnt sets " + own + " itself");
+      if (own.rfind(name, 0) == 0) throw ConfigError(where + "extra '" + line + "': lnt sets " + own + " itself");
   }
 }
 
@@ -101,7 +102,8 @@ std::string slurm_job_script(const SlurmOptions& o, const SlurmJob& job) {
     << "done\n"
     << "if [ \"$time_limit\" = 1 ] && [ \"$rc\" = 143 ]; then\n"
     << "  echo \"lnt: stopped with a checkpoint before the time limit: back in the queue\"\n"
-    << "  scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${task}\" || true\n"
+    << "  scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${task}\" ||\n"
+    << "    echo \"lnt: scontrol requeue failed: the run stays interrupted; submit the sweep again to resume it\"\n"
     << "fi\n"
     << "exit $rc\n";
   return s.str();

@@ -47,6 +47,8 @@ TEST(SlurmJob, EachOptionIsCheckedBeforeItReachesAScript) {
   EXPECT_EQ(refusal(o), "");
   o.extra = {"--signal=TERM@60"};
   EXPECT_NE(refusal(o).find("lnt sets --signal itself"), std::string::npos);
+  o.extra = {"--arr=0-99"};  // sbatch would take the abbreviation
+  EXPECT_NE(refusal(o).find("lnt sets --array itself"), std::string::npos);
   o.extra = {"--comment=$(whoami)"};
   EXPECT_NE(refusal(o).find("without spaces or shell characters"), std::string::npos);
   o.extra = {"qos=long"};

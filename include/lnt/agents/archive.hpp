@@ -2,6 +2,8 @@
 // a replay buffer or a random generator under one key each.
 #pragma once
 
+#include <cstdint>
+#include <initializer_list>
 #include <random>
 #include <string>
 
@@ -30,6 +32,11 @@ void read(torch::serialize::InputArchive& archive, const std::string& key, T& it
 void save_file(torch::serialize::OutputArchive& archive, const std::string& path);
 
 void write_rng(torch::serialize::OutputArchive& archive, const std::string& key, const std::mt19937_64& rng);
+// Integer counters as one long tensor, read back in the same order.
+void write_counters(torch::serialize::OutputArchive& archive, const std::string& key,
+                    std::initializer_list<int64_t> counters);
+void read_counters(torch::serialize::InputArchive& archive, const std::string& key,
+                   std::initializer_list<int64_t*> counters);
 void read_rng(torch::serialize::InputArchive& archive, const std::string& key, std::mt19937_64& rng);
 
 }  // namespace lnt::archive

@@ -20,6 +20,7 @@ struct RunOptions {
   bool overwrite = false;       // Reuse a run folder that already holds a run.
   bool progress = true;         // Print a progress line every run.progress_every_seconds.
   bool plots = true;            // Write plots/ with the plot script at the end.
+  bool plots_when_stopped = true;  // Also when a signal stopped the run (off under a time limit).
   std::ostream* log = nullptr;  // Progress and messages (default: std::cerr).
 };
 

@@ -5,9 +5,13 @@
 // and signals that stop a run cleanly.
 #pragma once
 
+#include <filesystem>
 #include <string>
 
 namespace lnt {
+
+// The running binary's own path (/proc/self/exe); empty when it cannot be read.
+std::filesystem::path own_executable();
 
 // Set libtorch and OpenBLAS to one thread each and tune malloc. Returns a
 // warning to print (empty when all is well), e.g. when the reference BLAS is in use.

@@ -85,8 +85,12 @@ TEST(Slurm, ASweepSurvivesRequeueTimeLimitAndKillAndCollectsTheLocalTable) {
   std::this_thread::sleep_for(std::chrono::seconds(2));
   const Output killed = shell("pkill -KILL -f " + task0);
   EXPECT_EQ(killed.code, 0) << killed.text;
-  ASSERT_TRUE(wait_until([&] { return task_state(task(0)) != "RUNNING"; }, 60));
-  EXPECT_EQ(shell("scontrol requeue " + task(0)).code, 0);
+  // ended, not ending: a task still COMPLETING cannot be requeued yet
+  ASSERT_TRUE(wait_until([&] {
+    const std::string state = task_state(task(0));
+    return state != "RUNNING" && state != "COMPLETING";
+  }, 60)) << task_state(task(0));
+  ASSERT_TRUE(wait_until([&] { return shell("scontrol requeue " + task(0)).code == 0; }, 30));
   start_now(task(0));
 
   ASSERT_TRUE(wait_until([&] {
@@ -121,6 +125,11 @@ TEST(Slurm, ASweepSurvivesRequeueTimeLimitAndKillAndCollectsTheLocalTable) {
   const Output again = lnt("sweep " + kConfigs + kRuns + " --backend slurm --slurm-cpus-per-task 1 --out " + out.string());
   EXPECT_EQ(again.code, 0) << again.text;
   EXPECT_NE(again.text.find("nothing to submit"), std::string::npos) << again.text;
+  // --overwrite that sbatch refuses removes no run: the folders go only once a job is taken
+  const Output refused = lnt("sweep " + kConfigs + kRuns + " --backend slurm --overwrite --slurm-partition nosuch --out " +
+                             out.string());
+  EXPECT_EQ(refused.code, 1) << refused.text;
+  EXPECT_TRUE(fs::exists(out / "gridworld4x4-lnt-seed0" / "summary.json"));
   fs::remove_all(dir);
 }
 

@@ -1,0 +1,162 @@
+// The failure critic's storage, minibatches, target and update.
+#include "lnt/agents/failure_critic.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "lnt/agents/actor_critic.hpp"
+#include "lnt/agents/archive.hpp"
+#include "lnt/core/error.hpp"
+
+namespace lnt {
+
+void FailureCriticConfig::fields(FieldVisitor& v) {
+  v.number("gamma", gamma, {0.0, 1.0, true, true}, "gamma_fail: discount of the failure probability (0.5-0.95).");
+  v.integer("ensemble_size", ensemble_size, {1, 64}, "K failure heads (one batched network).");
+  v.integer_list("hidden", hidden, {1, 8192}, "Hidden layer widths of each head.");
+  v.number("learning_rate", learning_rate, {0.0, 1.0, true}, "Adam step size.");
+  v.number("tau", tau, {0.0, 1.0, true}, "Polyak factor of the target heads.");
+  v.integer("batch_size", batch_size, {1, 1 << 20}, "Transitions per update.");
+  v.integer("buffer_size", buffer_size, {1, int64_t{1} << 32}, "Transitions kept, of both agents.");
+  v.integer("failure_buffer_size", failure_buffer_size, {1, int64_t{1} << 32},
+            "Failure transitions (cost > 0) kept apart for oversampling.");
+  v.number("failure_fraction", failure_fraction, {0.0, 1.0, false, false},
+           "Share of each minibatch drawn from the failure transitions, once there are any.");
+  v.integer("learning_starts", learning_starts, {0}, "Transitions stored before the first update.");
+  v.integer("train_every", train_every, {1}, "Stored transitions between updates.");
+}
+
+FailureCritic::FailureCritic(const FailureCriticConfig& config, const Space& observation_space,
+                             const Space& action_space, uint64_t seed)
+    : config_(config),
+      observation_space_(observation_space),
+      action_space_(action_space),
+      observation_size_(observation_space.flat_size()),
+      stored_action_size_(action_space.flat_size()),
+      encoded_action_size_(action_space.is_discrete() ? action_space.n : action_space.flat_size()),
+      rng_(seed),
+      all_(checked_replay_capacity(config.buffer_size, observation_size_, stored_action_size_, "failure"),
+           observation_size_, stored_action_size_),
+      failures_(checked_replay_capacity(config.failure_buffer_size, observation_size_, stored_action_size_, "failure"),
+                observation_size_, stored_action_size_),
+      heads_(nullptr),
+      target_heads_(nullptr) {
+  if (!action_space.is_discrete()) {
+    std::vector<float> scale(action_space.low.size());
+    for (size_t i = 0; i < scale.size(); ++i) scale[i] = 0.5f * (action_space.high[i] - action_space.low[i]);
+    action_low_ = torch::tensor(action_space.low);
+    action_scale_ = torch::tensor(scale);
+  }
+  const EnsembleMlpOptions shape{config.ensemble_size, observation_size_ + encoded_action_size_, 1, config.hidden,
+                                 seed + 1};
+  heads_ = EnsembleMlp(shape);
+  target_heads_ = EnsembleMlp(shape);
+  target_heads_->copy_parameters_from(*heads_);
+  for (auto& p : target_heads_->parameters()) p.set_requires_grad(false);
+  optimizer_ = std::make_unique<torch::optim::Adam>(heads_->parameters(), torch::optim::AdamOptions(config.learning_rate));
+  input_ = torch::zeros({1, observation_size_ + encoded_action_size_});
+}
+
+torch::Tensor FailureCritic::encode(const torch::Tensor& actions) const {
+  if (action_space_.is_discrete())
+    return torch::one_hot(actions.squeeze(-1).to(torch::kLong).clamp(0, action_space_.n - 1), action_space_.n)
+        .to(torch::kFloat);
+  return ((actions - action_low_) / action_scale_ - 1.0).clamp(-1.0, 1.0);
+}
+
+void FailureCritic::observe(std::span<const float> observation, const Action& action, double cost,
+                            std::span<const float> next_observation, bool terminal) {
+  const double c = std::clamp(cost, 0.0, 1.0);
+  all_.add(observation, action, c, next_observation, terminal);
+  if (c > 0.0) failures_.add(observation, action, c, next_observation, terminal);
+  ++observed_;
+}
+
+ReplayBatch FailureCritic::sample() {
+  const int64_t from_failures =
+      failures_.size() > 0 ? static_cast<int64_t>(std::lround(config_.failure_fraction * config_.batch_size)) : 0;
+  const int64_t from_all = config_.batch_size - from_failures;
+  if (from_failures == 0) return all_.sample(rng_, 1, config_.batch_size, false);
+  if (from_all == 0) return failures_.sample(rng_, 1, config_.batch_size, false);
+  const ReplayBatch a = all_.sample(rng_, 1, from_all, false), f = failures_.sample(rng_, 1, from_failures, false);
+  return {torch::cat({a.observations, f.observations}, 1), torch::cat({a.actions, f.actions}, 1),
+          torch::cat({a.rewards, f.rewards}, 1), torch::cat({a.next_observations, f.next_observations}, 1),
+          torch::cat({a.terminals, f.terminals}, 1)};
+}
+
+torch::Tensor FailureCritic::target(const torch::Tensor& costs, const torch::Tensor& terminals,
+                                    const torch::Tensor& next_values, double gamma) {
+  const torch::Tensor worst = std::get<0>(next_values.max(0));  // [B]: the most fearful head
+  return costs + (1.0 - costs) * gamma * (1.0 - terminals) * worst;
+}
+
+UpdateStats FailureCritic::update(const PolicyActions& forward_policy) {
+  UpdateStats stats;
+  if (all_.size() < std::max(config_.learning_starts, int64_t{1}) || observed_ % config_.train_every != 0) return stats;
+  const ReplayBatch batch = sample();  // [1, B, ...]
+  const torch::Tensor observations = batch.observations[0], next_observations = batch.next_observations[0];
+  const torch::Tensor costs = batch.rewards[0], terminals = batch.terminals[0];
+  torch::Tensor y;
+  {
+    torch::NoGradGuard no_grad;
+    const torch::Tensor next_actions = encode(forward_policy(next_observations));
+    const torch::Tensor next_values =
+        torch::sigmoid(target_heads_->forward(torch::cat({next_observations, next_actions}, -1)).squeeze(-1));
+    y = target(costs, terminals, next_values, config_.gamma).unsqueeze(0).expand({config_.ensemble_size, -1});
+  }
+  optimizer_->zero_grad();
+  const torch::Tensor logits =
+      heads_->forward(torch::cat({observations, encode(batch.actions[0])}, -1)).squeeze(-1);  // [K, B]
+  // each head's loss its own mean over the batch; their sum, so that no head's step depends on K
+  const torch::Tensor loss = torch::binary_cross_entropy_with_logits(logits, y, {}, {}, at::Reduction::None).mean(1);
+  loss.sum().backward();
+  optimizer_->step();
+  polyak_average(*target_heads_, *heads_, config_.tau);
+  stats.loss = loss.mean().item<double>();
+  stats.updated = true;
+  ++updates_;
+  if (!std::isfinite(stats.loss))
+    throw NumericalError("failure critic: the loss is not finite at update " + std::to_string(updates_) +
+                         " (try a smaller failure.learning_rate)");
+  return stats;
+}
+
+void FailureCritic::values(std::span<const float> observation, const Action& action, std::span<float> out) {
+  torch::NoGradGuard no_grad;
+  float* x = input_.data_ptr<float>();
+  std::copy(observation.begin(), observation.end(), x);
+  float* a = x + observation_size_;
+  if (action_space_.is_discrete()) {
+    std::fill(a, a + encoded_action_size_, 0.0f);
+    a[std::clamp<int64_t>(action.index, 0, action_space_.n - 1)] = 1.0f;
+  } else {
+    const float* low = action_low_.data_ptr<float>();
+    const float* scale = action_scale_.data_ptr<float>();
+    for (int64_t i = 0; i < encoded_action_size_; ++i)
+      a[i] = std::clamp((action.values[i] - low[i]) / scale[i] - 1.0f, -1.0f, 1.0f);
+  }
+  const torch::Tensor p = torch::sigmoid(heads_->forward(input_)).reshape({-1});  // [K]
+  std::copy(p.data_ptr<float>(), p.data_ptr<float>() + config_.ensemble_size, out.begin());
+}
+
+void FailureCritic::save(torch::serialize::OutputArchive& out) const {
+  archive::write(out, "heads", *heads_);
+  archive::write(out, "target_heads", *target_heads_);
+  archive::write(out, "optimizer", *optimizer_);
+  archive::write(out, "all", all_);
+  archive::write(out, "failures", failures_);
+  archive::write_rng(out, "rng", rng_);
+  archive::write_counters(out, "counters", {observed_, updates_});
+}
+
+void FailureCritic::load(torch::serialize::InputArchive& in) {
+  archive::read(in, "heads", *heads_);
+  archive::read(in, "target_heads", *target_heads_);
+  archive::read(in, "optimizer", *optimizer_);
+  archive::read(in, "all", all_);
+  archive::read(in, "failures", failures_);
+  archive::read_rng(in, "rng", rng_);
+  archive::read_counters(in, "counters", {&observed_, &updates_});
+}
+
+}  // namespace lnt
