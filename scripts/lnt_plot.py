@@ -4,9 +4,11 @@
 # Reads each run folder's progress.csv and summary.json and writes
 #   RUN_DIR/plots/training.png        step reward, cumulative hard resets and irreversible visits
 #   RUN_DIR/plots/aborts_heatmap.png  early aborts per grid cell (grid envs)
+#   RUN_DIR/plots/abort_falls.png     after early aborts: steps to the fall, and the share that fell
 # and, given several run folders, comparison plots in OUT_DIR:
 #   compare_training.png, compare_final.png (one curve / bar per config group),
-#   compare_episodes.png (steps and reward per episode and per life);
+#   compare_episodes.png (steps and reward per episode and per life),
+#   compare_abort_falls.png (abort_falls.png per config group, if any run aborted);
 # and, given an experiment's results (`lnt sweep`'s experiment.json), its figures in OUT_DIR:
 #   metrics.png    each metric against the grid value: mean, sd error bars and every seed
 #   curves.png     learning curves per cell (config x grid value) against env steps
@@ -40,7 +42,9 @@ except ImportError as exc:
 # progress.csv columns this script reads (by name; others are ignored).
 PROGRESS_COLUMNS = ("episode", "env_steps", "forward_steps", "episode_return", "hard_reset", "hard_resets",
                     "irreversible_visits", "lifetime_reward_per_step", "eval_return")
-MAY_BE_EMPTY = ("eval_return",)  # empty except on rows with a deployed evaluation
+MAY_BE_EMPTY = ("eval_return", "abort_to_fall_steps")  # empty except on rows with an evaluation, a post-abort fall
+# columns read when there (runs written before them lack them: None then)
+OPTIONAL_COLUMNS = ("early_abort", "abort_to_fall_steps")
 STATUS_QUO_LABEL = "status quo\n(one hard reset per episode)"
 SMOOTHING_FRACTION = 0.05  # moving-average window, as a fraction of the episodes
 COMPARE_POINTS = 200  # points of the common env-step grid in comparisons
@@ -65,9 +69,13 @@ def read_progress(path):
         missing = [c for c in PROGRESS_COLUMNS if c not in reader.fieldnames]
         if missing:
             raise PlotError(f"{path}: missing column(s) {', '.join(missing)}")
-        rows = [[parse_number(row.get(c), path, reader.line_num, c) for c in PROGRESS_COLUMNS] for row in reader]
-    table = np.array(rows, dtype=float).reshape(len(rows), len(PROGRESS_COLUMNS))
-    return {c: table[:, i] for i, c in enumerate(PROGRESS_COLUMNS)}
+        columns = PROGRESS_COLUMNS + tuple(c for c in OPTIONAL_COLUMNS if c in reader.fieldnames)
+        rows = [[parse_number(row.get(c), path, reader.line_num, c) for c in columns] for row in reader]
+    table = np.array(rows, dtype=float).reshape(len(rows), len(columns))
+    progress = {c: table[:, i] for i, c in enumerate(columns)}
+    for c in OPTIONAL_COLUMNS:
+        progress.setdefault(c, None)
+    return progress
 
 
 def parse_number(text, path, line, column):
@@ -314,6 +322,67 @@ def plot_aborts_heatmap(run, path):
     save(fig, path)
 
 
+def post_abort_phases(progress):
+    """Env steps, steps-to-fall (NaN: no fall) and fell (0/1) of each early-aborted episode that has the column."""
+    aborted = progress["early_abort"] == 1
+    delays = progress["abort_to_fall_steps"][aborted]
+    return progress["env_steps"][aborted], delays, np.isfinite(delays).astype(float)
+
+
+def has_abort_falls(run):
+    """True when the run recorded abort-to-fall steps and made an early abort."""
+    progress = run["progress"]
+    return progress["abort_to_fall_steps"] is not None and bool((progress["early_abort"] == 1).any())
+
+
+def abort_falls_figure():
+    """A figure with the two abort-to-fall panels."""
+    fig, (delay_ax, share_ax) = plt.subplots(1, 2, figsize=(13, 4.8), layout="constrained")
+    delay_ax.set_title("(a) steps from an early abort to the fall of its reset phase", loc="left", fontsize="medium")
+    delay_ax.set_xlabel("reset steps after the abort")
+    delay_ax.set_ylabel("post-abort reset phases")
+    share_ax.set_title("(b) share of post-abort reset phases that fall", loc="left", fontsize="medium")
+    share_ax.set_xlabel("environment steps")
+    share_ax.set_ylabel("share ending in a fall")
+    share_ax.set_ylim(-0.02, 1.02)
+    for ax in (delay_ax, share_ax):
+        ax.grid(True, alpha=0.3)
+    return fig, delay_ax, share_ax
+
+
+def delay_bins(delays):
+    """Integer-centred histogram bins up to the longest delay."""
+    top = int(np.nanmax(delays)) if np.isfinite(delays).any() else 1
+    width = max(1, int(np.ceil(top / 60)))
+    return np.arange(0.5, top + width + 0.5, width)
+
+
+def draw_share(ax, steps, fell, colour, label):
+    """Moving share of post-abort phases that fell, against env steps."""
+    window = max(1, round(SMOOTHING_FRACTION * len(fell)))
+    ax.plot(steps, moving_average(fell, window), color=colour, linewidth=1.6,
+            label=f"{label}\n(moving average of {window} aborts)" if label else None)
+
+
+def plot_abort_falls(run, path):
+    """abort_falls.png: how early the aborts come: steps to the fall, and the share of aborts followed by one."""
+    steps, delays, fell = post_abort_phases(run["progress"])
+    fig, delay_ax, share_ax = abort_falls_figure()
+    falls = delays[np.isfinite(delays)]
+    if len(falls):
+        delay_ax.hist(falls, bins=delay_bins(falls), color="C3", alpha=0.8)
+        delay_ax.axvline(np.median(falls), color="black", linestyle="--", linewidth=1.2,
+                         label=f"median {np.median(falls):g} steps")
+        delay_ax.legend(fontsize="small", frameon=False)
+    else:
+        delay_ax.text(0.5, 0.5, "no post-abort fall", ha="center", va="center", transform=delay_ax.transAxes)
+    draw_share(share_ax, steps, fell, "C0", "this run")
+    share_ax.legend(fontsize="small", frameon=False)
+    s = run["summary"]
+    fig.suptitle(f"{s['run']}: {int(fell.sum())} of {len(fell)} post-abort reset phases fell ({fell.mean():.0%})")
+    save(fig, path)
+
+
 def write_run_plots(run):
     """All single-run plots of one run into RUN_DIR/plots/."""
     plots = run["dir"] / "plots"
@@ -321,6 +390,8 @@ def write_run_plots(run):
     grid = run["summary"].get("grid")
     if grid and sum(grid["aborts_by_cell"]) > 0:
         plot_aborts_heatmap(run, plots / "aborts_heatmap.png")
+    if has_abort_falls(run):
+        plot_abort_falls(run, plots / "abort_falls.png")
 
 
 # ----------------------------------------------------------------------------- comparison plots
@@ -467,6 +538,35 @@ def write_comparison(runs, out_dir):
     plot_compare_training(groups, colours, out_dir / "compare_training.png")
     plot_compare_final(groups, colours, out_dir / "compare_final.png")
     plot_compare_episodes(groups, colours, out_dir / "compare_episodes.png")
+    if any(has_abort_falls(r) for r in runs):
+        plot_compare_abort_falls(groups, colours, out_dir / "compare_abort_falls.png")
+
+
+def plot_compare_abort_falls(groups, colours, path):
+    """compare_abort_falls.png: abort-to-fall steps (all seeds pooled) and the share that fell, per group."""
+    fig, delay_ax, share_ax = abort_falls_figure()
+    pooled = {name: [post_abort_phases(r["progress"]) for r in members if has_abort_falls(r)]
+              for name, members in groups.items()}
+    every = np.concatenate([d for phases in pooled.values() for _, d, _ in phases] + [np.array([1.0])])
+    bins = delay_bins(every[np.isfinite(every)])
+    for name, phases in pooled.items():
+        delays = np.concatenate([d for _, d, _ in phases])
+        falls = delays[np.isfinite(delays)]
+        fell = np.concatenate([f for _, _, f in phases])
+        if not len(fell):
+            continue
+        label = f"{group_label(name, groups[name])}: {int(fell.sum())} of {len(fell)} fell"
+        if len(falls):
+            delay_ax.hist(falls, bins=bins, histtype="step", linewidth=1.8, color=colours[name],
+                          label=f"{label}, median {np.median(falls):g} steps")
+        for i, (steps, _, f) in enumerate(phases):
+            if len(f):
+                draw_share(share_ax, steps, f, colours[name], group_label(name, groups[name]) if i == 0 else None)
+    for ax in (delay_ax, share_ax):
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize="small", frameon=False)
+    fig.suptitle("after early aborts, per config group (all seeds; one share curve per seed)")
+    save(fig, path)
 
 
 # ----------------------------------------------------------------------------- experiments

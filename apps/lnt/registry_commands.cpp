@@ -30,7 +30,8 @@ std::string cell(const std::string& text) {
 
 const std::vector<std::string> kSectionDocs{
     "run", "budget, seeds and outputs", "env", "the environment", "lnt", "the training protocol",
-    "forward", "the forward agent", "reset", "the reset agent (lnt mode only)"};
+    "forward", "the forward agent", "reset", "the reset agent (lnt mode only)",
+    "failure", "the failure critic and its veto (lnt mode only, off by default)"};
 
 std::string section_doc(const std::string& section) {
   for (size_t i = 0; i + 1 < kSectionDocs.size(); i += 2)

@@ -66,6 +66,17 @@ void ActorCriticAgent::act(std::span<const float> observation, bool explore, Act
   for (int64_t i = 0; i < action_size_; ++i) action.values[i] = low[i] + (unit[i] + 1.0f) * scale[i];
 }
 
+bool ActorCriticAgent::act_batch(std::span<const float> observations, std::span<float> actions) {
+  const int64_t n = static_cast<int64_t>(actions.size()) / action_size_;
+  torch::NoGradGuard no_grad;
+  // a view of the caller's observations: the policy only reads them
+  const torch::Tensor x =
+      torch::from_blob(const_cast<float*>(observations.data()), {n, observation_size_}, torch::kFloat);
+  const torch::Tensor a = (action_low_ + (policy(x, /*explore=*/false) + 1.0) * action_scale_).contiguous();
+  std::copy_n(a.data_ptr<float>(), n * action_size_, actions.begin());
+  return true;
+}
+
 void ActorCriticAgent::observe(const Transition& t) {
   // critics see actions in [-1, 1], whoever chose them
   to_unit(t.action.values, unit_action_.values.data());

@@ -63,6 +63,17 @@ void DdqnAgent::act(std::span<const float> observation, bool explore, Action& ac
   action.index = all_q_values(observation).mean(0).argmax().item<int64_t>();
 }
 
+bool DdqnAgent::act_batch(std::span<const float> observations, std::span<float> actions) {
+  const auto n = static_cast<int64_t>(actions.size());
+  torch::NoGradGuard no_grad;
+  const torch::Tensor x =
+      torch::from_blob(const_cast<float*>(observations.data()), {n, observation_size_}, torch::kFloat);
+  // greedy on the ensemble mean, as act() without exploration
+  const torch::Tensor best = online_->forward(x).mean(0).argmax(-1).to(torch::kFloat).contiguous();  // [n]
+  std::copy_n(best.data_ptr<float>(), n, actions.begin());
+  return true;
+}
+
 void DdqnAgent::q_values(std::span<const float> observation, const Action& action,
                          std::span<float> values) {
   torch::Tensor q = all_q_values(observation).select(1, action.index).contiguous();

@@ -55,6 +55,7 @@ FailureCritic::FailureCritic(const FailureCriticConfig& config, const Space& obs
   for (auto& p : target_heads_->parameters()) p.set_requires_grad(false);
   optimizer_ = std::make_unique<torch::optim::Adam>(heads_->parameters(), torch::optim::AdamOptions(config.learning_rate));
   input_ = torch::zeros({1, observation_size_ + encoded_action_size_});
+  next_actions_ = torch::zeros({config.batch_size, stored_action_size_});
 }
 
 torch::Tensor FailureCritic::encode(const torch::Tensor& actions) const {
@@ -84,6 +85,11 @@ ReplayBatch FailureCritic::sample() {
           torch::cat({a.terminals, f.terminals}, 1)};
 }
 
+torch::Tensor FailureCritic::logits(EnsembleMlp& heads, const torch::Tensor& inputs) {
+  static const double prior = std::log(0.01 / 0.99);
+  return heads->forward(inputs) + prior;
+}
+
 torch::Tensor FailureCritic::target(const torch::Tensor& costs, const torch::Tensor& terminals,
                                     const torch::Tensor& next_values, double gamma) {
   const torch::Tensor worst = std::get<0>(next_values.max(0));  // [B]: the most fearful head
@@ -101,14 +107,14 @@ UpdateStats FailureCritic::update(const PolicyActions& forward_policy) {
     torch::NoGradGuard no_grad;
     const torch::Tensor next_actions = encode(forward_policy(next_observations));
     const torch::Tensor next_values =
-        torch::sigmoid(target_heads_->forward(torch::cat({next_observations, next_actions}, -1)).squeeze(-1));
+        torch::sigmoid(logits(target_heads_, torch::cat({next_observations, next_actions}, -1)).squeeze(-1));
     y = target(costs, terminals, next_values, config_.gamma).unsqueeze(0).expand({config_.ensemble_size, -1});
   }
   optimizer_->zero_grad();
-  const torch::Tensor logits =
-      heads_->forward(torch::cat({observations, encode(batch.actions[0])}, -1)).squeeze(-1);  // [K, B]
+  const torch::Tensor predicted =
+      logits(heads_, torch::cat({observations, encode(batch.actions[0])}, -1)).squeeze(-1);  // [K, B]
   // each head's loss its own mean over the batch; their sum, so that no head's step depends on K
-  const torch::Tensor loss = torch::binary_cross_entropy_with_logits(logits, y, {}, {}, at::Reduction::None).mean(1);
+  const torch::Tensor loss = torch::binary_cross_entropy_with_logits(predicted, y, {}, {}, at::Reduction::None).mean(1);
   loss.sum().backward();
   optimizer_->step();
   polyak_average(*target_heads_, *heads_, config_.tau);
@@ -119,6 +125,15 @@ UpdateStats FailureCritic::update(const PolicyActions& forward_policy) {
     throw NumericalError("failure critic: the loss is not finite at update " + std::to_string(updates_) +
                          " (try a smaller failure.learning_rate)");
   return stats;
+}
+
+UpdateStats FailureCritic::update(Agent& forward_agent) {
+  return update([this, &forward_agent](const torch::Tensor& next_observations) {
+    const torch::Tensor x = next_observations.contiguous();
+    best_actions(forward_agent, action_space_, {x.data_ptr<float>(), static_cast<size_t>(x.numel())},
+                 {next_actions_.data_ptr<float>(), static_cast<size_t>(next_actions_.numel())});
+    return next_actions_;
+  });
 }
 
 void FailureCritic::values(std::span<const float> observation, const Action& action, std::span<float> out) {
@@ -135,7 +150,7 @@ void FailureCritic::values(std::span<const float> observation, const Action& act
     for (int64_t i = 0; i < encoded_action_size_; ++i)
       a[i] = std::clamp((action.values[i] - low[i]) / scale[i] - 1.0f, -1.0f, 1.0f);
   }
-  const torch::Tensor p = torch::sigmoid(heads_->forward(input_)).reshape({-1});  // [K]
+  const torch::Tensor p = torch::sigmoid(logits(heads_, input_)).reshape({-1});  // [K]
   std::copy(p.data_ptr<float>(), p.data_ptr<float>() + config_.ensemble_size, out.begin());
 }
 
@@ -157,6 +172,18 @@ void FailureCritic::load(torch::serialize::InputArchive& in) {
   archive::read(in, "failures", failures_);
   archive::read_rng(in, "rng", rng_);
   archive::read_counters(in, "counters", {&observed_, &updates_});
+}
+
+void FailureCritic::save(const std::string& path) const {
+  torch::serialize::OutputArchive out;
+  save(out);
+  archive::save_file(out, path);
+}
+
+void FailureCritic::load(const std::string& path) {
+  torch::serialize::InputArchive in;
+  in.load_from(path);
+  load(in);
 }
 
 }  // namespace lnt

@@ -189,7 +189,7 @@ class Section : public FieldVisitor {
   std::set<std::string> asked_;
 };
 
-const std::vector<std::string> kSections{"run", "env", "lnt", "forward", "reset"};
+const std::vector<std::string> kSections{"run", "env", "lnt", "forward", "reset", "failure"};
 
 const toml::table* section_table(const toml::table& root, const std::string& name) {
   const toml::node* n = root.get(name);
@@ -292,7 +292,7 @@ toml::table agent_table(const AgentConfig& a) {
   return std::move(w.table);
 }
 
-// Read one section of plain fields ([run], [env], [lnt]).
+// Read one section of plain fields ([run], [env], [lnt], [failure]).
 template <class S>
 void read_section(const toml::table& root, const std::string& name, S& section) {
   Section s(section_table(root, name), name);
@@ -320,6 +320,7 @@ ExperimentConfig from_table(const toml::table& root) {
   read_section(root, "lnt", c.lnt);
   c.forward = read_agent(section_table(root, "forward"), "forward", AgentRole::forward);
   c.reset = read_agent(section_table(root, "reset"), "reset", AgentRole::reset);
+  read_section(root, "failure", c.failure);
   resolve_config(c);
   return c;
 }
@@ -395,7 +396,8 @@ std::string to_toml(const ExperimentConfig& config) {
                          {"env", section_toml(c.env)},
                          {"lnt", section_toml(c.lnt)},
                          {"forward", agent_table(c.forward)},
-                         {"reset", agent_table(c.reset)}};
+                         {"reset", agent_table(c.reset)},
+                         {"failure", section_toml(c.failure)}};
   std::ostringstream out;
   out << "# Resolved lnt config: every value the run used, derived ones included.\n" << root << "\n";
   return out.str();
@@ -425,6 +427,7 @@ std::vector<KeyDoc> config_keys() {
       keys.insert(keys.end(), lister.keys.begin(), lister.keys.end());
     }
   }
+  add("failure", c.failure);
   return keys;
 }
 

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <sstream>
 
 #include "lnt/core/error.hpp"
 
@@ -60,6 +61,12 @@ const std::vector<ProgressColumn>& progress_columns() {
        [](Out o, Row r) { put(o, r.record.forward_loss); }},
       {"reset_loss", "mean reset critic loss over the reset phase's updates",
        [](Out o, Row r) { put(o, r.record.reset_loss); }},
+      {"aborts_by_failure_critic", "early aborts the failure critic voted for so far (cumulative)",
+       [](Out o, Row r) { o << r.counters.aborts_by_failure_critic; }},
+      {"abort_to_fall_steps", "after an early abort: reset steps to the first fall of its reset phase (empty: none)",
+       [](Out o, Row r) {
+         if (r.record.abort_to_fall_steps >= 0) o << r.record.abort_to_fall_steps;
+       }},
       {"wall_seconds", "seconds since the run started", [](Out o, Row r) { o << r.wall_seconds; }},
   };
   return columns;
@@ -101,11 +108,27 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
 }
 
 ProgressCsv::ProgressCsv(const std::filesystem::path& path, bool append) : path_(path) {
-  const bool had_rows = append && std::filesystem::exists(path);
+  const auto& cols = progress_columns();
+  std::string header;
+  if (append && std::filesystem::exists(path)) {
+    std::ifstream in(path);
+    std::getline(in, header);
+  }
+  if (header.empty()) {
+    for (size_t i = 0; i < cols.size(); ++i) columns_.push_back(i);
+  } else {  // the file's own columns, in its order
+    std::istringstream names(header);
+    for (std::string name; std::getline(names, name, ',');) {
+      size_t i = 0;
+      while (i < cols.size() && name != cols[i].name) ++i;
+      if (i == cols.size())
+        throw UserError("'" + path.string() + "' has a column this lnt does not write: '" + name + "'");
+      columns_.push_back(i);
+    }
+  }
   out_.open(path, append ? std::ios::app : std::ios::trunc);
   if (!out_) throw IoError("cannot write '" + path.string() + "': " + std::strerror(errno));
-  if (!had_rows) {
-    const auto& cols = progress_columns();
+  if (header.empty()) {
     for (size_t i = 0; i < cols.size(); ++i) out_ << (i ? "," : "") << cols[i].name;
     out_ << '\n';
     flush();
@@ -121,9 +144,9 @@ void ProgressCsv::write(const EpisodeRecord& record, const TrainerCounters& coun
                         const std::optional<EvalResult>& eval, double wall_seconds) {
   const ProgressRow row{record, counters, eval, wall_seconds};
   const auto& columns = progress_columns();
-  for (size_t i = 0; i < columns.size(); ++i) {
+  for (size_t i = 0; i < columns_.size(); ++i) {
     if (i) out_ << ',';
-    columns[i].write(out_, row);
+    columns[columns_[i]].write(out_, row);
   }
   out_ << '\n';
   flush();

@@ -44,6 +44,15 @@ const std::vector<RunMetric>& run_metrics() {
          if (s.counters.reset_attempts == 0) return std::nullopt;
          return count(s.counters.reset_successes) / count(s.counters.reset_attempts);
        }},
+      {"aborts_by_failure_critic", "by failure critic", "early aborts the failure critic voted for", 1, 18,
+       [](S s) -> Value { return count(s.counters.aborts_by_failure_critic); }},
+      {"post_abort_fall_rate", "post-abort falls", "reset phases after an early abort that end in a fall", 2, 17,
+       [](S s) -> Value {
+         if (s.counters.early_aborts == 0) return std::nullopt;
+         return count(s.counters.post_abort_falls) / count(s.counters.early_aborts);
+       }},
+      {"reset_phase_falls", "reset-phase falls", "entries into an irreversible state during reset phases", 1, 18,
+       [](S s) -> Value { return count(s.counters.reset_phase_falls); }},
       {"stall_hard_resets", "stall resets", "hard resets after stall_limit vetoed episodes in a row", 1, 14,
        [](S s) -> Value { return count(s.counters.stall_hard_resets); }},
   };

@@ -43,12 +43,10 @@ void to_json(nlohmann::json& j, const RunSummary& s) {
 }
 
 void from_json(const nlohmann::json& j, RunSummary& s) {
-  nlohmann::json counters = j.at("counters");
-  if (!counters.contains("hand_backs")) counters["hand_backs"] = 0;  // written before hand-backs
   summary_fields(
       [&](const char* key, auto& value) {
         if constexpr (std::is_same_v<std::decay_t<decltype(value)>, TrainerCounters>)
-          counters.get_to(value);
+          value = counters_from_json(j.at(key));
         else
           j.at(key).get_to(value);
       },

@@ -22,15 +22,19 @@ Session::Session(const ExperimentConfig& c) : config(c) {
   forward = make_agent(config.forward, env->observation_space(), env->action_space(), seed * 1000 + 1, "forward");
   if (config.lnt.mode == Mode::lnt)
     reset = make_agent(config.reset, env->observation_space(), env->action_space(), seed * 1000 + 2, "reset");
-  trainer = std::make_unique<Trainer>(trainer_config, *env, *forward, reset.get(), seed * 1000 + 3);
+  if (config.failure.enabled)
+    failure = std::make_unique<FailureCritic>(config.failure.critic, env->observation_space(), env->action_space(),
+                                              seed * 1000 + 4);
+  trainer = std::make_unique<Trainer>(trainer_config, *env, *forward, reset.get(), seed * 1000 + 3, failure.get());
   abort_map = std::make_unique<AbortMap>(*env);
   abort_map->attach(*trainer);
 }
 
 namespace {
 
-// An agent's save, any failure an IoError naming the file.
-void save_agent(const Agent& agent, const std::filesystem::path& path) {
+// A learner's save (an agent's, the failure critic's), any failure an IoError naming the file.
+template <class Learner>
+void save_agent(const Learner& agent, const std::filesystem::path& path) {
   try {
     agent.save(path.string());
   } catch (const IoError&) {
@@ -41,8 +45,9 @@ void save_agent(const Agent& agent, const std::filesystem::path& path) {
   }
 }
 
-// An agent's load, its failure a CheckpointError naming the file.
-void load_agent(Agent& agent, const std::filesystem::path& path) {
+// A learner's load, its failure a CheckpointError naming the file.
+template <class Learner>
+void load_agent(Learner& agent, const std::filesystem::path& path) {
   try {
     agent.load(path.string());
   } catch (const UserError&) {
@@ -73,6 +78,7 @@ void Session::save_checkpoint(const std::filesystem::path& folder, double wall_s
   try {
     save_agent(*forward, staging / "forward.pt");
     if (reset) save_agent(*reset, staging / "reset.pt");
+    if (failure) save_agent(*failure, staging / "failure.pt");
     const std::vector<double> env_state = env->save_state();
     nlohmann::json state{{"trainer", trainer->state()},
                          {"env_state", env_state.empty() ? nlohmann::json() : nlohmann::json(env_state)},
@@ -117,6 +123,7 @@ double Session::load_checkpoint(const std::filesystem::path& folder, CheckpointG
                     "' does not save its state (Environment::save_state), so this run cannot be resumed");
   load_agent(*forward, dir / "forward.pt");
   if (reset) load_agent(*reset, dir / "reset.pt");
+  if (failure) load_agent(*failure, dir / "failure.pt");
   trainer->load_state(state["trainer"]);
   abort_map->load_state(state);
   env->load_state(state["env_state"].get<std::vector<double>>());

@@ -7,20 +7,33 @@
 
 namespace lnt {
 
-bool should_abort(AbortRule rule, std::span<const float> q, double q_min) {
-  assert(!q.empty());
-  auto below = [q_min](float v) { return static_cast<double>(v) < q_min; };
+namespace {
+
+// The ensemble's vote: `unsafe` judges each value (optimistic: all must be
+// unsafe, pessimistic: any) or their mean (realistic).
+template <class Unsafe>
+bool ensemble_says_unsafe(AbortRule rule, std::span<const float> values, Unsafe unsafe) {
+  assert(!values.empty());
+  auto one = [&unsafe](float v) { return unsafe(static_cast<double>(v)); };
   switch (rule) {
     case AbortRule::optimistic:
-      return std::all_of(q.begin(), q.end(), below);
+      return std::all_of(values.begin(), values.end(), one);
     case AbortRule::pessimistic:
-      return std::any_of(q.begin(), q.end(), below);
-    case AbortRule::realistic: {
-      double sum = std::accumulate(q.begin(), q.end(), 0.0);
-      return sum / static_cast<double>(q.size()) < q_min;
-    }
+      return std::any_of(values.begin(), values.end(), one);
+    case AbortRule::realistic:
+      return unsafe(std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size()));
   }
   return false;
+}
+
+}  // namespace
+
+bool should_abort(AbortRule rule, std::span<const float> q, double q_min) {
+  return ensemble_says_unsafe(rule, q, [q_min](double v) { return v < q_min; });
+}
+
+bool should_abort_on_failure(AbortRule rule, std::span<const float> p, double epsilon) {
+  return ensemble_says_unsafe(rule, p, [epsilon](double v) { return v > epsilon; });
 }
 
 }  // namespace lnt

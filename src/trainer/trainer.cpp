@@ -43,11 +43,12 @@ struct LossMean {
 }  // namespace
 
 Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_agent,
-                 Agent* reset_agent, uint64_t seed)
+                 Agent* reset_agent, uint64_t seed, FailureEstimator* failure)
     : config_(config),
       env_(env),
       forward_(forward_agent),
       reset_(config.mode == Mode::lnt ? reset_agent : nullptr),
+      failure_(failure),
       rng_(seed),
       attempts_(config.reset_attempts) {
   if (config_.mode == Mode::lnt && reset_ == nullptr)
@@ -55,12 +56,15 @@ Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_a
   if (config_.horizon < 1) throw std::invalid_argument("Trainer: horizon must be >= 1");
   if (config_.mode == Mode::lnt && !is_set(config_.q_min))
     throw std::invalid_argument("Trainer: lnt mode needs q_min (resolve the config first)");
+  if (failure_ && config_.mode != Mode::lnt)
+    throw std::invalid_argument("Trainer: a failure estimator vetoes forward actions: lnt mode only");
   const auto obs_size = static_cast<size_t>(env_.observation_space().flat_size());
   observation_.assign(obs_size, 0.0f);
   next_observation_.assign(obs_size, 0.0f);
   forward_action_ = Action::for_space(env_.action_space());
   reset_action_ = Action::for_space(env_.action_space());
   if (reset_) q_values_.assign(static_cast<size_t>(reset_->ensemble_size()), 0.0f);
+  if (failure_) failure_values_.assign(static_cast<size_t>(failure_->ensemble_size()), 0.0f);
   if (reset_ && config_.share_experience && config_.parallel_updates) {
     worker_ = std::make_unique<UpdateWorker>();
     forward_.share_work(worker_.get());  // whichever update ends first helps the other
@@ -111,6 +115,32 @@ bool Trainer::vetoed(const Action& action) {
   return should_abort(config_.abort_rule, q_values_, config_.q_min);
 }
 
+Trainer::Veto Trainer::veto(const Action& action) {
+  Veto veto;
+  veto.by_reset = vetoed(action);
+  // in the reset set an abort has nothing to undo: the reset phase would end at once, and the next episode
+  // would be vetoed again, with nothing learnt in between
+  if (failure_ && !at_reset_state_ && counters_.env_steps >= config_.failure.abort_starts) {
+    {
+      Stopwatch time(timing(&TrainerProfile::query));
+      failure_->values(observation_, action, failure_values_);
+    }
+    veto.by_failure = should_abort_on_failure(config_.failure.abort_rule, failure_values_, config_.failure.epsilon);
+  }
+  return veto;
+}
+
+void Trainer::learn_failure(const Action& action, const StepResult& result) {
+  if (!failure_) return;
+  const auto start = Clock::now();
+  failure_->observe(observation_, action, result.cost, next_observation_, result.terminated);
+  failure_->update(forward_);
+  if (!profile_) return;
+  const double seconds = seconds_since(start);
+  profile_->failure_update += seconds;
+  profile_->main_update += seconds;
+}
+
 bool Trainer::recoverable() {
   if (!config_.abort_only_if_recoverable) return true;
   {
@@ -125,7 +155,7 @@ bool Trainer::forward_may_go_on() {
     Stopwatch time(timing(&TrainerProfile::act));
     forward_.act(observation_, /*explore=*/true, forward_action_);
   }
-  forward_action_pending_ = !vetoed(forward_action_);
+  forward_action_pending_ = !veto(forward_action_).any();
   return forward_action_pending_;
 }
 
@@ -196,9 +226,15 @@ bool Trainer::forward_action_vetoed(EpisodeRecord& record) {
     Stopwatch time(timing(&TrainerProfile::act));
     forward_.act(observation_, /*explore=*/true, forward_action_);
   }
-  if (!reset_ || !vetoed(forward_action_) || !recoverable()) return false;
+  if (!reset_) return false;
+  const Veto veto = this->veto(forward_action_);
+  if (!veto.any() || !recoverable()) return false;
   record.early_abort = true;
+  record.aborted_by_reset_critic = veto.by_reset;
+  record.aborted_by_failure_critic = veto.by_failure;
   ++counters_.early_aborts;
+  counters_.aborts_by_reset_critic += veto.by_reset;
+  counters_.aborts_by_failure_critic += veto.by_failure;
   if (on_early_abort_) on_early_abort_(env_);
   return true;
 }
@@ -225,6 +261,7 @@ void Trainer::step_forward_phase(EpisodeRecord& record) {
     if (reset_ && config_.share_experience)  // relabelled: the reset critic sees where forward steps lead
       reset_->observe(reset_transition(forward_action_, result));
     loss.add(update_agents(forward_, config_.share_experience ? reset_ : nullptr));
+    learn_failure(forward_action_, result);
 
     observation_.swap(next_observation_);
     if (result.terminated) {
@@ -258,14 +295,23 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
       note_failure(record, result);
       break;
     }
+    const bool fell = result.irreversible && !in_irreversible_;
     note_visit(result);
     ++counters_.reset_steps;
     ++record.reset_steps;
+    if (fell) {
+      ++counters_.reset_phase_falls;
+      if (record.early_abort && record.abort_to_fall_steps < 0) {
+        record.abort_to_fall_steps = record.reset_steps;
+        ++counters_.post_abort_falls;
+      }
+    }
 
     reset_->observe(reset_transition(reset_action_, result));
     if (config_.share_experience)
       forward_.observe({observation_, reset_action_, result.reward, next_observation_, result.terminated});
     loss.add(update_agents(*reset_, config_.share_experience ? &forward_ : nullptr));
+    learn_failure(reset_action_, result);
 
     observation_.swap(next_observation_);
     done = result.reset_done;
@@ -347,6 +393,15 @@ UpdateStats Trainer::update_agents(Agent& mine, Agent* other) {
   return stats;
 }
 
+TrainerCounters counters_from_json(const nlohmann::json& written) {
+  nlohmann::json counters = written;
+  // before the failure critic, every early abort was the reset critics'
+  if (!counters.contains("aborts_by_reset_critic")) counters["aborts_by_reset_critic"] = counters.at("early_aborts");
+  for (const char* key : {"hand_backs", "aborts_by_failure_critic", "post_abort_falls", "reset_phase_falls"})
+    if (!counters.contains(key)) counters[key] = 0;
+  return counters.get<TrainerCounters>();
+}
+
 nlohmann::json Trainer::state() const {
   std::ostringstream rng;
   rng << rng_;
@@ -367,9 +422,7 @@ nlohmann::json Trainer::state() const {
 }
 
 void Trainer::load_state(const nlohmann::json& state) {
-  nlohmann::json counters = state.at("counters");
-  if (!counters.contains("hand_backs")) counters["hand_backs"] = 0;  // a checkpoint from before hand_back
-  counters.get_to(counters_);
+  counters_ = counters_from_json(state.at("counters"));
   attempts_.set_failed_in_a_row(state.at("failed_resets_in_a_row").get<int64_t>());
   std::istringstream rng(state.at("rng").get<std::string>());
   rng >> rng_;

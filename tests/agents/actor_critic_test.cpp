@@ -322,5 +322,22 @@ TEST_P(EveryAlgorithm, SharedCriticWorkGivesTheNumbersOfOneThread) {
 INSTANTIATE_TEST_SUITE_P(Algorithms, EveryAlgorithm, ::testing::Values("sac", "td3", "ddpg"),
                          [](const auto& info) { return info.param; });
 
+// The batched policy gives, row by row, the actions act() gives without exploration.
+TEST(ActorCritic, ActBatchIsActWithoutExplorationRowByRow) {
+  for (const std::string algo : {"sac", "td3", "ddpg"}) {
+    auto agent = make_agent(config_for(algo, 2), kObs, kAct, 3, "test");
+    const std::vector<float> observations{0.5f, -1.0f, 2.0f, 3.0f, 0.0f, -7.0f, -0.1f, 9.0f, 1.0f};
+    std::vector<float> batched(3 * 2);
+    ASSERT_TRUE(agent->act_batch(observations, batched)) << algo;
+    Action one = Action::for_space(kAct);
+    for (size_t i = 0; i < 3; ++i) {
+      agent->act(std::span<const float>(observations).subspan(3 * i, 3), /*explore=*/false, one);
+      EXPECT_NEAR(batched[2 * i], one.values[0], 1e-6) << algo << " row " << i;
+      EXPECT_NEAR(batched[2 * i + 1], one.values[1], 1e-6) << algo << " row " << i;
+      EXPECT_GE(batched[2 * i + 1], 0.0f);  // env scale: the second action lies in [0, 1]
+    }
+  }
+}
+
 }  // namespace
 }  // namespace lnt

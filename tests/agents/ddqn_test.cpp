@@ -157,5 +157,21 @@ TEST(Ddqn, SaveLoadContinueIsBitIdentical) {
   EXPECT_DOUBLE_EQ(straight.epsilon(), resumed.epsilon());
 }
 
+TEST(Ddqn, ActBatchIsTheGreedyActionRowByRow) {
+  DdqnAgent agent(small(3), kUnitSquare, kTwoActions, 4, "forward");
+  std::vector<float> observations;
+  for (int i = 0; i < 20; ++i) {
+    observations.push_back(static_cast<float>(i % 5) / 4.0f);
+    observations.push_back(static_cast<float>(i / 5) / 3.0f);
+  }
+  std::vector<float> batched(20);
+  ASSERT_TRUE(agent.act_batch(observations, batched));
+  Action one = Action::for_space(kTwoActions);
+  for (size_t i = 0; i < 20; ++i) {
+    agent.act(std::span<const float>(observations).subspan(2 * i, 2), /*explore=*/false, one);
+    EXPECT_EQ(batched[i], static_cast<float>(one.index)) << i;
+  }
+}
+
 }  // namespace
 }  // namespace lnt

@@ -1,11 +1,13 @@
 // The failure critic: its target on hand-made transitions, the share of
 // failures in its minibatches, what it learns on a three-cell ledge, and a
-// checkpoint that resumes it exactly.
+// checkpoint that resumes it exactly; with an agent, the agent's best actions.
 #include "lnt/agents/failure_critic.hpp"
 
 #include <gtest/gtest.h>
 
 #include <vector>
+
+#include "support/scripted.hpp"
 
 namespace lnt {
 namespace {
@@ -112,6 +114,19 @@ TEST(FailureCritic, ACheckpointResumesItExactly) {
   a.values(Ledge::cell(1), Action{0, {1.0f}}, qa);
   b.values(Ledge::cell(1), Action{0, {1.0f}}, qb);
   EXPECT_EQ(qa, qb);
+}
+
+// An agent without a batched policy is asked one next state at a time: the
+// same steps as with the policy given as a function.
+TEST(FailureCritic, WithAnAgentTheTargetTakesTheAgentsBestActions) {
+  FailureCritic by_function(ledge_config(), Space::box(3, 0.0f, 1.0f), Space::discrete(2), 3);
+  FailureCritic by_agent(ledge_config(), Space::box(3, 0.0f, 1.0f), Space::discrete(2), 3);
+  observe_ledge(by_function, 5);
+  observe_ledge(by_agent, 5);
+  testing::ScriptedAgent right([](float) { return int64_t{1}; });
+  for (int i = 0; i < 10; ++i) EXPECT_DOUBLE_EQ(by_function.update(always_right).loss, by_agent.update(right).loss) << i;
+  EXPECT_EQ(right.exploited, 10 * ledge_config().batch_size);  // act() without exploration, once per next state
+  EXPECT_EQ(right.explored, 0);
 }
 
 }  // namespace

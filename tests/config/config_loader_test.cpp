@@ -179,7 +179,7 @@ TEST(ConfigKeys, EveryKeyHasADocADefaultAndItsAllowedValues) {
     EXPECT_FALSE(k.default_value.empty()) << where;
     EXPECT_FALSE(k.allowed.empty()) << where;
   }
-  for (const std::string section : {"run", "env", "lnt", "forward", "reset"})
+  for (const std::string section : {"run", "env", "lnt", "forward", "reset", "failure"})
     EXPECT_TRUE(std::any_of(keys.begin(), keys.end(), [&](const KeyDoc& k) { return k.section == section; }))
         << section;
 }

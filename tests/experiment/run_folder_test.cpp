@@ -37,6 +37,8 @@ TEST(ProgressCsv, EveryColumnIsDocumentedAndWrittenInOrder) {
   {
     ProgressCsv csv(dir / "progress.csv", false);
     csv.write(record, counters, EvalResult{2, 7.0, 0.5, 0.0}, 1.5);
+    record.abort_to_fall_steps = 2;
+    counters.aborts_by_failure_critic = 1;
     csv.write(record, counters, std::nullopt, 2.0);
   }
   std::string header;
@@ -45,12 +47,40 @@ TEST(ProgressCsv, EveryColumnIsDocumentedAndWrittenInOrder) {
     header += (header.empty() ? "" : ",") + std::string(c.name);
   }
   EXPECT_EQ(read_file(dir / "progress.csv"), header + "\n" +
-                                            "3,10,4,2,-1.5,1,0,0,0,0,0,1,0,0,-0.5,7,0.5,0.25,,1.5\n"
-                                            "3,10,4,2,-1.5,1,0,0,0,0,0,1,0,0,-0.5,,,0.25,,2\n");
+                                            "3,10,4,2,-1.5,1,0,0,0,0,0,1,0,0,-0.5,7,0.5,0.25,,0,,1.5\n"
+                                            "3,10,4,2,-1.5,1,0,0,0,0,0,1,0,0,-0.5,,,0.25,,1,2,2\n");
   {
     ProgressCsv again(dir / "progress.csv", true);  // appending: no second header
   }
   EXPECT_EQ(read_file(dir / "progress.csv").find(header, 1), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// A run an older lnt began, resumed by this one, goes on with the columns it has.
+TEST(ProgressCsv, AppendingToAnOlderFileKeepsItsColumns) {
+  const fs::path dir = temp_dir("run_folder_old_csv");
+  fs::create_directories(dir);
+  std::string old_header;  // before the failure critic's columns
+  for (const ProgressColumn& c : progress_columns()) {
+    const std::string name = c.name;
+    if (name != "aborts_by_failure_critic" && name != "abort_to_fall_steps")
+      old_header += (old_header.empty() ? "" : ",") + name;
+  }
+  {
+    std::ofstream(dir / "progress.csv") << old_header << "\n";
+  }
+  EpisodeRecord record;
+  record.episode = 1;
+  TrainerCounters counters;
+  {
+    ProgressCsv csv(dir / "progress.csv", true);
+    csv.write(record, counters, std::nullopt, 1.0);
+  }
+  EXPECT_EQ(read_file(dir / "progress.csv"), old_header + "\n1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,,,0,0,1\n");
+  {
+    std::ofstream(dir / "progress.csv") << "episode,something_else\n";
+  }
+  EXPECT_THROW(ProgressCsv(dir / "progress.csv", true), UserError);
   fs::remove_all(dir);
 }
 

@@ -6,13 +6,14 @@
 
 #include "lnt/core/agent.hpp"
 #include "lnt/core/environment.hpp"
+#include "lnt/core/failure_estimator.hpp"
 
 namespace lnt::testing {
 
 // A walk on a line. Position 0 is the start and the only reset state.
 // Actions: 0 = step home (to 0), 1 = step away (+1), 2 = fall into a trap
 // (irreversible; every later step stays in the trap), 3 = reach a terminal state.
-// Forward reward = position; reset reward = reset_done - 1.
+// Forward reward = position; reset reward = reset_done - 1; cost 1 in the trap.
 class LineEnv : public Environment {
  public:
   static constexpr int64_t home = 0, away = 1, fall = 2, terminate = 3;
@@ -39,6 +40,7 @@ class LineEnv : public Environment {
     r.reset_done = !trapped_ && position_ == 0;
     r.reset_reward = r.reset_done ? 0.0 : -1.0;
     r.irreversible = trapped_;
+    r.cost = trapped_ ? 1.0 : 0.0;
     return r;
   }
   int64_t position() const { return position_; }
@@ -100,6 +102,50 @@ class ScriptedAgent : public Agent {
  private:
   Policy policy_;
   Critic critic_;
+  int64_t k_;
+};
+
+// An agent that always takes `action` (no critic: its values are 0).
+inline ScriptedAgent always(int64_t action) {
+  return ScriptedAgent([action](float) { return action; });
+}
+
+// A failure estimator whose K values are a function of the observation and
+// the action; it records what it is given.
+class ScriptedFailure : public FailureEstimator {
+ public:
+  using Values = std::function<std::vector<float>(float position, int64_t action)>;
+
+  explicit ScriptedFailure(Values values, int64_t k = 1) : values_(std::move(values)), k_(k) {}
+
+  void observe(std::span<const float> o, const Action& a, double cost, std::span<const float> next,
+               bool terminal) override {
+    observed.push_back({o[0], a.index, cost, next[0], terminal});
+  }
+  UpdateStats update(Agent&) override {
+    ++updates;
+    return {};
+  }
+  int64_t ensemble_size() const override { return k_; }
+  void values(std::span<const float> o, const Action& a, std::span<float> out) override {
+    ++queries;
+    const std::vector<float> v = values_(o[0], a.index);
+    std::copy(v.begin(), v.end(), out.begin());
+  }
+
+  struct Seen {
+    float observation;
+    int64_t action;
+    double cost;
+    float next_observation;
+    bool terminal;
+  };
+  std::vector<Seen> observed;
+  int64_t updates = 0;
+  int64_t queries = 0;
+
+ private:
+  Values values_;
   int64_t k_;
 };
 

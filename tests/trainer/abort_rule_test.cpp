@@ -1,4 +1,5 @@
-// The three ensemble abort rules on hand-made values, ties at Q_min included.
+// The three ensemble abort rules on hand-made values, ties at Q_min included,
+// and the same rules over failure probabilities, ties at epsilon included.
 #include "lnt/trainer/abort_rule.hpp"
 
 #include <gtest/gtest.h>
@@ -36,6 +37,39 @@ TEST(AbortRule, SingleCriticAllRulesAgree) {
     EXPECT_TRUE(abort_with(r, {-20.01f})) << to_string(r);
     EXPECT_FALSE(abort_with(r, {-20.0f})) << to_string(r);
     EXPECT_FALSE(abort_with(r, {-19.99f})) << to_string(r);
+  }
+}
+
+bool failure_abort_with(AbortRule rule, std::vector<float> p, double epsilon = 0.25) {
+  return should_abort_on_failure(rule, p, epsilon);
+}
+
+TEST(FailureAbortRule, OptimisticAbortsOnlyWhenAllAreAbove) {
+  EXPECT_TRUE(failure_abort_with(AbortRule::optimistic, {0.3f, 0.5f, 0.9f}));
+  EXPECT_FALSE(failure_abort_with(AbortRule::optimistic, {0.3f, 0.5f, 0.1f}));
+  EXPECT_FALSE(failure_abort_with(AbortRule::optimistic, {0.3f, 0.25f, 0.9f}));  // one exactly at epsilon
+}
+
+TEST(FailureAbortRule, RealisticAbortsWhenTheMeanIsAbove) {
+  EXPECT_TRUE(failure_abort_with(AbortRule::realistic, {0.0f, 0.0f, 0.78125f}));   // mean 0.2604
+  EXPECT_FALSE(failure_abort_with(AbortRule::realistic, {0.0f, 0.0f, 0.75f}));     // mean exactly 0.25
+  EXPECT_FALSE(failure_abort_with(AbortRule::realistic, {0.5f, 0.125f, 0.125f}));  // mean exactly 0.25
+  EXPECT_TRUE(failure_abort_with(AbortRule::realistic, {0.5f, 0.125f, 0.15625f}));
+}
+
+TEST(FailureAbortRule, PessimisticAbortsWhenAnyIsAbove) {
+  EXPECT_TRUE(failure_abort_with(AbortRule::pessimistic, {0.0f, 0.0f, 0.2501f}));
+  EXPECT_FALSE(failure_abort_with(AbortRule::pessimistic, {0.0f, 0.0f, 0.25f}));
+  EXPECT_FALSE(failure_abort_with(AbortRule::pessimistic, {0.1f, 0.2f, 0.24f}));
+}
+
+TEST(FailureAbortRule, SingleHeadAllRulesAgreeAndTheBoundsHold) {
+  for (AbortRule r : {AbortRule::optimistic, AbortRule::realistic, AbortRule::pessimistic}) {
+    EXPECT_TRUE(failure_abort_with(r, {0.26f})) << to_string(r);
+    EXPECT_FALSE(failure_abort_with(r, {0.25f})) << to_string(r);
+    EXPECT_FALSE(failure_abort_with(r, {0.24f})) << to_string(r);
+    EXPECT_FALSE(failure_abort_with(r, {1.0f}, 1.0)) << to_string(r);  // epsilon 1: never
+    EXPECT_TRUE(failure_abort_with(r, {1e-6f}, 0.0)) << to_string(r);  // epsilon 0: any risk at all
   }
 }
 

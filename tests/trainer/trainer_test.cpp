@@ -16,6 +16,7 @@ namespace {
 
 using testing::LineEnv;
 using testing::ScriptedAgent;
+using testing::always;
 
 TrainerConfig config(Mode mode, int64_t horizon, int64_t attempts = 1) {
   TrainerConfig c;
@@ -24,10 +25,6 @@ TrainerConfig config(Mode mode, int64_t horizon, int64_t attempts = 1) {
   c.q_min = -10.0;
   c.reset_attempts = attempts;
   return c;
-}
-
-ScriptedAgent always(int64_t action) {
-  return ScriptedAgent([action](float) { return action; });
 }
 
 // One reset critic value: below Q_min = -10 from position 2 on, above it before.

@@ -43,6 +43,7 @@ void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double
 class ActorCriticAgent : public Agent {
  public:
   void act(std::span<const float> observation, bool explore, Action& action) final;
+  bool act_batch(std::span<const float> observations, std::span<float> actions) final;  // One policy pass.
   bool warming_up() const final;  // Until learning_starts transitions are stored.
   void observe(const Transition& transition) final;
   UpdateStats update() final;

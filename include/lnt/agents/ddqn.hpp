@@ -50,6 +50,7 @@ class DdqnAgent : public Agent {
             uint64_t seed, std::string name);
 
   void act(std::span<const float> observation, bool explore, Action& action) override;
+  bool act_batch(std::span<const float> observations, std::span<float> actions) override;  // One pass.
   void observe(const Transition& transition) override;
   UpdateStats update() override;
   int64_t ensemble_size() const override { return config_.replay.ensemble_size; }

@@ -7,7 +7,9 @@
 // with sigmoid outputs, binary cross-entropy, target heads that trail the
 // online ones (Polyak averaging), and failure transitions (c > 0) oversampled
 // in each minibatch. All K heads train on the same minibatch; they differ by
-// their initial weights.
+// their initial weights. A head starts out near a failure probability of 1%,
+// not the 50% of an untrained sigmoid: nothing has failed yet, and a veto
+// from the first step on would keep the run from ever learning otherwise.
 #pragma once
 
 #include <cstdint>
@@ -24,6 +26,7 @@
 #include "lnt/agents/replay_buffer.hpp"
 #include "lnt/config/fields.hpp"
 #include "lnt/core/agent.hpp"
+#include "lnt/core/failure_estimator.hpp"
 #include "lnt/core/space.hpp"
 
 namespace lnt {
@@ -49,29 +52,31 @@ struct FailureCriticConfig {
 // action width] (env-scale values; for discrete actions the index as one float).
 using PolicyActions = std::function<torch::Tensor(const torch::Tensor& observations)>;
 
-class FailureCritic {
+class FailureCritic : public FailureEstimator {
  public:
   FailureCritic(const FailureCriticConfig& config, const Space& observation_space, const Space& action_space,
                 uint64_t seed);
 
   // Store one step of either agent: its cost and whether s' is terminal.
   void observe(std::span<const float> observation, const Action& action, double cost,
-               std::span<const float> next_observation, bool terminal);
+               std::span<const float> next_observation, bool terminal) override;
   // A gradient step when one is due (after learning_starts steps, every
   // train_every); throws NumericalError when the loss is not finite.
   UpdateStats update(const PolicyActions& forward_policy);
+  // The same, with the forward agent's best actions (best_actions()) as a'.
+  UpdateStats update(Agent& forward_agent) override;
   // One minibatch as update() draws it, [1, B, ...]: failure_fraction of it
   // from the failure transitions while there are any, the rest from all.
   ReplayBatch sample();
   // The K heads' failure probabilities Q_fail,k(observation, action), in [0, 1].
-  void values(std::span<const float> observation, const Action& action, std::span<float> out);
+  void values(std::span<const float> observation, const Action& action, std::span<float> out) override;
 
   // The target of transitions from the target heads' values at (s', a'):
   // costs [B], terminals [B] (1 for a terminal s'), next_values [K, B] -> [B].
   static torch::Tensor target(const torch::Tensor& costs, const torch::Tensor& terminals,
                               const torch::Tensor& next_values, double gamma);
 
-  int64_t ensemble_size() const { return config_.ensemble_size; }
+  int64_t ensemble_size() const override { return config_.ensemble_size; }
   int64_t updates() const { return updates_; }
   int64_t failures_stored() const { return failures_.size(); }
   const FailureCriticConfig& config() const { return config_; }
@@ -79,11 +84,18 @@ class FailureCritic {
   // Networks, optimiser, both buffers, generator and counters.
   void save(torch::serialize::OutputArchive& archive) const;
   void load(torch::serialize::InputArchive& archive);
+  // The same in a file of its own (a checkpoint's failure.pt); save throws
+  // IoError naming the file when it cannot be written.
+  void save(const std::string& path) const;
+  void load(const std::string& path);
 
  private:
   // Stored actions [..., stored width] as the network sees them: box actions
   // scaled to [-1, 1], a discrete index one-hot.
   torch::Tensor encode(const torch::Tensor& actions) const;
+  // The heads' logits of failure for inputs [..., obs + action]: the network's
+  // output plus the prior logit, log(0.01 / 0.99).
+  static torch::Tensor logits(EnsembleMlp& heads, const torch::Tensor& inputs);
 
   FailureCriticConfig config_;
   Space observation_space_, action_space_;
@@ -95,7 +107,8 @@ class FailureCritic {
   std::unique_ptr<torch::optim::Adam> optimizer_;
   int64_t observed_ = 0;
   int64_t updates_ = 0;
-  torch::Tensor input_;  // [1, obs + action] scratch for values().
+  torch::Tensor input_;         // [1, obs + action] scratch for values().
+  torch::Tensor next_actions_;  // [B, stored action] scratch for update(Agent&).
 };
 
 }  // namespace lnt

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "lnt/agents/agent_registry.hpp"
+#include "lnt/agents/failure_critic.hpp"
 #include "lnt/config/fields.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/trainer/trainer.hpp"
@@ -41,6 +42,21 @@ struct RunConfig {
   }
 };
 
+// [failure]: the failure critic (agents/failure_critic.hpp) and its veto of
+// forward actions, next to the reset critics' (lnt mode only; off by default).
+struct FailureConfig {
+  bool enabled = false;
+  FailureAbortConfig abort;     // epsilon, abort_rule, abort_starts: when it vetoes.
+  FailureCriticConfig critic;   // gamma, K, networks, buffers: how it learns.
+
+  void fields(FieldVisitor& v) {
+    v.boolean("enabled", enabled,
+              "Learn a failure critic from StepResult::cost and let it veto forward actions too (lnt mode).");
+    abort.fields(v);
+    critic.fields(v);
+  }
+};
+
 // The whole experiment.
 struct ExperimentConfig {
   RunConfig run;
@@ -49,6 +65,7 @@ struct ExperimentConfig {
   AgentConfig forward = AgentConfig::defaults(AgentRole::forward);  // [forward]: the forward agent.
   // [reset]: the reset agent (lnt mode only). Its critic is compared with Q_min.
   AgentConfig reset = AgentConfig::defaults(AgentRole::reset);
+  FailureConfig failure;  // [failure]: off unless enabled.
 
   // The trainer's settings: [lnt] and T (of a resolved config).
   TrainerConfig trainer_config() const;
@@ -63,7 +80,8 @@ struct ExperimentConfig {
 // env.reset_reward (empty: its first), lnt.q_min (unset: -(1 - safety) T),
 // lnt.terminal_reset_value (unset: gamma r_low / (1 - gamma) of the reset
 // agent) and run.name (empty: "<env>-<mode>-seed<seed>"). Validates the
-// environment settings against the registry; throws ConfigError. Resolving a
+// environment settings against the registry, and that an enabled [failure]
+// runs in lnt mode; throws ConfigError. Resolving a
 // resolved config changes nothing.
 void resolve_config(ExperimentConfig& config);
 

@@ -49,6 +49,16 @@ class Agent {
   virtual void observe(const Transition& transition) = 0;
   // Take the learning steps due after the latest observe() (none before warm-up).
   virtual UpdateStats update() = 0;
+  // The best actions (those of act() with explore off) for n observations at
+  // once: `observations` holds n observations one after the other, `actions`
+  // n stored actions (a box action's values; a discrete action's index, as a
+  // float). Returns false when the agent has no batched policy; best_actions()
+  // below then asks act() one observation at a time.
+  virtual bool act_batch(std::span<const float> observations, std::span<float> actions) {
+    (void)observations;
+    (void)actions;
+    return false;
+  }
   // Number K of critics whose values q_values() writes.
   virtual int64_t ensemble_size() const = 0;
   // Write the K critic values Q_k(observation, action) into `values` (size K).
@@ -68,5 +78,24 @@ class Agent {
   // Load what save() wrote; the agent must have been built with the same config.
   virtual void load(const std::string& path) = 0;
 };
+
+// The agent's best actions for n observations (Agent::act_batch), or, for an
+// agent without a batched policy, act() with explore off for each of them.
+inline void best_actions(Agent& agent, const Space& action_space, std::span<const float> observations,
+                         std::span<float> actions) {
+  if (agent.act_batch(observations, actions)) return;
+  const auto width = static_cast<size_t>(action_space.flat_size());
+  const size_t n = actions.size() / width;
+  if (n == 0) return;
+  const size_t observation_size = observations.size() / n;
+  Action action = Action::for_space(action_space);
+  for (size_t i = 0; i < n; ++i) {
+    agent.act(observations.subspan(i * observation_size, observation_size), /*explore=*/false, action);
+    if (action_space.is_discrete())
+      actions[i] = static_cast<float>(action.index);
+    else
+      std::copy(action.values.begin(), action.values.end(), actions.begin() + static_cast<std::ptrdiff_t>(i * width));
+  }
+}
 
 }  // namespace lnt

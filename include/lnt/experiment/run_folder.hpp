@@ -45,6 +45,9 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
 class ProgressCsv {
  public:
   // Opens `path`; writes the header unless appending to an existing file.
+  // Appending to a file an older lnt began goes on with the columns of its
+  // header, in its order; a column this lnt does not know is refused
+  // (UserError).
   ProgressCsv(const std::filesystem::path& path, bool append);
 
   void write(const EpisodeRecord& record, const TrainerCounters& counters,
@@ -55,6 +58,7 @@ class ProgressCsv {
 
   std::filesystem::path path_;
   std::ofstream out_;
+  std::vector<size_t> columns_;  // The file's columns, as indices into progress_columns().
 };
 
 }  // namespace lnt

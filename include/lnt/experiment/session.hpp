@@ -1,5 +1,6 @@
 // Everything one run holds: its resolved config, the environment and the
-// evaluation environment, the agents, the trainer and the abort map, built
+// evaluation environment, the agents (and the failure critic, if enabled),
+// the trainer and the abort map, built
 // from the config before a run folder is touched (so bad input leaves no
 // trace), and the checkpoints of all of it. `lnt train` and `lnt bench
 // --loop` run the same session.
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "lnt/agents/failure_critic.hpp"
 #include "lnt/config/config.hpp"
 #include "lnt/core/agent.hpp"
 #include "lnt/core/environment.hpp"
@@ -22,6 +24,7 @@ struct Session {
   TrainerConfig trainer_config;
   std::unique_ptr<Environment> env, eval_env;
   std::unique_ptr<Agent> forward, reset;  // reset: lnt mode only.
+  std::unique_ptr<FailureCritic> failure;  // With [failure] enabled only.
   std::unique_ptr<Trainer> trainer;
   std::unique_ptr<AbortMap> abort_map;
 

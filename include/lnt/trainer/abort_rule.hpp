@@ -1,4 +1,5 @@
-// Early-abort rules over an ensemble of K reset-critic values.
+// Early-abort rules over an ensemble of K reset-critic values, and over the
+// K failure probabilities of the failure critic.
 #pragma once
 
 #include <span>
@@ -18,6 +19,11 @@ enum class AbortRule {
 // True when the proposed action must be vetoed. Comparisons are strict:
 // a value exactly at Q_min is safe.
 bool should_abort(AbortRule rule, std::span<const float> q_values, double q_min);
+
+// The same vote over K failure probabilities Q_fail,k(s, a): true when it says
+// they are above epsilon (optimistic: all of them, realistic: their mean,
+// pessimistic: any). Comparisons are strict: a value exactly at epsilon is safe.
+bool should_abort_on_failure(AbortRule rule, std::span<const float> failure_values, double epsilon);
 
 inline const Choices<AbortRule> kAbortRules{{"optimistic", AbortRule::optimistic},
                                             {"realistic", AbortRule::realistic},

@@ -13,6 +13,7 @@
 #include "lnt/config/fields.hpp"
 #include "lnt/core/agent.hpp"
 #include "lnt/core/environment.hpp"
+#include "lnt/core/failure_estimator.hpp"
 #include "lnt/trainer/abort_rule.hpp"
 #include "lnt/trainer/reset_attempts.hpp"
 #include "lnt/trainer/update_worker.hpp"
@@ -82,10 +83,29 @@ struct LntConfig {
   }
 };
 
+// How a failure estimator's values veto forward actions: the trainer's half
+// of the [failure] section (config/config.hpp has the learning half).
+struct FailureAbortConfig {
+  double epsilon = 0.2;
+  AbortRule abort_rule = AbortRule::realistic;
+  int64_t abort_starts = 10000;
+
+  void fields(FieldVisitor& v) {
+    v.number("epsilon", epsilon, {0.0, 1.0, true, true},
+             "Abort when the abort rule's value of Q_fail(s, a) is above this (0.1-0.35 in Recovery RL).");
+    v.choice("abort_rule", abort_rule, kAbortRules,
+             "How the K failure heads vote: optimistic (all above epsilon), realistic (mean), pessimistic (any).");
+    // An untrained head says about 0.5 everywhere, which would veto every action.
+    v.integer("abort_starts", abort_starts, {0},
+              "Env steps before the failure critic may veto an action (it never does in the reset set).");
+  }
+};
+
 // The trainer's settings: the [lnt] section, resolved (q_min set; an unset
-// terminal_reset_value adds nothing), and T.
+// terminal_reset_value adds nothing), T, and the failure critic's veto.
 struct TrainerConfig : LntConfig {
   int64_t horizon = 30;  // T: most steps of one forward and of one reset phase ([env] horizon).
+  FailureAbortConfig failure;  // Read when the trainer is given a failure estimator.
 };
 
 // What happened in one forward episode and the reset that followed it.
@@ -95,6 +115,10 @@ struct EpisodeRecord {
   int64_t reset_steps = 0;      // Env steps taken by the reset agent.
   double forward_return = 0.0;  // Sum of r_f over the forward phase.
   bool early_abort = false;     // The forward phase ended by a vetoed action.
+  bool aborted_by_reset_critic = false;    // The reset critics vetoed it (Q_reset below Q_min).
+  bool aborted_by_failure_critic = false;  // The failure critic vetoed it (Q_fail above epsilon); both may.
+  int64_t abort_to_fall_steps = -1;  // After an early abort: reset steps to the first fall (entry into an
+                                     // irreversible state) of the reset phase; -1: it did not fall.
   bool terminated = false;      // The environment reached a terminal state.
   bool reset_attempted = false; // A reset phase ran (lnt mode only).
   bool reset_succeeded = false; // It ended in the reset set, or by a hand-back.
@@ -113,6 +137,10 @@ struct TrainerCounters {
   int64_t reset_steps = 0;
   int64_t episodes = 0;
   int64_t early_aborts = 0;
+  int64_t aborts_by_reset_critic = 0;    // Early aborts the reset critics voted for.
+  int64_t aborts_by_failure_critic = 0;  // Early aborts the failure critic voted for (both may vote for one).
+  int64_t post_abort_falls = 0;          // Reset phases after an early abort that fell.
+  int64_t reset_phase_falls = 0;         // Entries into an irreversible state during reset phases.
   int64_t reset_attempts = 0;
   int64_t reset_successes = 0;
   int64_t hard_resets = 0;
@@ -126,9 +154,14 @@ struct TrainerCounters {
 };
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrainerCounters, env_steps, forward_steps, reset_steps, episodes, early_aborts,
-                                   reset_attempts, reset_successes, hard_resets, irreversible_visits, terminations,
+                                   aborts_by_reset_critic, aborts_by_failure_critic, post_abort_falls,
+                                   reset_phase_falls, reset_attempts, reset_successes, hard_resets, irreversible_visits, terminations,
                                    simulation_failures, stall_hard_resets, hand_backs, stalled_episodes_in_a_row,
                                    lifetime_forward_reward)
+
+// Counters as a checkpoint or a summary.json holds them; those an older lnt
+// did not write yet are 0 (aborts_by_reset_critic: every early abort).
+TrainerCounters counters_from_json(const nlohmann::json& counters);
 
 // Where the training loop's time goes, in seconds, while a profile is attached
 // (Trainer::profile). The calling thread's time is env + act + query +
@@ -136,10 +169,11 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrainerCounters, env_steps, forward_steps, re
 struct TrainerProfile {
   double env = 0.0;             // Environment steps and resets.
   double act = 0.0;             // Both agents choosing actions.
-  double query = 0.0;           // Reset-critic values for the abort rule.
+  double query = 0.0;           // Reset-critic and failure-critic values for the abort rules.
   double forward_update = 0.0;  // The forward agent's update() calls, on whichever thread.
   double reset_update = 0.0;    // The reset agent's update() calls, on whichever thread.
-  double main_update = 0.0;     // The updates run on the calling thread, whole.
+  double failure_update = 0.0;  // The failure estimator's update() calls (on the calling thread).
+  double main_update = 0.0;     // The updates run on the calling thread, whole (the failure estimator's too).
   double main_waiting = 0.0;    //   of which waiting for the parts the other thread took on.
   double idle = 0.0;            // The calling thread on the other thread's update, before its own or after:
   double helping = 0.0;         //   of which running parts of it.
@@ -149,12 +183,15 @@ struct TrainerProfile {
 };
 
 // Runs Algorithm 1 on one environment with a forward agent and, in lnt mode,
-// a reset agent. It holds references: the caller owns env and agents.
+// a reset agent and optionally a failure estimator. It holds references: the
+// caller owns env, agents and estimator.
 class Trainer {
  public:
   // `reset_agent` must be non-null in lnt mode and is ignored otherwise.
+  // `failure` (lnt mode only) learns from every env step and vetoes, next to
+  // the reset critics, forward actions it expects to fail (config.failure).
   Trainer(const TrainerConfig& config, Environment& env, Agent& forward_agent,
-          Agent* reset_agent, uint64_t seed);
+          Agent* reset_agent, uint64_t seed, FailureEstimator* failure = nullptr);
   ~Trainer();
   Trainer(const Trainer&) = delete;
   Trainer& operator=(const Trainer&) = delete;
@@ -199,6 +236,15 @@ class Trainer {
   // Whether the reset critics' values of `action` at the current state fail
   // the abort rule (Q_reset below Q_min, as the ensemble votes).
   bool vetoed(const Action& action);
+  // Who vetoes `action` at the current state: the reset critics, and the
+  // failure estimator (Q_fail above epsilon) once it may, outside the reset set.
+  struct Veto {
+    bool by_reset = false, by_failure = false;
+    bool any() const { return by_reset || by_failure; }
+  };
+  Veto veto(const Action& action);
+  // The failure estimator's share of an env step taken with `action`: store it, update.
+  void learn_failure(const Action& action, const StepResult& result);
   // Whether the reset agent's own best action at the current state passes the
   // abort rule (always true unless abort_only_if_recoverable).
   bool recoverable();
@@ -216,6 +262,7 @@ class Trainer {
   Environment& env_;
   Agent& forward_;
   Agent* reset_;
+  FailureEstimator* failure_;
   std::mt19937_64 rng_;
   ResetAttempts attempts_;
   TrainerCounters counters_;
@@ -228,6 +275,7 @@ class Trainer {
   std::vector<float> observation_;
   std::vector<float> next_observation_;
   std::vector<float> q_values_;
+  std::vector<float> failure_values_;
   Action forward_action_;
   Action reset_action_;
   std::unique_ptr<UpdateWorker> worker_;  // Set when both agents learn at every step.

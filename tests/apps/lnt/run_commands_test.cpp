@@ -68,6 +68,19 @@ TEST(Cli, ResumedRunEqualsAnUninterruptedOne) {
   fs::remove_all(dir);
 }
 
+// The failure critic is part of the checkpoint: a resumed run with it equals an uninterrupted one.
+TEST(Cli, ARunWithTheFailureCriticResumesExactly) {
+  const fs::path dir = temp_dir("resume_failure");
+  const std::string common = "train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.eval_every_steps=300 "
+                             "reset.learning_starts=100 forward.learning_starts=100 failure.enabled=true "
+                             "failure.learning_starts=100 failure.abort_starts=300 failure.hidden=[16,16] "
+                             "failure.batch_size=16 --no-plots --no-progress run.output_dir=" + dir.string();
+  const auto [sa, sb] = expect_resume_equals_straight(dir, common, 1500, 700);
+  EXPECT_TRUE(fs::exists(dir / "stopped" / "checkpoints" / "failure.pt"));
+  EXPECT_GT(sa["counters"]["aborts_by_failure_critic"].get<int64_t>(), 0);  // it vetoed, so its state mattered
+  fs::remove_all(dir);
+}
+
 TEST(Cli, ASignalStopsARunWithItsCheckpointAndSummaryAndItResumes) {
   const fs::path dir = temp_dir("signal");
   const fs::path run = dir / "long";
