@@ -550,6 +550,8 @@ def plot_compare_abort_falls(groups, colours, path):
     every = np.concatenate([d for phases in pooled.values() for _, d, _ in phases] + [np.array([1.0])])
     bins = delay_bins(every[np.isfinite(every)])
     for name, phases in pooled.items():
+        if not phases:  # no run of the group made an early abort
+            continue
         delays = np.concatenate([d for _, d, _ in phases])
         falls = delays[np.isfinite(delays)]
         fell = np.concatenate([f for _, _, f in phases])

@@ -78,6 +78,16 @@ TEST(Cli, ARunWithTheFailureCriticResumesExactly) {
   const auto [sa, sb] = expect_resume_equals_straight(dir, common, 1500, 700);
   EXPECT_TRUE(fs::exists(dir / "stopped" / "checkpoints" / "failure.pt"));
   EXPECT_GT(sa["counters"]["aborts_by_failure_critic"].get<int64_t>(), 0);  // it vetoed, so its state mattered
+
+  // lnt plot draws the steps from each abort to the fall after it, beside a run that never aborted
+  ASSERT_EQ(lnt("train " LNT_SOURCE_DIR "/configs/gridworld4x4-status_quo.toml run.total_steps=300 --no-plots "
+                "--no-progress run.name=sq run.output_dir=" + dir.string()).code, 0);
+  const Output plot = lnt("plot " + (dir / "straight").string() + " " + (dir / "sq").string() + " --out " +
+                          (dir / "compare").string());
+  ASSERT_EQ(plot.code, 0) << plot.text;
+  EXPECT_TRUE(fs::exists(dir / "straight" / "plots" / "abort_falls.png")) << plot.text;
+  EXPECT_FALSE(fs::exists(dir / "sq" / "plots" / "abort_falls.png")) << plot.text;
+  EXPECT_TRUE(fs::exists(dir / "compare" / "compare_abort_falls.png")) << plot.text;
   fs::remove_all(dir);
 }
 
