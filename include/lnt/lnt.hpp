@@ -31,6 +31,7 @@
 #include "lnt/experiment/run_folder.hpp"
 #include "lnt/experiment/run_summary.hpp"
 #include "lnt/experiment/runtime.hpp"
+#include "lnt/experiment/statistics.hpp"
 #include "lnt/render/view.hpp"
 #include "lnt/trainer/abort_rule.hpp"
 #include "lnt/trainer/evaluation.hpp"
