@@ -90,14 +90,16 @@ void Trainer::hard_reset() {
   attempts_.clear();
 }
 
-void Trainer::note_visit(const StepResult& result) {
+bool Trainer::note_visit(const StepResult& result) {
   ++counters_.env_steps;
   fresh_start_ = false;
   counters_.lifetime_forward_reward += result.reward;
-  if (result.irreversible && !in_irreversible_) ++counters_.irreversible_visits;
+  const bool entered = result.irreversible && !in_irreversible_;
+  if (entered) ++counters_.irreversible_visits;
   in_irreversible_ = result.irreversible;
   at_reset_state_ = result.reset_done;
   if (result.terminated) ++counters_.terminations;
+  return entered;
 }
 
 void Trainer::note_failure(EpisodeRecord& record, const StepResult& result) {
@@ -132,7 +134,7 @@ Trainer::Veto Trainer::veto(const Action& action) {
 
 void Trainer::learn_failure(const Action& action, const StepResult& result) {
   if (!failure_) return;
-  const auto start = Clock::now();
+  const auto start = profile_ ? Clock::now() : Clock::time_point{};
   failure_->observe(observation_, action, result.cost, next_observation_, result.terminated);
   failure_->update(forward_);
   if (!profile_) return;
@@ -295,8 +297,7 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
       note_failure(record, result);
       break;
     }
-    const bool fell = result.irreversible && !in_irreversible_;
-    note_visit(result);
+    const bool fell = note_visit(result);
     ++counters_.reset_steps;
     ++record.reset_steps;
     if (fell) {

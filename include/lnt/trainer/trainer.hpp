@@ -231,7 +231,8 @@ class Trainer {
   // Propose the forward action (or take the one that passed at a hand-back);
   // true when the reset critics veto it: an early abort, counted.
   bool forward_action_vetoed(EpisodeRecord& record);
-  void note_visit(const StepResult& result);
+  // Count an executed step; true when it entered an irreversible state (a fall).
+  bool note_visit(const StepResult& result);
   void note_failure(EpisodeRecord& record, const StepResult& result);
   // Whether the reset critics' values of `action` at the current state fail
   // the abort rule (Q_reset below Q_min, as the ensemble votes).
