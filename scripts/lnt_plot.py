@@ -10,7 +10,7 @@
 #   compare_episodes.png (steps and reward per episode and per life),
 #   compare_abort_falls.png (abort_falls.png per config group, if any run aborted);
 # and, given an experiment's results (`lnt sweep`'s experiment.json), its figures in OUT_DIR:
-#   metrics.png    each metric against the grid value: mean, sd error bars and every seed
+#   metrics.png    each metric against the grid value: mean, 95% CI error bars and every seed
 #   curves.png     learning curves per cell (config x grid value) against env steps
 #   trade_off.png  one metric against another per cell (the experiment's trade_off)
 #
@@ -208,12 +208,40 @@ def on_grid(grid, x, y, extrapolate=True):
     return values
 
 
+BOOTSTRAP_RESAMPLES = 2000  # as lnt's tables (experiment/statistics.hpp)
+
+
 def band(stack):
-    """Mean, min and max over runs (rows) of a stack, ignoring NaN."""
+    """Mean over runs (rows) of a stack, ignoring NaN, and the 95% percentile
+    interval of that mean over seeded bootstrap resamples of the runs: the
+    same figure for the same runs, run after run. One run: the band is the curve."""
     stack = np.asarray(stack, dtype=float)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN columns stay NaN
-        return np.nanmean(stack, axis=0), np.nanmin(stack, axis=0), np.nanmax(stack, axis=0)
+        mean = np.nanmean(stack, axis=0)
+        if len(stack) < 2:
+            return mean, mean, mean
+        rng = np.random.default_rng(0)
+        rows = rng.integers(0, len(stack), size=(BOOTSTRAP_RESAMPLES, len(stack)))
+        means = np.nanmean(stack[rows], axis=1)
+        return mean, np.nanpercentile(means, 2.5, axis=0), np.nanpercentile(means, 97.5, axis=0)
+
+
+def interval_of(m):
+    """A metric entry's 95% interval of the mean (lnt's bootstrap); mean +- sd for an older experiment.json."""
+    ci = m.get("mean_ci")
+    if ci:
+        return ci["low"], ci["high"]
+    return m["mean"] - m["sd"], m["mean"] + m["sd"]
+
+
+def error_of(m):
+    """Asymmetric error bar ([below], [above]) of a metric entry's interval around its mean."""
+    low, high = interval_of(m)
+    return [[max(m["mean"] - low, 0.0)], [max(high - m["mean"], 0.0)]]
+
+
+CI_LABEL = "95% bootstrap CI of the mean over seeds"
 
 
 # ----------------------------------------------------------------------------- drawing
@@ -231,7 +259,7 @@ def draw_status_quo(ax, last_step, horizon, label=STATUS_QUO_LABEL):
 
 
 def draw_band(ax, grid, curves, colour, label):
-    """Mean of curves (one per seed) with a shaded min-max band."""
+    """Mean of curves (one per seed) with a shaded band: the 95% bootstrap CI of the mean."""
     mean, low, high = band(curves)
     ax.fill_between(grid, low, high, color=colour, alpha=0.2, linewidth=0)
     ax.plot(grid, mean, color=colour, linewidth=1.8, label=label)
@@ -431,7 +459,7 @@ def plot_compare_training(groups, colours, path):
         draw_group_training(reward_ax, resets_ax, falls_ax, steps, members, colours[name], group_label(name, members))
     key = [Line2D([], [], color="grey", label="forward episodes (moving avg.)"),
            Line2D([], [], color="grey", linestyle="--", label="deployed evaluation\n(return / horizon)"),
-           Rectangle((0, 0), 1, 1, color="grey", alpha=0.3, label="min-max over seeds")]
+           Rectangle((0, 0), 1, 1, color="grey", alpha=0.3, label=CI_LABEL)]
     horizons = sorted({r["summary"]["horizon"] for r in runs})
     for horizon in horizons:
         suffix = f"\n(horizon {horizon:g})" if len(horizons) > 1 else ""
@@ -439,15 +467,17 @@ def plot_compare_training(groups, colours, path):
     style_panels(reward_ax, resets_ax, falls_ax)
     handles, _ = reward_ax.get_legend_handles_labels()
     reward_ax.legend(handles=handles + key, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
-    fig.suptitle(f"comparison over seeds: mean (line) and min-max (band), first {steps[-1]:g} env steps")
+    fig.suptitle(f"comparison over seeds: mean (line) and 95% bootstrap CI of the mean (band), first {steps[-1]:g} env steps")
     save(fig, path)
 
 
 def draw_group_bars(ax, groups, colours, value):
-    """Bars of the mean of value(summary) per group, each seed's value as a dot."""
+    """Bars of the mean of value(summary) per group with its 95% bootstrap CI, each seed's value as a dot."""
     for i, (name, members) in enumerate(groups.items()):
         values = np.array([value(r["summary"]) for r in members], dtype=float)
         ax.bar(i, values.mean(), width=0.6, color=colours[name], alpha=0.55, edgecolor=colours[name])
+        mean, low, high = (v[0] for v in band(values[:, None]))
+        ax.errorbar([i], [mean], yerr=[[mean - low], [high - mean]], color="black", capsize=6, linewidth=1.2)
         offsets = np.linspace(-0.15, 0.15, len(values)) if len(values) > 1 else np.zeros(1)
         ax.scatter(i + offsets, values, color="black", s=20, zorder=3)
     ax.set_xticks(range(len(groups)))
@@ -465,7 +495,7 @@ def plot_compare_final(groups, colours, path):
     success_ax.set_title("final deployed success rate", fontsize="medium")
     success_ax.set_ylabel("success rate")
     success_ax.set_ylim(0, 1.05)
-    fig.suptitle("end of training per config group: bars = mean over seeds, dots = single seeds")
+    fig.suptitle("end of training per config group: bars = mean over seeds with its 95% bootstrap CI, dots = single seeds")
     save(fig, path)
 
 
@@ -524,7 +554,7 @@ def plot_compare_episodes(groups, colours, path):
     if not handles:
         handles, labels = axes[0, 1].get_legend_handles_labels()
     axes[0, 1].legend(handles, labels, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
-    fig.suptitle("moving average (" + ", ".join(windows) + "): mean (line) and min-max over seeds (band)")
+    fig.suptitle("moving average (" + ", ".join(windows) + "): mean (line) and 95% bootstrap CI of the mean over seeds (band)")
     save(fig, path)
 
 
@@ -616,7 +646,7 @@ def metric_panels(count):
 
 
 def draw_metric(ax, metric, first, series, baselines, colours):
-    """One metric: per series mean with sd error bars over the grid value, each seed a dot; baselines as bands."""
+    """One metric: per series mean with CI error bars over the grid value, each seed a dot; baselines as bands."""
     name = metric["name"]
     title = metric["label"]
     if first is None:  # no grid: one point per cell, coloured by mode
@@ -628,7 +658,7 @@ def draw_metric(ax, metric, first, series, baselines, colours):
             if not m:
                 continue
             colour = modes[cell.get("mode", cell["cell"])]
-            ax.errorbar([x], [m["mean"]], yerr=[m["sd"]], fmt="o", color=colour, capsize=4)
+            ax.errorbar([x], [m["mean"]], yerr=error_of(m), fmt="o", color=colour, capsize=4)
             ax.plot(np.full(len(m["values"]), x) + 0.08, m["values"], ".", color=colour, alpha=0.5)
         for mode, colour in modes.items():
             ax.plot([], [], "o", color=colour, label=mode)
@@ -642,8 +672,8 @@ def draw_metric(ax, metric, first, series, baselines, colours):
                 continue
             xs = np.array([i for i, _ in points]) + offset
             means = [m["mean"] for _, m in points]
-            ax.errorbar(xs, means, yerr=[m["sd"] for _, m in points], fmt="-o", color=colours[label], capsize=4,
-                        label=label)
+            errors = np.hstack([error_of(m) for _, m in points])
+            ax.errorbar(xs, means, yerr=errors, fmt="-o", color=colours[label], capsize=4, label=label)
             for x, (_, m) in zip(xs, points):
                 ax.plot(np.full(len(m["values"]), x) + 0.04, m["values"], ".", color=colours[label], alpha=0.45)
         means = [m["mean"] for points in series.values() for _, c in points for m in [c["metrics"].get(name)] if m]
@@ -657,11 +687,12 @@ def draw_metric(ax, metric, first, series, baselines, colours):
             colour = colours[cell["cell"]]
             if means and not low - 3 * span <= m["mean"] <= high + 3 * span:
                 # far off the grid's values: a line would squash them; its value is written instead
-                notes.append(f"{cell['config']} {m['mean']:.4g} ± {m['sd']:.2g}")
+                low, high = interval_of(m)
+                notes.append(f"{cell['config']} {m['mean']:.4g} [{low:.4g}, {high:.4g}]")
                 ax.plot([], [], color=colour, linestyle="--", label=f"{cell['cell']} (baseline)")
                 continue
             ax.axhline(m["mean"], color=colour, linestyle="--", linewidth=1.2, label=f"{cell['cell']} (baseline)")
-            ax.axhspan(m["mean"] - m["sd"], m["mean"] + m["sd"], color=colour, alpha=0.12, linewidth=0)
+            ax.axhspan(*interval_of(m), color=colour, alpha=0.12, linewidth=0)
         if notes:
             title = f"{metric['label']}\n(off the scale: {'; '.join(notes)})"
         ax.set_xticks(range(len(first["values"])), first["values"])
@@ -693,12 +724,12 @@ def plot_experiment_metrics(report, colours, path):
     handles, labels = axes[0].get_legend_handles_labels()
     if handles:
         axes[-1].legend(handles, labels, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small", frameon=False)
-    fig.suptitle(f"{e['title']}\nmean and sd over seeds (error bars), each seed a dot; {experiment_subtitle(e)}")
+    fig.suptitle(f"{e['title']}\nmean and 95% bootstrap CI over seeds (error bars), each seed a dot; {experiment_subtitle(e)}")
     save(fig, path)
 
 
 def plot_experiment_curves(report, runs_by_cell, colours, path):
-    """curves.png: the training panels with one mean curve and min-max band per cell."""
+    """curves.png: the training panels with one mean curve and CI band per cell."""
     e = report["experiment"]
     runs = [r for members in runs_by_cell.values() for r in members]
     steps = np.linspace(0, min(r["progress"]["env_steps"][-1] for r in runs), COMPARE_POINTS)
@@ -708,15 +739,15 @@ def plot_experiment_curves(report, runs_by_cell, colours, path):
     style_panels(reward_ax, resets_ax, falls_ax)
     key = [Line2D([], [], color="grey", label="forward episodes (moving avg.)"),
            Line2D([], [], color="grey", linestyle="--", label="deployed evaluation\n(return / horizon)"),
-           Rectangle((0, 0), 1, 1, color="grey", alpha=0.3, label="min-max over seeds")]
+           Rectangle((0, 0), 1, 1, color="grey", alpha=0.3, label=CI_LABEL)]
     handles, _ = reward_ax.get_legend_handles_labels()
     reward_ax.legend(handles=handles + key, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
-    fig.suptitle(f"{e['title']}: learning curves, mean (line) and min-max (band)\n{experiment_subtitle(e)}")
+    fig.suptitle(f"{e['title']}: learning curves, mean (line) and 95% bootstrap CI of the mean (band)\n{experiment_subtitle(e)}")
     save(fig, path)
 
 
 def plot_experiment_trade_off(report, colours, path):
-    """trade_off.png: the experiment's two trade-off metrics per cell, mean and sd both ways."""
+    """trade_off.png: the experiment's two trade-off metrics per cell, mean and CI both ways."""
     e = report["experiment"]
     names = e["trade_off"]
     docs = {m["name"]: m for m in e["metrics"]}
@@ -729,7 +760,8 @@ def plot_experiment_trade_off(report, colours, path):
             mx, my = cell["metrics"].get(names[0]), cell["metrics"].get(names[1])
             if not mx or not my:
                 continue
-            ax.errorbar(mx["mean"], my["mean"], xerr=mx["sd"], yerr=my["sd"], fmt="o", color=colours[label], capsize=3)
+            ax.errorbar(mx["mean"], my["mean"], xerr=error_of(mx), yerr=error_of(my), fmt="o", color=colours[label],
+                        capsize=3)
             if index is not None:
                 ax.annotate(f"{first['key'].split('.')[-1]}={first['values'][index]}", (mx["mean"], my["mean"]),
                             textcoords="offset points", xytext=(6, 6), fontsize="small")
@@ -740,7 +772,7 @@ def plot_experiment_trade_off(report, colours, path):
     ax.set_ylabel(docs[names[1]]["doc"] if names[1] in docs else names[1])
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small", frameon=False)
-    ax.set_title(f"{e['title']}: {names[1]} against {names[0]}\nmean and sd over seeds; {experiment_subtitle(e)}",
+    ax.set_title(f"{e['title']}: {names[1]} against {names[0]}\nmean and 95% bootstrap CI over seeds; {experiment_subtitle(e)}",
                  fontsize="medium")
     save(fig, path)
 

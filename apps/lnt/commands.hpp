@@ -62,6 +62,12 @@ struct SweepOptions {
 // state, collect their table, or make one of them. Returns the exit code.
 int run_sweep(const SweepOptions& options);
 
+// compare.cpp: two sets of runs (a run folder, a folder of run folders, or a
+// sweep cell's PATH-seed* folders), metric by metric, with intervals and
+// P(A better than B); `metrics` empty: the sweep table's. Also as JSON.
+int run_compare(const std::string& a, const std::string& b, const std::vector<std::string>& metrics,
+                const std::string& json_out);
+
 // Settings of `lnt bench`.
 struct BenchOptions {
   int64_t observations = 17;             // Observation size of the synthetic transitions.

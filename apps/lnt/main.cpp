@@ -61,7 +61,8 @@ struct Commands {
   lnt::cli::TrainOptions train;
   bool no_progress = false, no_plots = false;
   std::string run_dir, out, keys_section;
-  std::vector<std::string> run_dirs, check_names;
+  std::vector<std::string> run_dirs, check_names, compare_metrics;
+  std::string compare_a, compare_b, compare_json;
   int64_t episodes = 10, check_steps = 10000;
   bool markdown = false;
   lnt::cli::SweepOptions sweep, demo;
@@ -69,7 +70,7 @@ struct Commands {
   lnt::cli::BenchOptions bench;
   lnt::cli::RenderOptions render;
   CLI::App *train_cmd, *eval_cmd, *envs_cmd, *keys_cmd, *check_cmd, *plot_cmd, *bench_cmd, *render_cmd, *sweep_cmd,
-      *demo_cmd;
+      *demo_cmd, *compare_cmd;
 
   explicit Commands(CLI::App& app) {
     train_cmd = app.add_subcommand("train", "train from a TOML config, with key=value overrides");
@@ -132,6 +133,12 @@ struct Commands {
     sweep_cmd->add_option("--collect", sweep.collect, "instead: the table and figures of the sweep in this folder");
     sweep_cmd->add_option("--task", sweep.task, "instead: make run number N of the sweep in --out (a Slurm task)")
         ->check(CLI::Range(0, 10000000));
+    compare_cmd = app.add_subcommand("compare", "two sets of runs: intervals over seeds and P(A better than B)");
+    compare_cmd->add_option("a", compare_a, "runs A: a run folder, a folder of run folders, or a sweep's DIR/CELL")
+        ->required();
+    compare_cmd->add_option("b", compare_b, "runs B, the same way")->required();
+    compare_cmd->add_option("--metric", compare_metrics, "compare this metric (repeat; default: the sweep table's)");
+    compare_cmd->add_option("--json", compare_json, "also write the comparison to this JSON file");
     demo.out = "runs/demo";
     demo_cmd = app.add_subcommand("demo", "LNT, status quo and forward-only on the 4x4 gridworld, 3 seeds each");
     add_sweep_options(demo_cmd, demo);
@@ -159,6 +166,7 @@ struct Commands {
       return bench.mujoco ? lnt::cli::run_mujoco_bench(bench) : lnt::cli::run_bench(bench);
     }
     if (*render_cmd) return lnt::cli::run_render(render);
+    if (*compare_cmd) return lnt::cli::run_compare(compare_a, compare_b, compare_metrics, compare_json);
     if (*demo_cmd) {
       const std::string dir = lnt::cli::bundled_config_dir();
       demo.configs = {dir + "/gridworld4x4-lnt.toml", dir + "/gridworld4x4-status_quo.toml",

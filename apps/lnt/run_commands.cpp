@@ -1,4 +1,5 @@
 // `lnt train`, `lnt eval` and `lnt plot`: making, reading and drawing one run folder.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -39,8 +40,11 @@ int run_train(TrainOptions o) {
   std::cout << "run folder: " << result.folder.string() << "\n"
             << "status: " << s.status << " | env steps " << s.counters.env_steps << " | episodes "
             << s.counters.episodes << " | hard resets " << s.counters.hard_resets << " | early aborts "
-            << s.counters.early_aborts << " | final eval success " << nlohmann::json(s.final_eval.success_rate)
-            << "\n";
+            << s.counters.early_aborts << " | final eval success " << nlohmann::json(s.final_eval.success_rate);
+  if (s.eval_trend)
+    std::cout << " (mean of the last " << std::min(s.eval_trend->last_k, s.eval_trend->evaluations) << " evaluations "
+              << nlohmann::json(s.eval_trend->last_k_success) << ")";
+  std::cout << "\n";
   // exit codes: 0 done, 1 a file could not be written, 2 bad input, 3 the run failed, 128+N signal N
   if (s.status == "interrupted" && stop_signal()) return 128 + stop_signal();
   if (s.status == "failed") return 3;

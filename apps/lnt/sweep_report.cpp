@@ -17,40 +17,23 @@
 #include "lnt/experiment/run_folder.hpp"
 #include "lnt/experiment/run_metrics.hpp"
 #include "lnt/experiment/run_summary.hpp"
+#include "lnt/experiment/seed_aggregate.hpp"
 
 namespace lnt::cli {
 namespace fs = std::filesystem;
 
 namespace {
 
-// Mean and sample standard deviation.
-struct Stat {
-  double mean = 0, sd = 0;
-};
-
-Stat stat(const std::vector<double>& v) {
-  Stat s;
-  if (v.empty()) return s;
-  for (double x : v) s.mean += x;
-  s.mean /= v.size();
-  if (v.size() > 1) {
-    for (double x : v) s.sd += (x - s.mean) * (x - s.mean);
-    s.sd = std::sqrt(s.sd / (v.size() - 1));
-  }
-  return s;
-}
-
-std::string format(const Stat& s, int precision) {
-  std::ostringstream o;
-  o << std::fixed << std::setprecision(precision) << s.mean << " +- " << s.sd;
-  return o.str();
-}
-
 std::vector<double> values_of(const std::vector<RunSummary>& summaries, const RunMetric& metric) {
   std::vector<double> out;
   for (const auto& s : summaries)
     if (const auto v = metric.value(s)) out.push_back(*v);
   return out;
+}
+
+double mean_of_metric(const std::vector<RunSummary>& runs, const char* metric) {
+  const std::vector<double> v = values_of(runs, *find_run_metric(metric));
+  return v.empty() ? 0.0 : mean_of(v);
 }
 
 // A cell's finished runs: their summaries and folder names, with its first planned run.
@@ -73,14 +56,13 @@ struct Results {
       for (const auto& row : s.grid->cells) task += "|" + row;
     return task;
   }
-  // Mean hard resets of the status-quo cell of that task, 0 if there is none.
-  double status_quo_resets(const std::string& task) const {
+  // The status-quo cell of that task, if there is one.
+  const Cell* status_quo_of(const std::string& task) const {
     for (const Cell& c : cells) {
       const RunSummary& first = c.runs.front();
-      if (first.mode == "status_quo" && task_of(first) == task)
-        return stat(values_of(c.runs, *find_run_metric("hard_resets"))).mean;
+      if (first.mode == "status_quo" && task_of(first) == task) return &c;
     }
-    return 0.0;
+    return nullptr;
   }
 };
 
@@ -114,8 +96,10 @@ Results gather(const std::vector<PlannedRun>& runs, const std::vector<int>* exit
 
 std::optional<double> vs_status_quo(const Results& r, const Cell& cell) {
   const std::vector<RunSummary>& runs = cell.runs;
-  const double resets = stat(values_of(runs, *find_run_metric("hard_resets"))).mean;
-  const double reference = r.status_quo_resets(Results::task_of(runs.front()));
+  const Cell* status_quo = r.status_quo_of(Results::task_of(runs.front()));
+  if (!status_quo) return std::nullopt;
+  const double resets = mean_of_metric(runs, "hard_resets");
+  const double reference = mean_of_metric(status_quo->runs, "hard_resets");
   if (!(reference > 0)) return std::nullopt;
   return resets / reference - 1.0;
 }
@@ -125,28 +109,67 @@ int column_width(const RunMetric& m) { return std::max(m.width, static_cast<int>
 
 nlohmann::json or_null(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
 
+// What one metric of one cell gives: its aggregate over seeds and, against
+// the status-quo cell of the same task, the probability of improvement.
+struct CellMetric {
+  std::vector<double> values;
+  std::optional<SeedAggregate> aggregate;
+  std::optional<Estimate> vs_status_quo;
+};
+
+CellMetric cell_metric(const Results& r, const Cell& cell, const RunMetric& m) {
+  CellMetric out;
+  out.values = values_of(cell.runs, m);
+  const std::string key = cell.planned->cell + "|" + m.name;
+  out.aggregate = aggregate_seeds(out.values, key);
+  const Cell* status_quo = r.status_quo_of(Results::task_of(cell.runs.front()));
+  if (status_quo && status_quo != &cell)
+    out.vs_status_quo = improvement(out.values, values_of(status_quo->runs, m), m.better, key + "|vs status quo");
+  return out;
+}
+
+std::string mean_sd_text(const SeedAggregate& a, int precision) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(precision) << a.mean << " +- " << a.sd;
+  return o.str();
+}
+
+std::string csv_number(double v) { return std::isfinite(v) ? std::to_string(v) : ""; }
+
 // One line per cell: mean +- sd over seeds of each metric; "vs s.quo"
 // against the status-quo cell of the same task and budget, if there is one.
+// Then one line per cell and metric: the mean and the interquartile mean
+// with their 95% bootstrap intervals, and P(improvement) on the status quo.
 // Printed, and written to table.txt, NAME.csv and NAME.json.
 std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& report) {
   const std::string name = sweep.report_name();
   std::vector<const RunMetric*> metrics;
   for (const auto& m : sweep.spec.metrics) metrics.push_back(find_run_metric(m));
+  const std::vector<const RunMetric*> all_metrics = with_eval_trends(metrics);
   size_t width = 30;
   for (const Cell& c : r.cells) width = std::max(width, c.planned->cell.size() + 2);
-  std::ostringstream table;
+  std::ostringstream table, intervals;
   std::ofstream csv(sweep.out / (name + ".csv"));
   table << std::left << std::setw(static_cast<int>(width)) << "config" << std::setw(6) << "runs" << std::setw(10)
         << "vs s.quo";
   csv << "config,runs";
   for (const GridAxis& axis : sweep.spec.grid) csv << ',' << axis.key;
   csv << ",hard_resets_vs_status_quo";
-  for (const RunMetric* m : metrics) {
-    table << std::setw(column_width(*m)) << m->header;
-    csv << ',' << m->name << "_mean," << m->name << "_sd";
-  }
+  for (const RunMetric* m : metrics) table << std::setw(column_width(*m)) << m->header;
+  for (const RunMetric* m : all_metrics)
+    for (const char* column : {"_mean", "_sd", "_mean_low", "_mean_high", "_iqm", "_iqm_low", "_iqm_high",
+                               "_p_vs_status_quo", "_p_low", "_p_high"})
+      csv << ',' << m->name << column;
   table << '\n';
   csv << '\n';
+  constexpr int kEstimateWidth = 30;
+  int metric_width = 8;
+  for (const RunMetric* m : all_metrics) metric_width = std::max(metric_width, static_cast<int>(std::strlen(m->name)) + 2);
+  intervals << "\n95% bootstrap intervals over seeds (" << BootstrapOptions{}.resamples
+            << " resamples); P(> s.quo): chance that a run of the config does better than one of the status quo\n"
+            << std::left << std::setw(static_cast<int>(width)) << "config" << std::setw(metric_width) << "metric"
+            << std::setw(kEstimateWidth) << "mean [95% CI]" << std::setw(kEstimateWidth) << "IQM [95% CI]"
+            << "P(> s.quo) [95% CI]\n";
   report["cells"] = nlohmann::json::array();
   for (const Cell& cell_runs : r.cells) {
     const std::vector<RunSummary>& runs = cell_runs.runs;
@@ -178,19 +201,40 @@ std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& r
                         {"hard_resets_vs_status_quo", or_null(vs)},
                         {"metrics", nlohmann::json::object()}};
     for (const RunMetric* m : metrics) {
-      const std::vector<double> v = values_of(runs, *m);
-      const Stat st = stat(v);
-      table << std::setw(column_width(*m)) << (v.empty() ? "-" : format(st, m->precision));
-      csv << ',' << (v.empty() ? "" : std::to_string(st.mean)) << ',' << (v.empty() ? "" : std::to_string(st.sd));
-      group[std::string(m->name) + "_mean"] = v.empty() ? nlohmann::json() : nlohmann::json(st.mean);
-      group[std::string(m->name) + "_sd"] = v.empty() ? nlohmann::json() : nlohmann::json(st.sd);
-      cell["metrics"][m->name] = v.empty() ? nlohmann::json() : nlohmann::json{{"mean", st.mean}, {"sd", st.sd}, {"values", v}};
+      const std::optional<SeedAggregate> a = aggregate_seeds(values_of(runs, *m), c + "|" + m->name);
+      table << std::setw(column_width(*m)) << (a ? mean_sd_text(*a, m->precision) : "-");
+    }
+    for (const RunMetric* m : all_metrics) {
+      const CellMetric cm = cell_metric(r, cell_runs, *m);
+      const std::string key = m->name;
+      if (!cm.aggregate) {
+        csv << std::string(10, ',');
+        group[key + "_mean"] = group[key + "_sd"] = nullptr;
+        cell["metrics"][key] = nullptr;
+        continue;
+      }
+      const SeedAggregate& a = *cm.aggregate;
+      const Estimate p = cm.vs_status_quo.value_or(Estimate{NAN, NAN, NAN});
+      for (const double v : {a.mean, a.sd, a.mean_ci.low, a.mean_ci.high, a.iqm.value, a.iqm.low, a.iqm.high, p.value,
+                             p.low, p.high})
+        csv << ',' << csv_number(v);
+      group[key + "_mean"] = a.mean;
+      group[key + "_sd"] = a.sd;
+      group[key + "_iqm"] = a.iqm.value;
+      nlohmann::json& entry = cell["metrics"][key] = aggregate_json(a);
+      entry["values"] = cm.values;
+      entry["better"] = to_string(m->better);
+      entry["p_vs_status_quo"] = cm.vs_status_quo ? estimate_json(*cm.vs_status_quo) : nlohmann::json();
+      intervals << std::setw(static_cast<int>(width)) << c << std::setw(metric_width) << key
+                << std::setw(kEstimateWidth) << format_estimate(a.mean_ci, m->precision) << std::setw(kEstimateWidth)
+                << format_estimate(a.iqm, m->precision) << (cm.vs_status_quo ? format_estimate(p, 2) : "-") << '\n';
     }
     table << '\n';
     csv << '\n';
     report["groups"][c] = group;
     report["cells"].push_back(cell);
   }
+  table << intervals.str();
   write_file_atomically(sweep.out / (name + ".json"), report.dump(2) + "\n");
   std::ofstream(sweep.out / "table.txt") << table.str();
   return table.str();

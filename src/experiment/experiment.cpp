@@ -251,6 +251,8 @@ class RunLoop {
     s.counters = c;
     s.lifetime_reward_per_step = c.env_steps ? c.lifetime_forward_reward / c.env_steps : 0.0;
     s.final_eval = *last_eval_;
+    s.eval_trend =
+        eval_trend(run_evaluations(folder_ / "progress.csv", s.final_eval, c.env_steps), config_.run.eval_last_k);
     s.resumed = resumed;
     s.wall_seconds = clock_.seconds();
     s.env_steps_per_second = c.env_steps / std::max(s.wall_seconds, 1e-9);

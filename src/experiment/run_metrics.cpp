@@ -10,53 +10,74 @@ using Value = std::optional<double>;
 
 double count(int64_t n) { return static_cast<double>(n); }
 
+using B = Better;
+
 }  // namespace
 
 const std::vector<RunMetric>& run_metrics() {
   static const std::vector<RunMetric> list{
-      {"hard_resets", "hard resets", "hard resets over the run", 1, 18, [](S s) -> Value { return count(s.counters.hard_resets); }},
-      {"hard_resets_per_episode", "per episode", "hard resets per forward episode (status quo: 1)", 2, 14,
+      {"hard_resets", "hard resets", "hard resets over the run", 1, 18, B::lower,
+       [](S s) -> Value { return count(s.counters.hard_resets); }},
+      {"hard_resets_per_episode", "per episode", "hard resets per forward episode (status quo: 1)", 2, 14, B::lower,
        [](S s) -> Value { return s.hard_resets_per_episode(); }},
-      {"early_aborts", "early aborts", "forward episodes ended by the reset critics' veto", 1, 18,
+      {"early_aborts", "early aborts", "forward episodes ended by the reset critics' veto", 1, 18, B::neither,
        [](S s) -> Value { return count(s.counters.early_aborts); }},
-      {"irreversible_visits", "irreversible", "entries into an irreversible state (falls)", 1, 16,
+      {"irreversible_visits", "irreversible", "entries into an irreversible state (falls)", 1, 16, B::lower,
        [](S s) -> Value { return count(s.counters.irreversible_visits); }},
-      {"eval_success", "eval success", "deployed forward policy: success rate at the end", 2, 14,
+      {"eval_success", "eval success", "deployed forward policy: success rate at the end", 2, 14, B::higher,
        [](S s) -> Value { return s.final_eval.success_rate; }},
-      {"eval_return", "eval return", "deployed forward policy: return per episode at the end", 1, 16,
+      {"eval_return", "eval return", "deployed forward policy: return per episode at the end", 1, 16, B::higher,
        [](S s) -> Value { return s.final_eval.mean_return; }},
-      {"reward_per_step", "reward/step", "forward reward per env step over the whole run (lifetime)", 3, 16,
+      {"eval_success_last_k", "last-K success", "deployed success rate, mean of the last K evaluations (run.eval_last_k)",
+       2, 16, B::higher, [](S s) -> Value { return s.eval_trend ? Value(s.eval_trend->last_k_success) : std::nullopt; }},
+      {"eval_return_last_k", "last-K return", "deployed return per episode, mean of the last K evaluations", 1, 15,
+       B::higher, [](S s) -> Value { return s.eval_trend ? Value(s.eval_trend->last_k_return) : std::nullopt; }},
+      {"eval_success_auc", "success AUC", "deployed success rate over the run: area under its curve / its span", 2, 13,
+       B::higher, [](S s) -> Value { return s.eval_trend ? Value(s.eval_trend->success_auc) : std::nullopt; }},
+      {"eval_return_auc", "return AUC", "deployed return over the run: area under its curve / its span", 1, 12,
+       B::higher, [](S s) -> Value { return s.eval_trend ? Value(s.eval_trend->return_auc) : std::nullopt; }},
+      {"reward_per_step", "reward/step", "forward reward per env step over the whole run (lifetime)", 3, 16, B::higher,
        [](S s) -> Value { return s.lifetime_reward_per_step; }},
-      {"fraction_aborts_next_to_absorbing", "aborts near abs.", "fraction of early aborts made next to an absorbing cell", 2, 16,
+      {"fraction_aborts_next_to_absorbing", "aborts near abs.", "fraction of early aborts made next to an absorbing cell",
+       2, 16, B::higher,
        [](S s) -> Value {
          if (!s.grid || s.counters.early_aborts == 0) return std::nullopt;
          return s.grid->fraction_aborts_next_to_absorbing;
        }},
-      {"late_aborts", "late aborts", "early aborts made too late, in an absorbing cell", 1, 14,
+      {"late_aborts", "late aborts", "early aborts made too late, in an absorbing cell", 1, 14, B::lower,
        [](S s) -> Value {
          if (!s.grid) return std::nullopt;
          return count(s.grid->aborts_in_absorbing);
        }},
-      {"eval_falls", "eval falls", "deployed forward policy: fraction of episodes ending irreversibly", 2, 14,
+      {"eval_falls", "eval falls", "deployed forward policy: fraction of episodes ending irreversibly", 2, 14, B::lower,
        [](S s) -> Value { return s.final_eval.irreversible_rate; }},
-      {"reset_success_rate", "reset success", "reset attempts that brought the system back", 2, 15,
+      {"reset_success_rate", "reset success", "reset attempts that brought the system back", 2, 15, B::higher,
        [](S s) -> Value {
          if (s.counters.reset_attempts == 0) return std::nullopt;
          return count(s.counters.reset_successes) / count(s.counters.reset_attempts);
        }},
-      {"aborts_by_failure_critic", "by failure critic", "early aborts the failure critic voted for", 1, 18,
+      {"aborts_by_failure_critic", "by failure critic", "early aborts the failure critic voted for", 1, 18, B::neither,
        [](S s) -> Value { return count(s.counters.aborts_by_failure_critic); }},
-      {"post_abort_fall_rate", "post-abort falls", "reset phases after an early abort that end in a fall", 2, 17,
+      {"post_abort_fall_rate", "post-abort falls", "reset phases after an early abort that end in a fall", 2, 17, B::lower,
        [](S s) -> Value {
          if (s.counters.early_aborts == 0) return std::nullopt;
          return count(s.counters.post_abort_falls) / count(s.counters.early_aborts);
        }},
-      {"reset_phase_falls", "reset-phase falls", "entries into an irreversible state during reset phases", 1, 18,
+      {"reset_phase_falls", "reset-phase falls", "entries into an irreversible state during reset phases", 1, 18, B::lower,
        [](S s) -> Value { return count(s.counters.reset_phase_falls); }},
-      {"stall_hard_resets", "stall resets", "hard resets after stall_limit vetoed episodes in a row", 1, 14,
+      {"stall_hard_resets", "stall resets", "hard resets after stall_limit vetoed episodes in a row", 1, 14, B::lower,
        [](S s) -> Value { return count(s.counters.stall_hard_resets); }},
   };
   return list;
+}
+
+const char* to_string(Better better) {
+  switch (better) {
+    case Better::higher: return "higher";
+    case Better::lower: return "lower";
+    case Better::neither: break;
+  }
+  return "neither";
 }
 
 const RunMetric* find_run_metric(const std::string& name) {
@@ -68,7 +89,8 @@ const RunMetric* find_run_metric(const std::string& name) {
 const std::vector<std::string>& default_table_metrics() {
   static const std::vector<std::string> names{"hard_resets",  "hard_resets_per_episode", "early_aborts",
                                               "irreversible_visits", "eval_success", "eval_return",
-                                              "reward_per_step", "fraction_aborts_next_to_absorbing"};
+                                              "reward_per_step", "fraction_aborts_next_to_absorbing",
+                                              "eval_success_last_k", "eval_return_last_k"};
   return names;
 }
 

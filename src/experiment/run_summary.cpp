@@ -4,6 +4,9 @@
 #include <fstream>
 #include <type_traits>
 
+#include <toml++/toml.h>
+
+#include "lnt/config/config.hpp"
 #include "lnt/core/error.hpp"
 
 namespace lnt {
@@ -40,6 +43,7 @@ void to_json(nlohmann::json& j, const RunSummary& s) {
   j = nlohmann::json::object();
   summary_fields([&j](const char* key, const auto& value) { j[key] = value; }, s);
   if (s.grid) j["grid"] = *s.grid;
+  if (s.eval_trend) j["eval_trend"] = *s.eval_trend;
 }
 
 void from_json(const nlohmann::json& j, RunSummary& s) {
@@ -53,7 +57,24 @@ void from_json(const nlohmann::json& j, RunSummary& s) {
       s);
   s.grid.reset();
   if (j.contains("grid")) s.grid = j.at("grid").get<AbortMapSummary>();
+  s.eval_trend.reset();
+  if (j.contains("eval_trend")) s.eval_trend = j.at("eval_trend").get<EvalTrend>();
 }
+
+namespace {
+
+// run.eval_last_k of a run folder's config.toml; the default where it has none.
+int64_t eval_last_k_of(const std::filesystem::path& folder) {
+  const int64_t fallback = RunConfig{}.eval_last_k;
+  try {
+    const toml::table config = toml::parse_file((folder / "config.toml").string());
+    return config["run"]["eval_last_k"].value_or(fallback);
+  } catch (const toml::parse_error&) {
+    return fallback;
+  }
+}
+
+}  // namespace
 
 RunSummary read_run_summary(const std::filesystem::path& folder) {
   const auto path = folder / "summary.json";
@@ -62,7 +83,11 @@ RunSummary read_run_summary(const std::filesystem::path& folder) {
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
   try {
     if (j.is_discarded()) throw std::invalid_argument("not JSON");
-    return j.get<RunSummary>();
+    RunSummary s = j.get<RunSummary>();
+    if (!s.eval_trend)
+      s.eval_trend = eval_trend(run_evaluations(folder / "progress.csv", s.final_eval, s.counters.env_steps),
+                                eval_last_k_of(folder));
+    return s;
   } catch (const std::exception& e) {
     throw UserError("'" + path.string() + "' is not a summary lnt wrote: " + e.what());
   }

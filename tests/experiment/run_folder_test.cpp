@@ -119,6 +119,7 @@ TEST(RunSummary, RoundTripsThroughSummaryJson) {
   s.counters.hard_resets = 7;
   s.counters.episodes = 14;
   s.final_eval = {5, -3.0, 0.8, 0.2};
+  s.eval_trend = EvalTrend{5, 12, -4.0, 0.6, -7.5, 0.4};  // without one, read_run_summary computes it (eval_trend_test)
   s.grid = AbortMapSummary{1, 2, {"SH"}, {3, 0}, 3, 0, 1.0};
   write_file_atomically(dir / "summary.json", nlohmann::json(s).dump(2));
   const RunSummary back = read_run_summary(dir);

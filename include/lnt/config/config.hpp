@@ -24,6 +24,7 @@ struct RunConfig {
   int64_t max_episodes = 0;
   int64_t eval_every_steps = 1000;
   int64_t eval_episodes = 5;
+  int64_t eval_last_k = 5;
   int64_t checkpoint_every_steps = 0;
   double progress_every_seconds = 2.0;
 
@@ -37,6 +38,8 @@ struct RunConfig {
     v.integer("max_episodes", max_episodes, {0}, "Stop after this many forward episodes; 0: no limit.");
     v.integer("eval_every_steps", eval_every_steps, {0}, "Deployed evaluation period in env steps; 0: only at the end.");
     v.integer("eval_episodes", eval_episodes, {1, 100000}, "Episodes per deployed evaluation.");
+    v.integer("eval_last_k", eval_last_k, {1, 100000},
+              "Summaries and tables also give the mean of the last K deployed evaluations, the final one included.");
     v.integer("checkpoint_every_steps", checkpoint_every_steps, {0}, "Checkpoint period in env steps; 0: only at the end.");
     v.number("progress_every_seconds", progress_every_seconds, {0.0, 1e6, true}, "Terminal progress line period.");
   }

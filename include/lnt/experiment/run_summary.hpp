@@ -10,12 +10,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lnt/experiment/eval_trend.hpp"
 #include "lnt/trainer/evaluation.hpp"
 #include "lnt/trainer/trainer.hpp"
 
 namespace lnt {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EvalResult, episodes, mean_return, success_rate, irreversible_rate)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EvalTrend, last_k, evaluations, last_k_return, last_k_success, return_auc,
+                                   success_auc)
 
 // Where early aborts happened on a grid (environments with the GridCells facet).
 struct AbortMapSummary {
@@ -47,6 +50,9 @@ struct RunSummary {
   TrainerCounters counters;
   double lifetime_reward_per_step = 0.0;  // Mean forward reward over every env step.
   EvalResult final_eval;                  // The deployed forward policy at the end.
+  // The deployed policy over the run: last-K mean and area under the curve.
+  // read_run_summary computes it for a summary written before it existed.
+  std::optional<EvalTrend> eval_trend;
   bool resumed = false;
   double wall_seconds = 0.0;
   double env_steps_per_second = 0.0;
@@ -62,7 +68,8 @@ void to_json(nlohmann::json& j, const RunSummary& s);
 void from_json(const nlohmann::json& j, RunSummary& s);
 
 // Read a run folder's summary.json; throws UserError naming the file when it
-// is missing or not a summary.
+// is missing or not a summary. A summary without an eval_trend gets one from
+// the folder's progress.csv and config.toml (run.eval_last_k, default 5).
 RunSummary read_run_summary(const std::filesystem::path& folder);
 
 }  // namespace lnt

@@ -1,4 +1,4 @@
-// `lnt sweep`: the comparison with the status quo, and signals.
+// `lnt sweep`: the comparison with the status quo, its intervals, `lnt compare`, and signals.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -33,6 +33,65 @@ TEST(Cli, SweepComparesEachConfigWithTheStatusQuoOfTheSameTask) {
               lnt_group["hard_resets_mean"].get<double>() / sq_group["hard_resets_mean"].get<double>() - 1.0, 1e-9);
   EXPECT_TRUE(fs::exists(out / "table.txt"));
   EXPECT_TRUE(fs::exists(out / "gridworld4x4-lnt-seed1" / "summary.json"));
+
+  // intervals: each bound around its estimate; P(improvement) on the status quo but not of it
+  EXPECT_NE(sweep.text.find("95% bootstrap intervals over seeds"), std::string::npos) << sweep.text;
+  for (const auto& cell : report["cells"])
+    for (const auto& [name, m] : cell["metrics"].items()) {
+      if (m.is_null()) continue;
+      EXPECT_LE(m["mean_ci"]["low"].get<double>(), m["mean"].get<double>()) << name;
+      EXPECT_GE(m["mean_ci"]["high"].get<double>(), m["mean"].get<double>()) << name;
+      EXPECT_LE(m["iqm"]["low"].get<double>(), m["iqm"]["value"].get<double>()) << name;
+      EXPECT_GE(m["iqm"]["high"].get<double>(), m["iqm"]["value"].get<double>()) << name;
+    }
+  const auto& lnt_cell = report["cells"][0];
+  ASSERT_EQ(lnt_cell["cell"], "gridworld4x4-lnt");
+  EXPECT_EQ(lnt_cell["metrics"]["hard_resets"]["better"], "lower");
+  EXPECT_FALSE(lnt_cell["metrics"]["hard_resets"]["p_vs_status_quo"].is_null());
+  EXPECT_TRUE(lnt_cell["metrics"]["early_aborts"]["p_vs_status_quo"].is_null());  // neither better high nor low
+  EXPECT_TRUE(report["cells"][1]["metrics"]["hard_resets"]["p_vs_status_quo"].is_null());
+  for (const char* companion : {"eval_success_last_k", "eval_success_auc", "eval_return_last_k", "eval_return_auc"})
+    EXPECT_FALSE(lnt_cell["metrics"][companion].is_null()) << companion;
+
+  // folders written before the last-K figures: --collect recomputes them, the same table digit for digit
+  const std::string table = read_file(out / "table.txt");
+  for (const char* run : {"gridworld4x4-lnt-seed0", "gridworld4x4-lnt-seed1", "gridworld4x4-status_quo-seed0",
+                          "gridworld4x4-status_quo-seed1"}) {
+    nlohmann::json summary = nlohmann::json::parse(read_file(out / run / "summary.json"));
+    ASSERT_TRUE(summary.contains("eval_trend"));
+    summary.erase("eval_trend");
+    std::ofstream(out / run / "summary.json") << summary.dump(2);
+  }
+  const Output collected = lnt("sweep --collect " + out.string());
+  ASSERT_EQ(collected.code, 0) << collected.text;
+  EXPECT_EQ(read_file(out / "table.txt"), table);
+
+  // lnt compare: a sweep cell against another, its P(improvement) that of the sweep's table
+  const Output compare = lnt("compare " + (out / "gridworld4x4-lnt").string() + " " +
+                             (out / "gridworld4x4-status_quo").string() + " --json " + (dir / "compare.json").string());
+  ASSERT_EQ(compare.code, 0) << compare.text;
+  EXPECT_NE(compare.text.find("A: " + (out / "gridworld4x4-lnt").string() + ": 2 runs of gridworld-4x4 (T 30, 300 steps)"),
+            std::string::npos) << compare.text;
+  const nlohmann::json compared = nlohmann::json::parse(read_file(dir / "compare.json"));
+  EXPECT_DOUBLE_EQ(compared["metrics"]["hard_resets"]["p_a_better"]["value"].get<double>(),
+                   lnt_cell["metrics"]["hard_resets"]["p_vs_status_quo"]["value"].get<double>());
+  EXPECT_EQ(compared["metrics"]["hard_resets"]["a"]["runs"], 2);
+  EXPECT_DOUBLE_EQ(compared["metrics"]["hard_resets"]["a"]["mean"].get<double>(),
+                   lnt_group["hard_resets_mean"].get<double>());
+  const Output again = lnt("compare " + (out / "gridworld4x4-lnt").string() + " " +
+                           (out / "gridworld4x4-status_quo").string());
+  EXPECT_EQ(again.text, compare.text);  // seeded: the same intervals
+  const Output one_run = lnt("compare " + (out / "gridworld4x4-lnt-seed0").string() + " " + out.string() +
+                             " --metric hard_resets");
+  ASSERT_EQ(one_run.code, 0) << one_run.text;
+  EXPECT_NE(one_run.text.find("1 run of"), std::string::npos) << one_run.text;
+  EXPECT_NE(one_run.text.find("4 runs of"), std::string::npos) << one_run.text;
+  const Output missing = lnt("compare " + (out / "nothing").string() + " " + out.string());
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.text.find("nor a sweep's runs"), std::string::npos) << missing.text;
+  const Output unknown = lnt("compare " + out.string() + " " + out.string() + " --metric resets");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.text.find("unknown metric 'resets'"), std::string::npos) << unknown.text;
 
   // the status quo of another map is no reference
   const Output other = lnt("sweep " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml " LNT_SOURCE_DIR

@@ -1,0 +1,166 @@
+// lnt compare A B: two sets of runs, metric by metric: mean and
+// interquartile mean over seeds with 95% bootstrap intervals, and the
+// probability that a run of A does better than one of B.
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "lnt/core/error.hpp"
+#include "lnt/experiment/run_folder.hpp"
+#include "lnt/experiment/run_metrics.hpp"
+#include "lnt/experiment/run_summary.hpp"
+#include "lnt/experiment/seed_aggregate.hpp"
+
+namespace lnt::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunSet {
+  std::string path;
+  std::vector<RunSummary> runs;
+  std::vector<std::string> names;
+  std::vector<std::string> skipped;  // Unfinished: interrupted or failed.
+};
+
+bool is_run_folder(const fs::path& p) {
+  std::error_code ec;
+  return fs::exists(p / "summary.json", ec);
+}
+
+// The run folders `path` names: itself; the run folders in it; or, in its
+// parent, the runs of a sweep cell called so (PATH-seed0, PATH-seed1, ...).
+std::vector<fs::path> run_folders(const fs::path& path) {
+  std::vector<fs::path> folders;
+  std::error_code ec;
+  if (is_run_folder(path)) return {path};
+  if (fs::is_directory(path, ec)) {
+    for (const auto& entry : fs::directory_iterator(path, ec))
+      if (entry.is_directory() && is_run_folder(entry.path())) folders.push_back(entry.path());
+    if (folders.empty())
+      throw UserError("'" + path.string() + "' holds no run folder (a folder with a summary.json)");
+  } else {
+    const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
+    const std::string prefix = path.filename().string() + "-seed";
+    if (fs::is_directory(parent, ec))
+      for (const auto& entry : fs::directory_iterator(parent, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (entry.is_directory() && name.rfind(prefix, 0) == 0 && is_run_folder(entry.path()))
+          folders.push_back(entry.path());
+      }
+    if (folders.empty())
+      throw UserError("no run folder '" + path.string() + "', nor a sweep's runs '" + path.string() + "-seed*'");
+  }
+  std::sort(folders.begin(), folders.end());
+  return folders;
+}
+
+RunSet read_runs(const std::string& path) {
+  RunSet set;
+  set.path = path;
+  for (const fs::path& folder : run_folders(path)) {
+    RunSummary s = read_run_summary(folder);
+    if (s.status == "failed" || s.status == "interrupted") {
+      set.skipped.push_back(folder.filename().string() + " (" + s.status + ")");
+      continue;
+    }
+    set.runs.push_back(std::move(s));
+    set.names.push_back(folder.filename().string());
+  }
+  if (set.runs.empty()) throw UserError("'" + path + "' has no finished run to compare");
+  return set;
+}
+
+std::vector<double> values_of(const RunSet& set, const RunMetric& m) {
+  std::vector<double> out;
+  for (const RunSummary& s : set.runs)
+    if (const auto v = m.value(s)) out.push_back(*v);
+  return out;
+}
+
+// What the runs solved: env, T and budget, for a warning when A and B differ.
+std::string tasks_of(const RunSet& set) {
+  std::vector<std::string> tasks;
+  for (const RunSummary& s : set.runs) {
+    const std::string t = s.env + " (T " + std::to_string(s.horizon) + ", " + std::to_string(s.total_steps) + " steps)";
+    if (std::find(tasks.begin(), tasks.end(), t) == tasks.end()) tasks.push_back(t);
+  }
+  std::string text;
+  for (const auto& t : tasks) text += (text.empty() ? "" : ", ") + t;
+  return text;
+}
+
+void describe(std::ostream& out, const char* side, const RunSet& set) {
+  out << side << ": " << set.path << ": " << set.runs.size() << " run" << (set.runs.size() == 1 ? "" : "s") << " of "
+      << tasks_of(set) << "\n";
+  if (!set.skipped.empty()) {
+    out << "   not finished, left out:";
+    for (const auto& s : set.skipped) out << " " << s;
+    out << "\n";
+  }
+}
+
+}  // namespace
+
+int run_compare(const std::string& a_path, const std::string& b_path, const std::vector<std::string>& metric_names,
+                const std::string& json_out) {
+  std::vector<const RunMetric*> metrics;
+  for (const std::string& name : metric_names) {
+    const RunMetric* m = find_run_metric(name);
+    if (!m) {
+      std::string known;
+      for (const RunMetric& r : run_metrics()) known += (known.empty() ? "" : ", ") + std::string(r.name);
+      throw UserError("unknown metric '" + name + "'; the metrics are " + known);
+    }
+    metrics.push_back(m);
+  }
+  if (metrics.empty()) {
+    for (const std::string& name : default_table_metrics()) metrics.push_back(find_run_metric(name));
+    metrics = with_eval_trends(metrics);
+  }
+  const RunSet a = read_runs(a_path), b = read_runs(b_path);
+  std::ostringstream out;
+  describe(out, "A", a);
+  describe(out, "B", b);
+  if (tasks_of(a) != tasks_of(b)) out << "warning: A and B ran different tasks or budgets\n";
+  int name_width = 8;
+  for (const RunMetric* m : metrics) name_width = std::max(name_width, static_cast<int>(std::strlen(m->name)) + 2);
+  constexpr int kEstimate = 28;
+  out << "\n95% bootstrap intervals over seeds (" << BootstrapOptions{}.resamples
+      << " resamples); P(A better): chance that a run of A does better than one of B\n"
+      << std::left << std::setw(name_width) << "metric" << std::setw(kEstimate) << "A mean [95% CI]"
+      << std::setw(kEstimate) << "B mean [95% CI]" << std::setw(kEstimate) << "A IQM [95% CI]" << std::setw(kEstimate)
+      << "B IQM [95% CI]"
+      << "P(A better) [95% CI]\n";
+  nlohmann::json report{{"a", {{"path", a.path}, {"runs", a.names}}},
+                        {"b", {{"path", b.path}, {"runs", b.names}}},
+                        {"metrics", nlohmann::json::object()}};
+  for (const RunMetric* m : metrics) {
+    const std::vector<double> x = values_of(a, *m), y = values_of(b, *m);
+    const std::string key = std::string("compare|") + m->name;
+    const auto ax = aggregate_seeds(x, key + "|a"), by = aggregate_seeds(y, key + "|b");
+    if (!ax && !by) continue;
+    const auto p = improvement(x, y, m->better, key + "|a vs b");
+    const auto text = [&](const std::optional<SeedAggregate>& s, bool iqm) {
+      return s ? format_estimate(iqm ? s->iqm : s->mean_ci, m->precision) : std::string("-");
+    };
+    out << std::setw(name_width) << m->name << std::setw(kEstimate) << text(ax, false) << std::setw(kEstimate)
+        << text(by, false) << std::setw(kEstimate) << text(ax, true) << std::setw(kEstimate) << text(by, true)
+        << (p ? format_estimate(*p, 2) : "-") << "\n";
+    report["metrics"][m->name] = {{"better", to_string(m->better)},
+                                  {"a", ax ? aggregate_json(*ax) : nlohmann::json()},
+                                  {"b", by ? aggregate_json(*by) : nlohmann::json()},
+                                  {"p_a_better", p ? estimate_json(*p) : nlohmann::json()}};
+  }
+  std::cout << out.str();
+  if (!json_out.empty()) write_file_atomically(json_out, report.dump(2) + "\n");
+  return 0;
+}
+
+}  // namespace lnt::cli
