@@ -248,8 +248,13 @@ CI_LABEL = "95% bootstrap CI of the mean over seeds"
 
 
 def group_colours(names):
-    """One matplotlib colour per group name, in the order given."""
-    return {name: f"C{i % 10}" for i, name in enumerate(names)}
+    """One matplotlib colour per group name, in the order given: the default
+    cycle for up to ten, tab20's twenty colours beyond (then they repeat)."""
+    names = list(names)
+    if len(names) <= 10:
+        return {name: f"C{i}" for i, name in enumerate(names)}
+    palette = plt.get_cmap("tab20")
+    return {name: palette(i % 20) for i, name in enumerate(names)}
 
 
 def draw_status_quo(ax, last_step, horizon, label=STATUS_QUO_LABEL):
@@ -742,7 +747,8 @@ def plot_experiment_curves(report, runs_by_cell, colours, path):
            Rectangle((0, 0), 1, 1, color="grey", alpha=0.3, label=CI_LABEL)]
     handles, _ = reward_ax.get_legend_handles_labels()
     reward_ax.legend(handles=handles + key, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
-    fig.suptitle(f"{e['title']}: learning curves, mean (line) and 95% bootstrap CI of the mean (band)\n{experiment_subtitle(e)}")
+    fig.suptitle(f"{e['title']}\nlearning curves: mean (line) and 95% bootstrap CI of the mean (band); "
+                 f"{experiment_subtitle(e)}")
     save(fig, path)
 
 
