@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -200,12 +201,15 @@ std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& r
                         {"runs", cell_runs.folders},
                         {"hard_resets_vs_status_quo", or_null(vs)},
                         {"metrics", nlohmann::json::object()}};
+    // Each metric's aggregate once, for both parts of the table.
+    std::map<const RunMetric*, CellMetric> by_metric;
+    for (const RunMetric* m : all_metrics) by_metric.emplace(m, cell_metric(r, cell_runs, *m));
     for (const RunMetric* m : metrics) {
-      const std::optional<SeedAggregate> a = aggregate_seeds(values_of(runs, *m), c + "|" + m->name);
+      const std::optional<SeedAggregate>& a = by_metric.at(m).aggregate;
       table << std::setw(column_width(*m)) << (a ? mean_sd_text(*a, m->precision) : "-");
     }
     for (const RunMetric* m : all_metrics) {
-      const CellMetric cm = cell_metric(r, cell_runs, *m);
+      const CellMetric& cm = by_metric.at(m);
       const std::string key = m->name;
       if (!cm.aggregate) {
         csv << std::string(10, ',');
