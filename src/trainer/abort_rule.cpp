@@ -36,4 +36,17 @@ bool should_abort_on_failure(AbortRule rule, std::span<const float> p, double ep
   return ensemble_says_unsafe(rule, p, [epsilon](double v) { return v > epsilon; });
 }
 
+double failure_risk(AbortRule rule, std::span<const float> p) {
+  assert(!p.empty());
+  switch (rule) {
+    case AbortRule::optimistic:
+      return *std::min_element(p.begin(), p.end());
+    case AbortRule::pessimistic:
+      return *std::max_element(p.begin(), p.end());
+    case AbortRule::realistic:
+      break;
+  }
+  return std::accumulate(p.begin(), p.end(), 0.0) / static_cast<double>(p.size());
+}
+
 }  // namespace lnt

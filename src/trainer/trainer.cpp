@@ -1,6 +1,7 @@
 // The Leave No Trace training loop (Algorithm 1 of the spec).
 #include "lnt/trainer/trainer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -65,6 +66,12 @@ Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_a
   reset_action_ = Action::for_space(env_.action_space());
   if (reset_) q_values_.assign(static_cast<size_t>(reset_->ensemble_size()), 0.0f);
   if (failure_) failure_values_.assign(static_cast<size_t>(failure_->ensemble_size()), 0.0f);
+  if (failure_ && config_.failure.stabilise_steps > 0) {
+    const Space& actions = env_.action_space();
+    const int64_t n = actions.is_discrete() ? actions.n : std::max<int64_t>(config_.failure.stabilise_candidates, 1);
+    candidates_.assign(static_cast<size_t>(n), Action::for_space(actions));
+    stabilise_action_ = Action::for_space(actions);
+  }
   if (reset_ && config_.share_experience && config_.parallel_updates) {
     worker_ = std::make_unique<UpdateWorker>();
     forward_.share_work(worker_.get());  // whichever update ends first helps the other
@@ -159,6 +166,39 @@ bool Trainer::forward_may_go_on() {
   }
   forward_action_pending_ = !veto(forward_action_).any();
   return forward_action_pending_;
+}
+
+double Trainer::least_risky_action() {
+  const Space& space = env_.action_space();
+  if (space.is_discrete()) {
+    for (size_t i = 0; i < candidates_.size(); ++i) candidates_[i].index = static_cast<int64_t>(i);
+  } else {
+    {
+      Stopwatch time(timing(&TrainerProfile::act));
+      forward_.act(observation_, /*explore=*/false, candidates_[0]);
+      if (candidates_.size() > 1) reset_->act(observation_, /*explore=*/false, candidates_[1]);
+    }
+    for (size_t i = 2; i < candidates_.size(); ++i)
+      for (size_t d = 0; d < candidates_[i].values.size(); ++d) {
+        const double low = space.low[d], high = space.high[d];
+        const double u = std::uniform_real_distribution<double>(0.0, 1.0)(rng_);
+        candidates_[i].values[d] = static_cast<float>(std::isfinite(high - low) ? low + u * (high - low) : 2.0 * u - 1.0);
+      }
+  }
+  double least = std::numeric_limits<double>::infinity();
+  for (const Action& candidate : candidates_) {
+    {
+      Stopwatch time(timing(&TrainerProfile::query));
+      failure_->values(observation_, candidate, failure_values_);
+    }
+    const double risk = failure_risk(config_.failure.abort_rule, failure_values_);
+    if (risk < least) {  // the first of equal risks: the forward agent's own action on a box space
+      least = risk;
+      stabilise_action_.index = candidate.index;
+      stabilise_action_.values = candidate.values;
+    }
+  }
+  return least;
 }
 
 Transition Trainer::reset_transition(const Action& action, const StepResult& result) const {
@@ -281,6 +321,8 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
   // already in the reset set (e.g. aborted at the start state): nothing to undo
   bool done = at_reset_state_;
   const bool may_hand_back = config_.hand_back && record.early_abort;
+  // after the failure critic's veto: first steer away from the failure, until the risk is below epsilon / 2
+  bool stabilising = record.aborted_by_failure_critic && !candidates_.empty();
   for (int64_t t = 0; t < config_.horizon && !done; ++t) {
     if (may_hand_back && t > 0 && forward_may_go_on()) {
       record.handed_back = true;
@@ -288,11 +330,19 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
       done = true;
       break;
     }
-    {
+    if (stabilising)
+      stabilising = record.stabilise_steps < config_.failure.stabilise_steps &&
+                    least_risky_action() >= 0.5 * config_.failure.epsilon;
+    if (!stabilising) {
       Stopwatch time(timing(&TrainerProfile::act));
       reset_->act(observation_, config_.explore_in_reset || reset_->warming_up(), reset_action_);
     }
-    const StepResult result = step_environment(reset_action_);
+    const Action& action = stabilising ? stabilise_action_ : reset_action_;
+    if (stabilising) {
+      ++record.stabilise_steps;
+      ++counters_.stabilise_steps;
+    }
+    const StepResult result = step_environment(action);
     if (result.failure) {
       note_failure(record, result);
       break;
@@ -308,11 +358,11 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
       }
     }
 
-    reset_->observe(reset_transition(reset_action_, result));
+    reset_->observe(reset_transition(action, result));
     if (config_.share_experience)
-      forward_.observe({observation_, reset_action_, result.reward, next_observation_, result.terminated});
+      forward_.observe({observation_, action, result.reward, next_observation_, result.terminated});
     loss.add(update_agents(*reset_, config_.share_experience ? &forward_ : nullptr));
-    learn_failure(reset_action_, result);
+    learn_failure(action, result);
 
     observation_.swap(next_observation_);
     done = result.reset_done;
@@ -398,7 +448,8 @@ TrainerCounters counters_from_json(const nlohmann::json& written) {
   nlohmann::json counters = written;
   // before the failure critic, every early abort was the reset critics'
   if (!counters.contains("aborts_by_reset_critic")) counters["aborts_by_reset_critic"] = counters.at("early_aborts");
-  for (const char* key : {"hand_backs", "aborts_by_failure_critic", "post_abort_falls", "reset_phase_falls"})
+  for (const char* key :
+       {"hand_backs", "aborts_by_failure_critic", "post_abort_falls", "reset_phase_falls", "stabilise_steps"})
     if (!counters.contains(key)) counters[key] = 0;
   return counters.get<TrainerCounters>();
 }

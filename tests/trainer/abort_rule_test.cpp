@@ -73,6 +73,16 @@ TEST(FailureAbortRule, SingleHeadAllRulesAgreeAndTheBoundsHold) {
   }
 }
 
+TEST(FailureAbortRule, TheRiskIsTheNumberTheVoteComparesWithEpsilon) {
+  const std::vector<float> p{0.2f, 0.8f, 0.8f};
+  EXPECT_FLOAT_EQ(failure_risk(AbortRule::optimistic, p), 0.2f);
+  EXPECT_NEAR(failure_risk(AbortRule::realistic, p), 0.6, 1e-6);
+  EXPECT_FLOAT_EQ(failure_risk(AbortRule::pessimistic, p), 0.8f);
+  for (AbortRule r : {AbortRule::optimistic, AbortRule::realistic, AbortRule::pessimistic})
+    for (double epsilon : {0.1, 0.2, 0.5, 0.6, 0.7, 0.8, 0.9})
+      EXPECT_EQ(should_abort_on_failure(r, p, epsilon), failure_risk(r, p) > epsilon) << to_string(r) << epsilon;
+}
+
 TEST(AbortRule, Names) {
   EXPECT_EQ(to_string(AbortRule::optimistic), "optimistic");
   EXPECT_EQ(to_string(AbortRule::realistic), "realistic");

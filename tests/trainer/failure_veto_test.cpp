@@ -4,7 +4,9 @@
 // steps from an early abort to the fall that follows are recorded.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "lnt/trainer/trainer.hpp"
@@ -188,6 +190,189 @@ TEST(FailureVeto, AResetPhaseWithoutAFallRecordsNoDelay) {
   EXPECT_TRUE(r.early_abort);
   EXPECT_EQ(r.abort_to_fall_steps, -1);
   EXPECT_EQ(trainer.counters().post_abort_falls, 0);
+}
+
+// Stabilising (failure.stabilise_steps): after the failure critic's veto the
+// reset phase first takes the action of lowest Q_fail, here of the four line
+// actions, while that lowest value is at or above epsilon / 2 = 0.25.
+// This reset agent would fall at once: each of its steps shows.
+ScriptedAgent reset_falling() {
+  return ScriptedAgent([](float) { return LineEnv::fall; }, [](float, int64_t) { return std::vector<float>{0.0f}; });
+}
+
+// Q_fail at positions 3 and up: away 0.9 (the veto), home `home`, stepping further out `out`, the rest 1.
+ScriptedFailure risky_from_3(float home, float out = 1.0f) {
+  return ScriptedFailure([home, out](float pos, int64_t a) {
+    if (pos < 3) return std::vector<float>{0.0f};
+    if (a == LineEnv::home) return std::vector<float>{home};
+    return std::vector<float>{a == LineEnv::away ? (pos == 3 ? 0.9f : out) : 1.0f};
+  });
+}
+
+TrainerConfig stabilising_config(int64_t steps) {
+  TrainerConfig c = failure_config(10);
+  c.failure.stabilise_steps = steps;
+  return c;
+}
+
+TEST(FailureVeto, StabilisingTakesTheLeastRiskyActionUntilTheRiskIsBelowHalfEpsilon) {
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::away);
+  ScriptedAgent reset = reset_falling();
+  ScriptedFailure failure = risky_from_3(/*home=*/0.3f);  // home is the least risky, and 0.3 >= 0.25
+  Trainer trainer(stabilising_config(5), env, forward, &reset, 1, &failure);
+  const EpisodeRecord r = trainer.run_episode();
+  EXPECT_TRUE(r.aborted_by_failure_critic);
+  EXPECT_EQ(r.stabilise_steps, 1);  // home, and the reset set is reached
+  EXPECT_EQ(r.reset_steps, 1);
+  EXPECT_TRUE(r.reset_succeeded);
+  EXPECT_EQ(r.abort_to_fall_steps, -1);
+  EXPECT_EQ(reset.explored + reset.exploited, 0);  // the reset agent never acted
+  EXPECT_EQ(trainer.counters().stabilise_steps, 1);
+  EXPECT_EQ(failure.queries, 3 + 4);  // the forward proposals, then the four candidates once
+  // both agents and the failure critic learn from the stabilising step
+  ASSERT_EQ(reset.observed.size(), 1u);
+  EXPECT_EQ(reset.observed.back().action, LineEnv::home);
+  EXPECT_EQ(failure.observed.back().action, LineEnv::home);
+}
+
+TEST(FailureVeto, StabilisingEndsOnceTheRiskIsBelowHalfEpsilon) {
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::away);
+  ScriptedAgent reset = reset_falling();
+  ScriptedFailure failure = risky_from_3(/*home=*/0.2f);  // already below 0.25: the reset agent acts
+  Trainer trainer(stabilising_config(5), env, forward, &reset, 1, &failure);
+  const EpisodeRecord r = trainer.run_episode();
+  EXPECT_EQ(r.stabilise_steps, 0);
+  EXPECT_EQ(r.abort_to_fall_steps, 1);
+  EXPECT_EQ(failure.queries, 3 + 4);
+}
+
+TEST(FailureVeto, StabilisingStopsAfterStabiliseStepsAndFollowsTheCriticWherever) {
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::away);
+  ScriptedAgent reset = reset_home_never_vetoing();
+  // a wrong critic: from 3 on the trap looks least risky (0.3, home 0.6); it stays at 0.3 inside the trap
+  ScriptedFailure failure([](float pos, int64_t a) {
+    if (pos < 3) return std::vector<float>{0.0f};
+    if (a == LineEnv::fall) return std::vector<float>{0.3f};
+    return std::vector<float>{a == LineEnv::home ? 0.6f : 0.9f};
+  });
+  Trainer trainer(stabilising_config(2), env, forward, &reset, 1, &failure);
+  const EpisodeRecord r = trainer.run_episode();
+  EXPECT_EQ(r.stabilise_steps, 2);       // into the trap, and once more: the limit
+  EXPECT_EQ(r.abort_to_fall_steps, 1);   // a stabilising step's fall counts as the reset phase's
+  EXPECT_EQ(r.reset_steps, 10);          // the horizon: the reset agent acts for the other 8, stuck
+  EXPECT_EQ(reset.explored + reset.exploited, 8);
+  EXPECT_FALSE(r.reset_succeeded);
+  EXPECT_EQ(trainer.counters().stabilise_steps, 2);
+  EXPECT_EQ(trainer.counters().reset_phase_falls, 1);
+}
+
+TEST(FailureVeto, OnlyAbortsByTheFailureCriticStabiliseAndZeroStepsIsOff) {
+  {
+    LineEnv env;
+    ScriptedAgent forward = always(LineEnv::away);
+    ScriptedAgent reset([](float) { return LineEnv::home; },
+                        [](float pos, int64_t) { return std::vector<float>{pos >= 2 ? -11.0f : -9.0f}; });
+    ScriptedFailure failure = risky_from_3(0.3f);
+    Trainer trainer(stabilising_config(5), env, forward, &reset, 1, &failure);
+    const EpisodeRecord r = trainer.run_episode();  // the reset critics veto at 2, before the failure critic
+    EXPECT_FALSE(r.aborted_by_failure_critic);
+    EXPECT_EQ(r.stabilise_steps, 0);
+    EXPECT_EQ(failure.queries, 2);
+  }
+  {
+    LineEnv env;
+    ScriptedAgent forward = always(LineEnv::away);
+    ScriptedAgent reset = reset_falling();
+    ScriptedFailure failure = risky_from_3(0.3f);
+    Trainer trainer(stabilising_config(0), env, forward, &reset, 1, &failure);
+    const EpisodeRecord r = trainer.run_episode();
+    EXPECT_EQ(r.stabilise_steps, 0);
+    EXPECT_EQ(r.abort_to_fall_steps, 1);  // the reset agent's fall
+    EXPECT_EQ(failure.queries, 3);
+  }
+}
+
+// On a box action space a stabilising step compares stabilise_candidates
+// actions: the forward agent's best, the reset agent's best, then uniform
+// draws within the bounds, and takes the least risky of them.
+class Drift : public Environment {  // position += action; the reset set is |position| < 0.25
+ public:
+  const Space& observation_space() const override { return obs_; }
+  const Space& action_space() const override { return act_; }
+  void reset(uint64_t, std::span<float> o) override { o[0] = position_ = 0.0f; }
+  StepResult step(const Action& a, std::span<float> o) override {
+    o[0] = position_ += a.values[0];
+    StepResult r;
+    r.reset_done = std::abs(position_) < 0.25f;
+    r.reset_reward = r.reset_done ? 0.0 : -1.0;
+    return r;
+  }
+
+ private:
+  Space obs_ = Space::box(1, -1e6f, 1e6f);
+  Space act_ = Space::box(1, -2.0f, 2.0f);
+  float position_ = 0.0f;
+};
+
+class Constant : public Agent {  // always the same box action; its critic says 0
+ public:
+  explicit Constant(float value) : value_(value) {}
+  void act(std::span<const float>, bool, Action& a) override { a.values[0] = value_; }
+  void observe(const Transition& t) override { actions.push_back(t.action.values[0]); }
+  UpdateStats update() override { return {}; }
+  int64_t ensemble_size() const override { return 1; }
+  void q_values(std::span<const float>, const Action&, std::span<float> v) override { v[0] = 0.0f; }
+  void save(const std::string&) const override {}
+  void load(const std::string&) override {}
+  std::vector<float> actions;  // the actions of the transitions it was given
+
+ private:
+  float value_;
+};
+
+class RecordingRisk : public FailureEstimator {  // risk 0.9 for +1 from 1 on, else 0.3 + |next position - 1.2| / 10
+ public:
+  void observe(std::span<const float>, const Action&, double, std::span<const float>, bool) override {}
+  UpdateStats update(Agent&) override { return {}; }
+  int64_t ensemble_size() const override { return 1; }
+  void values(std::span<const float> o, const Action& a, std::span<float> out) override {
+    queried.push_back(a.values[0]);
+    out[0] = a.values[0] == 1.0f && o[0] >= 1.0f ? 0.9f : 0.3f + std::abs(o[0] + a.values[0] - 1.2f) / 10.0f;
+  }
+  std::vector<float> queried;
+};
+
+TEST(FailureVeto, OnABoxSpaceStabilisingComparesBothAgentsActionsAndUniformDraws) {
+  Drift env;
+  Constant forward(1.0f), reset(-1.0f);
+  RecordingRisk failure;
+  TrainerConfig c = failure_config(4);
+  c.failure.stabilise_steps = 1;
+  c.failure.stabilise_candidates = 16;
+  Trainer trainer(c, env, forward, &reset, 1, &failure);
+  const EpisodeRecord r = trainer.run_episode();  // +1 to 1, vetoed there; one stabilising step, then the reset agent
+  EXPECT_TRUE(r.aborted_by_failure_critic);
+  EXPECT_EQ(r.forward_steps, 1);
+  EXPECT_EQ(r.stabilise_steps, 1);
+  ASSERT_EQ(failure.queried.size(), 1u + 16u);  // the vetoed proposal, then the candidates
+  const std::vector<float> candidates(failure.queried.begin() + 1, failure.queried.end());
+  EXPECT_EQ(candidates[0], 1.0f);   // the forward agent's best action
+  EXPECT_EQ(candidates[1], -1.0f);  // the reset agent's
+  float least = candidates[0];
+  for (size_t i = 2; i < candidates.size(); ++i) {
+    EXPECT_GE(candidates[i], -2.0f);
+    EXPECT_LE(candidates[i], 2.0f);
+    EXPECT_NE(candidates[i], candidates[i - 1]);
+  }
+  const auto risk = [](float a) { return a == 1.0f ? 0.9f : 0.3f + std::abs(1.0f + a - 1.2f) / 10.0f; };
+  for (float a : candidates)
+    if (risk(a) < risk(least)) least = a;
+  ASSERT_FALSE(reset.actions.empty());
+  EXPECT_EQ(reset.actions.front(), least);  // the stabilising step took the least risky candidate
+  EXPECT_EQ(reset.actions.at(1), -1.0f);    // then the reset agent's own action
 }
 
 TEST(FailureVeto, AFailureEstimatorNeedsLntMode) {

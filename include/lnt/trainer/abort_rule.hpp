@@ -25,6 +25,11 @@ bool should_abort(AbortRule rule, std::span<const float> q_values, double q_min)
 // pessimistic: any). Comparisons are strict: a value exactly at epsilon is safe.
 bool should_abort_on_failure(AbortRule rule, std::span<const float> failure_values, double epsilon);
 
+// The one number that vote compares with epsilon: the smallest of the K
+// values (optimistic), their mean (realistic) or the largest (pessimistic).
+// should_abort_on_failure(rule, p, epsilon) == (failure_risk(rule, p) > epsilon).
+double failure_risk(AbortRule rule, std::span<const float> failure_values);
+
 inline const Choices<AbortRule> kAbortRules{{"optimistic", AbortRule::optimistic},
                                             {"realistic", AbortRule::realistic},
                                             {"pessimistic", AbortRule::pessimistic}};
