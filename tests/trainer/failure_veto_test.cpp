@@ -273,8 +273,7 @@ TEST(FailureVeto, OnlyAbortsByTheFailureCriticStabiliseAndZeroStepsIsOff) {
   {
     LineEnv env;
     ScriptedAgent forward = always(LineEnv::away);
-    ScriptedAgent reset([](float) { return LineEnv::home; },
-                        [](float pos, int64_t) { return std::vector<float>{pos >= 2 ? -11.0f : -9.0f}; });
+    ScriptedAgent reset = reset_home_vetoing_from_2();
     ScriptedFailure failure = risky_from_3(0.3f);
     Trainer trainer(stabilising_config(5), env, forward, &reset, 1, &failure);
     const EpisodeRecord r = trainer.run_episode();  // the reset critics veto at 2, before the failure critic
