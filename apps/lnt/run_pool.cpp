@@ -64,7 +64,7 @@ std::string fallback_line(int exit_code, bool fresh) {
 
 }  // namespace
 
-std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const fs::path& logs) {
+std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const fs::path& logs, size_t* started) {
   const fs::path self = own_executable();
   if (self.empty()) throw UserError("cannot find the lnt binary itself (/proc/self/exe)");
   std::map<pid_t, size_t> running;
@@ -73,7 +73,8 @@ std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const fs::path& 
   std::vector<size_t> queue;
   for (size_t i = 0; i < jobs.size(); ++i)
     if (jobs[i].start != Job::Start::finished) queue.push_back(i);
-  size_t next = 0, finished = 0;
+  size_t next = 0, finished = 0, ended = 0;  // finished: ended or never started; ended: ran and ended
+  if (started) *started = 0;
   const auto start = Clock::now();
   install_stop_handlers();
   setenv("LNT_PARENT_PID", std::to_string(getpid()).c_str(), 1);
@@ -99,6 +100,7 @@ std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const fs::path& 
         ++finished;
       } else {
         running[pid] = i;
+        if (started) ++*started;
       }
     }
     if (running.empty()) continue;
@@ -129,8 +131,9 @@ std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const fs::path& 
       exit_codes[i] = 127;
     }
     ++finished;
+    ++ended;
     const double t = seconds_since(start);
-    std::cout << "  [" << finished << "/" << queue.size() << "] " << job.run.name
+    std::cout << "  [" << ended << "/" << queue.size() << "] " << job.run.name
               << (exit_codes[i] == 0  ? " done"
                   : stopping          ? " stopped (exit " + std::to_string(exit_codes[i]) + ")"
                                       : " FAILED (exit " + std::to_string(exit_codes[i]) + ", see log)")

@@ -14,8 +14,10 @@ namespace lnt::cli {
 // time; a resume refused for a damaged checkpoint (exit 2) tries the next
 // attempt. A stop signal passes one SIGTERM to each running run and starts no
 // more; should the sweep itself be killed, its runs get a SIGHUP
-// ($LNT_PARENT_PID). Returns each job's exit code (0 for those finished before).
-std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const std::filesystem::path& logs);
+// ($LNT_PARENT_PID). Returns each job's exit code (0 for those finished before);
+// `started`, if given, receives how many runs it started (a stop leaves the rest).
+std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const std::filesystem::path& logs,
+                          size_t* started = nullptr);
 
 // Make one job in this process, attempt after attempt while resuming is
 // refused for a damaged checkpoint. A process of its own has one stop signal

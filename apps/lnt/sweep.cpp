@@ -88,12 +88,12 @@ int run_local(Sweep& sweep, const SweepOptions& options) {
   fs::create_directories(sweep.out / "logs", ec);
   if (ec) throw UserError("cannot create '" + sweep.out.string() + "': " + ec.message());
   write_plan(sweep, options, "local");
-  const size_t done = finished_count(jobs);
+  size_t started_now = 0;  // the runs this sitting made (a stop starts no more)
   std::cout << describe_start(sweep, jobs) << ", " << options.jobs << " at a time, in " << sweep.out.string()
             << " (logs in " << (sweep.out / "logs").string() << ")\n"
             << std::flush;
-  const std::vector<int> exit_codes = run_pool(jobs, options.jobs, sweep.out / "logs");
-  const double total = record_sitting(sweep.out, seconds_since(started), jobs.size() - done, jobs.size());
+  const std::vector<int> exit_codes = run_pool(jobs, options.jobs, sweep.out / "logs", &started_now);
+  const double total = record_sitting(sweep.out, seconds_since(started), started_now, jobs.size());
   const std::vector<std::string> missing = report_sweep(sweep, &exit_codes, total);
   if (sweep.from_file)
     std::cout << "wall time of this tier over all sittings: " << std::fixed << std::setprecision(0) << total

@@ -121,7 +121,10 @@ TEST(Cli, ASignalStopsASweepAndEachRunItStarted) {
   EXPECT_NE(sweep.text.find("exit=143"), std::string::npos) << sweep.text;
   const std::string text = read_file(dir / "sweep.txt");
   EXPECT_NE(text.find("stopped by signal 15"), std::string::npos) << text;
-  EXPECT_NE(text.find("gridworld4x4-lnt-seed0 stopped (exit 143)"), std::string::npos) << text;
+  EXPECT_NE(text.find("[1/3] gridworld4x4-lnt-seed0 stopped (exit 143)"), std::string::npos) << text;
+  // the sitting made one run of the three: the two never started do not count
+  const std::string sittings = read_file(out / "sittings.csv");
+  EXPECT_NE(sittings.find(",1,3\n"), std::string::npos) << sittings;
   std::ifstream in(out / "gridworld4x4-lnt-seed0" / "summary.json");
   ASSERT_TRUE(in) << text;
   EXPECT_EQ(nlohmann::json::parse(in)["status"], "interrupted");
