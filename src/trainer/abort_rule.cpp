@@ -32,10 +32,6 @@ bool should_abort(AbortRule rule, std::span<const float> q, double q_min) {
   return ensemble_says_unsafe(rule, q, [q_min](double v) { return v < q_min; });
 }
 
-bool should_abort_on_failure(AbortRule rule, std::span<const float> p, double epsilon) {
-  return ensemble_says_unsafe(rule, p, [epsilon](double v) { return v > epsilon; });
-}
-
 double failure_risk(AbortRule rule, std::span<const float> p) {
   assert(!p.empty());
   switch (rule) {
@@ -47,6 +43,11 @@ double failure_risk(AbortRule rule, std::span<const float> p) {
       break;
   }
   return std::accumulate(p.begin(), p.end(), 0.0) / static_cast<double>(p.size());
+}
+
+bool should_abort_on_failure(AbortRule rule, std::span<const float> p, double epsilon) {
+  // all K above epsilon is the smallest above it, any of them the largest
+  return failure_risk(rule, p) > epsilon;
 }
 
 }  // namespace lnt
