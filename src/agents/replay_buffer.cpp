@@ -75,18 +75,22 @@ ReplayBatch ReplayBuffer::sample(std::mt19937_64& rng, int64_t members, int64_t 
 }
 
 void ReplayBuffer::save(torch::serialize::OutputArchive& archive) const {
-  archive.write("observations", observations_);
-  archive.write("next_observations", next_observations_);
-  archive.write("actions", actions_);
-  archive.write("rewards", rewards_);
-  archive.write("terminals", terminals_);
+  // only the filled rows [0, size): a checkpoint grows with the data, not with
+  // buffer_size (a copy, since an archive stores a view's whole storage)
+  const auto filled = [this](const torch::Tensor& t) { return t.narrow(0, 0, size_).clone(); };
+  archive.write("observations", filled(observations_));
+  archive.write("next_observations", filled(next_observations_));
+  archive.write("actions", filled(actions_));
+  archive.write("rewards", filled(rewards_));
+  archive.write("terminals", filled(terminals_));
   archive.write("size", torch::tensor(size_));
   archive.write("next", torch::tensor(next_));
+  archive.write("capacity", torch::tensor(capacity_));
 }
 
 void ReplayBuffer::load(torch::serialize::InputArchive& archive) {
   // read into fresh tensors, check, then take them: a mismatch leaves the buffer as it was
-  torch::Tensor observations, next_observations, actions, rewards, terminals, size, next;
+  torch::Tensor observations, next_observations, actions, rewards, terminals, size, next, capacity;
   archive.read("observations", observations);
   archive.read("next_observations", next_observations);
   archive.read("actions", actions);
@@ -94,20 +98,36 @@ void ReplayBuffer::load(torch::serialize::InputArchive& archive) {
   archive.read("terminals", terminals);
   archive.read("size", size);
   archive.read("next", next);
-  const auto is = [](const torch::Tensor& t, std::vector<int64_t> shape) {
-    return t.scalar_type() == torch::kFloat && t.sizes() == c10::IntArrayRef(shape);
-  };
-  if (!is(observations, {capacity_, observation_size_}) || !is(next_observations, {capacity_, observation_size_}) ||
-      !is(actions, {capacity_, action_size_}) || !is(rewards, {capacity_}) || !is(terminals, {capacity_}))
-    throw std::invalid_argument("ReplayBuffer::load: the saved buffer has another shape");
+  // checkpoints written before the filled-rows format hold every row and no capacity
+  const bool filled_rows = archive.try_read("capacity", capacity);
+  if (filled_rows && capacity.item<int64_t>() != capacity_)
+    throw std::invalid_argument("ReplayBuffer::load: the buffer was saved with buffer_size " +
+                                std::to_string(capacity.item<int64_t>()) + ", this one has " +
+                                std::to_string(capacity_));
   const int64_t saved_size = size.item<int64_t>(), saved_next = next.item<int64_t>();
   if (saved_size < 0 || saved_size > capacity_ || saved_next < 0 || saved_next >= capacity_)
     throw std::invalid_argument("ReplayBuffer::load: the saved position is out of range");
-  observations_ = observations;
-  next_observations_ = next_observations;
-  actions_ = actions;
-  rewards_ = rewards;
-  terminals_ = terminals;
+  const int64_t rows = filled_rows ? saved_size : capacity_;
+  const auto is = [](const torch::Tensor& t, std::vector<int64_t> shape) {
+    return t.scalar_type() == torch::kFloat && t.sizes() == c10::IntArrayRef(shape);
+  };
+  if (!is(observations, {rows, observation_size_}) || !is(next_observations, {rows, observation_size_}) ||
+      !is(actions, {rows, action_size_}) || !is(rewards, {rows}) || !is(terminals, {rows}))
+    throw std::invalid_argument("ReplayBuffer::load: the saved buffer has another shape");
+  // back to full capacity: rows past the filled ones are zero, as in a new buffer
+  const auto widened = [&](const torch::Tensor& t) {
+    if (rows == capacity_) return t.contiguous();
+    std::vector<int64_t> shape(t.sizes().begin(), t.sizes().end());
+    shape[0] = capacity_;
+    torch::Tensor full = torch::zeros(shape);
+    full.narrow(0, 0, rows).copy_(t);
+    return full;
+  };
+  observations_ = widened(observations);
+  next_observations_ = widened(next_observations);
+  actions_ = widened(actions);
+  rewards_ = widened(rewards);
+  terminals_ = widened(terminals);
   size_ = saved_size;
   next_ = saved_next;
 }

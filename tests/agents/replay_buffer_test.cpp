@@ -1,4 +1,5 @@
-// Replay storage, wrap-around, sampling layout and save/load.
+// Replay storage, wrap-around, sampling layout and save/load (only the filled
+// rows are saved; checkpoints of the older, full-capacity format still load).
 #include "lnt/agents/replay_buffer.hpp"
 
 #include <gtest/gtest.h>
@@ -69,6 +70,65 @@ TEST(ReplayBuffer, SaveAndLoadRestoreContentsAndPosition) {
         wrong.load(again);
       },
       std::invalid_argument);
+  std::filesystem::remove(path);
+}
+
+TEST(ReplayBuffer, SavesOnlyTheFilledRowsAndGrowsBackToCapacity) {
+  const auto path = std::filesystem::temp_directory_path() / "lnt_replay_partial_test.pt";
+  const auto saved_bytes = [&](const ReplayBuffer& buffer) {
+    torch::serialize::OutputArchive out;
+    buffer.save(out);
+    out.save_to(path.string());
+    return std::filesystem::file_size(path);
+  };
+  ReplayBuffer big(100000, 2, 1), a(100000, 2, 1);
+  for (int i = 0; i < 3; ++i) add(a, static_cast<float>(i));
+  // 100,000 rows of 6 floats would be 2.4 MB; three rows are a few kB of archive
+  EXPECT_LT(saved_bytes(a), 20000u);
+  torch::serialize::InputArchive in;
+  in.load_from(path.string());
+  big.load(in);
+  EXPECT_EQ(big.size(), 3);
+  EXPECT_EQ(big.capacity(), 100000);
+  for (int i = 3; i < 8; ++i) {
+    add(a, static_cast<float>(i));
+    add(big, static_cast<float>(i));
+  }
+  std::mt19937_64 ra(4), rb(4);
+  const ReplayBatch x = a.sample(ra, 2, 64, true), y = big.sample(rb, 2, 64, true);
+  EXPECT_TRUE(torch::equal(x.observations, y.observations));
+  EXPECT_TRUE(torch::equal(x.terminals, y.terminals));
+  std::filesystem::remove(path);
+}
+
+TEST(ReplayBuffer, LoadsTheFullCapacityFormatOfOlderCheckpoints) {
+  // the layout checkpoints had before: every row, no "capacity" entry
+  const auto path = std::filesystem::temp_directory_path() / "lnt_replay_old_test.pt";
+  {
+    torch::serialize::OutputArchive out;
+    torch::Tensor o = torch::zeros({4, 2}), a = torch::zeros({4, 1});
+    o.narrow(0, 0, 2).fill_(7.0f);
+    out.write("observations", o);
+    out.write("next_observations", o + 1);
+    out.write("actions", a);
+    out.write("rewards", torch::zeros({4}));
+    out.write("terminals", torch::zeros({4}));
+    out.write("size", torch::tensor(int64_t{2}));
+    out.write("next", torch::tensor(int64_t{2}));
+    out.save_to(path.string());
+  }
+  ReplayBuffer b(4, 2, 1);
+  torch::serialize::InputArchive in;
+  in.load_from(path.string());
+  b.load(in);
+  EXPECT_EQ(b.size(), 2);
+  std::mt19937_64 rng(5);
+  EXPECT_TRUE(torch::all(b.sample(rng, 1, 32, true).observations == 7.0f).item<bool>());
+  // an older archive of another capacity is refused, as before
+  ReplayBuffer other(5, 2, 1);
+  torch::serialize::InputArchive again;
+  again.load_from(path.string());
+  EXPECT_THROW(other.load(again), std::invalid_argument);
   std::filesystem::remove(path);
 }
 
