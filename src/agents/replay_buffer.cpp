@@ -105,7 +105,9 @@ void ReplayBuffer::load(torch::serialize::InputArchive& archive) {
                                 std::to_string(capacity.item<int64_t>()) + ", this one has " +
                                 std::to_string(capacity_));
   const int64_t saved_size = size.item<int64_t>(), saved_next = next.item<int64_t>();
-  if (saved_size < 0 || saved_size > capacity_ || saved_next < 0 || saved_next >= capacity_)
+  // until the ring is full, the next row is the first free one
+  if (saved_size < 0 || saved_size > capacity_ || saved_next < 0 || saved_next >= capacity_ ||
+      (saved_size < capacity_ && saved_next != saved_size))
     throw std::invalid_argument("ReplayBuffer::load: the saved position is out of range");
   const int64_t rows = filled_rows ? saved_size : capacity_;
   const auto is = [](const torch::Tensor& t, std::vector<int64_t> shape) {
