@@ -66,11 +66,11 @@ Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_a
   reset_action_ = Action::for_space(env_.action_space());
   if (reset_) q_values_.assign(static_cast<size_t>(reset_->ensemble_size()), 0.0f);
   if (failure_) failure_values_.assign(static_cast<size_t>(failure_->ensemble_size()), 0.0f);
-  if (failure_ && (config_.failure.stabilise_steps > 0 || config_.failure.shield_reset)) {
+  if (failure_ && config_.failure.stabilise_steps > 0) {
     const Space& actions = env_.action_space();
     const int64_t n = actions.is_discrete() ? actions.n : std::max<int64_t>(config_.failure.stabilise_candidates, 1);
     candidates_.assign(static_cast<size_t>(n), Action::for_space(actions));
-    safe_action_ = Action::for_space(actions);
+    stabilise_action_ = Action::for_space(actions);
   }
   if (reset_ && config_.share_experience && config_.parallel_updates) {
     worker_ = std::make_unique<UpdateWorker>();
@@ -129,8 +129,13 @@ Trainer::Veto Trainer::veto(const Action& action) {
   veto.by_reset = vetoed(action);
   // in the reset set an abort has nothing to undo: the reset phase would end at once, and the next episode
   // would be vetoed again, with nothing learnt in between
-  if (failure_ && !at_reset_state_ && counters_.env_steps >= config_.failure.abort_starts)
-    veto.by_failure = risky(action);
+  if (failure_ && !at_reset_state_ && counters_.env_steps >= config_.failure.abort_starts) {
+    {
+      Stopwatch time(timing(&TrainerProfile::query));
+      failure_->values(observation_, action, failure_values_);
+    }
+    veto.by_failure = should_abort_on_failure(config_.failure.abort_rule, failure_values_, config_.failure.epsilon);
+  }
   return veto;
 }
 
@@ -163,14 +168,6 @@ bool Trainer::forward_may_go_on() {
   return forward_action_pending_;
 }
 
-bool Trainer::risky(const Action& action) {
-  {
-    Stopwatch time(timing(&TrainerProfile::query));
-    failure_->values(observation_, action, failure_values_);
-  }
-  return should_abort_on_failure(config_.failure.abort_rule, failure_values_, config_.failure.epsilon);
-}
-
 double Trainer::least_risky_action() {
   const Space& space = env_.action_space();
   if (space.is_discrete()) {
@@ -197,8 +194,8 @@ double Trainer::least_risky_action() {
     const double risk = failure_risk(config_.failure.abort_rule, failure_values_);
     if (risk < least) {  // the first of equal risks: the forward agent's own action on a box space
       least = risk;
-      safe_action_.index = candidate.index;
-      safe_action_.values = candidate.values;
+      stabilise_action_.index = candidate.index;
+      stabilise_action_.values = candidate.values;
     }
   }
   return least;
@@ -325,9 +322,7 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
   bool done = at_reset_state_;
   const bool may_hand_back = config_.hand_back && record.early_abort;
   // after the failure critic's veto: first steer away from the failure, until the risk is below epsilon / 2
-  bool stabilising = record.aborted_by_failure_critic && config_.failure.stabilise_steps > 0;
-  // the shield: a reset action above epsilon gives way to the least risky candidate
-  const bool shielding = config_.failure.shield_reset && !candidates_.empty();
+  bool stabilising = record.aborted_by_failure_critic && !candidates_.empty();
   for (int64_t t = 0; t < config_.horizon && !done; ++t) {
     if (may_hand_back && t > 0 && forward_may_go_on()) {
       record.handed_back = true;
@@ -338,23 +333,14 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
     if (stabilising)
       stabilising = record.stabilise_steps < config_.failure.stabilise_steps &&
                     least_risky_action() >= 0.5 * config_.failure.epsilon;
-    bool shielded = false;
     if (!stabilising) {
-      {
-        Stopwatch time(timing(&TrainerProfile::act));
-        reset_->act(observation_, config_.explore_in_reset || reset_->warming_up(), reset_action_);
-      }
-      shielded = shielding && counters_.env_steps >= config_.failure.abort_starts && risky(reset_action_);
-      if (shielded) least_risky_action();
+      Stopwatch time(timing(&TrainerProfile::act));
+      reset_->act(observation_, config_.explore_in_reset || reset_->warming_up(), reset_action_);
     }
-    const Action& action = stabilising || shielded ? safe_action_ : reset_action_;
+    const Action& action = stabilising ? stabilise_action_ : reset_action_;
     if (stabilising) {
       ++record.stabilise_steps;
       ++counters_.stabilise_steps;
-    }
-    if (shielded) {
-      ++record.shielded_steps;
-      ++counters_.shielded_steps;
     }
     const StepResult result = step_environment(action);
     if (result.failure) {
@@ -463,8 +449,7 @@ TrainerCounters counters_from_json(const nlohmann::json& written) {
   // before the failure critic, every early abort was the reset critics'
   if (!counters.contains("aborts_by_reset_critic")) counters["aborts_by_reset_critic"] = counters.at("early_aborts");
   for (const char* key :
-       {"hand_backs", "aborts_by_failure_critic", "post_abort_falls", "reset_phase_falls", "stabilise_steps",
-        "shielded_steps"})
+       {"hand_backs", "aborts_by_failure_critic", "post_abort_falls", "reset_phase_falls", "stabilise_steps"})
     if (!counters.contains(key)) counters[key] = 0;
   return counters.get<TrainerCounters>();
 }

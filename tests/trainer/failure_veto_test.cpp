@@ -1,8 +1,7 @@
 // The failure critic's part in the trainer, with a scripted estimator: it
 // sees every env step of both phases with its cost, it vetoes next to the
 // reset critics (ties at epsilon pass), its vetoes are counted apart, and the
-// steps from an early abort to the fall that follows are recorded; after its
-// veto it may stabilise, and in any reset phase it may shield the reset agent.
+// steps from an early abort to the fall that follows are recorded.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -375,79 +374,6 @@ TEST(FailureVeto, OnABoxSpaceStabilisingComparesBothAgentsActionsAndUniformDraws
   EXPECT_EQ(reset.actions.at(1), -1.0f);    // then the reset agent's own action
 }
 
-// The shield (failure.shield_reset): in every reset phase, a reset action
-// whose Q_fail is above epsilon gives way to the least risky action. Here the
-// reset critics veto at 2 (the failure critic lets `away` pass there, at
-// epsilon), and this reset agent would then step into the trap.
-ScriptedAgent reset_falling_vetoing_from_2() {
-  return ScriptedAgent([](float) { return LineEnv::fall; },
-                       [](float pos, int64_t) { return std::vector<float>{pos >= 2 ? -11.0f : -9.0f}; });
-}
-
-// Q_fail from 2 on: fall 0.9, terminate 0.7, away 0.5 (a tie: it passes), home `home`.
-ScriptedFailure risky_from_2(float home) {
-  return ScriptedFailure([home](float pos, int64_t a) {
-    if (pos < 2) return std::vector<float>{0.0f};
-    const float by_action[] = {home, 0.5f, 0.9f, 0.7f};
-    return std::vector<float>{by_action[a]};
-  });
-}
-
-TrainerConfig shield_config(bool on, int64_t abort_starts = 0) {
-  TrainerConfig c = failure_config(10, 0.5, abort_starts);
-  c.failure.shield_reset = on;
-  return c;
-}
-
-TEST(FailureVeto, TheShieldReplacesARiskyResetActionByTheLeastRiskyOne) {
-  LineEnv env;
-  ScriptedAgent forward = always(LineEnv::away);
-  ScriptedAgent reset = reset_falling_vetoing_from_2();
-  ScriptedFailure failure = risky_from_2(/*home=*/0.2f);
-  Trainer trainer(shield_config(true), env, forward, &reset, 1, &failure);
-  const EpisodeRecord r = trainer.run_episode();
-  EXPECT_TRUE(r.aborted_by_reset_critic);
-  EXPECT_FALSE(r.aborted_by_failure_critic);
-  EXPECT_EQ(r.forward_steps, 2);
-  EXPECT_EQ(r.shielded_steps, 1);  // fall (0.9) gave way to home (0.2): the reset set at once
-  EXPECT_EQ(r.reset_steps, 1);
-  EXPECT_TRUE(r.reset_succeeded);
-  EXPECT_EQ(r.abort_to_fall_steps, -1);
-  EXPECT_EQ(trainer.counters().shielded_steps, 1);
-  EXPECT_EQ(trainer.counters().reset_phase_falls, 0);
-  EXPECT_EQ(reset.explored + reset.exploited, 1);  // it proposed, the shield chose
-  EXPECT_EQ(failure.queries, 2 + 1 + 4);  // the forward proposals at 1 and 2, the reset one, the four candidates
-  ASSERT_EQ(reset.observed.size(), 1u);
-  EXPECT_EQ(reset.observed.back().action, LineEnv::home);  // everyone learns from the step taken
-  EXPECT_EQ(failure.observed.back().action, LineEnv::home);
-}
-
-TEST(FailureVeto, WithoutTheShieldOrBeforeAbortStartsTheResetAgentActsAlone) {
-  for (const auto& [config, queries] : {std::pair{shield_config(false), 2}, std::pair{shield_config(true, 1000), 0}}) {
-    LineEnv env;
-    ScriptedAgent forward = always(LineEnv::away);
-    ScriptedAgent reset = reset_falling_vetoing_from_2();
-    ScriptedFailure failure = risky_from_2(0.2f);
-    Trainer trainer(config, env, forward, &reset, 1, &failure);
-    const EpisodeRecord r = trainer.run_episode();
-    EXPECT_EQ(r.shielded_steps, 0);
-    EXPECT_EQ(r.abort_to_fall_steps, 1);  // the reset agent's own step into the trap
-    EXPECT_EQ(failure.queries, queries);
-  }
-}
-
-TEST(FailureVeto, TheShieldLetsAResetActionAtOrBelowEpsilonPass) {
-  LineEnv env;
-  ScriptedAgent forward = always(LineEnv::away);
-  ScriptedAgent reset = reset_home_vetoing_from_2();  // home: 0.5, a tie, passes
-  ScriptedFailure failure = risky_from_2(/*home=*/0.5f);
-  Trainer trainer(shield_config(true), env, forward, &reset, 1, &failure);
-  const EpisodeRecord r = trainer.run_episode();
-  EXPECT_EQ(r.shielded_steps, 0);
-  EXPECT_TRUE(r.reset_succeeded);
-  EXPECT_EQ(failure.queries, 2 + 1);  // no candidates compared
-}
-
 TEST(FailureVeto, AFailureEstimatorNeedsLntMode) {
   LineEnv env;
   ScriptedAgent forward = always(LineEnv::away);
@@ -470,13 +396,10 @@ TEST(FailureVeto, TheNewCountersRoundTripAndOlderCheckpointsReadAsZero) {
   EXPECT_EQ(restored.counters().aborts_by_failure_critic, 1);
   EXPECT_EQ(restored.counters().aborts_by_reset_critic, 0);
 
-  for (const char* key : {"aborts_by_reset_critic", "aborts_by_failure_critic", "post_abort_falls", "reset_phase_falls",
-                          "stabilise_steps", "shielded_steps"})
+  for (const char* key : {"aborts_by_reset_critic", "aborts_by_failure_critic", "post_abort_falls", "reset_phase_falls"})
     state["counters"].erase(key);
   const TrainerCounters old = counters_from_json(state["counters"]);
   EXPECT_EQ(old.aborts_by_failure_critic, 0);
-  EXPECT_EQ(old.stabilise_steps, 0);
-  EXPECT_EQ(old.shielded_steps, 0);
   EXPECT_EQ(old.aborts_by_reset_critic, old.early_aborts);  // before the failure critic, every abort was theirs
   EXPECT_EQ(old.early_aborts, 1);
 }

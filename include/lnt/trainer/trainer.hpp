@@ -90,8 +90,7 @@ struct FailureAbortConfig {
   AbortRule abort_rule = AbortRule::realistic;
   int64_t abort_starts = 10000;
   int64_t stabilise_steps = 0;        // 0: the reset agent takes over at once after the failure critic's abort.
-  int64_t stabilise_candidates = 16;  // Actions compared per stabilising or shielded step (box action spaces).
-  bool shield_reset = false;          // Reset actions the failure critic finds risky are replaced.
+  int64_t stabilise_candidates = 16;  // Actions compared per stabilising step (box action spaces).
 
   void fields(FieldVisitor& v) {
     v.number("epsilon", epsilon, {0.0, 1.0, true, true},
@@ -105,11 +104,8 @@ struct FailureAbortConfig {
               "After an abort by the failure critic, at most this many steps of the reset phase take the action of "
               "lowest Q_fail until it is below epsilon / 2; then the reset agent acts. 0: off.");
     v.integer("stabilise_candidates", stabilise_candidates, {1, 4096},
-              "Actions a stabilising or shielded step compares on a box action space: both agents' best actions "
-              "and uniform draws (a discrete space compares all of its actions).");
-    v.boolean("shield_reset", shield_reset,
-              "In every reset phase, a reset action whose Q_fail is above epsilon is replaced by the compared "
-              "action of lowest Q_fail (from abort_starts on).");
+              "Actions a stabilising step compares on a box action space: both agents' best actions and uniform "
+              "draws (a discrete space compares all of its actions).");
   }
 };
 
@@ -136,7 +132,6 @@ struct EpisodeRecord {
   bool reset_succeeded = false; // It ended in the reset set, or by a hand-back.
   bool handed_back = false;     // The reset phase ended by a hand-back (TrainerConfig::hand_back).
   int64_t stabilise_steps = 0;  // Reset-phase steps that took the action of lowest Q_fail (failure.stabilise_steps).
-  int64_t shielded_steps = 0;   // Reset-phase steps whose reset action the failure critic replaced (shield_reset).
   bool hard_reset = false;      // A hard reset followed this episode.
   double forward_loss = 0.0;    // Mean forward critic loss over the forward phase (NaN if no update).
   double reset_loss = 0.0;      // Mean reset critic loss over the reset phase (NaN if no update).
@@ -164,7 +159,6 @@ struct TrainerCounters {
   int64_t stall_hard_resets = 0;       // Hard resets after stall_limit episodes without a step, away from the start.
   int64_t hand_backs = 0;              // Reset phases ended by a hand-back (TrainerConfig::hand_back).
   int64_t stabilise_steps = 0;         // Reset-phase steps that took the action of lowest Q_fail.
-  int64_t shielded_steps = 0;          // Reset-phase steps whose reset action the failure critic replaced.
   int64_t stalled_episodes_in_a_row = 0;
   double lifetime_forward_reward = 0;  // Sum of r_f over every env step of either phase.
 };
@@ -172,8 +166,7 @@ struct TrainerCounters {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrainerCounters, env_steps, forward_steps, reset_steps, episodes, early_aborts,
                                    aborts_by_reset_critic, aborts_by_failure_critic, post_abort_falls,
                                    reset_phase_falls, reset_attempts, reset_successes, hard_resets, irreversible_visits, terminations,
-                                   simulation_failures, stall_hard_resets, hand_backs, stabilise_steps, shielded_steps,
-                                   stalled_episodes_in_a_row,
+                                   simulation_failures, stall_hard_resets, hand_backs, stabilise_steps, stalled_episodes_in_a_row,
                                    lifetime_forward_reward)
 
 // Counters as a checkpoint or a summary.json holds them; those an older lnt
@@ -269,9 +262,7 @@ class Trainer {
   // Whether the forward agent's proposed action at the current state passes
   // the abort rule; if so it is kept in forward_action_ for the next episode.
   bool forward_may_go_on();
-  // Whether the failure critic's vote on `action` at the current state is above epsilon.
-  bool risky(const Action& action);
-  // Into safe_action_: the candidate action of lowest failure risk at the
+  // Into stabilise_action_: the candidate action of lowest failure risk at the
   // current state; returns that risk (failure_risk of its K values).
   double least_risky_action();
   // env_.step into next_observation_, timed.
@@ -301,8 +292,8 @@ class Trainer {
   std::vector<float> failure_values_;
   Action forward_action_;
   Action reset_action_;
-  Action safe_action_;               // The least risky candidate, for stabilising and shielded steps.
-  std::vector<Action> candidates_;  // Allocated once when stabilising or the shield is on.
+  Action stabilise_action_;
+  std::vector<Action> candidates_;  // Allocated once when stabilising is on.
   std::unique_ptr<UpdateWorker> worker_;  // Set when both agents learn at every step.
   // The agents' recent update times (forward, reset): who helps whom first.
   double typical_update_seconds(const Agent& agent) const;
