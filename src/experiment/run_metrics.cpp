@@ -58,8 +58,6 @@ const std::vector<RunMetric>& run_metrics() {
        }},
       {"aborts_by_failure_critic", "by failure critic", "early aborts the failure critic voted for", 1, 18, B::neither,
        [](S s) -> Value { return count(s.counters.aborts_by_failure_critic); }},
-      {"shielded_steps", "shielded steps", "reset-phase actions the failure critic's shield replaced", 1, 15,
-       B::neither, [](S s) -> Value { return count(s.counters.shielded_steps); }},
       {"post_abort_fall_rate", "post-abort falls", "reset phases after an early abort that end in a fall", 2, 17, B::lower,
        [](S s) -> Value {
          if (s.counters.early_aborts == 0) return std::nullopt;

@@ -396,10 +396,12 @@ TEST(FailureVeto, TheNewCountersRoundTripAndOlderCheckpointsReadAsZero) {
   EXPECT_EQ(restored.counters().aborts_by_failure_critic, 1);
   EXPECT_EQ(restored.counters().aborts_by_reset_critic, 0);
 
-  for (const char* key : {"aborts_by_reset_critic", "aborts_by_failure_critic", "post_abort_falls", "reset_phase_falls"})
+  for (const char* key : {"aborts_by_reset_critic", "aborts_by_failure_critic", "post_abort_falls", "reset_phase_falls",
+                          "stabilise_steps"})
     state["counters"].erase(key);
   const TrainerCounters old = counters_from_json(state["counters"]);
   EXPECT_EQ(old.aborts_by_failure_critic, 0);
+  EXPECT_EQ(old.stabilise_steps, 0);
   EXPECT_EQ(old.aborts_by_reset_critic, old.early_aborts);  // before the failure critic, every abort was theirs
   EXPECT_EQ(old.early_aborts, 1);
 }
