@@ -139,13 +139,25 @@ Trainer::Veto Trainer::veto(const Action& action) {
   return veto;
 }
 
-void Trainer::learn_failure(const Action& action, const StepResult& result) {
+void Trainer::observe_failure(const Action& action, const StepResult& result) {
   if (!failure_) return;
   const auto start = profile_ ? Clock::now() : Clock::time_point{};
   failure_->observe(observation_, action, result.cost, next_observation_, result.terminated);
-  failure_->update(forward_);
-  if (!profile_) return;
+  if (profile_) note_failure_seconds(seconds_since(start));
+}
+
+void Trainer::update_failure() {
+  const auto start = Clock::now();
+  const UpdateStats stats = failure_->update(forward_);
   const double seconds = seconds_since(start);
+  if (stats.updated) {
+    double& typical = update_seconds_[2];
+    typical = typical == 0.0 ? seconds : 0.9 * typical + 0.1 * seconds;
+  }
+  if (profile_) note_failure_seconds(seconds);
+}
+
+void Trainer::note_failure_seconds(double seconds) {
   profile_->failure_update += seconds;
   profile_->main_update += seconds;
 }
@@ -302,8 +314,8 @@ void Trainer::step_forward_phase(EpisodeRecord& record) {
                       result.terminated});
     if (reset_ && config_.share_experience)  // relabelled: the reset critic sees where forward steps lead
       reset_->observe(reset_transition(forward_action_, result));
-    loss.add(update_agents(forward_, config_.share_experience ? reset_ : nullptr));
-    learn_failure(forward_action_, result);
+    observe_failure(forward_action_, result);
+    loss.add(update_agents(forward_, config_.share_experience ? reset_ : nullptr, /*failure_too=*/true));
 
     observation_.swap(next_observation_);
     if (result.terminated) {
@@ -361,8 +373,8 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
     reset_->observe(reset_transition(action, result));
     if (config_.share_experience)
       forward_.observe({observation_, action, result.reward, next_observation_, result.terminated});
-    loss.add(update_agents(*reset_, config_.share_experience ? &forward_ : nullptr));
-    learn_failure(action, result);
+    observe_failure(action, result);
+    loss.add(update_agents(*reset_, config_.share_experience ? &forward_ : nullptr, /*failure_too=*/true));
 
     observation_.swap(next_observation_);
     done = result.reset_done;
@@ -397,42 +409,49 @@ double Trainer::typical_update_seconds(const Agent& agent) const {
   return update_seconds_[&agent == &forward_ ? 0 : 1];
 }
 
-UpdateStats Trainer::update_agents(Agent& mine, Agent* other) {
+UpdateStats Trainer::update_agents(Agent& mine, Agent* other, bool failure_too) {
   auto timed_update = [this](Agent& agent) {
     const auto start = Clock::now();
     const UpdateStats stats = agent.update();
     note_update(agent, stats, seconds_since(start), true);
     return stats;
   };
-  if (!other) return timed_update(mine);
-  if (!worker_) {
+  const bool with_failure = failure_too && failure_;
+  if (!other || !worker_) {
     const UpdateStats stats = timed_update(mine);
-    timed_update(*other);
+    if (other) timed_update(*other);
+    if (with_failure) update_failure();
     return stats;
   }
-  // the thread of the shorter update (as the last ones went) first helps the longer one for half
+  // the failure estimator's target reads the forward policy: it updates after the forward agent, on the
+  // calling thread, and the worker takes the reset agent; without it, the worker takes `other`
+  Agent& here = with_failure ? forward_ : mine;
+  Agent& there = &here == &mine ? *other : mine;
+  // the thread of the shorter share (as the last updates went) first helps the longer one for half
   // the difference, then runs its own; whichever ends first then helps the other to its end
-  const double mine_takes = typical_update_seconds(mine), other_takes = typical_update_seconds(*other);
-  const double head_start = 0.5 * std::abs(mine_takes - other_takes);
+  const double here_takes = typical_update_seconds(here) + (with_failure ? update_seconds_[2] : 0.0);
+  const double there_takes = typical_update_seconds(there);
+  const double head_start = 0.5 * std::abs(here_takes - there_takes);
   const UpdateWorker::ThreadTimes main_before = worker_->times(0), worker_before = worker_->times(1);
-  worker_->start(*other, other_takes < mine_takes ? head_start : 0.0);
-  UpdateStats stats;
+  worker_->start(there, there_takes < here_takes ? head_start : 0.0);
+  UpdateStats here_stats;
   try {
-    if (mine_takes < other_takes) {
+    if (here_takes < there_takes) {
       Stopwatch time(timing(&TrainerProfile::idle));
       worker_->help_for(head_start);
     }
-    stats = timed_update(mine);
+    here_stats = timed_update(here);
+    if (with_failure) update_failure();
   } catch (...) {
     worker_->wait();  // never leave the worker running on an agent
     throw;
   }
-  UpdateStats other_stats;
+  UpdateStats there_stats;
   {
     Stopwatch time(timing(&TrainerProfile::idle));
-    other_stats = worker_->wait();
+    there_stats = worker_->wait();
   }
-  note_update(*other, other_stats, worker_->seconds(), false);
+  note_update(there, there_stats, worker_->seconds(), false);
   if (profile_) {
     const UpdateWorker::ThreadTimes& main = worker_->times(0);
     const UpdateWorker::ThreadTimes& worker = worker_->times(1);
@@ -441,7 +460,7 @@ UpdateStats Trainer::update_agents(Agent& mine, Agent* other) {
     profile_->worker_busy += worker_->seconds() - (worker.waiting - worker_before.waiting) +
                              (worker.helping - worker_before.helping);
   }
-  return stats;
+  return &here == &mine ? here_stats : there_stats;
 }
 
 TrainerCounters counters_from_json(const nlohmann::json& written) {

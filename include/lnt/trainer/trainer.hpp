@@ -254,8 +254,11 @@ class Trainer {
     bool any() const { return by_reset || by_failure; }
   };
   Veto veto(const Action& action);
-  // The failure estimator's share of an env step taken with `action`: store it, update.
-  void learn_failure(const Action& action, const StepResult& result);
+  // Give the failure estimator an env step taken with `action` (update_agents updates it).
+  void observe_failure(const Action& action, const StepResult& result);
+  // The failure estimator's update, timed (on the thread that ran the forward agent's).
+  void update_failure();
+  void note_failure_seconds(double seconds);  // Into the profile: the failure estimator's share.
   // Whether the reset agent's own best action at the current state passes the
   // abort rule (always true unless abort_only_if_recoverable).
   bool recoverable();
@@ -269,8 +272,12 @@ class Trainer {
   StepResult step_environment(const Action& action);
   // The reset agent's transition for a step, whoever took it.
   Transition reset_transition(const Action& action, const StepResult& result) const;
-  // Update `mine` (the agent in control) and, with shared experience, `other` too.
-  UpdateStats update_agents(Agent& mine, Agent* other);
+  // Update `mine` (the agent in control) and, with shared experience, `other`
+  // too; then, with `failure_too`, the failure estimator, whose target reads
+  // the forward policy: on two threads it runs after the forward agent's
+  // update, on the same thread, while the other thread updates the reset agent.
+  // Returns the stats of mine.
+  UpdateStats update_agents(Agent& mine, Agent* other, bool failure_too = false);
 
   TrainerConfig config_;
   Environment& env_;
@@ -295,9 +302,9 @@ class Trainer {
   Action stabilise_action_;
   std::vector<Action> candidates_;  // Allocated once when stabilising is on.
   std::unique_ptr<UpdateWorker> worker_;  // Set when both agents learn at every step.
-  // The agents' recent update times (forward, reset): who helps whom first.
+  // The recent update times (forward, reset, failure estimator): who helps whom first.
   double typical_update_seconds(const Agent& agent) const;
-  double update_seconds_[2] = {0.0, 0.0};
+  double update_seconds_[3] = {0.0, 0.0, 0.0};
   std::function<void(const Environment&)> on_early_abort_;
   TrainerProfile* profile_ = nullptr;
   // The slot of `field` in the attached profile, or nullptr.
