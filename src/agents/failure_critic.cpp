@@ -85,9 +85,13 @@ ReplayBatch FailureCritic::sample() {
           torch::cat({a.terminals, f.terminals}, 1)};
 }
 
-torch::Tensor FailureCritic::logits(EnsembleMlp& heads, const torch::Tensor& inputs) {
+double FailureCritic::prior_logit() {
   static const double prior = std::log(0.01 / 0.99);
-  return heads->forward(inputs) + prior;
+  return prior;
+}
+
+torch::Tensor FailureCritic::logits(EnsembleMlp& heads, const torch::Tensor& inputs) {
+  return heads->forward(inputs) + prior_logit();
 }
 
 torch::Tensor FailureCritic::target(const torch::Tensor& costs, const torch::Tensor& terminals,
@@ -102,20 +106,38 @@ UpdateStats FailureCritic::update(const PolicyActions& forward_policy) {
   const ReplayBatch batch = sample();  // [1, B, ...]
   const torch::Tensor observations = batch.observations[0], next_observations = batch.next_observations[0];
   const torch::Tensor costs = batch.rewards[0], terminals = batch.terminals[0];
+  const int64_t k = config_.ensemble_size;
   torch::Tensor y;
   {
     torch::NoGradGuard no_grad;
     const torch::Tensor next_actions = encode(forward_policy(next_observations));
-    const torch::Tensor next_values =
-        torch::sigmoid(logits(target_heads_, torch::cat({next_observations, next_actions}, -1)).squeeze(-1));
-    y = target(costs, terminals, next_values, config_.gamma).unsqueeze(0).expand({config_.ensemble_size, -1});
+    const torch::Tensor next_inputs = torch::cat({next_observations, next_actions}, -1);  // [B, in]
+    torch::Tensor next_logits = torch::empty({k, next_inputs.size(0)});
+    // head by head, in ranges another thread may take: a head's numbers do not depend on the range
+    for_ranges(work_, k, [&](int64_t first, int64_t count) {
+      torch::NoGradGuard no_grad_here;  // grad mode is per thread
+      next_logits.narrow(0, first, count)
+          .copy_(target_heads_->forward_members(next_inputs, first, count, WeightGrad::none).squeeze(-1));
+    });
+    const torch::Tensor next_values = torch::sigmoid(next_logits + prior_logit());
+    y = target(costs, terminals, next_values, config_.gamma).unsqueeze(0).expand({k, -1});
   }
   optimizer_->zero_grad();
-  const torch::Tensor predicted =
-      logits(heads_, torch::cat({observations, encode(batch.actions[0])}, -1)).squeeze(-1);  // [K, B]
-  // each head's loss its own mean over the batch; their sum, so that no head's step depends on K
-  const torch::Tensor loss = torch::binary_cross_entropy_with_logits(predicted, y, {}, {}, at::Reduction::None).mean(1);
-  loss.sum().backward();
+  for (auto& p : heads_->parameters())
+    if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
+  const torch::Tensor inputs = torch::cat({observations, encode(batch.actions[0])}, -1);  // [B, in]
+  torch::Tensor loss = torch::empty({k});
+  // each head's loss its own mean over the batch, its gradient its own, so that no head's step depends on K
+  for_ranges(work_, k, [&](int64_t first, int64_t count) {
+    torch::AutoGradMode grad_mode(true);
+    const torch::Tensor predicted =
+        heads_->forward_members(inputs, first, count, WeightGrad::accumulate).squeeze(-1) + prior_logit();
+    const torch::Tensor range_loss =
+        torch::binary_cross_entropy_with_logits(predicted, y.narrow(0, first, count), {}, {}, at::Reduction::None)
+            .mean(1);
+    range_loss.sum().backward();
+    loss.narrow(0, first, count).copy_(range_loss.detach());
+  });
   optimizer_->step();
   polyak_average(*target_heads_, *heads_, config_.tau);
   stats.loss = loss.mean().item<double>();

@@ -76,6 +76,7 @@ Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_a
     worker_ = std::make_unique<UpdateWorker>();
     forward_.share_work(worker_.get());  // whichever update ends first helps the other
     reset_->share_work(worker_.get());
+    if (failure_) failure_->share_work(worker_.get());  // its heads too, after the forward agent's update
   }
 }
 
@@ -83,6 +84,7 @@ Trainer::~Trainer() {
   if (!worker_) return;
   forward_.share_work(nullptr);
   reset_->share_work(nullptr);
+  if (failure_) failure_->share_work(nullptr);
 }
 
 void Trainer::hard_reset() {

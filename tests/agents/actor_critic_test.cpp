@@ -16,6 +16,7 @@
 #include "lnt/core/error.hpp"
 #include "lnt/trainer/update_worker.hpp"
 #include "support/scripted.hpp"
+#include "support/work_shares.hpp"
 
 namespace lnt {
 namespace {
@@ -234,38 +235,6 @@ TEST_P(EveryAlgorithm, SaveLoadContinueIsBitIdentical) {
   EXPECT_EQ(aa.values, ab.values);
 }
 
-// Cuts every range into single members and runs them last first, on this thread.
-class MemberByMember : public WorkShare {
- public:
-  void for_ranges(int64_t n, RangeTask task) override {
-    for (int64_t m = n - 1; m >= 0; --m) task(m, 1);
-  }
-};
-
-// Runs the odd members on a thread of their own while this thread runs the even ones, at once.
-class OddMembersElsewhere : public WorkShare {
- public:
-  void for_ranges(int64_t n, RangeTask task) override {
-    std::exception_ptr error;
-    std::thread other([&] {
-      try {
-        for (int64_t m = 1; m < n; m += 2) task(m, 1);
-      } catch (...) {
-        error = std::current_exception();
-      }
-    });
-    std::exception_ptr mine;
-    try {
-      for (int64_t m = 0; m < n; m += 2) task(m, 1);
-    } catch (...) {
-      mine = std::current_exception();
-    }
-    other.join();
-    if (mine) std::rethrow_exception(mine);
-    if (error) std::rethrow_exception(error);
-  }
-};
-
 // The critics' passes shared member range by member range, on one thread or two, give the
 // numbers of the whole ensemble on one thread, bit for bit, with shared and independent batches.
 TEST_P(EveryAlgorithm, SharedCriticWorkGivesTheNumbersOfOneThread) {
@@ -277,8 +246,8 @@ TEST_P(EveryAlgorithm, SharedCriticWorkGivesTheNumbersOfOneThread) {
     auto cut = make_agent(config, kObs, kAct, 5, "forward");
     auto concurrent = make_agent(config, kObs, kAct, 5, "forward");
     auto helped = make_agent(config, kObs, kAct, 5, "forward");
-    MemberByMember member_by_member;
-    OddMembersElsewhere odd_members_elsewhere;
+    testing::MemberByMember member_by_member;
+    testing::OddMembersElsewhere odd_members_elsewhere;
     UpdateWorker worker;
     testing::ScriptedAgent idle([](float) { return int64_t{0}; });  // its update returns at once: the worker helps
     cut->share_work(&member_by_member);

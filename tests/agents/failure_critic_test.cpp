@@ -1,13 +1,17 @@
 // The failure critic: its target on hand-made transitions, the share of
 // failures in its minibatches, what it learns on a three-cell ledge, and a
-// checkpoint that resumes it exactly; with an agent, the agent's best actions.
+// checkpoint that resumes it exactly; with an agent, the agent's best actions;
+// its heads' passes shared out in ranges give the numbers of one thread.
 #include "lnt/agents/failure_critic.hpp"
 
 #include <gtest/gtest.h>
 
+#include <thread>
 #include <vector>
 
+#include "lnt/trainer/update_worker.hpp"
 #include "support/scripted.hpp"
+#include "support/work_shares.hpp"
 
 namespace lnt {
 namespace {
@@ -127,6 +131,42 @@ TEST(FailureCritic, WithAnAgentTheTargetTakesTheAgentsBestActions) {
   for (int i = 0; i < 10; ++i) EXPECT_DOUBLE_EQ(by_function.update(always_right).loss, by_agent.update(right).loss) << i;
   EXPECT_EQ(right.exploited, 10 * ledge_config().batch_size);  // act() without exploration, once per next state
   EXPECT_EQ(right.explored, 0);
+}
+
+// Head by head on this thread, the odd heads on another thread at once, or
+// helped by the update worker: bit for bit the losses and values of one thread.
+TEST(FailureCritic, SharedHeadWorkGivesTheNumbersOfOneThread) {
+  torch::set_num_threads(1);
+  FailureCriticConfig config = ledge_config();
+  config.ensemble_size = 5;
+  const Space observations = Space::box(3, 0.0f, 1.0f), actions = Space::discrete(2);
+  FailureCritic whole(config, observations, actions, 3), cut(config, observations, actions, 3),
+      concurrent(config, observations, actions, 3), helped(config, observations, actions, 3);
+  testing::MemberByMember member_by_member;
+  testing::OddMembersElsewhere odd_members_elsewhere;
+  UpdateWorker worker;
+  testing::ScriptedAgent idle([](float) { return int64_t{0}; });  // its update returns at once: the worker helps
+  cut.share_work(&member_by_member);
+  concurrent.share_work(&odd_members_elsewhere);
+  helped.share_work(&worker);
+  for (FailureCritic* critic : {&whole, &cut, &concurrent, &helped}) observe_ledge(*critic, 5);
+  for (int i = 0; i < 30; ++i) {
+    const double expected = whole.update(always_right).loss;
+    ASSERT_EQ(cut.update(always_right).loss, expected) << i;
+    ASSERT_EQ(concurrent.update(always_right).loss, expected) << i;
+    worker.start(idle);
+    while (!worker.helping(1)) std::this_thread::yield();  // ranges are cut only for a thread that helps
+    const double helped_loss = helped.update(always_right).loss;
+    worker.wait();
+    ASSERT_EQ(helped_loss, expected) << i;
+  }
+  std::vector<float> q_whole(5), q(5);
+  whole.values(Ledge::cell(1), Action{1, {}}, q_whole);
+  for (FailureCritic* critic : {&cut, &concurrent, &helped}) {
+    critic->values(Ledge::cell(1), Action{1, {}}, q);
+    EXPECT_EQ(q, q_whole);
+  }
+  helped.share_work(nullptr);
 }
 
 }  // namespace

@@ -70,6 +70,8 @@ class FailureCritic : public FailureEstimator {
   ReplayBatch sample();
   // The K heads' failure probabilities Q_fail,k(observation, action), in [0, 1].
   void values(std::span<const float> observation, const Action& action, std::span<float> out) override;
+  // The heads' passes of update() go to `work` as a range of K (the trainer's update worker).
+  void share_work(WorkShare* work) override { work_ = work; }
 
   // The target of transitions from the target heads' values at (s', a'):
   // costs [B], terminals [B] (1 for a terminal s'), next_values [K, B] -> [B].
@@ -96,6 +98,7 @@ class FailureCritic : public FailureEstimator {
   // The heads' logits of failure for inputs [..., obs + action]: the network's
   // output plus the prior logit, log(0.01 / 0.99).
   static torch::Tensor logits(EnsembleMlp& heads, const torch::Tensor& inputs);
+  static double prior_logit();  // log(0.01 / 0.99): a head starts near a failure probability of 1%.
 
   FailureCriticConfig config_;
   Space observation_space_, action_space_;
@@ -105,6 +108,7 @@ class FailureCritic : public FailureEstimator {
   ReplayBuffer all_, failures_;
   EnsembleMlp heads_, target_heads_;
   std::unique_ptr<torch::optim::Adam> optimizer_;
+  WorkShare* work_ = nullptr;
   int64_t observed_ = 0;
   int64_t updates_ = 0;
   torch::Tensor input_;         // [1, obs + action] scratch for values().

@@ -9,6 +9,7 @@
 
 #include "lnt/core/agent.hpp"
 #include "lnt/core/space.hpp"
+#include "lnt/core/work_share.hpp"
 
 namespace lnt {
 
@@ -27,6 +28,8 @@ class FailureEstimator {
   virtual int64_t ensemble_size() const = 0;
   // Write the K failure probabilities Q_fail,k(observation, action), in [0, 1], into `out`.
   virtual void values(std::span<const float> observation, const Action& action, std::span<float> out) = 0;
+  // Where update() may hand independent pieces (its K heads) to another thread; nullptr: none.
+  virtual void share_work(WorkShare* work) { (void)work; }
 };
 
 }  // namespace lnt
