@@ -152,7 +152,7 @@ void check_save_load(const EnvSpec& spec, const CheckOptions& options, Failures&
   ObservationBuffer oa(a->observation_space().flat_size()), ob(a->observation_space().flat_size());
   std::mt19937_64 rng(options.seed + 1);
   Action act = Action::for_space(act_space);
-  a->reset(11, oa.prepare());
+  a->reset(0x8f3a5c71e2d409b7ull, oa.prepare());  // above 2^53: a seed must survive the round trip whole
   for (int t = 0; t < 17; ++t) {
     random_action(act_space, rng, act);
     if (a->step(act, oa.prepare()).terminated) a->reset(static_cast<uint64_t>(t), oa.prepare());

@@ -301,19 +301,41 @@ bool BipedalWalker::reset_done(std::span<const float> o) const {
   return foot_down && std::abs(o[0] - initial_[0]) < 0.1 && reset_reward(o) > C::kEquilibriumDone;
 }
 
+// The state's layout: a tag, the seed in two exact 32-bit halves, then 4 values per step. An
+// older layout, the seed as one double then the actions, is exact only for seeds below 2^53.
+namespace {
+constexpr double kStateTag = -1.0;  // a seed is never negative: this marks the layout with halves
+constexpr double kExactSeeds = 9007199254740992.0;  // 2^53
+}  // namespace
+
 std::vector<double> BipedalWalker::save_state() const {
-  std::vector<double> state{static_cast<double>(seed_)};
+  std::vector<double> state{kStateTag, static_cast<double>(seed_ >> 32), static_cast<double>(seed_ & 0xffffffffu)};
   state.insert(state.end(), actions_.begin(), actions_.end());
   return state;
 }
 
 void BipedalWalker::load_state(const std::vector<double>& state) {
-  if (state.empty() || (state.size() - 1) % 4 != 0)
-    throw std::invalid_argument("BipedalWalker::load_state: expected a seed and 4 values per step");
+  uint64_t seed = 0;
+  size_t first = 0;
+  if (!state.empty() && state[0] == kStateTag) {
+    if (state.size() < 3 || (state.size() - 3) % 4 != 0)
+      throw std::invalid_argument("BipedalWalker::load_state: expected a tag, two seed halves and 4 values per step");
+    seed = (static_cast<uint64_t>(state[1]) << 32) | static_cast<uint64_t>(state[2]);
+    first = 3;
+  } else {
+    if (state.empty() || (state.size() - 1) % 4 != 0)
+      throw std::invalid_argument("BipedalWalker::load_state: expected a seed and 4 values per step");
+    if (!(state[0] >= 0.0 && state[0] < kExactSeeds))
+      throw std::invalid_argument(
+          "BipedalWalker::load_state: this state holds its terrain's seed rounded to a double (an older lnt "
+          "wrote it), so the walker cannot be restored exactly; start the run again");
+    seed = static_cast<uint64_t>(state[0]);
+    first = 1;
+  }
   std::vector<float> obs(24);
-  reset(static_cast<uint64_t>(state[0]), obs);
+  reset(seed, obs);
   Action a = Action::for_space(action_space_);
-  for (size_t i = 1; i < state.size(); i += 4) {
+  for (size_t i = first; i < state.size(); i += 4) {
     for (size_t j = 0; j < 4; ++j) a.values[j] = static_cast<float>(state[i + j]);
     step(a, obs);
   }

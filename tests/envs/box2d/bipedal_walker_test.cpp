@@ -208,29 +208,51 @@ TEST(BipedalWalker, StandStillAsksForAWalkerAtRest) {
   EXPECT_FALSE(env.reset_done(moving));
 }
 
+// Into another instance, for a small seed and one above 2^53 (a trainer's hard resets draw 64-bit
+// seeds, which a single double would round to another terrain).
 TEST(BipedalWalker, SaveAndLoadContinueBitForBit) {
-  BipedalWalker env(WalkerResetReward::equilibrium);
-  std::vector<float> obs(24), a(24), b(24);
-  env.reset(5, obs);
-  std::mt19937_64 rng(2);
+  for (const uint64_t seed : {uint64_t{5}, uint64_t{10307413207671830123ull}}) {
+    BipedalWalker env(WalkerResetReward::equilibrium), other(WalkerResetReward::equilibrium);
+    std::vector<float> obs(24), a(24), b(24);
+    env.reset(seed, obs);
+    other.reset(seed + 1, b);
+    std::mt19937_64 rng(2);
+    Action act = Action::for_space(env.action_space());
+    auto random_steps = [&](BipedalWalker& walker, int n, std::vector<float>& o) {
+      double sum = 0.0;
+      for (int t = 0; t < n; ++t) {
+        for (float& v : act.values) v = std::uniform_real_distribution<float>(-1.0f, 1.0f)(rng);
+        sum += walker.step(act, o).reward;
+      }
+      return sum;
+    };
+    random_steps(env, 30, obs);
+    const std::vector<double> saved = env.save_state();
+    const std::mt19937_64 rng_saved = rng;
+    const double ra = random_steps(env, 40, a);
+    other.load_state(saved);
+    EXPECT_EQ(other.terrain(), env.terrain()) << "seed " << seed;
+    rng = rng_saved;
+    const double rb = random_steps(other, 40, b);
+    EXPECT_EQ(a, b) << "seed " << seed;
+    EXPECT_EQ(ra, rb) << "seed " << seed;
+  }
+}
+
+// The older layout (the seed as one double) still loads where it is exact, and is refused where
+// the double rounded the seed, rather than giving another terrain.
+TEST(BipedalWalker, AnOlderStateLoadsOnlyWhereItsSeedIsExact) {
+  BipedalWalker env(WalkerResetReward::equilibrium), other(WalkerResetReward::equilibrium);
+  std::vector<float> obs(24);
+  env.reset(7, obs);
+  other.load_state({7.0, 0.1, -0.2, 0.3, -0.4});
+  env.reset(7, obs);
   Action act = Action::for_space(env.action_space());
-  auto random_steps = [&](int n, std::vector<float>& o) {
-    double sum = 0.0;
-    for (int t = 0; t < n; ++t) {
-      for (float& v : act.values) v = std::uniform_real_distribution<float>(-1.0f, 1.0f)(rng);
-      sum += env.step(act, o).reward;
-    }
-    return sum;
-  };
-  random_steps(30, obs);
-  const std::vector<double> saved = env.save_state();
-  const std::mt19937_64 rng_saved = rng;
-  const double ra = random_steps(40, a);
-  env.load_state(saved);
-  rng = rng_saved;
-  const double rb = random_steps(40, b);
-  EXPECT_EQ(a, b);
-  EXPECT_EQ(ra, rb);
+  act.values = {0.1f, -0.2f, 0.3f, -0.4f};
+  env.step(act, obs);
+  EXPECT_EQ(other.save_state(), env.save_state());
+  EXPECT_THROW(other.load_state({1.0307413207671830e19, 0.1, -0.2, 0.3, -0.4}), std::invalid_argument);
+  EXPECT_THROW(other.load_state({-1.0, 1.0, 0.1, -0.2, 0.3}), std::invalid_argument);  // a half missing
 }
 
 }  // namespace

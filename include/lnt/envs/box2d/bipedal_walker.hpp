@@ -78,8 +78,8 @@ class BipedalWalker : public Environment {
   const Space& action_space() const override { return action_space_; }
   void reset(uint64_t seed, std::span<float> observation) override;
   StepResult step(const Action& action, std::span<float> observation) override;
-  // The seed and every action since reset: load_state replays them, so a
-  // restored walker continues bit for bit.
+  // The seed (in two exact halves) and every action since reset: load_state
+  // replays them, so a restored walker continues bit for bit.
   std::vector<double> save_state() const override;
   void load_state(const std::vector<double>& state) override;
 
