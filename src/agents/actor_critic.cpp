@@ -189,8 +189,7 @@ double ActorCriticAgent::step_critics(const ReplayBatch& batch, const torch::Ten
   const int64_t k = config_.replay.ensemble_size;
   const torch::Tensor x = torch::cat({batch.observations, batch.actions}, -1);  // [K, B, in]
   critic_optimizer_->zero_grad();
-  for (auto& p : critics_->parameters())
-    if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
+  critics_->define_weight_grads();
   torch::Tensor losses = torch::empty({k});
   // member by member: mean over the batch; each member's gradient is its own loss's
   for_ranges(work_, k, [&](int64_t first, int64_t count) {

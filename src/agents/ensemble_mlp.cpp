@@ -49,6 +49,11 @@ torch::Tensor member_view(const torch::Tensor& parameter, int64_t first, int64_t
 }
 }  // namespace
 
+void EnsembleMlpImpl::define_weight_grads() {
+  for (auto& p : parameters())
+    if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
+}
+
 torch::Tensor EnsembleMlpImpl::forward_members(const torch::Tensor& x, int64_t first, int64_t count, WeightGrad grad) {
   if (first < 0 || count < 1 || first + count > options_.members)
     throw std::invalid_argument("EnsembleMlp::forward_members: members out of range");

@@ -123,8 +123,7 @@ UpdateStats FailureCritic::update(const PolicyActions& forward_policy) {
     y = target(costs, terminals, next_values, config_.gamma).unsqueeze(0).expand({k, -1});
   }
   optimizer_->zero_grad();
-  for (auto& p : heads_->parameters())
-    if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
+  heads_->define_weight_grads();
   const torch::Tensor inputs = torch::cat({observations, encode(batch.actions[0])}, -1);  // [B, in]
   torch::Tensor loss = torch::empty({k});
   // each head's loss its own mean over the batch, its gradient its own, so that no head's step depends on K

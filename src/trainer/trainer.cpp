@@ -41,6 +41,11 @@ struct LossMean {
   double value() const { return n ? sum / n : std::numeric_limits<double>::quiet_NaN(); }
 };
 
+// A running mean of the recent update times, from which the threads decide who helps whom first.
+void track_update_seconds(double& typical, double seconds) {
+  typical = typical == 0.0 ? seconds : 0.9 * typical + 0.1 * seconds;
+}
+
 }  // namespace
 
 Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_agent,
@@ -152,10 +157,7 @@ void Trainer::update_failure() {
   const auto start = Clock::now();
   const UpdateStats stats = failure_->update(forward_);
   const double seconds = seconds_since(start);
-  if (stats.updated) {
-    double& typical = update_seconds_[2];
-    typical = typical == 0.0 ? seconds : 0.9 * typical + 0.1 * seconds;
-  }
+  if (stats.updated) track_update_seconds(update_seconds_[2], seconds);
   if (profile_) note_failure_seconds(seconds);
 }
 
@@ -397,10 +399,7 @@ StepResult Trainer::step_environment(const Action& action) {
 
 void Trainer::note_update(const Agent& agent, const UpdateStats& stats, double seconds, bool on_main_thread) {
   const bool forward = &agent == &forward_;
-  if (stats.updated) {  // a running mean of the recent update times: who helps whom first
-    double& typical = update_seconds_[forward ? 0 : 1];
-    typical = typical == 0.0 ? seconds : 0.9 * typical + 0.1 * seconds;
-  }
+  if (stats.updated) track_update_seconds(update_seconds_[forward ? 0 : 1], seconds);
   if (!profile_) return;
   (forward ? profile_->forward_update : profile_->reset_update) += seconds;
   (forward ? profile_->forward_updates : profile_->reset_updates) += stats.updated;

@@ -41,6 +41,9 @@ class EnsembleMlpImpl : public torch::nn::Module {
   // returns [count, B, outputs], member by member the numbers forward() gives.
   torch::Tensor forward_members(const torch::Tensor& x, int64_t first, int64_t count, WeightGrad grad);
   int64_t members() const { return options_.members; }
+  // Define every parameter's .grad() (zeros where undefined), as
+  // WeightGrad::accumulate needs before passes run on several threads.
+  void define_weight_grads();
 
   // Copy all parameters from another ensemble of the same shape.
   void copy_parameters_from(EnsembleMlpImpl& other);
