@@ -44,7 +44,7 @@ PROGRESS_COLUMNS = ("episode", "env_steps", "forward_steps", "episode_return", "
                     "irreversible_visits", "lifetime_reward_per_step", "eval_return")
 MAY_BE_EMPTY = ("eval_return", "abort_to_fall_steps")  # empty except on rows with an evaluation, a post-abort fall
 # columns read when there (runs written before them lack them: None then)
-OPTIONAL_COLUMNS = ("early_abort", "abort_to_fall_steps")
+OPTIONAL_COLUMNS = ("early_abort", "abort_to_fall_steps", "aborts_by_failure_critic")
 STATUS_QUO_LABEL = "status quo\n(one hard reset per episode)"
 SMOOTHING_FRACTION = 0.05  # moving-average window, as a fraction of the episodes
 COMPARE_POINTS = 200  # points of the common env-step grid in comparisons
@@ -356,10 +356,29 @@ def plot_aborts_heatmap(run, path):
 
 
 def post_abort_phases(progress):
-    """Env steps, steps-to-fall (NaN: no fall) and fell (0/1) of each early-aborted episode that has the column."""
+    """Env steps, steps-to-fall (NaN: no fall), fell (0/1) and by_failure (the failure critic vetoed, alone or
+    with a reset critic) of each early-aborted episode."""
     aborted = progress["early_abort"] == 1
     delays = progress["abort_to_fall_steps"][aborted]
-    return progress["env_steps"][aborted], delays, np.isfinite(delays).astype(float)
+    by_failure = np.zeros(len(delays), dtype=bool)
+    counted = progress["aborts_by_failure_critic"]
+    if counted is not None:  # a cumulative count: it grows on the episodes the failure critic aborted
+        by_failure = (np.diff(counted, prepend=0.0) > 0)[aborted]
+    return progress["env_steps"][aborted], delays, np.isfinite(delays).astype(float), by_failure
+
+
+# The two critics that may veto, with how their aborts are drawn: (by_failure, name, line style)
+VETOERS = ((True, "failure critic", "-"), (False, "reset critics alone", ":"))
+
+
+def share_summary(fell, by_failure):
+    """'k of n fell (p%)' for each critic that aborted, joined by '; '."""
+    parts = []
+    for flag, name, _ in VETOERS:
+        f = fell[by_failure == flag]
+        if len(f):
+            parts.append(f"after {name}: {int(f.sum())} of {len(f)} fell ({f.mean():.0%})")
+    return "; ".join(parts)
 
 
 def has_abort_falls(run):
@@ -390,30 +409,39 @@ def delay_bins(delays):
     return np.arange(0.5, top + width + 0.5, width)
 
 
-def draw_share(ax, steps, fell, colour, label):
+def draw_share(ax, steps, fell, colour, label, style="-"):
     """Moving share of post-abort phases that fell, against env steps."""
     window = max(1, round(SMOOTHING_FRACTION * len(fell)))
-    ax.plot(steps, moving_average(fell, window), color=colour, linewidth=1.6,
+    ax.plot(steps, moving_average(fell, window), color=colour, linewidth=1.6, linestyle=style,
             label=f"{label}\n(moving average of {window} aborts)" if label else None)
 
 
 def plot_abort_falls(run, path):
     """abort_falls.png: how early the aborts come: steps to the fall, and the share of aborts followed by one."""
-    steps, delays, fell = post_abort_phases(run["progress"])
+    steps, delays, fell, by_failure = post_abort_phases(run["progress"])
     fig, delay_ax, share_ax = abort_falls_figure()
     falls = delays[np.isfinite(delays)]
     if len(falls):
-        delay_ax.hist(falls, bins=delay_bins(falls), color="C3", alpha=0.8)
+        bins = delay_bins(falls)
+        for (flag, name, _), colour in zip(VETOERS, ("C3", "C0")):
+            mine = delays[np.isfinite(delays) & (by_failure == flag)]
+            if len(mine):
+                delay_ax.hist(mine, bins=bins, color=colour, alpha=0.6, label=f"after {name}: {len(mine)} falls")
         delay_ax.axvline(np.median(falls), color="black", linestyle="--", linewidth=1.2,
                          label=f"median {np.median(falls):g} steps")
         delay_ax.legend(fontsize="small", frameon=False)
     else:
         delay_ax.text(0.5, 0.5, "no post-abort fall", ha="center", va="center", transform=delay_ax.transAxes)
-    draw_share(share_ax, steps, fell, "C0", "this run")
+    for (flag, name, _), colour in zip(VETOERS, ("C3", "C0")):
+        mine = by_failure == flag
+        if mine.any():
+            draw_share(share_ax, steps[mine], fell[mine], colour, f"aborts by the {name}")
     share_ax.legend(fontsize="small", frameon=False)
     s = run["summary"]
-    fig.suptitle(f"{s['run']}: {int(fell.sum())} of {len(fell)} post-abort reset phases fell ({fell.mean():.0%})")
+    split = share_summary(fell, by_failure)
+    fig.suptitle(f"{s['run']}: post-abort reset phases {split}")
     save(fig, path)
+    print(f"  post-abort reset phases {split}")
 
 
 def write_run_plots(run):
@@ -582,27 +610,33 @@ def plot_compare_abort_falls(groups, colours, path):
     fig, delay_ax, share_ax = abort_falls_figure()
     pooled = {name: [post_abort_phases(r["progress"]) for r in members if has_abort_falls(r)]
               for name, members in groups.items()}
-    every = np.concatenate([d for phases in pooled.values() for _, d, _ in phases] + [np.array([1.0])])
+    every = np.concatenate([d for phases in pooled.values() for _, d, _, _ in phases] + [np.array([1.0])])
     bins = delay_bins(every[np.isfinite(every)])
     for name, phases in pooled.items():
         if not phases:  # no run of the group made an early abort
             continue
-        delays = np.concatenate([d for _, d, _ in phases])
+        delays = np.concatenate([d for _, d, _, _ in phases])
         falls = delays[np.isfinite(delays)]
-        fell = np.concatenate([f for _, _, f in phases])
+        fell = np.concatenate([f for _, _, f, _ in phases])
+        by_failure = np.concatenate([b for _, _, _, b in phases])
         if not len(fell):
             continue
-        label = f"{group_label(name, groups[name])}: {int(fell.sum())} of {len(fell)} fell"
+        label = f"{group_label(name, groups[name])}\n{share_summary(fell, by_failure)}"
         if len(falls):
             delay_ax.hist(falls, bins=bins, histtype="step", linewidth=1.8, color=colours[name],
                           label=f"{label}, median {np.median(falls):g} steps")
-        for i, (steps, _, f) in enumerate(phases):
-            if len(f):
-                draw_share(share_ax, steps, f, colours[name], group_label(name, groups[name]) if i == 0 else None)
+        for flag, critic, style in VETOERS:
+            first = True
+            for steps, _, f, b in phases:
+                mine = b == flag
+                if mine.any():
+                    draw_share(share_ax, steps[mine], f[mine], colours[name],
+                               f"{group_label(name, groups[name])}, aborts by the {critic}" if first else None, style)
+                    first = False
     for ax in (delay_ax, share_ax):
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize="small", frameon=False)
-    fig.suptitle("after early aborts, per config group (all seeds; one share curve per seed)")
+    fig.suptitle("after early aborts, per config group (all seeds; one share curve per seed and critic: solid after the failure critic, dotted after the reset critics alone)")
     save(fig, path)
 
 

@@ -86,6 +86,17 @@ TEST(Cli, ARunWithTheFailureCriticResumesExactly) {
                           (dir / "compare").string());
   ASSERT_EQ(plot.code, 0) << plot.text;
   EXPECT_TRUE(fs::exists(dir / "straight" / "plots" / "abort_falls.png")) << plot.text;
+  // the share that fell is split by the critic that vetoed, with the counts of the run's counters
+  const int64_t by_failure = sa["counters"]["aborts_by_failure_critic"].get<int64_t>();
+  const int64_t by_reset = sa["counters"]["early_aborts"].get<int64_t>() - by_failure;
+  EXPECT_NE(plot.text.find("after failure critic: "), std::string::npos) << plot.text;
+  EXPECT_NE(plot.text.find(" of " + std::to_string(by_failure) + " fell"), std::string::npos) << plot.text;
+  const size_t alone = plot.text.find("after reset critics alone: ");
+  if (by_reset > 0) {
+    EXPECT_NE(plot.text.find(" of " + std::to_string(by_reset) + " fell", alone), std::string::npos) << plot.text;
+  } else {
+    EXPECT_EQ(alone, std::string::npos) << plot.text;
+  }
   EXPECT_FALSE(fs::exists(dir / "sq" / "plots" / "abort_falls.png")) << plot.text;
   EXPECT_TRUE(fs::exists(dir / "compare" / "compare_abort_falls.png")) << plot.text;
   fs::remove_all(dir);
