@@ -1,6 +1,7 @@
 // `lnt bench --loop CONFIG`: the real training loop of a config, both agents
-// with its K, batches and threads, timed after its warm-up against the matrix
-// multiply ceiling of the cores it uses, with where a step's time goes.
+// (and the failure critic, if enabled) with its K, batches and threads, timed
+// after its warm-up against the matrix multiply ceiling of the cores it uses,
+// with where a step's time goes.
 #include <algorithm>
 #include <fstream>
 #include <iomanip>
@@ -41,6 +42,9 @@ int run_loop_bench(const BenchOptions& o) {
   std::cout << std::fixed << std::setprecision(1) << "lnt bench --loop " << o.loop << ": " << config.env.name
             << ", mode " << to_string(t.mode) << ", forward " << describe_agent(config.forward.algo, *session.forward);
   if (session.reset) std::cout << ", reset " << describe_agent(config.reset.algo, *session.reset);
+  if (session.failure)
+    std::cout << ", failure critic K=" << session.failure->ensemble_size() << " ("
+              << session.failure->update_flops() / 1e6 << " MFLOP per update)";
   std::cout << ", " << threads << (threads == 1 ? " thread" : " threads") << ", BLAS " << blas_backend() << "\n";
 
   const double gemm = gemm_rate(std::min(o.seconds, 3.0));
@@ -74,7 +78,8 @@ int run_loop_bench(const BenchOptions& o) {
   const double steps_per_second = steps / wall;
   const double forward_flops = p.forward_updates * session.forward->update_flops();
   const double reset_flops = session.reset ? p.reset_updates * session.reset->update_flops() : 0.0;
-  const double flops_per_step = (forward_flops + reset_flops) / steps;
+  const double failure_flops = session.failure ? p.failure_updates * session.failure->update_flops() : 0.0;
+  const double flops_per_step = (forward_flops + reset_flops + failure_flops) / steps;
   const double ceiling = flops_per_step > 0 ? gemm * threads / flops_per_step : 0.0;
   const double bookkeeping = std::max(0.0, wall - p.env - p.act - p.query - p.main_update - p.idle);
 
@@ -83,14 +88,16 @@ int run_loop_bench(const BenchOptions& o) {
   std::cout << "steps/s: " << steps_per_second << " over " << static_cast<int64_t>(steps) << " env steps (" << wall
             << " s)\n"
             << "FLOPs per env step: " << std::setprecision(3) << flops_per_step / 1e9 << " GFLOP (forward "
-            << p.forward_updates / steps << " updates per step, reset " << p.reset_updates / steps << ")\n"
+            << p.forward_updates / steps << " updates per step, reset " << p.reset_updates / steps;
+  if (session.failure) std::cout << ", failure critic " << p.failure_updates / steps;
+  std::cout << ")\n"
             << std::setprecision(1) << "ceiling, " << threads << " x the GEMM rate: " << ceiling
             << " steps/s; reached: " << (ceiling > 0 ? 100.0 * steps_per_second / ceiling : 0.0) << "%\n"
             << "where a step's time goes on the calling thread (ms per step, share of the wall time):\n";
   const std::vector<std::pair<std::string, double>> parts{
       {"env", p.env},
       {"act", p.act},
-      {"reset-critic query", p.query},
+      {"critics' values for the abort rules", p.query},
       {"updates on this thread", p.main_update - p.main_waiting},
       {"helping the other thread's update", p.helping},
       {"idle, waiting for the other thread", p.idle - p.helping + p.main_waiting},
@@ -99,8 +106,9 @@ int run_loop_bench(const BenchOptions& o) {
     std::cout << "  " << std::left << std::setw(36) << name << std::right << std::setprecision(2) << std::setw(8)
               << ms(seconds) << " ms " << std::setprecision(1) << std::setw(6) << share(seconds) << "%\n";
   std::cout << std::setprecision(2) << "  forward update " << ms(p.forward_update) << " ms, reset update "
-            << ms(p.reset_update)
-            << " ms per step (on whichever thread)";
+            << ms(p.reset_update);
+  if (session.failure) std::cout << " ms, failure critic update " << ms(p.failure_update);
+  std::cout << " ms per step (on whichever thread)";
   if (two_threads)
     std::cout << std::setprecision(1) << "; the other thread is busy " << share(p.worker_busy) << "% of the time";
   std::cout << "\n";
@@ -121,11 +129,16 @@ int run_loop_bench(const BenchOptions& o) {
         {"fraction_of_ceiling", ceiling > 0 ? steps_per_second / ceiling : 0.0},
         {"forward_updates_per_step", p.forward_updates / steps},
         {"reset_updates_per_step", p.reset_updates / steps},
+        {"failure_updates_per_step", p.failure_updates / steps},
+        {"flops_per_update", {{"forward", session.forward->update_flops()},
+                              {"reset", session.reset ? session.reset->update_flops() : 0.0},
+                              {"failure", session.failure ? session.failure->update_flops() : 0.0}}},
         {"seconds", {{"env", p.env},
                      {"act", p.act},
                      {"query", p.query},
                      {"forward_update", p.forward_update},
                      {"reset_update", p.reset_update},
+                     {"failure_update", p.failure_update},
                      {"main_thread_updates", p.main_update - p.main_waiting},
                      {"helping", p.helping},
                      {"idle", p.idle - p.helping + p.main_waiting},

@@ -148,6 +148,11 @@ UpdateStats FailureCritic::update(const PolicyActions& forward_policy) {
   return stats;
 }
 
+double FailureCritic::update_flops() const {
+  return 4.0 * static_cast<double>(config_.batch_size * config_.ensemble_size) *
+         mlp_flops(observation_size_ + encoded_action_size_, config_.hidden, 1);
+}
+
 UpdateStats FailureCritic::update(Agent& forward_agent) {
   return update([this, &forward_agent](const torch::Tensor& next_observations) {
     const torch::Tensor x = next_observations.contiguous();

@@ -158,7 +158,10 @@ void Trainer::update_failure() {
   const UpdateStats stats = failure_->update(forward_);
   const double seconds = seconds_since(start);
   if (stats.updated) track_update_seconds(update_seconds_[2], seconds);
-  if (profile_) note_failure_seconds(seconds);
+  if (profile_) {
+    note_failure_seconds(seconds);
+    profile_->failure_updates += stats.updated;
+  }
 }
 
 void Trainer::note_failure_seconds(double seconds) {

@@ -72,6 +72,10 @@ class FailureCritic : public FailureEstimator {
   void values(std::span<const float> observation, const Action& action, std::span<float> out) override;
   // The heads' passes of update() go to `work` as a range of K (the trainer's update worker).
   void share_work(WorkShare* work) override { work_ = work; }
+  // Its K heads' four passes over a batch: the target pass at (s', a'), and
+  // the loss's forward and (two passes') backward. The forward agent's actions
+  // at s' are the forward agent's work and are not counted.
+  double update_flops() const override;
 
   // The target of transitions from the target heads' values at (s', a'):
   // costs [B], terminals [B] (1 for a terminal s'), next_values [K, B] -> [B].

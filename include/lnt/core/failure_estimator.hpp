@@ -30,6 +30,8 @@ class FailureEstimator {
   virtual void values(std::span<const float> observation, const Action& action, std::span<float> out) = 0;
   // Where update() may hand independent pieces (its K heads) to another thread; nullptr: none.
   virtual void share_work(WorkShare* work) { (void)work; }
+  // Floating-point operations of one learning step (for lnt bench); 0: not known.
+  virtual double update_flops() const { return 0.0; }
 };
 
 }  // namespace lnt

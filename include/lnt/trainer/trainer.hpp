@@ -190,6 +190,7 @@ struct TrainerProfile {
   double worker_busy = 0.0;     // The other thread running updates or their parts, waits excluded.
   int64_t forward_updates = 0;  // update() calls that took a gradient step.
   int64_t reset_updates = 0;
+  int64_t failure_updates = 0;  // The failure estimator's update() calls that took a gradient step.
 };
 
 // Runs Algorithm 1 on one environment with a forward agent and, in lnt mode,

@@ -44,8 +44,38 @@ TEST(Cli, BenchLoopTimesAConfigsTrainingLoop) {
   EXPECT_GT(report["flops_per_step"].get<double>(), 0.0);
   EXPECT_EQ(report["threads"], 2);  // shared experience, parallel updates
   EXPECT_NEAR(report["forward_updates_per_step"].get<double>(), 1.0, 1e-9);
+  EXPECT_EQ(report["failure_updates_per_step"].get<double>(), 0.0);  // [failure] is off
+  EXPECT_EQ(report["flops_per_update"]["failure"].get<double>(), 0.0);
   fs::remove(json);
   EXPECT_EQ(lnt("bench --loop /nonexistent.toml").code, 2);
+}
+
+// With [failure] on, the failure critic's updates are part of the loop's work and of its FLOPs.
+TEST(Cli, BenchLoopCountsTheFailureCritic) {
+  const fs::path json = fs::temp_directory_path() / ("lnt_bench_failure_" + std::to_string(getpid()) + ".json");
+  const Output off = lnt("bench --loop " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml --seconds 0.3 "
+                         "forward.learning_starts=50 reset.learning_starts=50");
+  ASSERT_EQ(off.code, 0) << off.text;
+  EXPECT_EQ(off.text.find("failure critic"), std::string::npos) << off.text;
+  const Output on = lnt("bench --loop " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml --seconds 0.3 "
+                        "forward.learning_starts=50 reset.learning_starts=50 failure.enabled=true "
+                        "failure.learning_starts=50 failure.hidden=[16,16] failure.batch_size=16 --json " +
+                        json.string());
+  ASSERT_EQ(on.code, 0) << on.text;
+  for (const char* words : {"failure critic K=3", "failure critic update"})
+    EXPECT_NE(on.text.find(words), std::string::npos) << words << "\n" << on.text;
+  const nlohmann::json r = nlohmann::json::parse(std::ifstream(json));
+  // 4 passes of 3 heads over a batch of 16; a head is an MLP 20-16-16-1 (16 cells one-hot, 4 actions
+  // one-hot): 2 (20*16 + 16*16 + 16) = 1,184 FLOPs per row
+  const nlohmann::json& flops = r["flops_per_update"];
+  EXPECT_EQ(flops["failure"].get<double>(), 4.0 * 3 * 16 * 1184);
+  EXPECT_NEAR(r["failure_updates_per_step"].get<double>(), 1.0, 1e-9);  // train_every 1, past learning_starts
+  const double expected = r["forward_updates_per_step"].get<double>() * flops["forward"].get<double>() +
+                          r["reset_updates_per_step"].get<double>() * flops["reset"].get<double>() +
+                          r["failure_updates_per_step"].get<double>() * flops["failure"].get<double>();
+  EXPECT_NEAR(r["flops_per_step"].get<double>(), expected, 1e-6 * expected);
+  EXPECT_GT(r["seconds"]["failure_update"].get<double>(), 0.0);
+  fs::remove(json);
 }
 
 }  // namespace
