@@ -367,14 +367,14 @@ def post_abort_phases(progress):
     return progress["env_steps"][aborted], delays, np.isfinite(delays).astype(float), by_failure
 
 
-# The two critics that may veto, with how their aborts are drawn: (by_failure, name, line style)
-VETOERS = ((True, "failure critic", "-"), (False, "reset critics alone", ":"))
+# The two critics that may veto, with how their aborts are drawn: (by_failure, name, line style, colour in a single run)
+VETOERS = ((True, "failure critic", "-", "C3"), (False, "reset critics alone", ":", "C0"))
 
 
 def share_summary(fell, by_failure):
     """'k of n fell (p%)' for each critic that aborted, joined by '; '."""
     parts = []
-    for flag, name, _ in VETOERS:
+    for flag, name, _, _ in VETOERS:
         f = fell[by_failure == flag]
         if len(f):
             parts.append(f"after {name}: {int(f.sum())} of {len(f)} fell ({f.mean():.0%})")
@@ -423,7 +423,7 @@ def plot_abort_falls(run, path):
     falls = delays[np.isfinite(delays)]
     if len(falls):
         bins = delay_bins(falls)
-        for (flag, name, _), colour in zip(VETOERS, ("C3", "C0")):
+        for flag, name, _, colour in VETOERS:
             mine = delays[np.isfinite(delays) & (by_failure == flag)]
             if len(mine):
                 delay_ax.hist(mine, bins=bins, color=colour, alpha=0.6, label=f"after {name}: {len(mine)} falls")
@@ -432,7 +432,7 @@ def plot_abort_falls(run, path):
         delay_ax.legend(fontsize="small", frameon=False)
     else:
         delay_ax.text(0.5, 0.5, "no post-abort fall", ha="center", va="center", transform=delay_ax.transAxes)
-    for (flag, name, _), colour in zip(VETOERS, ("C3", "C0")):
+    for flag, name, _, colour in VETOERS:
         mine = by_failure == flag
         if mine.any():
             draw_share(share_ax, steps[mine], fell[mine], colour, f"aborts by the {name}")
@@ -625,7 +625,7 @@ def plot_compare_abort_falls(groups, colours, path):
         if len(falls):
             delay_ax.hist(falls, bins=bins, histtype="step", linewidth=1.8, color=colours[name],
                           label=f"{label}, median {np.median(falls):g} steps")
-        for flag, critic, style in VETOERS:
+        for flag, critic, style, _ in VETOERS:
             first = True
             for steps, _, f, b in phases:
                 mine = b == flag

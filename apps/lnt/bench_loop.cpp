@@ -42,9 +42,13 @@ int run_loop_bench(const BenchOptions& o) {
   std::cout << std::fixed << std::setprecision(1) << "lnt bench --loop " << o.loop << ": " << config.env.name
             << ", mode " << to_string(t.mode) << ", forward " << describe_agent(config.forward.algo, *session.forward);
   if (session.reset) std::cout << ", reset " << describe_agent(config.reset.algo, *session.reset);
+  // FLOPs of one update of each learner (0 for one the config does not have)
+  const double forward_per_update = session.forward->update_flops();
+  const double reset_per_update = session.reset ? session.reset->update_flops() : 0.0;
+  const double failure_per_update = session.failure ? session.failure->update_flops() : 0.0;
   if (session.failure)
-    std::cout << ", failure critic K=" << session.failure->ensemble_size() << " ("
-              << session.failure->update_flops() / 1e6 << " MFLOP per update)";
+    std::cout << ", failure critic K=" << session.failure->ensemble_size() << " (" << failure_per_update / 1e6
+              << " MFLOP per update)";
   std::cout << ", " << threads << (threads == 1 ? " thread" : " threads") << ", BLAS " << blas_backend() << "\n";
 
   const double gemm = gemm_rate(std::min(o.seconds, 3.0));
@@ -76,10 +80,8 @@ int run_loop_bench(const BenchOptions& o) {
   if (steps <= 0) throw UserError("bench --loop: no env step in the measurement (a stalled run?)");
 
   const double steps_per_second = steps / wall;
-  const double forward_flops = p.forward_updates * session.forward->update_flops();
-  const double reset_flops = session.reset ? p.reset_updates * session.reset->update_flops() : 0.0;
-  const double failure_flops = session.failure ? p.failure_updates * session.failure->update_flops() : 0.0;
-  const double flops_per_step = (forward_flops + reset_flops + failure_flops) / steps;
+  const double flops_per_step = (p.forward_updates * forward_per_update + p.reset_updates * reset_per_update +
+                                 p.failure_updates * failure_per_update) / steps;
   const double ceiling = flops_per_step > 0 ? gemm * threads / flops_per_step : 0.0;
   const double bookkeeping = std::max(0.0, wall - p.env - p.act - p.query - p.main_update - p.idle);
 
@@ -130,9 +132,8 @@ int run_loop_bench(const BenchOptions& o) {
         {"forward_updates_per_step", p.forward_updates / steps},
         {"reset_updates_per_step", p.reset_updates / steps},
         {"failure_updates_per_step", p.failure_updates / steps},
-        {"flops_per_update", {{"forward", session.forward->update_flops()},
-                              {"reset", session.reset ? session.reset->update_flops() : 0.0},
-                              {"failure", session.failure ? session.failure->update_flops() : 0.0}}},
+        {"flops_per_update", {{"forward", forward_per_update}, {"reset", reset_per_update},
+                              {"failure", failure_per_update}}},
         {"seconds", {{"env", p.env},
                      {"act", p.act},
                      {"query", p.query},
