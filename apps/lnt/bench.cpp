@@ -62,6 +62,19 @@ double rate(F&& step, double seconds) {
 
 }  // namespace
 
+std::ostream& bench_text_stream(const BenchOptions& o) { return o.json_out == "-" ? std::cerr : std::cout; }
+
+void write_bench_report(const nlohmann::json& report, const std::string& path) {
+  if (path == "-") {
+    std::cout << report.dump(2) << "\n";
+  } else if (!path.empty()) {
+    std::ofstream file(path);
+    file << report.dump(2) << "\n";
+    if (!file) throw UserError("bench: could not write " + path);
+    std::cout << "wrote " << path << "\n";
+  }
+}
+
 double gemm_rate(double seconds) {
   const torch::Tensor x = torch::randn({256, 256}), w = torch::randn({256, 256});
   torch::Tensor y = torch::empty({256, 256});
@@ -70,16 +83,19 @@ double gemm_rate(double seconds) {
 
 int run_bench(const BenchOptions& o) {
   if (const std::string warning = configure_runtime(); !warning.empty()) std::cerr << warning << "\n";
-  std::cout << std::fixed << std::setprecision(1) << "lnt bench: obs " << o.observations << ", act " << o.actions
+  std::ostream& out = bench_text_stream(o);
+  out << std::fixed << std::setprecision(1) << "lnt bench: obs " << o.observations << ", act " << o.actions
             << ", hidden";
-  for (auto h : o.hidden) std::cout << " " << h;
-  std::cout << ", one intra-op thread, BLAS " << blas_backend() << ", " << o.seconds << " s per figure\n\n";
+  for (auto h : o.hidden) out << " " << h;
+  out << ", one intra-op thread, BLAS " << blas_backend() << ", " << o.seconds << " s per figure\n\n";
 
   // the single-thread matrix-multiply ceiling, measured as the update is: through libtorch
   const double gemm_per_s = gemm_rate(o.seconds);
-  std::cout << "GEMM 256x256x256: " << gemm_per_s / 1e9 << " GFLOP/s\n\n";
+  out << "GEMM 256x256x256: " << gemm_per_s / 1e9 << " GFLOP/s\n\n";
 
-  nlohmann::json report{{"gemm_flops_per_second", gemm_per_s}, {"batches", nlohmann::json::array()}};
+  nlohmann::json report{{"observations", o.observations}, {"actions", o.actions},          {"hidden", o.hidden},
+                        {"threads", 1},                   {"seconds_per_figure", o.seconds},
+                        {"gemm_flops_per_second", gemm_per_s}, {"batches", nlohmann::json::array()}};
   for (int64_t batch : {int64_t{256}, int64_t{64}}) {
     nlohmann::json row{{"batch", batch}};
     for (const std::string algo : {"sac", "td3"}) {
@@ -98,7 +114,7 @@ int run_bench(const BenchOptions& o) {
       row[name + "_updates_per_second"] = one;
       row[name + "_update_flops"] = forward->update_flops();
       row["lnt_" + name + "_steps_per_second"] = two;
-      std::cout << "batch " << std::setw(3) << batch << "  " << name << ": " << std::setw(7) << one
+      out << "batch " << std::setw(3) << batch << "  " << name << ": " << std::setw(7) << one
                 << " updates/s (one agent) | LNT, both agents updating every step on two threads: " << std::setw(7)
                 << two << " steps/s\n";
     }
@@ -106,7 +122,7 @@ int run_bench(const BenchOptions& o) {
     const double sac_flops = row["sac_update_flops"].get<double>();
     const double fraction = row["sac_updates_per_second"].get<double>() * sac_flops / gemm_per_s;
     row["sac_fraction_of_gemm_ceiling"] = fraction;
-    std::cout << "           SAC update: " << sac_flops / 1e6 << " MFLOP, " << 100.0 * fraction
+    out << "           SAC update: " << sac_flops / 1e6 << " MFLOP, " << 100.0 * fraction
               << "% of the GEMM ceiling\n";
 
     if (o.python) {
@@ -117,36 +133,33 @@ int run_bench(const BenchOptions& o) {
                                   " --obs " + std::to_string(o.observations) + " --act " +
                                   std::to_string(o.actions) + " --seconds " + std::to_string(o.seconds);
       FILE* pipe = popen(command.c_str(), "r");
-      std::string out;
+      std::string reply;
       char buffer[512];
-      while (pipe && fgets(buffer, sizeof buffer, pipe)) out += buffer;
+      while (pipe && fgets(buffer, sizeof buffer, pipe)) reply += buffer;
       const int status = pipe ? pclose(pipe) : -1;
-      const auto parsed = nlohmann::json::parse(out, nullptr, false);
+      const auto parsed = nlohmann::json::parse(reply, nullptr, false);
       if (status != 0 || parsed.is_discarded()) {
-        std::cout << "           PyTorch reference: failed to run " << script.string()
+        out << "           PyTorch reference: failed to run " << script.string()
                   << " (Debian's python3-torch is needed)\n";
       } else {
         const double ref = parsed["sac_updates_per_second"].get<double>();
         row["python_sac_updates_per_second"] = ref;
         row["python_torch_threads"] = parsed.value("torch_threads", -1);
         row["python_openblas_threads"] = parsed.value("openblas_threads", -1);
-        std::cout << "           threads: lnt " << torch::get_num_threads() << " (libtorch) and " << openblas_threads()
+        out << "           threads: lnt " << torch::get_num_threads() << " (libtorch) and " << openblas_threads()
                   << " (OpenBLAS); reference " << row["python_torch_threads"] << " and "
                   << row["python_openblas_threads"] << "\n";
-        std::cout << "           PyTorch reference SAC: " << ref << " updates/s -> lnt " << std::setprecision(2)
+        out << "           PyTorch reference SAC: " << ref << " updates/s -> lnt " << std::setprecision(2)
                   << row["sac_updates_per_second"].get<double>() / ref << "x; LNT steps/s vs the reference's "
                   << "sequential " << std::setprecision(1) << ref / 2 << " (two updates per step): "
                   << std::setprecision(2) << row["lnt_sac_steps_per_second"].get<double>() / (ref / 2) << "x\n"
                   << std::setprecision(1);
       }
     }
-    std::cout << "\n";
+    out << "\n";
     report["batches"].push_back(row);
   }
-  if (!o.json_out.empty()) {
-    std::ofstream(o.json_out) << report.dump(2) << "\n";
-    std::cout << "wrote " << o.json_out << "\n";
-  }
+  write_bench_report(report, o.json_out);
   return 0;
 }
 

@@ -32,6 +32,7 @@ std::string describe_agent(const std::string& algo, const Agent& agent) {
 }  // namespace
 
 int run_loop_bench(const BenchOptions& o) {
+  std::ostream& out = bench_text_stream(o);
   if (const std::string warning = configure_runtime(); !warning.empty()) std::cerr << warning << "\n";
   ExperimentConfig config = load_config(o.loop, o.overrides);
   Session session(config);
@@ -39,20 +40,20 @@ int run_loop_bench(const BenchOptions& o) {
   const TrainerConfig& t = session.trainer_config;
   const bool two_threads = t.parallel_updates;
   const int threads = two_threads ? 2 : 1;
-  std::cout << std::fixed << std::setprecision(1) << "lnt bench --loop " << o.loop << ": " << config.env.name
+  out << std::fixed << std::setprecision(1) << "lnt bench --loop " << o.loop << ": " << config.env.name
             << ", mode " << to_string(t.mode) << ", forward " << describe_agent(config.forward.algo, *session.forward);
-  if (session.reset) std::cout << ", reset " << describe_agent(config.reset.algo, *session.reset);
+  if (session.reset) out << ", reset " << describe_agent(config.reset.algo, *session.reset);
   // FLOPs of one update of each learner (0 for one the config does not have)
   const double forward_per_update = session.forward->update_flops();
   const double reset_per_update = session.reset ? session.reset->update_flops() : 0.0;
   const double failure_per_update = session.failure ? session.failure->update_flops() : 0.0;
   if (session.failure)
-    std::cout << ", failure critic K=" << session.failure->ensemble_size() << " (" << failure_per_update / 1e6
+    out << ", failure critic K=" << session.failure->ensemble_size() << " (" << failure_per_update / 1e6
               << " MFLOP per update)";
-  std::cout << ", " << threads << (threads == 1 ? " thread" : " threads") << ", BLAS " << blas_backend() << "\n";
+  out << ", " << threads << (threads == 1 ? " thread" : " threads") << ", BLAS " << blas_backend() << "\n";
 
   const double gemm = gemm_rate(std::min(o.seconds, 3.0));
-  std::cout << "GEMM 256x256x256: " << gemm / 1e9 << " GFLOP/s per thread\n";
+  out << "GEMM 256x256x256: " << gemm / 1e9 << " GFLOP/s per thread\n";
 
   // warm-up: until both agents take gradient steps
   TrainerProfile warm;
@@ -63,7 +64,7 @@ int run_loop_bench(const BenchOptions& o) {
     if (trainer.stalled() || trainer.counters().env_steps > 10000000)
       throw UserError("bench --loop: the agents of '" + o.loop + "' do not start learning (a stalled run?)");
   }
-  std::cout << "warm-up: " << trainer.counters().env_steps << " env steps in " << seconds_since(warm_start)
+  out << "warm-up: " << trainer.counters().env_steps << " env steps in " << seconds_since(warm_start)
             << " s\n";
 
   // the measurement: whole episodes for at least --seconds
@@ -87,12 +88,12 @@ int run_loop_bench(const BenchOptions& o) {
 
   auto ms = [&](double seconds) { return 1e3 * seconds / steps; };
   auto share = [&](double seconds) { return 100.0 * seconds / wall; };
-  std::cout << "steps/s: " << steps_per_second << " over " << static_cast<int64_t>(steps) << " env steps (" << wall
+  out << "steps/s: " << steps_per_second << " over " << static_cast<int64_t>(steps) << " env steps (" << wall
             << " s)\n"
             << "FLOPs per env step: " << std::setprecision(3) << flops_per_step / 1e9 << " GFLOP (forward "
             << p.forward_updates / steps << " updates per step, reset " << p.reset_updates / steps;
-  if (session.failure) std::cout << ", failure critic " << p.failure_updates / steps;
-  std::cout << ")\n"
+  if (session.failure) out << ", failure critic " << p.failure_updates / steps;
+  out << ")\n"
             << std::setprecision(1) << "ceiling, " << threads << " x the GEMM rate: " << ceiling
             << " steps/s; reached: " << (ceiling > 0 ? 100.0 * steps_per_second / ceiling : 0.0) << "%\n"
             << "where a step's time goes on the calling thread (ms per step, share of the wall time):\n";
@@ -105,15 +106,15 @@ int run_loop_bench(const BenchOptions& o) {
       {"idle, waiting for the other thread", p.idle - p.helping + p.main_waiting},
       {"bookkeeping", bookkeeping}};
   for (const auto& [name, seconds] : parts)
-    std::cout << "  " << std::left << std::setw(36) << name << std::right << std::setprecision(2) << std::setw(8)
+    out << "  " << std::left << std::setw(36) << name << std::right << std::setprecision(2) << std::setw(8)
               << ms(seconds) << " ms " << std::setprecision(1) << std::setw(6) << share(seconds) << "%\n";
-  std::cout << std::setprecision(2) << "  forward update " << ms(p.forward_update) << " ms, reset update "
+  out << std::setprecision(2) << "  forward update " << ms(p.forward_update) << " ms, reset update "
             << ms(p.reset_update);
-  if (session.failure) std::cout << " ms, failure critic update " << ms(p.failure_update);
-  std::cout << " ms per step (on whichever thread)";
+  if (session.failure) out << " ms, failure critic update " << ms(p.failure_update);
+  out << " ms per step (on whichever thread)";
   if (two_threads)
-    std::cout << std::setprecision(1) << "; the other thread is busy " << share(p.worker_busy) << "% of the time";
-  std::cout << "\n";
+    out << std::setprecision(1) << "; the other thread is busy " << share(p.worker_busy) << "% of the time";
+  out << "\n";
 
   if (!o.json_out.empty()) {
     const nlohmann::json report{
@@ -145,8 +146,7 @@ int run_loop_bench(const BenchOptions& o) {
                      {"idle", p.idle - p.helping + p.main_waiting},
                      {"bookkeeping", bookkeeping},
                      {"other_thread_busy", p.worker_busy}}}};
-    std::ofstream(o.json_out) << report.dump(2) << "\n";
-    std::cout << "wrote " << o.json_out << "\n";
+    write_bench_report(report, o.json_out);
   }
   return 0;
 }

@@ -92,10 +92,11 @@ double testspeed(const std::string& model_file, int64_t steps, double noise, dou
 }  // namespace
 
 int run_mujoco_bench(const BenchOptions& o) {
+  std::ostream& out = bench_text_stream(o);
   const bool have_testspeed = std::filesystem::exists("/usr/bin/mujoco-testspeed");
   if (!have_testspeed) std::cerr << "warning: /usr/bin/mujoco-testspeed is missing (apt install libmujoco-samples)\n";
   const double noise = 0.01;  // testspeed's control noise
-  std::cout << std::fixed << std::setprecision(1) << "lnt bench --mujoco: " << o.seconds << " s per figure, one thread, control noise "
+  out << std::fixed << std::setprecision(1) << "lnt bench --mujoco: " << o.seconds << " s per figure, one thread, control noise "
             << std::setprecision(2) << noise << " (as mujoco-testspeed), physics steps/s\n\n"
             << std::left << std::setw(16) << "task" << std::right << std::setw(6) << "skip" << std::setw(14)
             << "env steps/s" << std::setw(14) << "lnt" << std::setw(14) << "testspeed" << std::setw(12) << "overhead" << std::setw(12) << "mj_step" << std::setw(12) << "overhead"
@@ -126,7 +127,7 @@ int run_mujoco_bench(const BenchOptions& o) {
       reference = testspeed(file, static_cast<int64_t>(physics_rate * o.seconds), noise, reference_contacts);
       if (!std::getenv("LNT_KEEP_BENCH_MODELS")) std::filesystem::remove(file);
     }
-    std::cout << std::left << std::setw(16) << spec.name << std::right << std::setw(6) << task.frame_skip()
+    out << std::left << std::setw(16) << spec.name << std::right << std::setw(6) << task.frame_skip()
               << std::setprecision(0) << std::setw(14) << env_rate << std::setw(14) << physics_rate << std::setw(14)
               << reference << std::setw(11) << std::setprecision(1) << 100.0 * (reference / physics_rate - 1.0)
               << "%" << std::setprecision(0) << std::setw(12) << raw_rate << std::setw(11) << std::setprecision(1)
@@ -142,11 +143,10 @@ int run_mujoco_bench(const BenchOptions& o) {
                       {"testspeed_contacts_per_step", reference_contacts},
                       {"physics_steps_per_second_random_actions", random_rate * task.frame_skip()}});
   }
-  std::cout << "\noverhead: how much faster mujoco-testspeed, or a bare mj_step loop, steps the same model "
+  out << "\noverhead: how much faster mujoco-testspeed, or a bare mj_step loop, steps the same model "
                "than lnt's task wrapper does (physics steps/s)\n";
   if (!o.json_out.empty()) {
-    std::ofstream(o.json_out) << report.dump(2) << "\n";
-    std::cout << "wrote " << o.json_out << "\n";
+    write_bench_report(report, o.json_out);
   }
   return 0;
 }

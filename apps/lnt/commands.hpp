@@ -4,8 +4,11 @@
 #pragma once
 
 #include <cstdint>
+#include <iosfwd>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include "lnt/experiment/slurm_job.hpp"
 
@@ -83,8 +86,13 @@ struct BenchOptions {
   bool mujoco = false;                   // Instead: simulation speed of the MuJoCo tasks vs mujoco-testspeed.
   std::string loop;                      // Instead: the training loop of this config, after its warm-up.
   std::vector<std::string> overrides;    // section.key=value for the loop's config.
-  std::string json_out;                  // Also write the figures to this JSON file.
+  std::string json_out;                  // Also write the figures to this JSON file ("-": stdout).
 };
+
+// Where a bench's readable lines go: stdout, or stderr when its JSON goes to stdout.
+std::ostream& bench_text_stream(const BenchOptions& options);
+// Write a bench's figures to `path` ("-": stdout; empty: nowhere).
+void write_bench_report(const nlohmann::json& report, const std::string& path);
 
 // FLOP/s of one thread's 256x256x256 matrix products through libtorch, over about `seconds`.
 double gemm_rate(double seconds);

@@ -116,7 +116,10 @@ struct Commands {
     bench_cmd->add_option("--act", bench.actions, "action size")->check(CLI::Range(int64_t{1}, int64_t{256}));
     bench_cmd->add_option("--seconds", bench.seconds, "seconds per figure")->check(CLI::Range(0.1, 600.0));
     bench_cmd->add_flag("--python", bench.python, "also time the PyTorch reference (needs python3-torch)");
-    bench_cmd->add_option("--json", bench.json_out, "write the figures to this file");
+    bench_cmd->add_option("--hidden", bench.hidden, "hidden widths of actor and critics (e.g. 64,64)")
+        ->delimiter(',')
+        ->check(CLI::Range(int64_t{1}, int64_t{4096}));
+    bench_cmd->add_option("--json", bench.json_out, "write the figures to this file (-: JSON on stdout, the lines on stderr)");
     bench_cmd->add_flag("--mujoco", bench.mujoco, "instead: MuJoCo tasks' simulation speed vs mujoco-testspeed");
     bench_cmd->add_option("--loop", bench.loop, "instead: time this config's training loop after its warm-up");
     bench_cmd->add_option("overrides", bench.overrides, "section.key=value overrides of the --loop config");

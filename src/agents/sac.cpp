@@ -1,5 +1,5 @@
-// Soft Actor-Critic, read top to bottom: policy, critic target, critic step,
-// actor step, temperature step, target averaging.
+// Soft Actor-Critic, read top to bottom: policy, the policy's samples, critic
+// target, critic step, actor step beside target averaging, temperature step.
 #include "lnt/agents/sac.hpp"
 
 #include <ATen/CPUGeneratorImpl.h>
@@ -31,6 +31,7 @@ SacAgent::SacAgent(const SacConfig& config, const Space& observation_space, cons
       now_sample_(action_size_),
       act_sample_(action_size_) {
   actor_pass_.emplace(*actor_);
+  next_pass_.emplace(*actor_);
   act_pass_.emplace(*actor_);
   act_noise_ = torch::empty({1, action_size_});
   actor_optimizer_ = std::make_unique<torch::optim::Adam>(actor_->parameters(),
@@ -80,14 +81,15 @@ void SacAgent::act_unit(const float* observation, bool explore, float* unit) {
   std::copy_n(act_sample_.action(), action_size_, unit);
 }
 
-void SacAgent::sample_by_hand(const torch::Tensor& observations, torch::Tensor& noise, SquashedGaussian& sample) {
-  const int64_t n = observations.size(0);
-  EnsemblePass& actor = *actor_pass_;
-  actor.prepare(n);
-  actor.forward(observations.data_ptr<float>(), 0, 0, 1);
+void SacAgent::draw_noise(torch::Tensor& noise, int64_t n) {
   if (noise.numel() != n * action_size_) noise = torch::empty({n, action_size_});
   noise.normal_(0.0, 1.0, generator_);  // the draw sample() makes
-  sample.sample(actor.output(0), noise.data_ptr<float>(), n);
+}
+
+void SacAgent::sample_by_hand(EnsemblePass& pass, const torch::Tensor& observations, const torch::Tensor& noise,
+                              SquashedGaussian& sample) {
+  pass.forward(observations.data_ptr<float>(), 0, 0, 1);
+  sample.sample(pass.output(0), noise.data_ptr<float>(), observations.size(0));
 }
 
 double SacAgent::learn(const ReplayBatch& batch) {
@@ -95,25 +97,35 @@ double SacAgent::learn(const ReplayBatch& batch) {
   const int64_t k = config_.replay.ensemble_size;
   EnsemblePass& actor = *actor_pass_;
 
+  // the policy's samples a' ~ pi(s') for the target and a ~ pi(s) for the actor's loss read no
+  // critic: their noise is drawn first, in that order, and the two passes may run on two threads
+  const torch::Tensor next_obs = flat(batch.next_observations).contiguous();
+  const torch::Tensor obs = flat(batch.observations).contiguous();
+  const int64_t next_n = next_obs.size(0), n = obs.size(0);
+  draw_noise(next_noise_, next_n);
+  draw_noise(noise_, n);
+  next_pass_->prepare(next_n);
+  actor.prepare(n);
+  for_ranges(work_, 2, [&](int64_t first, int64_t count) {
+    for (int64_t i = first; i < first + count; ++i) {
+      if (i == 0)
+        sample_by_hand(*next_pass_, next_obs, next_noise_, next_sample_);
+      else
+        sample_by_hand(actor, obs, noise_, now_sample_);
+    }
+  });
+
   // critic target: r + gamma (1 - d) (min_k Q'_k(s', a') - alpha log pi(a'|s')),
   // the entropy term only with backup_entropy
-  {
-    const torch::Tensor next_obs = flat(batch.next_observations).contiguous();
-    const int64_t n = next_obs.size(0);
-    sample_by_hand(next_obs, next_noise_, next_sample_);
-    const float* lowest = lowest_target(next_obs.data_ptr<float>(), next_sample_.action(), n);
-    soft_values_.resize(static_cast<size_t>(n));
-    for (int64_t i = 0; i < n; ++i)
-      soft_values_[static_cast<size_t>(i)] =
-          lowest[i] - (sac_.backup_entropy ? alpha * next_sample_.log_prob()[i] : 0.0f);
-  }
+  const float* lowest = lowest_target(next_obs.data_ptr<float>(), next_sample_.action(), next_n);
+  soft_values_.resize(static_cast<size_t>(next_n));
+  for (int64_t i = 0; i < next_n; ++i)
+    soft_values_[static_cast<size_t>(i)] =
+        lowest[i] - (sac_.backup_entropy ? alpha * next_sample_.log_prob()[i] : 0.0f);
   const double critic_loss = step_critics(batch, bootstrap_target(batch, soft_values_.data()));
 
   // actor: maximise min_k Q_k(s, a) - alpha log pi(a|s), a reparameterised: the loss's
   // gradient by hand, back through the critics (to the actions), the squashing and the actor
-  const torch::Tensor obs = flat(batch.observations).contiguous();
-  const int64_t n = obs.size(0);
-  sample_by_hand(obs, noise_, now_sample_);
   EnsemblePass& critics = critics_on_rows(obs.data_ptr<float>(), now_sample_.action(), n, k);
   const float share = 1.0f / static_cast<float>(n);  // the loss is a mean over the rows
   for (int64_t i = 0; i < n; ++i) {
@@ -126,9 +138,18 @@ double SacAgent::learn(const ReplayBatch& batch) {
   log_prob_grad_.assign(static_cast<size_t>(n), alpha * share);
   now_sample_.backward(action_grad, log_prob_grad_.data(), actor.output_grad(0));
   actor_->define_weight_grads();
-  zero_gradients(*actor_optimizer_);
-  actor.backward(0, 1, /*weight_grads=*/true);
-  fused_adam_step(*actor_optimizer_);
+  // the actor's step and the critics' target averaging touch different parameters: two threads may run them
+  for_ranges(work_, 2, [&](int64_t first, int64_t count) {
+    for (int64_t i = first; i < first + count; ++i) {
+      if (i == 0) {
+        zero_gradients(*actor_optimizer_);
+        actor.backward(0, 1, /*weight_grads=*/true);
+        fused_adam_step(*actor_optimizer_);
+      } else {
+        soft_update(*target_critics_, *critics_);
+      }
+    }
+  });
 
   // temperature: keep the policy's entropy near the target (loss -log alpha (log pi + H), mean over rows)
   if (sac_.autotune) {
@@ -138,8 +159,6 @@ double SacAgent::learn(const ReplayBatch& batch) {
     log_alpha_.mutable_grad().fill_(-mean / static_cast<double>(n));
     fused_adam_step(*alpha_optimizer_);
   }
-
-  soft_update(*target_critics_, *critics_);
   return critic_loss;
 }
 

@@ -78,9 +78,12 @@ class SacAgent : public ActorCriticAgent {
  private:
   // Mean and log std of the Gaussian before squashing, [N, act] each.
   std::pair<torch::Tensor, torch::Tensor> gaussian(const torch::Tensor& observations);
-  // By hand: a ~ pi(.|s) at contiguous observations [n, obs] into `sample`, its noise drawn into
-  // `noise` (resized if needed); the actor's pass is kept for the actor's backward.
-  void sample_by_hand(const torch::Tensor& observations, torch::Tensor& noise, SquashedGaussian& sample);
+  // Standard normal draws [n, act] into `noise` (resized if needed), as sample() makes them.
+  void draw_noise(torch::Tensor& noise, int64_t n);
+  // By hand: a ~ pi(.|s) at contiguous observations [n, obs] into `sample` with the given noise,
+  // through `pass` (prepared for n rows), which keeps the activations for the actor's backward.
+  static void sample_by_hand(EnsemblePass& pass, const torch::Tensor& observations, const torch::Tensor& noise,
+                             SquashedGaussian& sample);
 
   SacConfig sac_;
   double target_entropy_;
@@ -90,8 +93,8 @@ class SacAgent : public ActorCriticAgent {
   std::unique_ptr<torch::optim::Adam> alpha_optimizer_;
   at::Generator generator_;  // Noise of the policy's samples.
 
-  // The update's passes, written by hand (learn()); acting goes through LibTorch.
-  std::optional<EnsemblePass> actor_pass_;
+  // The update's passes, written by hand (learn()), and acting's (act_unit()).
+  std::optional<EnsemblePass> actor_pass_, next_pass_;  // The actor on s (kept for its backward), on s'
   SquashedGaussian next_sample_, now_sample_;  // a' ~ pi(s') for the target; a ~ pi(s) for the actor's loss
   std::optional<EnsemblePass> act_pass_;       // The actor on one observation, for act_unit().
   SquashedGaussian act_sample_;

@@ -30,6 +30,24 @@ TEST(Cli, BenchReportsItsFigures) {
   fs::remove(json);
 }
 
+// `--json -`: the same figures as JSON on stdout (the readable lines go to stderr), with the shapes.
+TEST(Cli, BenchPrintsItsFiguresAsJson) {
+  const Output out =
+      shell(std::string("{ ") + LNT_BINARY + " bench --seconds 0.1 --obs 3 --act 2 --hidden 8,8 --json - 2>/dev/null; }");
+  ASSERT_EQ(out.code, 0) << out.text;
+  const nlohmann::json report = nlohmann::json::parse(out.text, nullptr, false);
+  ASSERT_FALSE(report.is_discarded()) << "stdout is not only JSON:\n" << out.text;
+  EXPECT_EQ(report["observations"], 3);
+  EXPECT_EQ(report["actions"], 2);
+  EXPECT_EQ(report["hidden"], nlohmann::json::array({8, 8}));
+  EXPECT_EQ(report["threads"], 1);
+  ASSERT_EQ(report["batches"].size(), 2u);
+  for (const auto& row : report["batches"]) {
+    EXPECT_GT(row["sac_updates_per_second"].get<double>(), 0.0);
+    EXPECT_GT(row["td3_updates_per_second"].get<double>(), 0.0);
+  }
+}
+
 // The training loop of a config, timed after its warm-up: its figures, in words and in JSON.
 TEST(Cli, BenchLoopTimesAConfigsTrainingLoop) {
   const fs::path json = fs::temp_directory_path() / ("lnt_bench_loop_" + std::to_string(getpid()) + ".json");
