@@ -61,6 +61,8 @@ struct SweepOptions {
   SlurmOptions slurm;                  // --slurm-* flags, over the experiment file's [slurm].
   std::string status;                  // Instead: the state of each run of the sweep in this folder.
   std::string collect;                 // Instead: the table and figures of the sweep in this folder.
+  std::string archive;                 // Instead: copy the compact outputs of the sweep in this folder...
+  std::string into;                    // ...into this one (results/NAME), where --collect rebuilds them.
   int task = -1;                       // Instead: make run number `task` of the sweep in `out` (a Slurm task).
 };
 

@@ -145,6 +145,9 @@ struct Commands {
     slurm.add(sweep_cmd);
     sweep_cmd->add_option("--status", sweep.status, "instead: the state of each run of the sweep in this folder");
     sweep_cmd->add_option("--collect", sweep.collect, "instead: the table and figures of the sweep in this folder");
+    sweep_cmd->add_option("--archive", sweep.archive,
+                          "instead: copy the sweep in this folder, without checkpoints, --into a results folder");
+    sweep_cmd->add_option("--into", sweep.into, "where --archive copies to (results/NAME): --collect rebuilds it there");
     sweep_cmd->add_option("--task", sweep.task, "instead: make run number N of the sweep in --out (a Slurm task)")
         ->check(CLI::Range(0, 10000000));
     compare_cmd = app.add_subcommand("compare", "two sets of runs: intervals over seeds and P(A better than B)");

@@ -248,12 +248,21 @@ int collect(const fs::path& dir) {
 }  // namespace
 
 int run_sweep(const SweepOptions& options) {
-  const int modes = !options.status.empty() + !options.collect.empty() + (options.task >= 0);
-  if (modes > 1) throw UserError("give one of --status, --collect and --task");
+  const int modes =
+      !options.status.empty() + !options.collect.empty() + !options.archive.empty() + (options.task >= 0);
+  if (modes > 1) throw UserError("give one of --status, --collect, --archive and --task");
   if (modes == 1 && !options.configs.empty())
-    throw UserError("--status, --collect and --task read the sweep from its folder: give no config files");
+    throw UserError("--status, --collect, --archive and --task read the sweep from its folder: give no config files");
+  if (!options.into.empty() && options.archive.empty()) throw UserError("--into goes with --archive DIR");
   if (!options.status.empty()) return show_status(options.status);
   if (!options.collect.empty()) return collect(options.collect);
+  if (!options.archive.empty()) {
+    if (options.into.empty()) throw UserError("--archive DIR needs --into DEST (results/NAME, say)");
+    const int copied = archive_sweep(options.archive, options.into);
+    std::cout << "archived " << copied << " finished runs of " << options.archive << " into " << options.into
+              << " (no checkpoints); `lnt sweep --collect " << options.into << "` rebuilds its tables\n";
+    return 0;
+  }
   if (options.task >= 0) return run_task(options);
   if (options.configs.empty())
     throw UserError("sweep needs config files or one experiment file (or --status DIR, --collect DIR)");

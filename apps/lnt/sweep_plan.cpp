@@ -128,6 +128,8 @@ Sweep read_plan(const fs::path& folder, std::string* backend) {
   try {
     const nlohmann::json plan = nlohmann::json::parse(in);
     options.configs = plan.at("configs").get<std::vector<std::string>>();
+    for (auto& c : options.configs)  // an archived sweep names its inputs relative to its folder
+      if (fs::path(c).is_relative()) c = (folder / c).lexically_normal().string();
     options.tier = plan.at("tier").get<std::string>();
     options.seeds = plan.at("seeds").get<int>();
     options.grid = plan.at("grid").get<std::vector<std::string>>();
@@ -217,6 +219,75 @@ std::vector<std::string> train_argv(const fs::path& self, const TrainOptions& a)
   }
   if (a.overwrite) argv.push_back("--overwrite");
   return argv;
+}
+
+namespace {
+
+// The deepest folder that holds every one of `files`.
+fs::path common_folder(const std::vector<fs::path>& files) {
+  fs::path common = files.front().parent_path();
+  for (const fs::path& f : files) {
+    const fs::path folder = f.parent_path();
+    fs::path shared;
+    auto a = common.begin(), b = folder.begin();
+    for (; a != common.end() && b != folder.end() && *a == *b; ++a, ++b) shared /= *a;
+    common = shared;
+  }
+  return common;
+}
+
+void copy_into(const fs::path& from, const fs::path& to) {
+  fs::create_directories(to.parent_path());
+  fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+}
+
+}  // namespace
+
+int archive_sweep(const fs::path& folder, const fs::path& dest) {
+  const Sweep sweep = read_plan(folder);
+  std::ifstream in(folder / kPlanFile);
+  nlohmann::json plan = nlohmann::json::parse(in);
+  // the inputs: the experiment file and its configs, or the configs given, kept where they lie to each other
+  std::vector<fs::path> inputs;
+  for (const auto& c : plan.at("configs").get<std::vector<std::string>>())
+    inputs.push_back(fs::absolute(fs::path(c).is_relative() ? folder / c : fs::path(c)).lexically_normal());
+  const size_t planned = inputs.size();
+  if (sweep.from_file)
+    for (const auto* list : {&sweep.spec.configs, &sweep.spec.baselines})
+      for (const auto& c : *list) inputs.push_back(fs::absolute(c).lexically_normal());
+  const fs::path root = common_folder(inputs);
+  nlohmann::json configs = nlohmann::json::array();
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    const fs::path relative = fs::path("inputs") / inputs[i].lexically_relative(root);
+    copy_into(inputs[i], dest / relative);
+    if (i < planned) configs.push_back(relative.generic_string());
+  }
+  plan["configs"] = configs;
+  fs::create_directories(dest);
+  write_file_atomically(dest / kPlanFile, plan.dump(2) + "\n");
+
+  int copied = 0;
+  for (const PlannedRun& run : sweep.runs) {
+    const fs::path from = folder / run.name;
+    std::error_code ec;
+    if (!fs::exists(from / "summary.json", ec)) continue;
+    for (const char* file : {"summary.json", "config.toml", "progress.csv"})
+      if (fs::exists(from / file, ec)) copy_into(from / file, dest / run.name / file);
+    ++copied;
+  }
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    const fs::path& p = entry.path();
+    const std::string ext = p.extension().string();
+    if (entry.is_regular_file() && p.filename() != kPlanFile && p.filename() != "lnt.lock" &&
+        (ext == ".txt" || ext == ".csv" || ext == ".json"))
+      copy_into(p, dest / p.filename());
+  }
+  if (fs::is_directory(folder / "plots", ec))
+    for (const auto& entry : fs::directory_iterator(folder / "plots", ec))
+      if (entry.is_regular_file() && entry.path().extension() == ".png")
+        copy_into(entry.path(), dest / "plots" / entry.path().filename());
+  return copied;
 }
 
 }  // namespace lnt::cli

@@ -45,6 +45,13 @@ void write_plan(const Sweep& sweep, const SweepOptions& options, const std::stri
 // when there is none, or when its files have changed since.
 Sweep read_plan(const std::filesystem::path& folder, std::string* backend = nullptr);
 
+// Copy the compact outputs of the sweep in `folder` into `dest` (a results/ folder kept in a
+// repository): each run's summary.json, config.toml and progress.csv, the tables, figures and
+// sittings, and the experiment file and configs it was planned from, under dest/inputs/, with
+// a plan that names them relative to `dest`. No checkpoint, no replay buffer. `lnt sweep
+// --collect dest` then rebuilds the tables anywhere. Returns the number of runs copied.
+int archive_sweep(const std::filesystem::path& folder, const std::filesystem::path& dest);
+
 // How a planned run is made in this sitting.
 struct Job {
   PlannedRun run;

@@ -97,14 +97,39 @@ Results gather(const std::vector<PlannedRun>& runs, const std::vector<int>* exit
   return r;
 }
 
-std::optional<double> vs_status_quo(const Results& r, const Cell& cell) {
+// The headline: a cell's hard resets against the status quo of its task, as relative changes
+// (x / status quo - 1) per run (the same env steps), per forward episode and per forward step,
+// and whether an LNT cell never aborted (then its fewer resets per run are only fewer episodes:
+// its reset phases took steps the forward agent would otherwise have had).
+struct Headline {
+  std::optional<double> per_run, per_episode, per_forward_step;
+  bool never_aborted = false;
+};
+
+Headline vs_status_quo(const Results& r, const Cell& cell) {
+  Headline h;
   const std::vector<RunSummary>& runs = cell.runs;
   const Cell* status_quo = r.status_quo_of(Results::task_of(runs.front()));
-  if (!status_quo) return std::nullopt;
-  const double resets = mean_of_metric(runs, "hard_resets");
-  const double reference = mean_of_metric(status_quo->runs, "hard_resets");
-  if (!(reference > 0)) return std::nullopt;
-  return resets / reference - 1.0;
+  if (!status_quo) return h;
+  const auto change = [](double x, double reference) -> std::optional<double> {
+    if (!(reference > 0)) return std::nullopt;
+    return x / reference - 1.0;
+  };
+  const std::vector<RunSummary>& sq = status_quo->runs;
+  const double resets = mean_of_metric(runs, "hard_resets"), sq_resets = mean_of_metric(sq, "hard_resets");
+  h.per_run = change(resets, sq_resets);
+  h.per_episode = change(mean_of_metric(runs, "hard_resets_per_episode"), mean_of_metric(sq, "hard_resets_per_episode"));
+  const double steps = mean_of_metric(runs, "forward_steps"), sq_steps = mean_of_metric(sq, "forward_steps");
+  if (steps > 0 && sq_steps > 0) h.per_forward_step = change(resets / steps, sq_resets / sq_steps);
+  h.never_aborted = runs.front().mode == "lnt" && mean_of_metric(runs, "early_aborts") == 0.0;
+  return h;
+}
+
+std::string percent_text(const std::optional<double>& v) {
+  if (!v) return "-";
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(0) << 100.0 * *v << "%";
+  return o.str();
 }
 
 // A metric's column: its width, and a space at least after its title.
@@ -154,10 +179,12 @@ std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& r
   std::ostringstream table, intervals;
   std::ofstream csv(sweep.out / (name + ".csv"));
   table << std::left << std::setw(static_cast<int>(width)) << "config" << std::setw(6) << "runs" << std::setw(10)
-        << "vs s.quo";
+        << "vs s.quo" << std::setw(9) << "per ep." << std::setw(9) << "per fwd";
   csv << "config,runs";
   for (const GridAxis& axis : sweep.spec.grid) csv << ',' << axis.key;
-  csv << ",hard_resets_vs_status_quo";
+  csv << ",hard_resets_vs_status_quo,hard_resets_per_episode_vs_status_quo,hard_resets_per_forward_step_vs_status_quo,"
+         "never_aborted";
+  bool any_headline = false, any_never_aborted = false;
   for (const RunMetric* m : metrics) table << std::setw(column_width(*m)) << m->header;
   // the idle return beside "learned", unless one of the metrics' columns already shows it
   const bool idle_column = std::find(sweep.spec.metrics.begin(), sweep.spec.metrics.end(), "idle_return") ==
@@ -184,11 +211,12 @@ std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& r
     const std::vector<RunSummary>& runs = cell_runs.runs;
     const PlannedRun& planned = *cell_runs.planned;
     const std::string& c = planned.cell;
-    const std::optional<double> vs = vs_status_quo(r, cell_runs);
-    std::ostringstream vs_text;
-    if (vs) vs_text << std::fixed << std::setprecision(0) << 100.0 * *vs << "%";
+    const Headline vs = vs_status_quo(r, cell_runs);
+    any_headline = any_headline || vs.per_run.has_value();
+    any_never_aborted = any_never_aborted || vs.never_aborted;
     table << std::setw(static_cast<int>(width)) << c << std::setw(6) << runs.size() << std::setw(10)
-          << (vs ? vs_text.str() : "-");
+          << percent_text(vs.per_run) + (vs.never_aborted ? "*" : "") << std::setw(9) << percent_text(vs.per_episode)
+          << std::setw(9) << percent_text(vs.per_forward_step);
     csv << c << ',' << runs.size();
     nlohmann::json grid = nlohmann::json::object();
     for (const GridAxis& axis : sweep.spec.grid) {
@@ -198,8 +226,15 @@ std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& r
       csv << ',' << label;
       if (!label.empty()) grid[axis.key] = label;
     }
-    csv << ',' << (vs ? std::to_string(*vs) : "");
-    nlohmann::json group{{"runs", runs.size()}, {"hard_resets_vs_status_quo", or_null(vs)}};
+    const auto csv_optional = [](const std::optional<double>& v) { return v ? std::to_string(*v) : std::string(); };
+    csv << ',' << csv_optional(vs.per_run) << ',' << csv_optional(vs.per_episode) << ','
+        << csv_optional(vs.per_forward_step) << ',' << (vs.never_aborted ? "true" : "false");
+    const nlohmann::json headline{{"hard_resets_vs_status_quo", or_null(vs.per_run)},
+                                  {"hard_resets_per_episode_vs_status_quo", or_null(vs.per_episode)},
+                                  {"hard_resets_per_forward_step_vs_status_quo", or_null(vs.per_forward_step)},
+                                  {"never_aborted", vs.never_aborted}};
+    nlohmann::json group{{"runs", runs.size()}};
+    group.update(headline);
     nlohmann::json cell{{"cell", c},
                         {"config", planned.config_name},
                         {"baseline", planned.baseline},
@@ -207,8 +242,8 @@ std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& r
                         {"mode", runs.front().mode},
                         {"grid", grid},
                         {"runs", cell_runs.folders},
-                        {"hard_resets_vs_status_quo", or_null(vs)},
                         {"metrics", nlohmann::json::object()}};
+    cell.update(headline);
     // Each metric's aggregate once, for both parts of the table.
     std::map<const RunMetric*, CellMetric> by_metric;
     for (const RunMetric* m : all_metrics) by_metric.emplace(m, cell_metric(r, cell_runs, *m));
@@ -259,6 +294,12 @@ std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& r
     report["groups"][c] = group;
     report["cells"].push_back(cell);
   }
+  if (any_headline)
+    table << "vs s.quo: hard resets against the status quo of the same task over the same env steps; per ep.: per "
+             "forward episode; per fwd: per forward step\n";
+  if (any_never_aborted)
+    table << "* never aborted: its fewer hard resets are fewer forward episodes (its reset phases took the steps), "
+             "not early aborts\n";
   table << intervals.str();
   write_file_atomically(sweep.out / (name + ".json"), report.dump(2) + "\n");
   std::ofstream(sweep.out / "table.txt") << table.str();

@@ -34,6 +34,20 @@ TEST(Cli, SweepComparesEachConfigWithTheStatusQuoOfTheSameTask) {
   EXPECT_TRUE(fs::exists(out / "table.txt"));
   EXPECT_TRUE(fs::exists(out / "gridworld4x4-lnt-seed1" / "summary.json"));
 
+  // the headline per forward episode and per forward step too, and whether LNT ever aborted
+  EXPECT_NEAR(lnt_group["hard_resets_per_episode_vs_status_quo"].get<double>(),
+              lnt_group["hard_resets_per_episode_mean"].get<double>() /
+                      sq_group["hard_resets_per_episode_mean"].get<double>() - 1.0,
+              1e-9);
+  EXPECT_NEAR(lnt_group["hard_resets_per_forward_step_vs_status_quo"].get<double>(),
+              (lnt_group["hard_resets_mean"].get<double>() / lnt_group["forward_steps_mean"].get<double>()) /
+                      (sq_group["hard_resets_mean"].get<double>() / sq_group["forward_steps_mean"].get<double>()) - 1.0,
+              1e-9);
+  const bool never_aborted = lnt_group["early_aborts_mean"].get<double>() == 0.0;
+  EXPECT_EQ(lnt_group["never_aborted"].get<bool>(), never_aborted);
+  EXPECT_FALSE(sq_group["never_aborted"].get<bool>());
+  EXPECT_EQ(sweep.text.find("* never aborted") != std::string::npos, never_aborted) << sweep.text;
+
   // intervals: each bound around its estimate; P(improvement) on the status quo but not of it
   EXPECT_NE(sweep.text.find("95% bootstrap intervals over seeds"), std::string::npos) << sweep.text;
   for (const auto& cell : report["cells"])
@@ -150,6 +164,30 @@ TEST(Cli, ASignalStopsASweepAndEachRunItStarted) {
   EXPECT_EQ(nlohmann::json::parse(in)["status"], "interrupted");
   EXPECT_TRUE(fs::exists(out / "gridworld4x4-lnt-seed0" / "checkpoints" / "trainer.json"));
   EXPECT_FALSE(fs::exists(out / "gridworld4x4-lnt-seed1"));  // never started
+  fs::remove_all(dir);
+}
+
+// Results kept as data: an archived sweep (no checkpoints, its experiment file and configs inside)
+// rebuilds the same table with --collect after the sweep's own folder is gone.
+TEST(Cli, AnArchivedSweepRebuildsItsTableWithoutItsRunFolders) {
+  const fs::path dir = temp_dir("archive");
+  const fs::path out = dir / "runs", kept = dir / "results" / "quick";
+  const Output sweep = lnt("sweep " LNT_SOURCE_DIR "/experiments/gridworld-q-min.toml --tier quick --out " +
+                           out.string());
+  ASSERT_EQ(sweep.code, 0) << sweep.text;
+  const Output archive = lnt("sweep --archive " + out.string() + " --into " + kept.string());
+  ASSERT_EQ(archive.code, 0) << archive.text;
+  const std::string table = read_file(out / "table.txt");
+  fs::remove_all(out);
+  EXPECT_TRUE(fs::exists(kept / "inputs" / "experiments" / "gridworld-q-min.toml"));
+  EXPECT_TRUE(fs::exists(kept / "inputs" / "configs" / "gridworld4x4-status_quo.toml"));
+  for (const auto& entry : fs::recursive_directory_iterator(kept))
+    EXPECT_NE(entry.path().filename(), "checkpoints") << entry.path();
+  fs::remove(kept / "table.txt");
+  const Output collect = lnt("sweep --collect " + kept.string());
+  ASSERT_EQ(collect.code, 0) << collect.text;
+  EXPECT_EQ(read_file(kept / "table.txt"), table);
+  EXPECT_EQ(lnt("sweep --into " + kept.string()).code, 2);
   fs::remove_all(dir);
 }
 
