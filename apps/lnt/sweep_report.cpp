@@ -184,7 +184,8 @@ std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& r
   for (const GridAxis& axis : sweep.spec.grid) csv << ',' << axis.key;
   csv << ",hard_resets_vs_status_quo,hard_resets_per_episode_vs_status_quo,hard_resets_per_forward_step_vs_status_quo,"
          "never_aborted";
-  bool any_headline = false, any_never_aborted = false;
+  bool any_headline = false, any_never_aborted = false, any_few_seeds = false;
+  constexpr size_t kFewSeeds = 3;  // Below this many seeds an interval is marked.
   for (const RunMetric* m : metrics) table << std::setw(column_width(*m)) << m->header;
   // the idle return beside "learned", unless one of the metrics' columns already shows it
   const bool idle_column = std::find(sweep.spec.metrics.begin(), sweep.spec.metrics.end(), "idle_return") ==
@@ -283,9 +284,15 @@ std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& r
       entry["values"] = cm.values;
       entry["better"] = to_string(m->better);
       entry["p_vs_status_quo"] = cm.vs_status_quo ? estimate_json(*cm.vs_status_quo) : nlohmann::json();
+      // an interval over fewer than 3 seeds is marked: it says little
+      const bool few_seeds = cm.values.size() < kFewSeeds;
+      entry["few_seeds"] = few_seeds;
+      any_few_seeds = any_few_seeds || few_seeds;
+      const std::string mark = few_seeds ? " !" : "";
       intervals << std::setw(static_cast<int>(width)) << c << std::setw(metric_width) << key
-                << std::setw(kEstimateWidth) << format_estimate(a.mean_ci, m->precision) << std::setw(kEstimateWidth)
-                << format_estimate(a.iqm, m->precision) << (cm.vs_status_quo ? format_estimate(p, 2) : "-") << '\n';
+                << std::setw(kEstimateWidth) << format_estimate(a.mean_ci, m->precision) + mark
+                << std::setw(kEstimateWidth) << format_estimate(a.iqm, m->precision) + mark
+                << (cm.vs_status_quo ? format_estimate(p, 2) + mark : "-") << '\n';
     }
     csv << ',' << (idle.idle_return ? csv_number(*idle.idle_return) : "") << ','
         << (idle.beats_idle ? (*idle.beats_idle ? "true" : "false") : "");
@@ -301,6 +308,7 @@ std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& r
     table << "* never aborted: its fewer hard resets are fewer forward episodes (its reset phases took the steps), "
              "not early aborts\n";
   table << intervals.str();
+  if (any_few_seeds) table << "! fewer than " << kFewSeeds << " seeds: the interval says little\n";
   write_file_atomically(sweep.out / (name + ".json"), report.dump(2) + "\n");
   std::ofstream(sweep.out / "table.txt") << table.str();
   return table.str();

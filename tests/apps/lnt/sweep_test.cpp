@@ -64,6 +64,9 @@ TEST(Cli, SweepComparesEachConfigWithTheStatusQuoOfTheSameTask) {
   EXPECT_FALSE(lnt_cell["metrics"]["hard_resets"]["p_vs_status_quo"].is_null());
   EXPECT_TRUE(lnt_cell["metrics"]["early_aborts"]["p_vs_status_quo"].is_null());  // neither better high nor low
   EXPECT_TRUE(report["cells"][1]["metrics"]["hard_resets"]["p_vs_status_quo"].is_null());
+  // two seeds: every interval carries the mark of fewer than 3 seeds
+  EXPECT_TRUE(lnt_cell["metrics"]["hard_resets"]["few_seeds"].get<bool>());
+  EXPECT_NE(sweep.text.find("! fewer than 3 seeds: the interval says little"), std::string::npos) << sweep.text;
   for (const char* companion : {"eval_success_last_k", "eval_success_auc", "eval_return_last_k", "eval_return_auc"})
     EXPECT_FALSE(lnt_cell["metrics"][companion].is_null()) << companion;
   // doing nothing beside each cell: idle's return (30 steps of -1), and whether the
