@@ -1,4 +1,4 @@
-# The test suite, in three executables with ctest labels:
+# The test suite, in four executables with ctest labels:
 #   unit     - every rule with scripted agents and exact expectations, the
 #              environments, the agents, configs and run-folder files;
 #   learning - tiny-budget learning runs end to end;

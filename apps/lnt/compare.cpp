@@ -67,8 +67,8 @@ RunSet read_runs(const std::string& path) {
   set.path = path;
   for (const fs::path& folder : run_folders(path)) {
     RunSummary s = read_run_summary(folder);
-    if (s.status == "failed" || s.status == "interrupted") {
-      set.skipped.push_back(folder.filename().string() + " (" + s.status + ")");
+    if (s.status == RunStatus::failed || s.status == RunStatus::interrupted) {
+      set.skipped.push_back(folder.filename().string() + " (" + to_string(s.status) + ")");
       continue;
     }
     set.runs.push_back(std::move(s));

@@ -38,7 +38,7 @@ int run_train(TrainOptions o) {
   }
   const RunSummary& s = result.summary;
   std::cout << "run folder: " << result.folder.string() << "\n"
-            << "status: " << s.status << " | env steps " << s.counters.env_steps << " | episodes "
+            << "status: " << to_string(s.status) << " | env steps " << s.counters.env_steps << " | episodes "
             << s.counters.episodes << " | hard resets " << s.counters.hard_resets << " | early aborts "
             << s.counters.early_aborts << " | final eval success " << nlohmann::json(s.final_eval.success_rate);
   if (s.eval_trend)
@@ -46,8 +46,8 @@ int run_train(TrainOptions o) {
               << nlohmann::json(s.eval_trend->last_k_success) << ")";
   std::cout << "\n";
   // exit codes: 0 done, 1 a file could not be written, 2 bad input, 3 the run failed, 128+N signal N
-  if (s.status == "interrupted" && stop_signal()) return 128 + stop_signal();
-  if (s.status == "failed") return 3;
+  if (s.status == RunStatus::interrupted && stop_signal()) return 128 + stop_signal();
+  if (s.status == RunStatus::failed) return 3;
   return result.ok ? 0 : 1;
 }
 

@@ -196,9 +196,9 @@ int show_status(const fs::path& dir) {
     const bool queued = task != tasks.end();
     const std::string slurm_state = queued ? task->second.state : "";
     std::string state;
-    if (summary && summary->status == "failed")
+    if (summary && summary->status == RunStatus::failed)
       state = "failed";
-    else if (summary && summary->status != "interrupted")
+    else if (summary && summary->status != RunStatus::interrupted)
       state = "finished";
     else if (slurm_state == "RUNNING" || slurm_state == "COMPLETING" || FolderLock::is_held(folder))
       state = "running";

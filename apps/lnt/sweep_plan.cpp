@@ -116,7 +116,7 @@ void write_plan(const Sweep& sweep, const SweepOptions& options, const std::stri
   write_file_atomically(sweep.out / kPlanFile, plan.dump(2) + "\n");
 }
 
-Sweep read_plan(const fs::path& folder, std::string* backend) {
+Sweep read_plan(const fs::path& folder, std::string* backend, nlohmann::json* written) {
   const fs::path path = folder / kPlanFile;
   std::ifstream in(path);
   if (!in)
@@ -126,7 +126,7 @@ Sweep read_plan(const fs::path& folder, std::string* backend) {
   std::vector<std::string> overrides, names;
   std::string plan_backend;
   try {
-    const nlohmann::json plan = nlohmann::json::parse(in);
+    nlohmann::json plan = nlohmann::json::parse(in);
     options.configs = plan.at("configs").get<std::vector<std::string>>();
     for (auto& c : options.configs)  // an archived sweep names its inputs relative to its folder
       if (fs::path(c).is_relative()) c = (folder / c).lexically_normal().string();
@@ -136,6 +136,7 @@ Sweep read_plan(const fs::path& folder, std::string* backend) {
     overrides = plan.at("overrides").get<std::vector<std::string>>();
     names = plan.at("runs").get<std::vector<std::string>>();
     plan_backend = plan.value("backend", "local");
+    if (written) *written = std::move(plan);
   } catch (const nlohmann::json::exception& e) {
     throw UserError("'" + path.string() + "' is damaged (" + e.what() + ")");
   }
@@ -189,7 +190,7 @@ Job plan_job(PlannedRun run, const fs::path& out, bool overwrite) {
       } catch (const UserError&) {  // unreadable: the run is made again, from its checkpoint if it has one
       }
     }
-    if (summary && summary->status != "interrupted") {
+    if (summary && summary->status != RunStatus::interrupted) {
       job.start = Job::Start::finished;
     } else if (fs::exists(folder / "checkpoints" / "trainer.json", ec)) {
       job.start = Job::Start::resume;
@@ -244,9 +245,8 @@ void copy_into(const fs::path& from, const fs::path& to) {
 }  // namespace
 
 int archive_sweep(const fs::path& folder, const fs::path& dest) {
-  const Sweep sweep = read_plan(folder);
-  std::ifstream in(folder / kPlanFile);
-  nlohmann::json plan = nlohmann::json::parse(in);
+  nlohmann::json plan;
+  const Sweep sweep = read_plan(folder, nullptr, &plan);
   // the inputs: the experiment file and its configs, or the configs given, kept where they lie to each other
   std::vector<fs::path> inputs;
   for (const auto& c : plan.at("configs").get<std::vector<std::string>>())

@@ -42,8 +42,9 @@ std::vector<std::string> thread_policy(const std::vector<std::string>& user_over
 // Write OUT/sweep-plan.json: what `read_plan` needs to find the same runs.
 void write_plan(const Sweep& sweep, const SweepOptions& options, const std::string& backend);
 // The sweep planned in `folder` by an earlier `lnt sweep`; throws UserError
-// when there is none, or when its files have changed since.
-Sweep read_plan(const std::filesystem::path& folder, std::string* backend = nullptr);
+// when there is none, or when its files have changed since. `plan`, if given,
+// receives the plan file as it is written.
+Sweep read_plan(const std::filesystem::path& folder, std::string* backend = nullptr, nlohmann::json* plan = nullptr);
 
 // Copy the compact outputs of the sweep in `folder` into `dest` (a results/ folder kept in a
 // repository): each run's summary.json, config.toml and progress.csv, the tables, figures and

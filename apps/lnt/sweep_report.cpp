@@ -1,6 +1,7 @@
 // The sweep's table, JSON, CSV and figures from its runs' folders.
 #include "sweep_report.hpp"
 
+#include <array>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -35,7 +36,7 @@ std::vector<double> values_of(const std::vector<RunSummary>& summaries, const Ru
 }
 
 double mean_of_metric(const std::vector<RunSummary>& runs, const char* metric) {
-  const std::vector<double> v = values_of(runs, *find_run_metric(metric));
+  const std::vector<double> v = values_of(runs, run_metric(metric));
   return v.empty() ? 0.0 : mean_of(v);
 }
 
@@ -63,7 +64,7 @@ struct Results {
   const Cell* status_quo_of(const std::string& task) const {
     for (const Cell& c : cells) {
       const RunSummary& first = c.runs.front();
-      if (first.mode == "status_quo" && task_of(first) == task) return &c;
+      if (first.mode == Mode::status_quo && task_of(first) == task) return &c;
     }
     return nullptr;
   }
@@ -83,8 +84,8 @@ Results gather(const std::vector<PlannedRun>& runs, const std::vector<int>* exit
       } catch (const UserError&) {  // unreadable: missing, as a run that did not finish
       }
     }
-    if (!s || s->status == "failed" || s->status == "interrupted") {
-      r.missing.push_back(run.name + (s ? " (" + s->status + ")" : ""));
+    if (!s || s->status == RunStatus::failed || s->status == RunStatus::interrupted) {
+      r.missing.push_back(run.name + (s ? " (" + to_string(s->status) + ")" : ""));
       continue;
     }
     auto cell = std::find_if(r.cells.begin(), r.cells.end(), [&](const Cell& c) { return c.planned->cell == run.cell; });
@@ -121,7 +122,7 @@ Headline vs_status_quo(const Results& r, const Cell& cell) {
   h.per_episode = change(mean_of_metric(runs, "hard_resets_per_episode"), mean_of_metric(sq, "hard_resets_per_episode"));
   const double steps = mean_of_metric(runs, "forward_steps"), sq_steps = mean_of_metric(sq, "forward_steps");
   if (steps > 0 && sq_steps > 0) h.per_forward_step = change(resets / steps, sq_resets / sq_steps);
-  h.never_aborted = runs.front().mode == "lnt" && mean_of_metric(runs, "early_aborts") == 0.0;
+  h.never_aborted = runs.front().mode == Mode::lnt && mean_of_metric(runs, "early_aborts") == 0.0;
   return h;
 }
 
@@ -163,6 +164,16 @@ std::string mean_sd_text(const SeedAggregate& a, int precision) {
 }
 
 std::string csv_number(double v) { return std::isfinite(v) ? std::to_string(v) : ""; }
+std::string csv_number(const std::optional<double>& v) { return v ? csv_number(*v) : ""; }
+
+// A metric's columns in the CSV: mean, sd, the mean's interval, the IQM with its interval, and
+// P(improvement) on the status quo with its interval; their values, in the same order.
+constexpr std::array<const char*, 10> kMetricCsvColumns{"_mean", "_sd",      "_mean_low",        "_mean_high", "_iqm",
+                                                        "_iqm_low", "_iqm_high", "_p_vs_status_quo", "_p_low",
+                                                        "_p_high"};
+std::array<double, kMetricCsvColumns.size()> metric_csv_values(const SeedAggregate& a, const Estimate& p) {
+  return {a.mean, a.sd, a.mean_ci.low, a.mean_ci.high, a.iqm.value, a.iqm.low, a.iqm.high, p.value, p.low, p.high};
+}
 
 // One line per cell: mean +- sd over seeds of each metric; "vs s.quo"
 // against the status-quo cell of the same task and budget, if there is one.
@@ -172,7 +183,7 @@ std::string csv_number(double v) { return std::isfinite(v) ? std::to_string(v) :
 std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& report) {
   const std::string name = sweep.report_name();
   std::vector<const RunMetric*> metrics;
-  for (const auto& m : sweep.spec.metrics) metrics.push_back(find_run_metric(m));
+  for (const auto& m : sweep.spec.metrics) metrics.push_back(&run_metric(m));
   const std::vector<const RunMetric*> all_metrics = with_eval_trends(metrics);
   size_t width = 30;
   for (const Cell& c : r.cells) width = std::max(width, c.planned->cell.size() + 2);
@@ -193,9 +204,7 @@ std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& r
   if (idle_column) table << std::setw(14) << "idle return";
   table << "learned";
   for (const RunMetric* m : all_metrics)
-    for (const char* column : {"_mean", "_sd", "_mean_low", "_mean_high", "_iqm", "_iqm_low", "_iqm_high",
-                               "_p_vs_status_quo", "_p_low", "_p_high"})
-      csv << ',' << m->name << column;
+    for (const char* column : kMetricCsvColumns) csv << ',' << m->name << column;
   csv << ",idle_return,beats_idle";
   table << '\n';
   csv << '\n';
@@ -227,9 +236,8 @@ std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& r
       csv << ',' << label;
       if (!label.empty()) grid[axis.key] = label;
     }
-    const auto csv_optional = [](const std::optional<double>& v) { return v ? std::to_string(*v) : std::string(); };
-    csv << ',' << csv_optional(vs.per_run) << ',' << csv_optional(vs.per_episode) << ','
-        << csv_optional(vs.per_forward_step) << ',' << (vs.never_aborted ? "true" : "false");
+    csv << ',' << csv_number(vs.per_run) << ',' << csv_number(vs.per_episode) << ',' << csv_number(vs.per_forward_step)
+        << ',' << (vs.never_aborted ? "true" : "false");
     const nlohmann::json headline{{"hard_resets_vs_status_quo", or_null(vs.per_run)},
                                   {"hard_resets_per_episode_vs_status_quo", or_null(vs.per_episode)},
                                   {"hard_resets_per_forward_step_vs_status_quo", or_null(vs.per_forward_step)},
@@ -240,7 +248,7 @@ std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& r
                         {"config", planned.config_name},
                         {"baseline", planned.baseline},
                         {"env", runs.front().env},
-                        {"mode", runs.front().mode},
+                        {"mode", to_string(runs.front().mode)},
                         {"grid", grid},
                         {"runs", cell_runs.folders},
                         {"metrics", nlohmann::json::object()}};
@@ -267,16 +275,14 @@ std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& r
       const CellMetric& cm = by_metric.at(m);
       const std::string key = m->name;
       if (!cm.aggregate) {
-        csv << std::string(10, ',');
+        csv << std::string(kMetricCsvColumns.size(), ',');
         group[key + "_mean"] = group[key + "_sd"] = nullptr;
         cell["metrics"][key] = nullptr;
         continue;
       }
       const SeedAggregate& a = *cm.aggregate;
       const Estimate p = cm.vs_status_quo.value_or(Estimate{NAN, NAN, NAN});
-      for (const double v : {a.mean, a.sd, a.mean_ci.low, a.mean_ci.high, a.iqm.value, a.iqm.low, a.iqm.high, p.value,
-                             p.low, p.high})
-        csv << ',' << csv_number(v);
+      for (const double v : metric_csv_values(a, p)) csv << ',' << csv_number(v);
       group[key + "_mean"] = a.mean;
       group[key + "_sd"] = a.sd;
       group[key + "_iqm"] = a.iqm.value;
@@ -294,7 +300,7 @@ std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& r
                 << std::setw(kEstimateWidth) << format_estimate(a.iqm, m->precision) + mark
                 << (cm.vs_status_quo ? format_estimate(p, 2) + mark : "-") << '\n';
     }
-    csv << ',' << (idle.idle_return ? csv_number(*idle.idle_return) : "") << ','
+    csv << ',' << csv_number(idle.idle_return) << ','
         << (idle.beats_idle ? (*idle.beats_idle ? "true" : "false") : "");
     table << '\n';
     csv << '\n';
@@ -321,8 +327,8 @@ nlohmann::json describe_json(const Sweep& sweep) {
   for (const GridAxis& a : s.grid) grid.push_back({{"key", a.key}, {"values", a.labels}});
   nlohmann::json metrics = nlohmann::json::array();
   for (const auto& m : s.metrics) {
-    const RunMetric* metric = find_run_metric(m);
-    metrics.push_back({{"name", metric->name}, {"label", metric->header}, {"doc", metric->doc}});
+    const RunMetric& metric = run_metric(m);
+    metrics.push_back({{"name", metric.name}, {"label", metric.header}, {"doc", metric.doc}});
   }
   int seeds = 0;
   for (const PlannedRun& run : sweep.runs) seeds = std::max(seeds, run.seed + 1);

@@ -258,30 +258,28 @@ UpdateStats ActorCriticAgent::update() {
   return stats;
 }
 
+template <class Self, class Archive>
+void ActorCriticAgent::checkpoint_parts(Self& self, Archive& a) {
+  a.part("critics", *self.critics_);
+  a.part("target_critics", *self.target_critics_);
+  a.part("critic_optimizer", *self.critic_optimizer_);
+  a.part("buffer", self.buffer_);
+  a.nested("algorithm", [&self](auto& algorithm) {
+    if constexpr (std::is_const_v<Self>)
+      self.save_algorithm(algorithm);
+    else
+      self.load_algorithm(algorithm);
+  });
+  a.rng("rng", self.rng_);
+  a.counters("counters", self.observed_, self.updates_);
+}
+
 void ActorCriticAgent::save(const std::string& path) const {
-  torch::serialize::OutputArchive out, algorithm;
-  archive::write(out, "critics", *critics_);
-  archive::write(out, "target_critics", *target_critics_);
-  archive::write(out, "critic_optimizer", *critic_optimizer_);
-  archive::write(out, "buffer", buffer_);
-  save_algorithm(algorithm);
-  out.write("algorithm", algorithm);
-  archive::write_rng(out, "rng", rng_);
-  archive::write_counters(out, "counters", {observed_, updates_});
-  archive::save_file(out, path);
+  archive::save_to_file(path, [this](archive::Writer& a) { checkpoint_parts(*this, a); });
 }
 
 void ActorCriticAgent::load(const std::string& path) {
-  torch::serialize::InputArchive in, algorithm;
-  in.load_from(path);
-  archive::read(in, "critics", *critics_);
-  archive::read(in, "target_critics", *target_critics_);
-  archive::read(in, "critic_optimizer", *critic_optimizer_);
-  archive::read(in, "buffer", buffer_);
-  in.read("algorithm", algorithm);
-  load_algorithm(algorithm);
-  archive::read_rng(in, "rng", rng_);
-  archive::read_counters(in, "counters", {&observed_, &updates_});
+  archive::load_from_file(path, [this](archive::Reader& a) { checkpoint_parts(*this, a); });
 }
 
 }  // namespace lnt

@@ -39,7 +39,7 @@ AgentConfig AgentConfig::of(const std::string& algo, AgentRole role) {
   return {algo, AgentRegistry::global().get(algo).defaults(role)};
 }
 
-AgentConfig AgentConfig::defaults(AgentRole role) { return of("ddqn", role); }
+AgentConfig AgentConfig::defaults(AgentRole role) { return of(kDefaultAlgo, role); }
 
 double discount(const AgentConfig& config) {
   return AgentRegistry::global().get(config.algo).discount(config.settings);

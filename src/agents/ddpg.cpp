@@ -68,18 +68,14 @@ double DdpgAgent::learn(const ReplayBatch& batch) {
   return critic_loss;
 }
 
-void DdpgAgent::save_algorithm(torch::serialize::OutputArchive& archive) const {
-  actor_.save(archive);
-  archive.write("generator", generator_.get_state());
-  archive.write("ou_state", ou_state_);
+template <class Self, class Archive>
+void DdpgAgent::algorithm_parts(Self& self, Archive& a) {
+  a.parts_of(self.actor_);
+  a.generator("generator", self.generator_);
+  a.tensor("ou_state", self.ou_state_);
 }
 
-void DdpgAgent::load_algorithm(torch::serialize::InputArchive& archive) {
-  actor_.load(archive);
-  torch::Tensor generator;
-  archive.read("generator", generator);
-  archive.read("ou_state", ou_state_);
-  generator_.set_state(generator);
-}
+void DdpgAgent::save_algorithm(archive::Writer& archive) const { algorithm_parts(*this, archive); }
+void DdpgAgent::load_algorithm(archive::Reader& archive) { algorithm_parts(*this, archive); }
 
 }  // namespace lnt

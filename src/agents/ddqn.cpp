@@ -124,6 +124,19 @@ UpdateStats DdqnAgent::update() {
 
   const ReplayBatch batch = buffer_.sample(rng_, config_.replay.ensemble_size, config_.replay.batch_size,
                                            config_.replay.ensemble_batches == EnsembleBatches::independent);
+  const double loss = learn(batch);
+  ++updates_;
+
+  stats.updated = true;
+  stats.loss = loss / static_cast<double>(config_.replay.ensemble_size);
+  if (!std::isfinite(stats.loss))
+    throw NumericalError(name_ + " agent: the critic loss is not finite at update " +
+                         std::to_string(updates_) + " (try a smaller learning rate)");
+  if (updates_ % config_.target_update_period == 0) target_->copy_parameters_from(*online_);
+  return stats;
+}
+
+double DdqnAgent::learn(const ReplayBatch& batch) {
   const int64_t k = config_.replay.ensemble_size, b = config_.replay.batch_size, obs = observation_size_,
                 actions = num_actions_;
   const torch::Tensor observations = batch.observations.contiguous(), next = batch.next_observations.contiguous();
@@ -170,37 +183,25 @@ UpdateStats DdqnAgent::update() {
   fused_adam_step(*optimizer_);
   double loss = 0.0;
   for (double l : member_losses_) loss += l;
-  ++updates_;
+  return loss;
+}
 
-  stats.updated = true;
-  stats.loss = loss / static_cast<double>(k);
-  if (!std::isfinite(stats.loss))
-    throw NumericalError(name_ + " agent: the critic loss is not finite at update " +
-                         std::to_string(updates_) + " (try a smaller learning rate)");
-  if (updates_ % config_.target_update_period == 0) target_->copy_parameters_from(*online_);
-  return stats;
+template <class Self, class Archive>
+void DdqnAgent::checkpoint_parts(Self& self, Archive& a) {
+  a.part("online", *self.online_);
+  a.part("target", *self.target_);
+  a.part("optimizer", *self.optimizer_);
+  a.part("buffer", self.buffer_);
+  a.rng("rng", self.rng_);
+  a.counters("counters", self.explore_steps_, self.observed_, self.updates_);
 }
 
 void DdqnAgent::save(const std::string& path) const {
-  torch::serialize::OutputArchive out;
-  archive::write(out, "online", *online_);
-  archive::write(out, "target", *target_);
-  archive::write(out, "optimizer", *optimizer_);
-  archive::write(out, "buffer", buffer_);
-  archive::write_rng(out, "rng", rng_);
-  archive::write_counters(out, "counters", {explore_steps_, observed_, updates_});
-  archive::save_file(out, path);
+  archive::save_to_file(path, [this](archive::Writer& a) { checkpoint_parts(*this, a); });
 }
 
 void DdqnAgent::load(const std::string& path) {
-  torch::serialize::InputArchive in;
-  in.load_from(path);
-  archive::read(in, "online", *online_);
-  archive::read(in, "target", *target_);
-  archive::read(in, "optimizer", *optimizer_);
-  archive::read(in, "buffer", buffer_);
-  archive::read_rng(in, "rng", rng_);
-  archive::read_counters(in, "counters", {&explore_steps_, &observed_, &updates_});
+  archive::load_from_file(path, [this](archive::Reader& a) { checkpoint_parts(*this, a); });
 }
 
 }  // namespace lnt

@@ -51,16 +51,18 @@ void DeterministicActor::act(const float* observation, float* unit) {
   for (int64_t j = 0; j < action_size_; ++j) unit[j] = std::tanh(pass.output(0)[j]);
 }
 
-void DeterministicActor::save(torch::serialize::OutputArchive& out) const {
-  archive::write(out, "actor", *online);
-  archive::write(out, "target_actor", *target);
-  archive::write(out, "actor_optimizer", *optimizer);
+namespace {
+
+template <class Self, class Archive>
+void actor_parts(Self& self, Archive& a) {
+  a.part("actor", *self.online);
+  a.part("target_actor", *self.target);
+  a.part("actor_optimizer", *self.optimizer);
 }
 
-void DeterministicActor::load(torch::serialize::InputArchive& in) {
-  archive::read(in, "actor", *online);
-  archive::read(in, "target_actor", *target);
-  archive::read(in, "actor_optimizer", *optimizer);
-}
+}  // namespace
+
+void DeterministicActor::save(archive::Writer& archive) const { actor_parts(*this, archive); }
+void DeterministicActor::load(archive::Reader& archive) { actor_parts(*this, archive); }
 
 }  // namespace lnt

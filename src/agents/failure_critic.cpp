@@ -180,36 +180,33 @@ void FailureCritic::values(std::span<const float> observation, const Action& act
   std::copy(p.data_ptr<float>(), p.data_ptr<float>() + config_.ensemble_size, out.begin());
 }
 
+template <class Self, class Archive>
+void FailureCritic::checkpoint_parts(Self& self, Archive& a) {
+  a.part("heads", *self.heads_);
+  a.part("target_heads", *self.target_heads_);
+  a.part("optimizer", *self.optimizer_);
+  a.part("all", self.all_);
+  a.part("failures", self.failures_);
+  a.rng("rng", self.rng_);
+  a.counters("counters", self.observed_, self.updates_);
+}
+
 void FailureCritic::save(torch::serialize::OutputArchive& out) const {
-  archive::write(out, "heads", *heads_);
-  archive::write(out, "target_heads", *target_heads_);
-  archive::write(out, "optimizer", *optimizer_);
-  archive::write(out, "all", all_);
-  archive::write(out, "failures", failures_);
-  archive::write_rng(out, "rng", rng_);
-  archive::write_counters(out, "counters", {observed_, updates_});
+  archive::Writer writer(out);
+  checkpoint_parts(*this, writer);
 }
 
 void FailureCritic::load(torch::serialize::InputArchive& in) {
-  archive::read(in, "heads", *heads_);
-  archive::read(in, "target_heads", *target_heads_);
-  archive::read(in, "optimizer", *optimizer_);
-  archive::read(in, "all", all_);
-  archive::read(in, "failures", failures_);
-  archive::read_rng(in, "rng", rng_);
-  archive::read_counters(in, "counters", {&observed_, &updates_});
+  archive::Reader reader(in);
+  checkpoint_parts(*this, reader);
 }
 
 void FailureCritic::save(const std::string& path) const {
-  torch::serialize::OutputArchive out;
-  save(out);
-  archive::save_file(out, path);
+  archive::save_to_file(path, [this](archive::Writer& a) { checkpoint_parts(*this, a); });
 }
 
 void FailureCritic::load(const std::string& path) {
-  torch::serialize::InputArchive in;
-  in.load_from(path);
-  load(in);
+  archive::load_from_file(path, [this](archive::Reader& a) { checkpoint_parts(*this, a); });
 }
 
 }  // namespace lnt

@@ -94,38 +94,49 @@ void SacAgent::sample_by_hand(EnsemblePass& pass, const torch::Tensor& observati
 
 double SacAgent::learn(const ReplayBatch& batch) {
   const float alpha = std::exp(log_alpha_.item<float>());
-  const int64_t k = config_.replay.ensemble_size;
-  EnsemblePass& actor = *actor_pass_;
-
-  // the policy's samples a' ~ pi(s') for the target and a ~ pi(s) for the actor's loss read no
-  // critic: their noise is drawn first, in that order, and the two passes may run on two threads
   const torch::Tensor next_obs = flat(batch.next_observations).contiguous();
   const torch::Tensor obs = flat(batch.observations).contiguous();
+  sample_policies(next_obs, obs);
+  const double critic_loss = step_critics_to_soft_target(batch, next_obs, alpha);
+  step_actor(obs, alpha);
+  if (sac_.autotune) step_temperature(obs.size(0));
+  return critic_loss;
+}
+
+void SacAgent::sample_policies(const torch::Tensor& next_obs, const torch::Tensor& obs) {
+  // the policy's samples a' ~ pi(s') for the target and a ~ pi(s) for the actor's loss read no
+  // critic: their noise is drawn first, in that order, and the two passes may run on two threads
   const int64_t next_n = next_obs.size(0), n = obs.size(0);
   draw_noise(next_noise_, next_n);
   draw_noise(noise_, n);
   next_pass_->prepare(next_n);
-  actor.prepare(n);
+  actor_pass_->prepare(n);
   for_ranges(work_, 2, [&](int64_t first, int64_t count) {
     for (int64_t i = first; i < first + count; ++i) {
       if (i == 0)
         sample_by_hand(*next_pass_, next_obs, next_noise_, next_sample_);
       else
-        sample_by_hand(actor, obs, noise_, now_sample_);
+        sample_by_hand(*actor_pass_, obs, noise_, now_sample_);
     }
   });
+}
 
-  // critic target: r + gamma (1 - d) (min_k Q'_k(s', a') - alpha log pi(a'|s')),
+double SacAgent::step_critics_to_soft_target(const ReplayBatch& batch, const torch::Tensor& next_obs, float alpha) {
   // the entropy term only with backup_entropy
+  const int64_t next_n = next_obs.size(0);
   const float* lowest = lowest_target(next_obs.data_ptr<float>(), next_sample_.action(), next_n);
   soft_values_.resize(static_cast<size_t>(next_n));
   for (int64_t i = 0; i < next_n; ++i)
     soft_values_[static_cast<size_t>(i)] =
         lowest[i] - (sac_.backup_entropy ? alpha * next_sample_.log_prob()[i] : 0.0f);
-  const double critic_loss = step_critics(batch, bootstrap_target(batch, soft_values_.data()));
+  return step_critics(batch, bootstrap_target(batch, soft_values_.data()));
+}
 
-  // actor: maximise min_k Q_k(s, a) - alpha log pi(a|s), a reparameterised: the loss's
+void SacAgent::step_actor(const torch::Tensor& obs, float alpha) {
+  // maximise min_k Q_k(s, a) - alpha log pi(a|s), a reparameterised: the loss's
   // gradient by hand, back through the critics (to the actions), the squashing and the actor
+  const int64_t k = config_.replay.ensemble_size, n = obs.size(0);
+  EnsemblePass& actor = *actor_pass_;
   EnsemblePass& critics = critics_on_rows(obs.data_ptr<float>(), now_sample_.action(), n, k);
   const float share = 1.0f / static_cast<float>(n);  // the loss is a mean over the rows
   for (int64_t i = 0; i < n; ++i) {
@@ -150,38 +161,27 @@ double SacAgent::learn(const ReplayBatch& batch) {
       }
     }
   });
-
-  // temperature: keep the policy's entropy near the target (loss -log alpha (log pi + H), mean over rows)
-  if (sac_.autotune) {
-    double mean = 0.0;
-    for (int64_t i = 0; i < n; ++i) mean += static_cast<double>(now_sample_.log_prob()[i]) + target_entropy_;
-    if (!log_alpha_.grad().defined()) log_alpha_.mutable_grad() = torch::zeros_like(log_alpha_);
-    log_alpha_.mutable_grad().fill_(-mean / static_cast<double>(n));
-    fused_adam_step(*alpha_optimizer_);
-  }
-  return critic_loss;
 }
 
-void SacAgent::save_algorithm(torch::serialize::OutputArchive& out) const {
-  archive::write(out, "actor", *actor_);
-  archive::write(out, "actor_optimizer", *actor_optimizer_);
-  archive::write(out, "alpha_optimizer", *alpha_optimizer_);
-  out.write("log_alpha", log_alpha_.detach());
-  out.write("generator", generator_.get_state());
+void SacAgent::step_temperature(int64_t n) {
+  // keep the policy's entropy near the target (loss -log alpha (log pi + H), mean over rows)
+  double mean = 0.0;
+  for (int64_t i = 0; i < n; ++i) mean += static_cast<double>(now_sample_.log_prob()[i]) + target_entropy_;
+  if (!log_alpha_.grad().defined()) log_alpha_.mutable_grad() = torch::zeros_like(log_alpha_);
+  log_alpha_.mutable_grad().fill_(-mean / static_cast<double>(n));
+  fused_adam_step(*alpha_optimizer_);
 }
 
-void SacAgent::load_algorithm(torch::serialize::InputArchive& in) {
-  archive::read(in, "actor", *actor_);
-  archive::read(in, "actor_optimizer", *actor_optimizer_);
-  archive::read(in, "alpha_optimizer", *alpha_optimizer_);
-  torch::Tensor log_alpha, generator;
-  in.read("log_alpha", log_alpha);
-  in.read("generator", generator);
-  {
-    torch::NoGradGuard no_grad;
-    log_alpha_.copy_(log_alpha);
-  }
-  generator_.set_state(generator);
+template <class Self, class Archive>
+void SacAgent::algorithm_parts(Self& self, Archive& a) {
+  a.part("actor", *self.actor_);
+  a.part("actor_optimizer", *self.actor_optimizer_);
+  a.part("alpha_optimizer", *self.alpha_optimizer_);
+  a.parameter("log_alpha", self.log_alpha_);
+  a.generator("generator", self.generator_);
 }
+
+void SacAgent::save_algorithm(archive::Writer& archive) const { algorithm_parts(*this, archive); }
+void SacAgent::load_algorithm(archive::Reader& archive) { algorithm_parts(*this, archive); }
 
 }  // namespace lnt

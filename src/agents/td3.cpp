@@ -65,19 +65,14 @@ double Td3Agent::learn(const ReplayBatch& batch) {
   return critic_loss;
 }
 
-void Td3Agent::save_algorithm(torch::serialize::OutputArchive& archive) const {
-  actor_.save(archive);
-  archive.write("generator", generator_.get_state());
-  archive.write("critic_steps", torch::tensor(critic_steps_));
+template <class Self, class Archive>
+void Td3Agent::algorithm_parts(Self& self, Archive& a) {
+  a.parts_of(self.actor_);
+  a.generator("generator", self.generator_);
+  a.count("critic_steps", self.critic_steps_);
 }
 
-void Td3Agent::load_algorithm(torch::serialize::InputArchive& archive) {
-  actor_.load(archive);
-  torch::Tensor generator, steps;
-  archive.read("generator", generator);
-  archive.read("critic_steps", steps);
-  generator_.set_state(generator);
-  critic_steps_ = steps.item<int64_t>();
-}
+void Td3Agent::save_algorithm(archive::Writer& archive) const { algorithm_parts(*this, archive); }
+void Td3Agent::load_algorithm(archive::Reader& archive) { algorithm_parts(*this, archive); }
 
 }  // namespace lnt

@@ -14,6 +14,7 @@ TrainerConfig ExperimentConfig::trainer_config() const {
 }
 
 void resolve_config(ExperimentConfig& c) {
+  if (c.resolved) return;
   const EnvSpec& spec = check_env_config(c.env);
   if (c.failure.enabled && c.lnt.mode != Mode::lnt)
     throw ConfigError("failure.enabled: the failure critic vetoes forward actions, which only lnt.mode = \"lnt\" "
@@ -26,6 +27,7 @@ void resolve_config(ExperimentConfig& c) {
     c.lnt.terminal_reset_value = gamma * spec.lowest_reset_reward(c.env.reset_reward) / (1.0 - gamma);
   }
   if (c.run.name.empty()) c.run.name = c.env.name + "-" + to_string(c.lnt.mode) + "-seed" + std::to_string(c.run.seed);
+  c.resolved = true;
 }
 
 }  // namespace lnt

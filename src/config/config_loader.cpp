@@ -271,12 +271,17 @@ class KeyLister : public FieldVisitor {
   std::string section_, algo_;
 };
 
+// Where AgentConfig::kDefaultAlgo stands among the registered algorithms.
+size_t default_algo_index(const std::vector<std::string>& algos) {
+  return static_cast<size_t>(std::find(algos.begin(), algos.end(), AgentConfig::kDefaultAlgo) - algos.begin());
+}
+
 // An agent section: `algo` first, then the defaults of that algorithm for the
 // role, read over with its field list.
 AgentConfig read_agent(const toml::table* table, const std::string& name, AgentRole role) {
   Section s(table, name);
   const std::vector<std::string> algos = AgentRegistry::global().names();
-  size_t index = 0;  // ddqn, the default
+  size_t index = default_algo_index(algos);
   s.choice_index("algo", index, algos, nullptr);
   AgentConfig agent = AgentConfig::of(algos[index], role);
   AgentRegistry::global().get(agent.algo).fields(s, agent.settings);
@@ -417,7 +422,7 @@ std::vector<KeyDoc> config_keys() {
   for (const auto& [name, role] : {std::pair{"forward", AgentRole::forward}, std::pair{"reset", AgentRole::reset}}) {
     KeyLister algo(name, "");
     std::vector<std::string> algos = AgentRegistry::global().names();
-    size_t index = 0;
+    size_t index = default_algo_index(algos);
     algo.choice_index("algo", index, algos, "Learning algorithm; the keys below depend on it.");
     keys.insert(keys.end(), algo.keys.begin(), algo.keys.end());
     for (const AgentSpec& spec : AgentRegistry::global().all()) {

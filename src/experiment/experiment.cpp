@@ -121,7 +121,7 @@ class RunLoop {
         print_progress_if_due();
       }
     } catch (const NumericalError& e) {
-      status_ = "failed";
+      status_ = RunStatus::failed;
       message_ = e.what();
       log_ << "error: " << message_ << "\n";
     } catch (const IoError& e) {
@@ -131,7 +131,7 @@ class RunLoop {
     last_eval_ = evaluate_policy();
     idle_eval_ = idle_evaluation(*session_.eval_env, session_.trainer_config.horizon,
                                  std::max<int64_t>(config_.run.eval_episodes, 1), eval_seed_);
-    if (status_ != "failed" && !write_failed_) {
+    if (status_ != RunStatus::failed && !write_failed_) {
       try {
         session_.save_checkpoint(folder_, clock_.seconds());
       } catch (const IoError& e) {
@@ -153,7 +153,7 @@ class RunLoop {
   // checkpoint is attempted, and the last complete one is where it resumes.
   void stop_on_write_failure(const IoError& e) {
     write_failed_ = true;
-    status_ = "interrupted";
+    status_ = RunStatus::interrupted;
     message_ = std::string(e.what()) +
                (checkpoint_steps_ < 0 ? std::string("; no checkpoint was written yet: make room, then start the run again")
                                       : "; the checkpoint of step " + std::to_string(checkpoint_steps_) +
@@ -202,11 +202,11 @@ class RunLoop {
   // A stop signal (checkpointed, resumable) or a stalled trainer ends the run here.
   bool stopped_early() {
     if (const int signal = stop_signal()) {
-      status_ = "interrupted";
+      status_ = RunStatus::interrupted;
       message_ = "stopped by signal " + std::to_string(signal) + " (" + strsignal(signal) + ") at step " +
                  std::to_string(counters().env_steps) + "; lnt train --resume " + folder_.string() + " continues it";
     } else if (session_.trainer->stalled()) {
-      status_ = "stalled";
+      status_ = RunStatus::stalled;
       message_ = "stopped: " + std::to_string(session_.trainer_config.stall_limit) +
                  " forward episodes in a row were aborted before their first step";
     } else {
@@ -243,13 +243,13 @@ class RunLoop {
     s.message = message_;
     s.run = config_.run.name;
     s.env = config_.env.name;
-    s.mode = to_string(t.mode);
+    s.mode = t.mode;
     s.seed = config_.run.seed;
     s.total_steps = config_.run.total_steps;
     s.horizon = t.horizon;
     s.q_min = t.q_min;
     s.reset_attempts_budget = t.reset_attempts;
-    s.abort_rule = to_string(t.abort_rule);
+    s.abort_rule = t.abort_rule;
     s.reset_ensemble_size = session_.reset ? session_.reset->ensemble_size() : 0;
     s.counters = c;
     s.lifetime_reward_per_step = c.env_steps ? c.lifetime_forward_reward / c.env_steps : 0.0;
@@ -278,7 +278,8 @@ class RunLoop {
   std::optional<EvalResult> last_eval_;
   std::optional<EvalResult> idle_eval_;  // The zero action on the final evaluation's episodes.
   Clock::time_point last_progress_ = Clock::now();
-  std::string status_ = "completed", message_;
+  RunStatus status_ = RunStatus::completed;
+  std::string message_;
 };
 
 // Train, then write summary.json and the plots.
@@ -289,7 +290,7 @@ RunResult train(Session& session, const std::filesystem::path& folder, bool resu
   result.folder = folder;
   RunLoop loop(session, folder, resumed, wall_offset, options);
   result.summary = loop.run(resumed);
-  result.ok = result.summary.status != "failed" && !loop.write_failed();
+  result.ok = result.summary.status != RunStatus::failed && !loop.write_failed();
   try {
     write_file_atomically(folder / "summary.json", nlohmann::json(result.summary).dump(2) + "\n");
   } catch (const IoError& e) {
@@ -297,7 +298,7 @@ RunResult train(Session& session, const std::filesystem::path& folder, bool resu
     result.ok = false;
     return result;
   }
-  const bool stopped = result.summary.status == "interrupted";
+  const bool stopped = result.summary.status == RunStatus::interrupted;
   if (options.plots && !loop.write_failed() && (options.plots_when_stopped || !stopped)) {
     const int rc = run_plot_script({folder.string()}, log);
     if (rc > 0) log << "warning: the plot script failed (exit " << rc << "); the run's data is complete\n";

@@ -20,7 +20,7 @@ const std::vector<RunMetric>& run_metrics() {
        [](S s) -> Value { return count(s.counters.hard_resets); }},
       {"hard_resets_per_episode", "per episode", "hard resets per forward episode (status quo: 1)", 2, 14, B::lower,
        [](S s) -> Value { return s.hard_resets_per_episode(); }},
-      {"early_aborts", "early aborts", "forward episodes ended by the reset critics' veto", 1, 18, B::neither,
+      {"early_aborts", "early aborts", "forward episodes ended by a veto (of the reset critics or the failure critic)", 1, 18, B::neither,
        [](S s) -> Value { return count(s.counters.early_aborts); }},
       {"irreversible_visits", "irreversible", "entries into an irreversible state (falls)", 1, 16, B::lower,
        [](S s) -> Value { return count(s.counters.irreversible_visits); }},
@@ -94,6 +94,11 @@ const RunMetric* find_run_metric(const std::string& name) {
   for (const RunMetric& m : run_metrics())
     if (name == m.name) return &m;
   return nullptr;
+}
+
+const RunMetric& run_metric(const std::string& name) {
+  if (const RunMetric* m = find_run_metric(name)) return *m;
+  throw std::invalid_argument("no metric is called '" + name + "'");
 }
 
 const std::vector<std::string>& default_table_metrics() {

@@ -15,6 +15,10 @@ namespace lnt {
 
 namespace {
 
+const Choices<RunStatus>& choices_of(RunStatus) { return kRunStatuses; }
+const Choices<Mode>& choices_of(Mode) { return kModes; }
+const Choices<AbortRule>& choices_of(AbortRule) { return kAbortRules; }
+
 // The keys of summary.json and the fields they hold, once for both directions
 // (the optional grid aside).
 template <class Visit, class Summary>
@@ -43,7 +47,14 @@ void summary_fields(Visit&& visit, Summary& s) {
 
 void to_json(nlohmann::json& j, const RunSummary& s) {
   j = nlohmann::json::object();
-  summary_fields([&j](const char* key, const auto& value) { j[key] = value; }, s);
+  summary_fields(
+      [&j](const char* key, const auto& value) {
+        if constexpr (std::is_enum_v<std::decay_t<decltype(value)>>)
+          j[key] = name_of(choices_of(value), value);
+        else
+          j[key] = value;
+      },
+      s);
   if (s.grid) j["grid"] = *s.grid;
   if (s.eval_trend) j["eval_trend"] = *s.eval_trend;
   if (s.idle_eval) j["idle_eval"] = *s.idle_eval;
@@ -52,10 +63,17 @@ void to_json(nlohmann::json& j, const RunSummary& s) {
 void from_json(const nlohmann::json& j, RunSummary& s) {
   summary_fields(
       [&](const char* key, auto& value) {
-        if constexpr (std::is_same_v<std::decay_t<decltype(value)>, TrainerCounters>)
+        using Value = std::decay_t<decltype(value)>;
+        if constexpr (std::is_same_v<Value, TrainerCounters>) {
           value = counters_from_json(j.at(key));
-        else
+        } else if constexpr (std::is_enum_v<Value>) {
+          const std::string name = j.at(key).get<std::string>();
+          const std::optional<Value> named = value_of(choices_of(value), name);
+          if (!named) throw std::invalid_argument(std::string(key) + " \"" + name + "\" is not one lnt writes");
+          value = *named;
+        } else {
           j.at(key).get_to(value);
+        }
       },
       s);
   s.grid.reset();

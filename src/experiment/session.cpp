@@ -8,6 +8,7 @@
 
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/core/error.hpp"
+#include "lnt/core/seeds.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/experiment/run_folder.hpp"
 
@@ -18,14 +19,17 @@ Session::Session(const ExperimentConfig& c) : config(c) {
   trainer_config = config.trainer_config();
   env = make_environment(config.env);
   eval_env = make_environment(config.env);
-  const auto seed = static_cast<uint64_t>(config.run.seed);
-  forward = make_agent(config.forward, env->observation_space(), env->action_space(), seed * 1000 + 1, "forward");
+  const int64_t seed = config.run.seed;
+  forward = make_agent(config.forward, env->observation_space(), env->action_space(),
+                       derived_seed(seed, SeedUse::forward_agent), "forward");
   if (config.lnt.mode == Mode::lnt)
-    reset = make_agent(config.reset, env->observation_space(), env->action_space(), seed * 1000 + 2, "reset");
+    reset = make_agent(config.reset, env->observation_space(), env->action_space(),
+                       derived_seed(seed, SeedUse::reset_agent), "reset");
   if (config.failure.enabled)
     failure = std::make_unique<FailureCritic>(config.failure.critic, env->observation_space(), env->action_space(),
-                                              seed * 1000 + 4);
-  trainer = std::make_unique<Trainer>(trainer_config, *env, *forward, reset.get(), seed * 1000 + 3, failure.get());
+                                              derived_seed(seed, SeedUse::failure_critic));
+  trainer = std::make_unique<Trainer>(trainer_config, *env, *forward, reset.get(), derived_seed(seed, SeedUse::trainer),
+                                      failure.get());
   abort_map = std::make_unique<AbortMap>(*env);
   abort_map->attach(*trainer);
 }

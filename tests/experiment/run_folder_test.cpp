@@ -111,10 +111,10 @@ TEST(RunSummary, RoundTripsThroughSummaryJson) {
   const fs::path dir = temp_dir("run_folder_summary");
   fs::create_directories(dir);
   RunSummary s;
-  s.status = "interrupted";
+  s.status = RunStatus::interrupted;
   s.run = "r";
   s.env = "gridworld-4x4";
-  s.mode = "lnt";
+  s.mode = Mode::lnt;
   s.q_min = -21.0;
   s.counters.hard_resets = 7;
   s.counters.episodes = 14;

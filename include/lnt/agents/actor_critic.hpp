@@ -13,6 +13,7 @@
 
 #include <torch/torch.h>
 
+#include "lnt/agents/archive.hpp"
 #include "lnt/agents/ensemble_mlp.hpp"
 #include "lnt/agents/ensemble_pass.hpp"
 #include "lnt/agents/replay_buffer.hpp"
@@ -76,8 +77,8 @@ class ActorCriticAgent : public Agent {
   // One learning step on a batch; returns the mean critic loss.
   virtual double learn(const ReplayBatch& batch) = 0;
   // The algorithm's own state (actor, its optimiser, noise...), for checkpoints.
-  virtual void save_algorithm(torch::serialize::OutputArchive& archive) const = 0;
-  virtual void load_algorithm(torch::serialize::InputArchive& archive) = 0;
+  virtual void save_algorithm(archive::Writer& archive) const = 0;
+  virtual void load_algorithm(archive::Reader& archive) = 0;
 
   // min_k of the target critics at n rows (s', a'), [n] (valid until the next call).
   const float* lowest_target(const float* next_observations, const float* next_actions, int64_t n);
@@ -109,6 +110,9 @@ class ActorCriticAgent : public Agent {
   WorkShare* work_ = nullptr;
 
  private:
+  // The checkpoint's parts, named once for save (Self const, a Writer) and load (a Reader).
+  template <class Self, class Archive>
+  static void checkpoint_parts(Self& self, Archive& archive);
   void to_unit(std::span<const float> env_action, float* unit) const;
   // [n, obs + act] rows of observations beside actions, into critic_input_ (grown if needed).
   const float* critic_rows(const float* observations, const float* actions, int64_t n);

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "lnt/config/fields.hpp"
+#include "lnt/core/fields.hpp"
 #include "lnt/core/agent.hpp"
 #include "lnt/core/registry.hpp"
 #include "lnt/core/space.hpp"
@@ -69,7 +69,9 @@ struct AgentConfig {
   std::string algo;
   std::any settings;  // The registered algorithm's config struct.
 
-  // The default agent section of a role: Double DQN with its defaults.
+  // The algorithm of an agent section without `algo`: Double DQN.
+  static constexpr const char* kDefaultAlgo = "ddqn";
+  // The default agent section of a role: kDefaultAlgo with its defaults.
   static AgentConfig defaults(AgentRole role);
   // The defaults of algorithm `algo` for `role`; throws ConfigError for an unknown name.
   static AgentConfig of(const std::string& algo, AgentRole role);

@@ -52,8 +52,11 @@ class DdpgAgent : public ActorCriticAgent {
   torch::Tensor policy(const torch::Tensor& observations, bool explore) override;
   void act_unit(const float* observation, bool explore, float* unit) override;  // By hand.
   double learn(const ReplayBatch& batch) override;
-  void save_algorithm(torch::serialize::OutputArchive& archive) const override;
-  void load_algorithm(torch::serialize::InputArchive& archive) override;
+  void save_algorithm(archive::Writer& archive) const override;
+  void load_algorithm(archive::Reader& archive) override;
+  // The parts both of them name, once.
+  template <class Self, class Archive>
+  static void algorithm_parts(Self& self, Archive& archive);
 
  private:
   DdpgConfig ddpg_;

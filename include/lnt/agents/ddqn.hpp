@@ -72,6 +72,12 @@ class DdqnAgent : public Agent {
   int64_t updates() const { return updates_; }
 
  private:
+  // One gradient step of every member on its minibatch, all by hand: the double DQN target, the
+  // Huber loss (mean over the batch) and its gradient. Returns the members' summed loss.
+  double learn(const ReplayBatch& batch);
+  // The checkpoint's parts, named once for save (Self const, a Writer) and load (a Reader).
+  template <class Self, class Archive>
+  static void checkpoint_parts(Self& self, Archive& archive);
   torch::Tensor observation_tensor(std::span<const float> observation);
   // Every online member's values at one observation: output(m) is [A] (until the next call).
   const EnsemblePass& values_at(std::span<const float> observation);

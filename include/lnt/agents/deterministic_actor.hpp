@@ -9,6 +9,7 @@
 
 #include <torch/torch.h>
 
+#include "lnt/agents/archive.hpp"
 #include "lnt/agents/ensemble_mlp.hpp"
 #include "lnt/agents/ensemble_pass.hpp"
 
@@ -32,8 +33,9 @@ class DeterministicActor {
   // The online actor's action for one observation, into `unit` (acting; its own workspace).
   void act(const float* observation, float* unit);
 
-  void save(torch::serialize::OutputArchive& archive) const;
-  void load(torch::serialize::InputArchive& archive);
+  // Its parts, into (out of) the archive of the agent that holds it.
+  void save(archive::Writer& archive) const;
+  void load(archive::Reader& archive);
 
   EnsembleMlp online;
   EnsembleMlp target;

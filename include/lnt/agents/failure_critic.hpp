@@ -24,7 +24,7 @@
 
 #include "lnt/agents/ensemble_mlp.hpp"
 #include "lnt/agents/replay_buffer.hpp"
-#include "lnt/config/fields.hpp"
+#include "lnt/core/fields.hpp"
 #include "lnt/core/agent.hpp"
 #include "lnt/core/failure_estimator.hpp"
 #include "lnt/core/space.hpp"
@@ -96,6 +96,9 @@ class FailureCritic : public FailureEstimator {
   void load(const std::string& path);
 
  private:
+  // The checkpoint's parts, named once for save (Self const, a Writer) and load (a Reader).
+  template <class Self, class Archive>
+  static void checkpoint_parts(Self& self, Archive& archive);
   // Stored actions [..., stored width] as the network sees them: box actions
   // scaled to [-1, 1], a discrete index one-hot.
   torch::Tensor encode(const torch::Tensor& actions) const;

@@ -72,8 +72,11 @@ class SacAgent : public ActorCriticAgent {
   torch::Tensor policy(const torch::Tensor& observations, bool explore) override;
   void act_unit(const float* observation, bool explore, float* unit) override;  // By hand.
   double learn(const ReplayBatch& batch) override;
-  void save_algorithm(torch::serialize::OutputArchive& archive) const override;
-  void load_algorithm(torch::serialize::InputArchive& archive) override;
+  void save_algorithm(archive::Writer& archive) const override;
+  void load_algorithm(archive::Reader& archive) override;
+  // The parts both of them name, once.
+  template <class Self, class Archive>
+  static void algorithm_parts(Self& self, Archive& archive);
 
  private:
   // Mean and log std of the Gaussian before squashing, [N, act] each.
@@ -84,6 +87,13 @@ class SacAgent : public ActorCriticAgent {
   // through `pass` (prepared for n rows), which keeps the activations for the actor's backward.
   static void sample_by_hand(EnsemblePass& pass, const torch::Tensor& observations, const torch::Tensor& noise,
                              SquashedGaussian& sample);
+  // learn()'s four parts, in their order: a' ~ pi(s') and a ~ pi(s); the critics' step toward
+  // r + gamma (1 - d) (min_k Q'_k(s', a') - alpha log pi(a'|s')), returning its loss; the actor's
+  // step with the critics' target averaging; the temperature's step.
+  void sample_policies(const torch::Tensor& next_observations, const torch::Tensor& observations);
+  double step_critics_to_soft_target(const ReplayBatch& batch, const torch::Tensor& next_observations, float alpha);
+  void step_actor(const torch::Tensor& observations, float alpha);
+  void step_temperature(int64_t n);
 
   SacConfig sac_;
   double target_entropy_;

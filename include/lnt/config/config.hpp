@@ -1,5 +1,5 @@
 // The experiment config: one struct per TOML section, each with its field
-// list (config/fields.hpp). Derived values (T, Q_min, the terminal reset
+// list (core/fields.hpp). Derived values (T, Q_min, the terminal reset
 // value, the run name) are resolved once, after the overrides, by
 // resolve_config: a resolved config holds every value the run uses.
 #pragma once
@@ -9,7 +9,7 @@
 
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/agents/failure_critic.hpp"
-#include "lnt/config/fields.hpp"
+#include "lnt/core/fields.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/trainer/trainer.hpp"
 
@@ -69,6 +69,7 @@ struct ExperimentConfig {
   // [reset]: the reset agent (lnt mode only). Its critic is compared with Q_min.
   AgentConfig reset = AgentConfig::defaults(AgentRole::reset);
   FailureConfig failure;  // [failure]: off unless enabled.
+  bool resolved = false;  // Set by resolve_config, which leaves a resolved config as it is.
 
   // The trainer's settings: [lnt] and T (of a resolved config).
   TrainerConfig trainer_config() const;
@@ -84,8 +85,8 @@ struct ExperimentConfig {
 // lnt.terminal_reset_value (unset: gamma r_low / (1 - gamma) of the reset
 // agent) and run.name (empty: "<env>-<mode>-seed<seed>"). Validates the
 // environment settings against the registry, and that an enabled [failure]
-// runs in lnt mode; throws ConfigError. Resolving a
-// resolved config changes nothing.
+// runs in lnt mode; throws ConfigError. A resolved config (load_config's,
+// say) is left as it is: the values are derived once.
 void resolve_config(ExperimentConfig& config);
 
 }  // namespace lnt

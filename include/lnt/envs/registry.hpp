@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "lnt/config/fields.hpp"
+#include "lnt/core/fields.hpp"
 #include "lnt/core/environment.hpp"
 #include "lnt/core/registry.hpp"
 #include "lnt/render/view.hpp"

@@ -33,6 +33,8 @@ const std::vector<RunMetric>& run_metrics();
 
 // The metric called `name`, or nullptr.
 const RunMetric* find_run_metric(const std::string& name);
+// The metric called `name`, which must exist (an experiment file's metrics are checked when it is read).
+const RunMetric& run_metric(const std::string& name);
 
 // The columns of a plain `lnt sweep` (and `lnt demo`) table.
 const std::vector<std::string>& default_table_metrics();

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lnt/core/seeds.hpp"
 #include "lnt/experiment/eval_trend.hpp"
 #include "lnt/trainer/evaluation.hpp"
 #include "lnt/trainer/trainer.hpp"
@@ -34,18 +35,31 @@ struct AbortMapSummary {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AbortMapSummary, rows, cols, cells, aborts_by_cell, aborts_next_to_absorbing,
                                    aborts_in_absorbing, fraction_aborts_next_to_absorbing)
 
+// How a run ended.
+enum class RunStatus {
+  completed,    // It took all its steps.
+  interrupted,  // By a signal, with a checkpoint: `lnt train --resume` continues it.
+  stalled,      // Every forward episode was vetoed before its first step, at the start.
+  failed,       // A numerical error (a NaN loss, say) stopped it.
+};
+inline const Choices<RunStatus> kRunStatuses{{"completed", RunStatus::completed},
+                                             {"interrupted", RunStatus::interrupted},
+                                             {"stalled", RunStatus::stalled},
+                                             {"failed", RunStatus::failed}};
+inline std::string to_string(RunStatus status) { return name_of(kRunStatuses, status); }
+
 struct RunSummary {
-  std::string status = "completed";  // completed, interrupted (by a signal), stalled or failed.
-  std::string message;               // Why, when not completed.
-  std::string run;                   // The run folder's name.
+  RunStatus status = RunStatus::completed;
+  std::string message;  // Why, when not completed.
+  std::string run;      // The run folder's name.
   std::string env;
-  std::string mode;
+  Mode mode = Mode::lnt;
   int64_t seed = 0;
   int64_t total_steps = 0;
   int64_t horizon = 0;
   double q_min = 0.0;
   int64_t reset_attempts_budget = 0;  // N.
-  std::string abort_rule;
+  AbortRule abort_rule = AbortRule::realistic;
   int64_t reset_ensemble_size = 0;    // K of the reset agent; 0 without one.
   TrainerCounters counters;
   double lifetime_reward_per_step = 0.0;  // Mean forward reward over every env step.
@@ -68,7 +82,7 @@ struct RunSummary {
 };
 
 // The seed of the first episode of a run's deployed evaluations (episode e: + e).
-inline uint64_t evaluation_seed(int64_t run_seed) { return static_cast<uint64_t>(run_seed) * 1000 + 4; }
+inline uint64_t evaluation_seed(int64_t run_seed) { return derived_seed(run_seed, SeedUse::evaluation); }
 
 void to_json(nlohmann::json& j, const RunSummary& s);
 void from_json(const nlohmann::json& j, RunSummary& s);

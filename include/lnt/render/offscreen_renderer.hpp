@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "lnt/envs/mujoco/mujoco_fwd.hpp"
+#include "lnt/core/mujoco_fwd.hpp"
 
 
 namespace lnt {

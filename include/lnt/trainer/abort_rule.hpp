@@ -5,7 +5,7 @@
 #include <span>
 #include <string>
 
-#include "lnt/config/fields.hpp"
+#include "lnt/core/fields.hpp"
 
 namespace lnt {
 

@@ -83,7 +83,6 @@ class BipedalWalker : public Environment {
   std::vector<double> save_state() const override;
   void load_state(const std::vector<double>& state) override;
 
-  WalkerResetReward reset_reward_kind() const { return reset_reward_; }
   // The reset reward of an observation (needs the initial one for fn 1).
   double reset_reward(std::span<const float> observation) const;
   bool reset_done(std::span<const float> observation) const;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,6 +45,14 @@ std::string name_of(const Choices<E>& choices, E value) {
   for (const auto& [name, v] : choices)
     if (v == value) return name;
   return "?";
+}
+
+// The value named `name` in `choices`; nullopt when it has none.
+template <class E>
+std::optional<E> value_of(const Choices<E>& choices, const std::string& name) {
+  for (const auto& [n, v] : choices)
+    if (n == name) return v;
+  return std::nullopt;
 }
 
 // Visits the fields of one section. Values are passed by reference: a
