@@ -39,6 +39,9 @@ int run_envs();
 // Every config key (of one section, if given) with its default, range and doc; as Markdown, the
 // reference docs/configuration.md.
 int run_keys(const std::string& section, bool markdown);
+// Every metric an experiment file may name (`metrics`, `trade_off`), with the way it
+// improves and what it counts; as Markdown, the table of docs/experiments.md.
+int run_metrics_list(bool markdown);
 // The conformance checks of registered environments (all if `names` is empty).
 int run_check_env(const std::vector<std::string>& names, int64_t steps);
 

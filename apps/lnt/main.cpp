@@ -71,8 +71,8 @@ struct Commands {
   SlurmFlags slurm;
   lnt::cli::BenchOptions bench;
   lnt::cli::RenderOptions render;
-  CLI::App *train_cmd, *eval_cmd, *envs_cmd, *keys_cmd, *check_cmd, *plot_cmd, *bench_cmd, *render_cmd, *sweep_cmd,
-      *demo_cmd, *compare_cmd, *baseline_cmd;
+  CLI::App *train_cmd, *eval_cmd, *envs_cmd, *keys_cmd, *metrics_cmd, *check_cmd, *plot_cmd, *bench_cmd, *render_cmd,
+      *sweep_cmd, *demo_cmd, *compare_cmd, *baseline_cmd;
 
   explicit Commands(CLI::App& app) {
     train_cmd = app.add_subcommand("train", "train from a TOML config, with key=value overrides");
@@ -93,6 +93,8 @@ struct Commands {
     keys_cmd = app.add_subcommand("keys", "every config key with its default, range and doc");
     keys_cmd->add_option("section", keys_section, "only this section: run, env, lnt, forward or reset");
     keys_cmd->add_flag("--markdown", markdown, "as the Markdown reference (docs/configuration.md)");
+    metrics_cmd = app.add_subcommand("metrics", "every metric an experiment file may name, with what it counts");
+    metrics_cmd->add_flag("--markdown", markdown, "as the Markdown table of docs/experiments.md");
     check_cmd = app.add_subcommand("check-env", "run the conformance checks on registered environments");
     check_cmd->add_option("names", check_names, "environments (default: all)");
     check_cmd->add_option("--steps", check_steps, "random steps per reset reward")
@@ -171,6 +173,7 @@ struct Commands {
     if (*eval_cmd) return lnt::cli::run_eval(run_dir, episodes);
     if (*envs_cmd) return lnt::cli::run_envs();
     if (*keys_cmd) return lnt::cli::run_keys(keys_section, markdown);
+    if (*metrics_cmd) return lnt::cli::run_metrics_list(markdown);
     if (*check_cmd) return lnt::cli::run_check_env(check_names, check_steps);
     if (*plot_cmd) return lnt::cli::run_plot(run_dirs, out);
     if (*baseline_cmd) return lnt::cli::run_baseline(baseline_tasks, baseline_episodes, baseline_horizon, markdown, baseline_json);

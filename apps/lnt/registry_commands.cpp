@@ -10,6 +10,7 @@
 #include "lnt/core/error.hpp"
 #include "lnt/envs/check_environment.hpp"
 #include "lnt/envs/registry.hpp"
+#include "lnt/experiment/run_metrics.hpp"
 
 namespace lnt::cli {
 
@@ -104,13 +105,29 @@ int run_keys(const std::string& section, bool markdown) {
   if (!section.empty()) {
     std::vector<KeyDoc> kept;
     std::copy_if(keys.begin(), keys.end(), std::back_inserter(kept), [&](const KeyDoc& k) { return k.section == section; });
-    if (kept.empty()) throw UserError("keys: unknown section '" + section + "'; sections: run, env, lnt, forward, reset");
+    if (kept.empty()) {
+      std::string sections;
+      for (const KeyDoc& k : keys)
+        if (sections.find(k.section) == std::string::npos) sections += (sections.empty() ? "" : ", ") + k.section;
+      throw UserError("keys: unknown section '" + section + "'; sections: " + sections);
+    }
     keys = std::move(kept);
   }
   if (markdown)
     print_markdown(keys);
   else
     print_plain(keys);
+  return 0;
+}
+
+int run_metrics_list(bool markdown) {
+  if (markdown) std::cout << "| metric | better | what it counts |\n|---|---|---|\n";
+  for (const RunMetric& m : run_metrics()) {
+    if (markdown)
+      std::cout << "| `" << m.name << "` | " << to_string(m.better) << " | " << m.doc << " |\n";
+    else
+      std::cout << std::left << std::setw(36) << m.name << std::setw(9) << to_string(m.better) << m.doc << "\n";
+  }
   return 0;
 }
 

@@ -20,9 +20,10 @@ const std::vector<RunMetric>& run_metrics() {
        [](S s) -> Value { return count(s.counters.hard_resets); }},
       {"hard_resets_per_episode", "per episode", "hard resets per forward episode (status quo: 1)", 2, 14, B::lower,
        [](S s) -> Value { return s.hard_resets_per_episode(); }},
-      {"early_aborts", "early aborts", "forward episodes ended by a veto (of the reset critics or the failure critic)", 1, 18, B::neither,
+      {"early_aborts", "early aborts", "forward episodes ended by a veto (of the reset critics or the failure critic)", 1,
+       18, B::neither,
        [](S s) -> Value { return count(s.counters.early_aborts); }},
-      {"irreversible_visits", "irreversible", "entries into an irreversible state (falls)", 1, 16, B::lower,
+      {"irreversible_visits", "irreversible", "entries into an irreversible state (falls, holes, pits)", 1, 16, B::lower,
        [](S s) -> Value { return count(s.counters.irreversible_visits); }},
       {"eval_success", "eval success", "deployed forward policy: success rate at the end", 2, 14, B::higher,
        [](S s) -> Value { return s.final_eval.success_rate; }},
@@ -30,7 +31,7 @@ const std::vector<RunMetric>& run_metrics() {
        [](S s) -> Value { return s.final_eval.mean_return; }},
       {"eval_success_last_k", "last-K success", "deployed success rate, mean of the last K evaluations (run.eval_last_k)",
        2, 16, B::higher, [](S s) -> Value { return s.eval_trend ? Value(s.eval_trend->last_k_success) : std::nullopt; }},
-      {"eval_return_last_k", "last-K return", "deployed return per episode, mean of the last K evaluations", 1, 15,
+      {"eval_return_last_k", "last-K return", "deployed return per episode, mean of the last K evaluations (run.eval_last_k)", 1, 15,
        B::higher, [](S s) -> Value { return s.eval_trend ? Value(s.eval_trend->last_k_return) : std::nullopt; }},
       {"eval_success_auc", "success AUC", "deployed success rate over the run: area under its curve / its span", 2, 13,
        B::higher, [](S s) -> Value { return s.eval_trend ? Value(s.eval_trend->success_auc) : std::nullopt; }},
@@ -38,13 +39,13 @@ const std::vector<RunMetric>& run_metrics() {
        B::higher, [](S s) -> Value { return s.eval_trend ? Value(s.eval_trend->return_auc) : std::nullopt; }},
       {"reward_per_step", "reward/step", "forward reward per env step over the whole run (lifetime)", 3, 16, B::higher,
        [](S s) -> Value { return s.lifetime_reward_per_step; }},
-      {"fraction_aborts_next_to_absorbing", "aborts near abs.", "fraction of early aborts made next to an absorbing cell",
+      {"fraction_aborts_next_to_absorbing", "aborts near abs.", "grids: the share of early aborts made next to an absorbing cell (in time)",
        2, 16, B::higher,
        [](S s) -> Value {
          if (!s.grid || s.counters.early_aborts == 0) return std::nullopt;
          return s.grid->fraction_aborts_next_to_absorbing;
        }},
-      {"late_aborts", "late aborts", "early aborts made too late, in an absorbing cell", 1, 14, B::lower,
+      {"late_aborts", "late aborts", "grids: early aborts made too late, in an absorbing cell", 1, 14, B::lower,
        [](S s) -> Value {
          if (!s.grid) return std::nullopt;
          return count(s.grid->aborts_in_absorbing);
@@ -56,9 +57,9 @@ const std::vector<RunMetric>& run_metrics() {
          if (s.counters.reset_attempts == 0) return std::nullopt;
          return count(s.counters.reset_successes) / count(s.counters.reset_attempts);
        }},
-      {"aborts_by_failure_critic", "by failure critic", "early aborts the failure critic voted for", 1, 18, B::neither,
+      {"aborts_by_failure_critic", "by failure critic", "with [failure]: early aborts the failure critic voted for", 1, 18, B::neither,
        [](S s) -> Value { return count(s.counters.aborts_by_failure_critic); }},
-      {"post_abort_fall_rate", "post-abort falls", "reset phases after an early abort that end in a fall", 2, 17, B::lower,
+      {"post_abort_fall_rate", "post-abort falls", "the share of reset phases after an early abort that end in a fall", 2, 17, B::lower,
        [](S s) -> Value {
          if (s.counters.early_aborts == 0) return std::nullopt;
          return count(s.counters.post_abort_falls) / count(s.counters.early_aborts);
@@ -75,7 +76,7 @@ const std::vector<RunMetric>& run_metrics() {
        [](S s) -> Value { return count(s.counters.first_step_vetoes); }},
       {"full_episodes", "reached T", "forward episodes that ran all T steps", 0, 11, B::neither,
        [](S s) -> Value { return count(s.counters.full_episodes); }},
-      {"stall_hard_resets", "stall resets", "hard resets after stall_limit vetoed episodes in a row", 1, 14, B::lower,
+      {"stall_hard_resets", "stall resets", "hard resets after lnt.stall_limit vetoed episodes in a row", 1, 14, B::lower,
        [](S s) -> Value { return count(s.counters.stall_hard_resets); }},
   };
   return list;

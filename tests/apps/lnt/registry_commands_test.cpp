@@ -32,6 +32,21 @@ TEST(Cli, TheConfigurationReferenceIsWhatLntKeysPrints) {
                                           "`lnt keys --markdown > docs/configuration.md`";
 }
 
+// docs/experiments.md holds the table `lnt metrics --markdown` prints, between its markers, as it is:
+// a metric added to the code and not to the docs (or the other way round) fails here.
+TEST(Cli, TheExperimentDocsMetricTableIsWhatLntMetricsPrints) {
+  const Output out = lnt("metrics --markdown");
+  ASSERT_EQ(out.code, 0) << out.text;
+  EXPECT_NE(out.text.find("| `hard_resets` | lower | hard resets over the run |"), std::string::npos) << out.text;
+  const std::string docs = read_file(LNT_SOURCE_DIR "/docs/experiments.md");
+  const std::string begin = "<!-- lnt metrics --markdown -->\n", end = "<!-- end of lnt metrics -->";
+  const size_t from = docs.find(begin), to = docs.find(end);
+  ASSERT_NE(from, std::string::npos) << "docs/experiments.md lacks the marker " << begin;
+  ASSERT_NE(to, std::string::npos) << "docs/experiments.md lacks the marker " << end;
+  EXPECT_EQ(docs.substr(from + begin.size(), to - from - begin.size()), out.text)
+      << "the metric table of docs/experiments.md is stale: paste `lnt metrics --markdown` between its markers";
+}
+
 TEST(Cli, KeysListsASectionWithDefaultsRangesAndDocs) {
   const Output lnt_keys = lnt("keys lnt");
   ASSERT_EQ(lnt_keys.code, 0) << lnt_keys.text;
@@ -44,6 +59,7 @@ TEST(Cli, KeysListsASectionWithDefaultsRangesAndDocs) {
   const Output bad = lnt("keys trainer");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.text.find("unknown section 'trainer'"), std::string::npos) << bad.text;
+  EXPECT_NE(bad.text.find("run, env, lnt, forward, reset, failure"), std::string::npos) << bad.text;
 }
 
 TEST(Cli, CheckEnvSaysWhetherAnEnvironmentConforms) {
