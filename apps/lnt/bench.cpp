@@ -81,11 +81,69 @@ double gemm_rate(double seconds) {
   return rate([&] { torch::mm_out(y, x, w); }, seconds) * 2.0 * 256 * 256 * 256;
 }
 
+namespace {
+
+// One algorithm at one batch: one agent's updates/s and both agents' at once on two threads, into `row`.
+void bench_algorithm(std::ostream& out, const BenchOptions& o, const std::string& name, int64_t batch,
+                     nlohmann::json& row) {
+  auto forward = filled_agent(name, o, batch, 1);
+  auto reset = filled_agent(name, o, batch, 2);
+  const double one = rate([&] { forward->update(); }, o.seconds);
+  UpdateWorker worker;
+  const double two = rate(
+      [&] {
+        worker.start(*reset);
+        forward->update();
+        worker.wait();
+      },
+      o.seconds);
+  row[name + "_updates_per_second"] = one;
+  row[name + "_update_flops"] = forward->update_flops();
+  row["lnt_" + name + "_steps_per_second"] = two;
+  out << "batch " << std::setw(3) << batch << "  " << name << ": " << std::setw(7) << one
+      << " updates/s (one agent) | LNT, both agents updating every step on two threads: " << std::setw(7) << two
+      << " steps/s\n";
+}
+
+// The PyTorch reference of the same SAC update at `batch`, one thread against one, into `row`.
+void bench_python_reference(std::ostream& out, const BenchOptions& o, int64_t batch, nlohmann::json& row) {
+  const auto script = plot_script_path().parent_path() / "sac_reference.py";
+  // one thread against one: OpenBLAS would otherwise give the reference a thread pool of its own
+  const std::string command = "OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 /usr/bin/python3 '" + script.string() +
+                              "' --batch " + std::to_string(batch) + " --obs " + std::to_string(o.observations) +
+                              " --act " + std::to_string(o.actions) + " --seconds " + std::to_string(o.seconds);
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string reply;
+  char buffer[512];
+  while (pipe && fgets(buffer, sizeof buffer, pipe)) reply += buffer;
+  const int status = pipe ? pclose(pipe) : -1;
+  const auto parsed = nlohmann::json::parse(reply, nullptr, false);
+  if (status != 0 || parsed.is_discarded()) {
+    out << "           PyTorch reference: failed to run " << script.string()
+        << " (Debian's python3-torch is needed)\n";
+    return;
+  }
+  const double ref = parsed["sac_updates_per_second"].get<double>();
+  row["python_sac_updates_per_second"] = ref;
+  row["python_torch_threads"] = parsed.value("torch_threads", -1);
+  row["python_openblas_threads"] = parsed.value("openblas_threads", -1);
+  out << "           threads: lnt " << torch::get_num_threads() << " (libtorch) and " << openblas_threads()
+      << " (OpenBLAS); reference " << row["python_torch_threads"] << " and " << row["python_openblas_threads"]
+      << "\n";
+  out << "           PyTorch reference SAC: " << ref << " updates/s -> lnt " << std::setprecision(2)
+      << row["sac_updates_per_second"].get<double>() / ref << "x; LNT steps/s vs the reference's "
+      << "sequential " << std::setprecision(1) << ref / 2 << " (two updates per step): " << std::setprecision(2)
+      << row["lnt_sac_steps_per_second"].get<double>() / (ref / 2) << "x\n"
+      << std::setprecision(1);
+}
+
+}  // namespace
+
 int run_bench(const BenchOptions& o) {
   if (const std::string warning = configure_runtime(); !warning.empty()) std::cerr << warning << "\n";
   std::ostream& out = bench_text_stream(o);
   out << std::fixed << std::setprecision(1) << "lnt bench: obs " << o.observations << ", act " << o.actions
-            << ", hidden";
+      << ", hidden";
   for (auto h : o.hidden) out << " " << h;
   out << ", one intra-op thread, BLAS " << blas_backend() << ", " << o.seconds << " s per figure\n\n";
 
@@ -98,64 +156,13 @@ int run_bench(const BenchOptions& o) {
                         {"gemm_flops_per_second", gemm_per_s}, {"batches", nlohmann::json::array()}};
   for (int64_t batch : {int64_t{256}, int64_t{64}}) {
     nlohmann::json row{{"batch", batch}};
-    for (const std::string algo : {"sac", "td3"}) {
-      const std::string& name = algo;
-      auto forward = filled_agent(algo, o, batch, 1);
-      auto reset = filled_agent(algo, o, batch, 2);
-      const double one = rate([&] { forward->update(); }, o.seconds);
-      UpdateWorker worker;
-      const double two = rate(
-          [&] {
-            worker.start(*reset);
-            forward->update();
-            worker.wait();
-          },
-          o.seconds);
-      row[name + "_updates_per_second"] = one;
-      row[name + "_update_flops"] = forward->update_flops();
-      row["lnt_" + name + "_steps_per_second"] = two;
-      out << "batch " << std::setw(3) << batch << "  " << name << ": " << std::setw(7) << one
-                << " updates/s (one agent) | LNT, both agents updating every step on two threads: " << std::setw(7)
-                << two << " steps/s\n";
-    }
+    for (const std::string algo : {"sac", "td3"}) bench_algorithm(out, o, algo, batch, row);
     // share of the GEMM ceiling one SAC update reaches (its FLOPs: SacAgent::update_flops)
     const double sac_flops = row["sac_update_flops"].get<double>();
     const double fraction = row["sac_updates_per_second"].get<double>() * sac_flops / gemm_per_s;
     row["sac_fraction_of_gemm_ceiling"] = fraction;
-    out << "           SAC update: " << sac_flops / 1e6 << " MFLOP, " << 100.0 * fraction
-              << "% of the GEMM ceiling\n";
-
-    if (o.python) {
-      const auto script = plot_script_path().parent_path() / "sac_reference.py";
-      // one thread against one: OpenBLAS would otherwise give the reference a thread pool of its own
-      const std::string command = "OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 /usr/bin/python3 '" + script.string() +
-                                  "' --batch " + std::to_string(batch) +
-                                  " --obs " + std::to_string(o.observations) + " --act " +
-                                  std::to_string(o.actions) + " --seconds " + std::to_string(o.seconds);
-      FILE* pipe = popen(command.c_str(), "r");
-      std::string reply;
-      char buffer[512];
-      while (pipe && fgets(buffer, sizeof buffer, pipe)) reply += buffer;
-      const int status = pipe ? pclose(pipe) : -1;
-      const auto parsed = nlohmann::json::parse(reply, nullptr, false);
-      if (status != 0 || parsed.is_discarded()) {
-        out << "           PyTorch reference: failed to run " << script.string()
-                  << " (Debian's python3-torch is needed)\n";
-      } else {
-        const double ref = parsed["sac_updates_per_second"].get<double>();
-        row["python_sac_updates_per_second"] = ref;
-        row["python_torch_threads"] = parsed.value("torch_threads", -1);
-        row["python_openblas_threads"] = parsed.value("openblas_threads", -1);
-        out << "           threads: lnt " << torch::get_num_threads() << " (libtorch) and " << openblas_threads()
-                  << " (OpenBLAS); reference " << row["python_torch_threads"] << " and "
-                  << row["python_openblas_threads"] << "\n";
-        out << "           PyTorch reference SAC: " << ref << " updates/s -> lnt " << std::setprecision(2)
-                  << row["sac_updates_per_second"].get<double>() / ref << "x; LNT steps/s vs the reference's "
-                  << "sequential " << std::setprecision(1) << ref / 2 << " (two updates per step): "
-                  << std::setprecision(2) << row["lnt_sac_steps_per_second"].get<double>() / (ref / 2) << "x\n"
-                  << std::setprecision(1);
-      }
-    }
+    out << "           SAC update: " << sac_flops / 1e6 << " MFLOP, " << 100.0 * fraction << "% of the GEMM ceiling\n";
+    if (o.python) bench_python_reference(out, o, batch, row);
     out << "\n";
     report["batches"].push_back(row);
   }

@@ -29,6 +29,138 @@ std::string describe_agent(const std::string& algo, const Agent& agent) {
   return s.str();
 }
 
+// A config's loop as measured: its learners' FLOPs per update and what the measurement saw.
+struct LoopRun {
+  std::string env;
+  Mode mode = Mode::lnt;
+  int threads = 1;
+  bool failure = false;                        // With the failure critic.
+  double forward_flops = 0.0, reset_flops = 0.0, failure_flops = 0.0;  // Per update; 0 for a learner it lacks.
+  double gemm = 0.0;                           // FLOP/s per thread.
+  TrainerProfile p;
+  double steps = 0.0, wall = 0.0;
+
+  double steps_per_second() const { return steps / wall; }
+  double flops_per_step() const {
+    return (p.forward_updates * forward_flops + p.reset_updates * reset_flops + p.failure_updates * failure_flops) /
+           steps;
+  }
+  double ceiling() const { return flops_per_step() > 0 ? gemm * threads / flops_per_step() : 0.0; }
+  double fraction_of_ceiling() const { return ceiling() > 0 ? steps_per_second() / ceiling() : 0.0; }
+  double bookkeeping() const { return std::max(0.0, wall - p.env - p.act - p.query - p.main_update - p.idle); }
+  double main_thread_updates() const { return p.main_update - p.main_waiting; }
+  double idle() const { return p.idle - p.helping + p.main_waiting; }
+};
+
+// The config's learners, threads and BLAS, and the GEMM rate.
+void describe_loop(std::ostream& out, const BenchOptions& o, const ExperimentConfig& config, const Session& session,
+                   LoopRun& run) {
+  out << std::fixed << std::setprecision(1) << "lnt bench --loop " << o.loop << ": " << config.env.name << ", mode "
+      << to_string(run.mode) << ", forward " << describe_agent(config.forward.algo, *session.forward);
+  if (session.reset) out << ", reset " << describe_agent(config.reset.algo, *session.reset);
+  if (session.failure)
+    out << ", failure critic K=" << session.failure->ensemble_size() << " (" << run.failure_flops / 1e6
+        << " MFLOP per update)";
+  out << ", " << run.threads << (run.threads == 1 ? " thread" : " threads") << ", BLAS " << blas_backend() << "\n";
+  run.gemm = gemm_rate(std::min(o.seconds, 3.0));
+  out << "GEMM 256x256x256: " << run.gemm / 1e9 << " GFLOP/s per thread\n";
+}
+
+// Episodes until both agents take gradient steps.
+void warm_up(std::ostream& out, const std::string& loop, Session& session) {
+  Trainer& trainer = *session.trainer;
+  TrainerProfile warm;
+  trainer.profile(&warm);
+  const auto warm_start = Clock::now();
+  while (warm.forward_updates == 0 || (session.reset && warm.reset_updates == 0)) {
+    trainer.run_episode();
+    if (trainer.stalled() || trainer.counters().env_steps > 10000000)
+      throw UserError("bench --loop: the agents of '" + loop + "' do not start learning (a stalled run?)");
+  }
+  trainer.profile(nullptr);
+  out << "warm-up: " << trainer.counters().env_steps << " env steps in " << seconds_since(warm_start) << " s\n";
+}
+
+// Whole episodes for at least `seconds`, profiled.
+void measure(Trainer& trainer, double seconds, LoopRun& run) {
+  trainer.profile(&run.p);
+  const int64_t steps_before = trainer.counters().env_steps;
+  const auto start = Clock::now();
+  do {
+    trainer.run_episode();
+  } while (seconds_since(start) < seconds && !trainer.stalled());
+  run.wall = seconds_since(start);
+  trainer.profile(nullptr);
+  run.steps = static_cast<double>(trainer.counters().env_steps - steps_before);
+  if (run.steps <= 0) throw UserError("bench --loop: no env step in the measurement (a stalled run?)");
+}
+
+void print_loop_figures(std::ostream& out, const LoopRun& run) {
+  const TrainerProfile& p = run.p;
+  auto ms = [&](double seconds) { return 1e3 * seconds / run.steps; };
+  auto share = [&](double seconds) { return 100.0 * seconds / run.wall; };
+  out << "steps/s: " << run.steps_per_second() << " over " << static_cast<int64_t>(run.steps) << " env steps ("
+      << run.wall << " s)\n"
+      << "FLOPs per env step: " << std::setprecision(3) << run.flops_per_step() / 1e9 << " GFLOP (forward "
+      << p.forward_updates / run.steps << " updates per step, reset " << p.reset_updates / run.steps;
+  if (run.failure) out << ", failure critic " << p.failure_updates / run.steps;
+  out << ")\n"
+      << std::setprecision(1) << "ceiling, " << run.threads << " x the GEMM rate: " << run.ceiling()
+      << " steps/s; reached: " << 100.0 * run.fraction_of_ceiling() << "%\n"
+      << "where a step's time goes on the calling thread (ms per step, share of the wall time):\n";
+  const std::vector<std::pair<std::string, double>> parts{
+      {"env", p.env},
+      {"act", p.act},
+      {"critics' values for the abort rules", p.query},
+      {"updates on this thread", run.main_thread_updates()},
+      {"helping the other thread's update", p.helping},
+      {"idle, waiting for the other thread", run.idle()},
+      {"bookkeeping", run.bookkeeping()}};
+  for (const auto& [name, seconds] : parts)
+    out << "  " << std::left << std::setw(36) << name << std::right << std::setprecision(2) << std::setw(8)
+        << ms(seconds) << " ms " << std::setprecision(1) << std::setw(6) << share(seconds) << "%\n";
+  out << std::setprecision(2) << "  forward update " << ms(p.forward_update) << " ms, reset update "
+      << ms(p.reset_update);
+  if (run.failure) out << " ms, failure critic update " << ms(p.failure_update);
+  out << " ms per step (on whichever thread)";
+  if (run.threads == 2)
+    out << std::setprecision(1) << "; the other thread is busy " << share(p.worker_busy) << "% of the time";
+  out << "\n";
+}
+
+nlohmann::json loop_report(const BenchOptions& o, const LoopRun& run) {
+  const TrainerProfile& p = run.p;
+  return {{"config", o.loop},
+          {"overrides", o.overrides},
+          {"env", run.env},
+          {"mode", to_string(run.mode)},
+          {"threads", run.threads},
+          {"gemm_flops_per_second", run.gemm},
+          {"env_steps", run.steps},
+          {"wall_seconds", run.wall},
+          {"steps_per_second", run.steps_per_second()},
+          {"flops_per_step", run.flops_per_step()},
+          {"ceiling_steps_per_second", run.ceiling()},
+          {"fraction_of_ceiling", run.fraction_of_ceiling()},
+          {"forward_updates_per_step", p.forward_updates / run.steps},
+          {"reset_updates_per_step", p.reset_updates / run.steps},
+          {"failure_updates_per_step", p.failure_updates / run.steps},
+          {"flops_per_update",
+           {{"forward", run.forward_flops}, {"reset", run.reset_flops}, {"failure", run.failure_flops}}},
+          {"seconds",
+           {{"env", p.env},
+            {"act", p.act},
+            {"query", p.query},
+            {"forward_update", p.forward_update},
+            {"reset_update", p.reset_update},
+            {"failure_update", p.failure_update},
+            {"main_thread_updates", run.main_thread_updates()},
+            {"helping", p.helping},
+            {"idle", run.idle()},
+            {"bookkeeping", run.bookkeeping()},
+            {"other_thread_busy", p.worker_busy}}}};
+}
+
 }  // namespace
 
 int run_loop_bench(const BenchOptions& o) {
@@ -36,118 +168,19 @@ int run_loop_bench(const BenchOptions& o) {
   if (const std::string warning = configure_runtime(); !warning.empty()) std::cerr << warning << "\n";
   ExperimentConfig config = load_config(o.loop, o.overrides);
   Session session(config);
-  Trainer& trainer = *session.trainer;
-  const TrainerConfig& t = session.trainer_config;
-  const bool two_threads = t.parallel_updates;
-  const int threads = two_threads ? 2 : 1;
-  out << std::fixed << std::setprecision(1) << "lnt bench --loop " << o.loop << ": " << config.env.name
-            << ", mode " << to_string(t.mode) << ", forward " << describe_agent(config.forward.algo, *session.forward);
-  if (session.reset) out << ", reset " << describe_agent(config.reset.algo, *session.reset);
-  // FLOPs of one update of each learner (0 for one the config does not have)
-  const double forward_per_update = session.forward->update_flops();
-  const double reset_per_update = session.reset ? session.reset->update_flops() : 0.0;
-  const double failure_per_update = session.failure ? session.failure->update_flops() : 0.0;
-  if (session.failure)
-    out << ", failure critic K=" << session.failure->ensemble_size() << " (" << failure_per_update / 1e6
-              << " MFLOP per update)";
-  out << ", " << threads << (threads == 1 ? " thread" : " threads") << ", BLAS " << blas_backend() << "\n";
-
-  const double gemm = gemm_rate(std::min(o.seconds, 3.0));
-  out << "GEMM 256x256x256: " << gemm / 1e9 << " GFLOP/s per thread\n";
-
-  // warm-up: until both agents take gradient steps
-  TrainerProfile warm;
-  trainer.profile(&warm);
-  const auto warm_start = Clock::now();
-  while (warm.forward_updates == 0 || (session.reset && warm.reset_updates == 0)) {
-    trainer.run_episode();
-    if (trainer.stalled() || trainer.counters().env_steps > 10000000)
-      throw UserError("bench --loop: the agents of '" + o.loop + "' do not start learning (a stalled run?)");
-  }
-  out << "warm-up: " << trainer.counters().env_steps << " env steps in " << seconds_since(warm_start)
-            << " s\n";
-
-  // the measurement: whole episodes for at least --seconds
-  TrainerProfile p;
-  trainer.profile(&p);
-  const int64_t steps_before = trainer.counters().env_steps;
-  const auto start = Clock::now();
-  do {
-    trainer.run_episode();
-  } while (seconds_since(start) < o.seconds && !trainer.stalled());
-  const double wall = seconds_since(start);
-  trainer.profile(nullptr);
-  const auto steps = static_cast<double>(trainer.counters().env_steps - steps_before);
-  if (steps <= 0) throw UserError("bench --loop: no env step in the measurement (a stalled run?)");
-
-  const double steps_per_second = steps / wall;
-  const double flops_per_step = (p.forward_updates * forward_per_update + p.reset_updates * reset_per_update +
-                                 p.failure_updates * failure_per_update) / steps;
-  const double ceiling = flops_per_step > 0 ? gemm * threads / flops_per_step : 0.0;
-  const double bookkeeping = std::max(0.0, wall - p.env - p.act - p.query - p.main_update - p.idle);
-
-  auto ms = [&](double seconds) { return 1e3 * seconds / steps; };
-  auto share = [&](double seconds) { return 100.0 * seconds / wall; };
-  out << "steps/s: " << steps_per_second << " over " << static_cast<int64_t>(steps) << " env steps (" << wall
-            << " s)\n"
-            << "FLOPs per env step: " << std::setprecision(3) << flops_per_step / 1e9 << " GFLOP (forward "
-            << p.forward_updates / steps << " updates per step, reset " << p.reset_updates / steps;
-  if (session.failure) out << ", failure critic " << p.failure_updates / steps;
-  out << ")\n"
-            << std::setprecision(1) << "ceiling, " << threads << " x the GEMM rate: " << ceiling
-            << " steps/s; reached: " << (ceiling > 0 ? 100.0 * steps_per_second / ceiling : 0.0) << "%\n"
-            << "where a step's time goes on the calling thread (ms per step, share of the wall time):\n";
-  const std::vector<std::pair<std::string, double>> parts{
-      {"env", p.env},
-      {"act", p.act},
-      {"critics' values for the abort rules", p.query},
-      {"updates on this thread", p.main_update - p.main_waiting},
-      {"helping the other thread's update", p.helping},
-      {"idle, waiting for the other thread", p.idle - p.helping + p.main_waiting},
-      {"bookkeeping", bookkeeping}};
-  for (const auto& [name, seconds] : parts)
-    out << "  " << std::left << std::setw(36) << name << std::right << std::setprecision(2) << std::setw(8)
-              << ms(seconds) << " ms " << std::setprecision(1) << std::setw(6) << share(seconds) << "%\n";
-  out << std::setprecision(2) << "  forward update " << ms(p.forward_update) << " ms, reset update "
-            << ms(p.reset_update);
-  if (session.failure) out << " ms, failure critic update " << ms(p.failure_update);
-  out << " ms per step (on whichever thread)";
-  if (two_threads)
-    out << std::setprecision(1) << "; the other thread is busy " << share(p.worker_busy) << "% of the time";
-  out << "\n";
-
-  if (!o.json_out.empty()) {
-    const nlohmann::json report{
-        {"config", o.loop},
-        {"overrides", o.overrides},
-        {"env", config.env.name},
-        {"mode", to_string(t.mode)},
-        {"threads", threads},
-        {"gemm_flops_per_second", gemm},
-        {"env_steps", steps},
-        {"wall_seconds", wall},
-        {"steps_per_second", steps_per_second},
-        {"flops_per_step", flops_per_step},
-        {"ceiling_steps_per_second", ceiling},
-        {"fraction_of_ceiling", ceiling > 0 ? steps_per_second / ceiling : 0.0},
-        {"forward_updates_per_step", p.forward_updates / steps},
-        {"reset_updates_per_step", p.reset_updates / steps},
-        {"failure_updates_per_step", p.failure_updates / steps},
-        {"flops_per_update", {{"forward", forward_per_update}, {"reset", reset_per_update},
-                              {"failure", failure_per_update}}},
-        {"seconds", {{"env", p.env},
-                     {"act", p.act},
-                     {"query", p.query},
-                     {"forward_update", p.forward_update},
-                     {"reset_update", p.reset_update},
-                     {"failure_update", p.failure_update},
-                     {"main_thread_updates", p.main_update - p.main_waiting},
-                     {"helping", p.helping},
-                     {"idle", p.idle - p.helping + p.main_waiting},
-                     {"bookkeeping", bookkeeping},
-                     {"other_thread_busy", p.worker_busy}}}};
-    write_bench_report(report, o.json_out);
-  }
+  LoopRun run;
+  run.env = config.env.name;
+  run.mode = session.trainer_config.mode;
+  run.threads = session.trainer_config.parallel_updates ? 2 : 1;
+  run.failure = session.failure != nullptr;
+  run.forward_flops = session.forward->update_flops();
+  run.reset_flops = session.reset ? session.reset->update_flops() : 0.0;
+  run.failure_flops = session.failure ? session.failure->update_flops() : 0.0;
+  describe_loop(out, o, config, session, run);
+  warm_up(out, o.loop, session);
+  measure(*session.trainer, o.seconds, run);
+  print_loop_figures(out, run);
+  if (!o.json_out.empty()) write_bench_report(loop_report(o, run), o.json_out);
   return 0;
 }
 

@@ -64,83 +64,121 @@ std::string fallback_line(int exit_code, bool fresh) {
 
 }  // namespace
 
-std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const fs::path& logs, size_t* started) {
-  const fs::path self = own_executable();
-  if (self.empty()) throw UserError("cannot find the lnt binary itself (/proc/self/exe)");
-  std::map<pid_t, size_t> running;
-  std::vector<int> exit_codes(jobs.size(), 0);
-  std::vector<size_t> attempt(jobs.size(), 0);
-  std::vector<size_t> queue;
-  for (size_t i = 0; i < jobs.size(); ++i)
-    if (jobs[i].start != Job::Start::finished) queue.push_back(i);
-  size_t next = 0, finished = 0, ended = 0;  // finished: ended or never started; ended: ran and ended
-  if (started) *started = 0;
-  const auto start = Clock::now();
-  install_stop_handlers();
-  setenv("LNT_PARENT_PID", std::to_string(getpid()).c_str(), 1);
-  bool stopping = false;
-  while (finished < queue.size()) {
-    if (stop_signal() && !stopping) {
-      // each running run stops after its episode, with its checkpoint and summary; none starts
-      stopping = true;
-      for (const auto& [pid, job] : running) kill(pid, SIGTERM);
-      for (; next < queue.size(); ++next, ++finished) exit_codes[queue[next]] = 128 + stop_signal();
-      std::cout << "sweep: stopped by signal " << stop_signal() << "; waiting for " << running.size()
-                << " running runs to write their checkpoints (the same command continues the sweep)\n"
-                << std::flush;
-      if (running.empty()) break;
-    }
-    while (next < queue.size() && static_cast<int>(running.size()) < parallel) {
-      const size_t i = queue[next++];
-      const fs::path log = logs / (jobs[i].run.name + ".log");
-      log_start(jobs[i], log);
-      const pid_t pid = spawn(train_argv(self, jobs[i].attempts.front()), log);
-      if (pid < 0) {
-        exit_codes[i] = 127;
-        ++finished;
-      } else {
-        running[pid] = i;
-        if (started) ++*started;
-      }
-    }
-    if (running.empty()) continue;
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);  // polled, so that no signal waits behind it
-    if (pid == 0) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      continue;
-    }
-    if (pid < 0 && errno == EINTR) continue;
-    if (pid < 0) break;
-    auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const size_t i = it->second;
-    running.erase(it);
-    exit_codes[i] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    Job& job = jobs[i];
-    // exit 2: the checkpoint could not be read (not a full disk, exit 1, where starting again would lose it)
-    if (exit_codes[i] == 2 && !stopping && attempt[i] + 1 < job.attempts.size()) {
-      const fs::path log = logs / (job.run.name + ".log");
-      ++attempt[i];
-      log_line(log, fallback_line(exit_codes[i], attempt[i] + 1 == job.attempts.size()));
-      const pid_t again = spawn(train_argv(self, job.attempts[attempt[i]]), log);
-      if (again >= 0) {
-        running[again] = i;
+namespace {
+
+// The child processes of one local sweep: at most `parallel` at once, in the jobs' order; a run whose
+// checkpoint could not be read (exit 2) is tried again with its next attempt.
+class Pool {
+ public:
+  Pool(std::vector<Job>& jobs, int parallel, const fs::path& logs, size_t* started)
+      : jobs_(jobs), parallel_(parallel), logs_(logs), started_(started), self_(own_executable()),
+        exit_codes_(jobs.size(), 0), attempt_(jobs.size(), 0) {
+    if (self_.empty()) throw UserError("cannot find the lnt binary itself (/proc/self/exe)");
+    for (size_t i = 0; i < jobs.size(); ++i)
+      if (jobs[i].start != Job::Start::finished) queue_.push_back(i);
+    if (started_) *started_ = 0;
+  }
+
+  std::vector<int> run() {
+    install_stop_handlers();
+    setenv("LNT_PARENT_PID", std::to_string(getpid()).c_str(), 1);
+    while (finished_ < queue_.size()) {
+      if (stop_signal() && !stopping_ && !stop_all()) break;
+      start_due();
+      if (running_.empty()) continue;
+      int status = 0;
+      const pid_t pid = waitpid(-1, &status, WNOHANG);  // polled, so that no signal waits behind it
+      if (pid == 0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
         continue;
       }
-      exit_codes[i] = 127;
+      if (pid < 0 && errno == EINTR) continue;
+      if (pid < 0) break;
+      const auto it = running_.find(pid);
+      if (it == running_.end()) continue;
+      const size_t i = it->second;
+      running_.erase(it);
+      exit_codes_[i] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      if (!retried(i)) ended(i);
     }
-    ++finished;
-    ++ended;
-    const double t = seconds_since(start);
-    std::cout << "  [" << ended << "/" << queue.size() << "] " << job.run.name
-              << (exit_codes[i] == 0  ? " done"
-                  : stopping          ? " stopped (exit " + std::to_string(exit_codes[i]) + ")"
-                                      : " FAILED (exit " + std::to_string(exit_codes[i]) + ", see log)")
-              << " at " << std::fixed << std::setprecision(0) << t << " s\n"
+    return exit_codes_;
+  }
+
+ private:
+  fs::path log_of(size_t i) const { return logs_ / (jobs_[i].run.name + ".log"); }
+
+  // Each running run stops after its episode, with its checkpoint and summary; none starts.
+  // Returns whether runs are left to wait for.
+  bool stop_all() {
+    stopping_ = true;
+    for (const auto& [pid, job] : running_) kill(pid, SIGTERM);
+    for (; next_ < queue_.size(); ++next_, ++finished_) exit_codes_[queue_[next_]] = 128 + stop_signal();
+    std::cout << "sweep: stopped by signal " << stop_signal() << "; waiting for " << running_.size()
+              << " running runs to write their checkpoints (the same command continues the sweep)\n"
+              << std::flush;
+    return !running_.empty();
+  }
+
+  void start_due() {
+    while (next_ < queue_.size() && static_cast<int>(running_.size()) < parallel_) {
+      const size_t i = queue_[next_++];
+      log_start(jobs_[i], log_of(i));
+      const pid_t pid = spawn(train_argv(self_, jobs_[i].attempts.front()), log_of(i));
+      if (pid < 0) {
+        exit_codes_[i] = 127;
+        ++finished_;
+      } else {
+        running_[pid] = i;
+        if (started_) ++*started_;
+      }
+    }
+  }
+
+  // Exit 2: the checkpoint could not be read (not a full disk, exit 1, where starting again would lose
+  // it). Returns whether the run's next attempt was started.
+  bool retried(size_t i) {
+    if (exit_codes_[i] != 2 || stopping_ || attempt_[i] + 1 >= jobs_[i].attempts.size()) return false;
+    ++attempt_[i];
+    log_line(log_of(i), fallback_line(exit_codes_[i], attempt_[i] + 1 == jobs_[i].attempts.size()));
+    const pid_t again = spawn(train_argv(self_, jobs_[i].attempts[attempt_[i]]), log_of(i));
+    if (again < 0) {
+      exit_codes_[i] = 127;
+      return false;
+    }
+    running_[again] = i;
+    return true;
+  }
+
+  void ended(size_t i) {
+    ++finished_;
+    ++ended_;
+    const int code = exit_codes_[i];
+    std::cout << "  [" << ended_ << "/" << queue_.size() << "] " << jobs_[i].run.name
+              << (code == 0    ? " done"
+                  : stopping_ ? " stopped (exit " + std::to_string(code) + ")"
+                               : " FAILED (exit " + std::to_string(code) + ", see log)")
+              << " at " << std::fixed << std::setprecision(0) << seconds_since(start_) << " s\n"
               << std::flush;
   }
-  return exit_codes;
+
+  std::vector<Job>& jobs_;
+  const int parallel_;
+  const fs::path logs_;
+  size_t* started_;
+  const fs::path self_;
+  std::vector<int> exit_codes_;
+  std::vector<size_t> attempt_;
+  std::vector<size_t> queue_;       // The jobs to make, in order.
+  std::map<pid_t, size_t> running_;
+  size_t next_ = 0, finished_ = 0, ended_ = 0;  // finished: ended or never started; ended: ran and ended
+  bool stopping_ = false;
+  const Clock::time_point start_ = Clock::now();
+};
+
+}  // namespace
+
+std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const fs::path& logs, size_t* started) {
+  return Pool(jobs, parallel, logs, started).run();
 }
 
 int run_in_process(const Job& job, const fs::path& log) {
