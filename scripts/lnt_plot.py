@@ -767,9 +767,24 @@ def plot_experiment_metrics(report, colours, path):
     save(fig, path)
 
 
+def tasks_of(report):
+    """The experiment's tasks (each cell's env), in the cells' order."""
+    return list(dict.fromkeys(c["env"] for c in report["cells"]))
+
+
+def mode_colours(report):
+    """One colour per mode, the same in every task's panel, for experiments over several tasks."""
+    return group_colours(dict.fromkeys(c.get("mode", c["cell"]) for c in report["cells"]))
+
+
 def plot_experiment_curves(report, runs_by_cell, colours, path):
-    """curves.png: the training panels with one mean curve and CI band per cell."""
+    """curves.png: the training panels with one mean curve and CI band per cell; one column per task
+    when the experiment has several (each with its own scales), coloured by mode."""
     e = report["experiment"]
+    tasks = tasks_of(report)
+    if len(tasks) > 1:
+        plot_curves_by_task(report, runs_by_cell, tasks, path)
+        return
     runs = [r for members in runs_by_cell.values() for r in members]
     steps = np.linspace(0, min(r["progress"]["env_steps"][-1] for r in runs), COMPARE_POINTS)
     fig, reward_ax, resets_ax, falls_ax = training_figure()
@@ -786,34 +801,94 @@ def plot_experiment_curves(report, runs_by_cell, colours, path):
     save(fig, path)
 
 
-def plot_experiment_trade_off(report, colours, path):
-    """trade_off.png: the experiment's two trade-off metrics per cell, mean and CI both ways."""
+def plot_curves_by_task(report, runs_by_cell, tasks, path):
+    """curves.png of an experiment over several tasks: a column of the three training panels per task."""
     e = report["experiment"]
-    names = e["trade_off"]
-    docs = {m["name"]: m for m in e["metrics"]}
-    fig, ax = plt.subplots(figsize=(8.5, 6), layout="constrained")
-    first, series, baselines = series_of(report)
-    groups = list(series.items()) + [(c["cell"], [(None, c)]) for c in baselines]
+    modes = mode_colours(report)
+    cell_of = {c["cell"]: c for c in report["cells"]}
+    fig, axes = plt.subplots(3, len(tasks), figsize=(max(11.0, 3.6 * len(tasks) + 1.6), 8.5), layout="constrained",
+                             squeeze=False)
+    for column, task in enumerate(tasks):
+        reward_ax, resets_ax, falls_ax = axes[:, column]
+        cells = {name: members for name, members in runs_by_cell.items() if cell_of[name]["env"] == task}
+        runs = [r for members in cells.values() for r in members]
+        steps = np.linspace(0, min(r["progress"]["env_steps"][-1] for r in runs), COMPARE_POINTS)
+        for name, members in cells.items():
+            mode = cell_of[name].get("mode", name)
+            draw_group_training(reward_ax, resets_ax, falls_ax, steps, members, modes[mode], mode)
+        reward_ax.set_title(task, fontsize="medium")
+        for ax in (resets_ax, falls_ax):
+            ax.set_ylim(bottom=0)
+        falls_ax.set_xlabel("environment steps")
+        for ax in axes[:, column]:
+            ax.grid(True, alpha=0.3)
+            ax.ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
+    axes[0, 0].set_ylabel("average step reward")
+    axes[1, 0].set_ylabel("cumulative hard resets")
+    axes[2, 0].set_ylabel("cumulative visits of\nirreversible states")
+    key = [Line2D([], [], color=colour, label=mode) for mode, colour in modes.items()]
+    key += [Line2D([], [], color="grey", linestyle="--", label="deployed evaluation\n(return / horizon)"),
+            Rectangle((0, 0), 1, 1, color="grey", alpha=0.3, label=CI_LABEL)]
+    axes[0, -1].legend(handles=key, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small", frameon=False)
+    fig.suptitle(f"{e['title']}\nlearning curves per task: mean (line) and 95% bootstrap CI of the mean (band)\n"
+                 f"{experiment_subtitle(e)}")
+    save(fig, path)
+
+
+def draw_trade_off(ax, groups, names, first, colours, colour_of=None):
+    """Each group's cells as points, mean and CI both ways, joined in grid order."""
     for label, points in groups:
         xs, ys = [], []
+        colour = colour_of(label) if colour_of else colours[label]
         for index, cell in sorted(points, key=lambda p: -1 if p[0] is None else p[0]):
             mx, my = cell["metrics"].get(names[0]), cell["metrics"].get(names[1])
             if not mx or not my:
                 continue
-            ax.errorbar(mx["mean"], my["mean"], xerr=error_of(mx), yerr=error_of(my), fmt="o", color=colours[label],
+            ax.errorbar(mx["mean"], my["mean"], xerr=error_of(mx), yerr=error_of(my), fmt="o", color=colour,
                         capsize=3)
             if index is not None:
                 ax.annotate(f"{first['key'].split('.')[-1]}={first['values'][index]}", (mx["mean"], my["mean"]),
                             textcoords="offset points", xytext=(6, 6), fontsize="small")
             xs.append(mx["mean"])
             ys.append(my["mean"])
-        ax.plot(xs, ys, "-" if len(xs) > 1 else "o", color=colours[label], alpha=0.6, label=label)
-    ax.set_xlabel(docs[names[0]]["doc"] if names[0] in docs else names[0])
-    ax.set_ylabel(docs[names[1]]["doc"] if names[1] in docs else names[1])
+        ax.plot(xs, ys, "-" if len(xs) > 1 else "o", color=colour, alpha=0.6, label=label)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small", frameon=False)
-    ax.set_title(f"{e['title']}: {names[1]} against {names[0]}\nmean and 95% bootstrap CI over seeds; {experiment_subtitle(e)}",
-                 fontsize="medium")
+
+
+def plot_experiment_trade_off(report, colours, path):
+    """trade_off.png: the experiment's two trade-off metrics per cell, mean and CI both ways; one panel
+    per task when the experiment has several (each with its own scales), coloured by mode."""
+    e = report["experiment"]
+    names = e["trade_off"]
+    docs = {m["name"]: m for m in e["metrics"]}
+    first, series, baselines = series_of(report)
+    groups = list(series.items()) + [(c["cell"], [(None, c)]) for c in baselines]
+    tasks = tasks_of(report)
+    xlabel = docs[names[0]]["doc"] if names[0] in docs else names[0]
+    ylabel = docs[names[1]]["doc"] if names[1] in docs else names[1]
+    title = f"{e['title']}: {names[1]} against {names[0]}\nmean and 95% bootstrap CI over seeds; {experiment_subtitle(e)}"
+    if len(tasks) == 1:
+        fig, ax = plt.subplots(figsize=(8.5, 6), layout="constrained")
+        draw_trade_off(ax, groups, names, first, colours)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.legend(fontsize="small", frameon=False)
+        ax.set_title(title, fontsize="medium")
+        save(fig, path)
+        return
+    modes = mode_colours(report)
+    env_of = {label: points[0][1]["env"] for label, points in groups}
+    mode_of = {label: points[0][1].get("mode", label) for label, points in groups}
+    fig, axes = metric_panels(len(tasks))
+    for ax, task in zip(axes, tasks):
+        draw_trade_off(ax, [g for g in groups if env_of[g[0]] == task], names, first, colours,
+                       colour_of=lambda label: modes[mode_of[label]])
+        ax.set_title(task, fontsize="medium")
+        ax.set_xlabel(names[0])
+        ax.set_ylabel(names[1])
+    key = [Line2D([], [], color=colour, marker="o", label=mode) for mode, colour in modes.items()]
+    axes[-1].legend(handles=key, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small", frameon=False)
+    fig.suptitle(f"{title}\nx: {xlabel}; y: {ylabel}", fontsize="medium")
     save(fig, path)
 
 

@@ -280,7 +280,7 @@ int archive_sweep(const fs::path& folder, const fs::path& dest) {
     const fs::path& p = entry.path();
     const std::string ext = p.extension().string();
     if (entry.is_regular_file() && p.filename() != kPlanFile && p.filename() != "lnt.lock" &&
-        (ext == ".txt" || ext == ".csv" || ext == ".json"))
+        (ext == ".txt" || ext == ".csv" || ext == ".json" || ext == ".md"))
       copy_into(p, dest / p.filename());
   }
   if (fs::is_directory(folder / "plots", ec))

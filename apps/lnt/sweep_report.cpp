@@ -320,6 +320,83 @@ std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& r
   return table.str();
 }
 
+// A percentage of a reference, "30%"; "-" without one.
+std::string share_text(double x, double reference) {
+  if (!(reference > 0)) return "-";
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(0) << 100.0 * x / reference << "%";
+  return o.str();
+}
+
+// One headline cell: the cell's mean with its interval, the status quo's mean, and P(the cell
+// does better) with its interval; for hard resets also the cell's share of the status quo's.
+// The status quo's own cell: its mean with its interval.
+std::string headline_text(const Results& r, const Cell& cell, const Cell& status_quo, const RunMetric& m) {
+  const CellMetric mine = cell_metric(r, cell, m);
+  const std::vector<double> theirs = values_of(status_quo.runs, m);
+  if (!mine.aggregate || theirs.empty()) return "-";
+  const std::string mark = mine.values.size() < 3 ? " !" : "";
+  std::ostringstream o;
+  o << format_estimate(mine.aggregate->mean_ci, m.precision) << mark;
+  if (&cell == &status_quo) return o.str();
+  const double reference = mean_of(theirs);
+  if (std::strcmp(m.name, "hard_resets") == 0)
+    o << ", " << share_text(mine.aggregate->mean_ci.value, reference) << " ["
+      << share_text(mine.aggregate->mean_ci.low, reference) << ", " << share_text(mine.aggregate->mean_ci.high, reference)
+      << "]";
+  o << std::fixed << std::setprecision(m.precision) << " vs " << reference;
+  if (mine.vs_status_quo) o << "; P " << format_estimate(*mine.vs_status_quo, 2) << mark;
+  return o.str();
+}
+
+// The seeds whose deployed return (the last K evaluations') beats the idle return on the same
+// episodes, "2/3"; "-" when the runs do not record idle.
+std::string seeds_above_idle(const std::vector<RunSummary>& runs) {
+  int above = 0;
+  for (const RunSummary& s : runs) {
+    if (!s.idle_eval) return "-";
+    above += (s.eval_trend ? s.eval_trend->last_k_return : s.final_eval.mean_return) > s.idle_eval->mean_return;
+  }
+  return std::to_string(above) + "/" + std::to_string(runs.size());
+}
+
+// What headline.md's cells mean, after its table.
+std::string headline_notes() {
+  return "\nEach cell: the mean over seeds with its 95% bootstrap interval; hard resets also as a share of the "
+         "status quo's mean (the interval's ends divided by it); \"vs\" the status quo's mean; P: the chance that "
+         "a run of the config does better than one of the status quo, with its interval. ! fewer than 3 seeds. "
+         "Seeds above idle: the runs whose deployed return (the last evaluations' mean) beats the zero action's on "
+         "the same episodes.\n";
+}
+
+// headline.md, the table the docs quote: every cell with a status quo to compare with (the
+// status quo itself too, against itself, for its idle line), over the experiment's headline
+// metrics (its trade-off unless it names them). Empty when nothing compares.
+std::string headline_markdown(const Sweep& sweep, const Results& r) {
+  const std::vector<std::string>& names = sweep.spec.headline.empty() ? sweep.spec.trade_off : sweep.spec.headline;
+  std::ostringstream md;
+  md << "| config | runs |";
+  for (const std::string& name : names) md << ' ' << run_metric(name).header << " |";
+  md << " idle return | seeds above idle |\n|---|---|" << [&] {
+    std::string rule;
+    for (size_t i = 0; i < names.size() + 2; ++i) rule += "---|";
+    return rule;
+  }() << '\n';
+  bool any = false;
+  for (const Cell& cell : r.cells) {
+    const Cell* status_quo = r.status_quo_of(Results::task_of(cell.runs.front()));
+    if (!status_quo || names.empty()) continue;
+    any = true;
+    md << "| " << cell.planned->cell << " | " << cell.runs.size() << " |";
+    for (const std::string& name : names) md << ' ' << headline_text(r, cell, *status_quo, run_metric(name)) << " |";
+    const IdleComparison idle = compare_with_idle(cell.runs, cell.planned->cell + "|eval_return_last_k");
+    std::ostringstream idle_text;
+    if (idle.idle_return) idle_text << std::fixed << std::setprecision(1) << *idle.idle_return;
+    md << ' ' << (idle.idle_return ? idle_text.str() : "-") << " | " << seeds_above_idle(cell.runs) << " |\n";
+  }
+  return any ? md.str() : "";
+}
+
 // What the experiment is, for experiment.json and the figures' titles.
 nlohmann::json describe_json(const Sweep& sweep) {
   const ExperimentSpec& s = sweep.spec;
@@ -407,6 +484,12 @@ std::vector<std::string> report_sweep(const Sweep& sweep, const std::vector<int>
   }
   const Results results = gather(sweep.runs, exit_codes, sweep.out, report);
   std::cout << "\n" << write_tables(sweep, results, report);
+  const std::string headline = headline_markdown(sweep, results);
+  std::error_code ec;
+  if (headline.empty())
+    fs::remove(sweep.out / "headline.md", ec);
+  else
+    write_file_atomically(sweep.out / "headline.md", headline + headline_notes());
   if (!sweep.spec.paper.empty()) std::cout << "paper: " << sweep.spec.paper << "\n";
   write_figures(sweep, results);
   return results.missing;

@@ -252,7 +252,7 @@ ExperimentSpec load_experiment_spec(const fs::path& file) {
 
   const toml::table& e = r.table(root, "experiment", "");
   r.only_keys(e, "experiment.",
-              {"name", "title", "paper", "configs", "baselines", "seeds", "metrics", "trade_off", "set"});
+              {"name", "title", "paper", "configs", "baselines", "seeds", "metrics", "trade_off", "headline", "set"});
   spec.name = r.string(e, "name", "experiment.", file.stem().string());
   if (spec.name.empty() || folder_safe(spec.name) != spec.name)
     r.fail("'experiment.name' must be a non-empty folder name of letters, digits and ._=+-");
@@ -268,7 +268,8 @@ ExperimentSpec load_experiment_spec(const fs::path& file) {
   spec.trade_off = r.strings(e, "trade_off", "experiment.");
   if (!spec.trade_off.empty() && spec.trade_off.size() != 2)
     r.fail("'experiment.trade_off' must name two metrics (x, then y), e.g. [\"hard_resets\", \"eval_return\"]");
-  for (const auto* list : {&spec.metrics, &spec.trade_off})
+  spec.headline = r.strings(e, "headline", "experiment.");
+  for (const auto* list : {&spec.metrics, &spec.trade_off, &spec.headline})
     for (const auto& m : *list)
       if (!find_run_metric(m)) {
         std::vector<std::string> names;

@@ -153,6 +153,8 @@ TEST_F(ExperimentPlan, MalformedFilesNameTheFileAndTheKey) {
             std::string::npos);
   EXPECT_NE(message(head + "[grid]\nreset_attempts = [1]\n" + tier).find("section.key"), std::string::npos);
   EXPECT_NE(message(head + "trade_off = [\"hard_resets\"]\n" + tier).find("two metrics"), std::string::npos);
+  EXPECT_NE(message(head + "headline = [\"hard_resets\", \"bogus\"]\n" + tier).find("unknown metric 'bogus'"),
+            std::string::npos);
   EXPECT_NE(message(head + "[tiers]\n").find("[tiers] is empty"), std::string::npos);
   EXPECT_NE(message(head + "[tiers.quick]\nseeds = 0\n").find("between 1 and 1000"), std::string::npos);
   EXPECT_NE(message(head + "[tiers.quick]\nsteps = 5\n").find("unknown key 'tiers.quick.steps'"), std::string::npos);

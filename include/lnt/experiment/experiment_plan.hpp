@@ -43,6 +43,7 @@ struct ExperimentSpec {
   std::vector<std::string> metrics;    // Figures to table and plot (run_metrics names).
   std::vector<std::string> overrides;  // key=value for every run.
   std::vector<std::string> trade_off;  // Two metrics plotted against each other, or empty.
+  std::vector<std::string> headline;   // headline.md's metrics against the status quo; trade_off if empty.
   std::vector<ExperimentTier> tiers;   // In the file's order.
   SlurmOptions slurm;                  // [slurm]: submission options of `--backend slurm`.
   std::string default_tier;            // "local" if there is one, else the first.

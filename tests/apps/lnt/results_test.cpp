@@ -1,5 +1,5 @@
-// Results kept as data: every results/NAME folder rebuilds its own table with `lnt sweep
-// --collect`, and every table the docs quote from one equals it, so a stale figure fails.
+// Results kept as data: every results/NAME folder rebuilds its own table and headline with `lnt
+// sweep --collect`, and every table the docs quote from one equals it, so a stale figure fails.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -42,11 +42,33 @@ std::vector<std::pair<std::string, std::string>> quoted_tables(const fs::path& d
   for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
     const size_t name_end = text.find(close, at);
     if (name_end == std::string::npos) break;
+    if (text.find('\n', at) < name_end) continue;  // another kind of quote, a headline
     const std::string name = text.substr(at + open.size(), name_end - at - open.size());
     const size_t fence = text.find("```\n", name_end);
     const size_t fence_end = fence == std::string::npos ? fence : text.find("```", fence + 4);
     if (fence_end == std::string::npos) break;
     quotes.emplace_back(name, text.substr(fence + 4, fence_end - fence - 4));
+  }
+  return quotes;
+}
+
+// Each docs block between `<!-- results/NAME/headline.md -->` and `<!-- end of results/NAME/headline.md -->`:
+// NAME and the block's text.
+std::vector<std::pair<std::string, std::string>> quoted_headlines(const fs::path& doc) {
+  const std::string text = read_file(doc);
+  std::vector<std::pair<std::string, std::string>> quotes;
+  const std::string open = "<!-- results/", close = "/headline.md -->\n";
+  for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
+    const size_t name_end = text.find(close, at);
+    if (name_end == std::string::npos || text.find('\n', at) < name_end) continue;
+    const std::string name = text.substr(at + open.size(), name_end - at - open.size());
+    const size_t start = name_end + close.size();
+    const size_t end = text.find("<!-- end of results/" + name + "/headline.md -->", start);
+    if (end == std::string::npos) {
+      quotes.emplace_back(name, "(no end marker)");
+      break;
+    }
+    quotes.emplace_back(name, text.substr(start, end - start));
   }
   return quotes;
 }
@@ -59,10 +81,15 @@ TEST(Results, EveryResultsFolderRebuildsItsTable) {
     const fs::path copy = dir / folder.filename();
     fs::copy(folder, copy, fs::copy_options::recursive);
     fs::remove(copy / "table.txt");
+    fs::remove(copy / "headline.md");
     const Output collect = lnt("sweep --collect " + copy.string());
     ASSERT_EQ(collect.code, 0) << folder << "\n" << collect.text;
-    EXPECT_EQ(read_file(copy / "table.txt"), read_file(folder / "table.txt"))
-        << folder << "/table.txt is not what `lnt sweep --collect` makes of its runs";
+    for (const char* file : {"table.txt", "headline.md"}) {
+      EXPECT_EQ(fs::exists(copy / file), fs::exists(folder / file)) << folder << ": " << file;
+      if (fs::exists(folder / file))
+        EXPECT_EQ(read_file(copy / file), read_file(folder / file))
+            << folder << "/" << file << " is not what `lnt sweep --collect` makes of its runs";
+    }
     for (const auto& entry : fs::recursive_directory_iterator(folder))
       EXPECT_NE(entry.path().filename(), "checkpoints") << entry.path() << ": results keep no checkpoints";
   }
@@ -77,6 +104,12 @@ TEST(Results, TheDocsQuoteEachResultsTableAsItIs) {
       ASSERT_TRUE(fs::exists(kResults / name / "table.txt")) << doc << " quotes results/" << name;
       EXPECT_EQ(text, cell_lines(read_file(kResults / name / "table.txt")))
           << doc << ": the table quoted from results/" << name << " is not its table.txt";
+    }
+  for (const char* doc : {"docs/results.md", "README.md"})
+    for (const auto& [name, text] : quoted_headlines(fs::path(LNT_SOURCE_DIR) / doc)) {
+      ASSERT_TRUE(fs::exists(kResults / name / "headline.md")) << doc << " quotes results/" << name << "/headline.md";
+      EXPECT_EQ(text, cell_lines(read_file(kResults / name / "headline.md")))
+          << doc << ": the table quoted from results/" << name << " is not its headline.md";
     }
   for (const fs::path& folder : result_folders())
     EXPECT_NE(std::find(quoted.begin(), quoted.end(), folder.filename().string()), quoted.end())
