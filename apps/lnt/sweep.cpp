@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -169,6 +170,37 @@ int64_t steps_done(const fs::path& folder) {
   return a == std::string::npos ? -1 : std::atoll(last.c_str() + a + 1);  // env_steps is the second column
 }
 
+// Where a planned run stands, as `--status` tells it; the summary line counts them in this order.
+enum class RunState { finished, running, pending, interrupted, failed, not_started };
+constexpr std::array<const char*, 6> kRunStateNames{"finished", "running", "pending", "interrupted", "failed",
+                                                    "not started"};
+const char* to_string(RunState s) { return kRunStateNames[static_cast<size_t>(s)]; }
+
+// A run's state from its folder (summary, checkpoint, lock) and, when it was submitted, its Slurm state.
+RunState run_state(const fs::path& folder, const std::optional<RunSummary>& summary, const std::string& slurm_state) {
+  std::error_code ec;
+  if (summary && summary->status == RunStatus::failed) return RunState::failed;
+  if (summary && summary->status != RunStatus::interrupted) return RunState::finished;
+  if (slurm_state == "RUNNING" || slurm_state == "COMPLETING" || FolderLock::is_held(folder)) return RunState::running;
+  if (slurm_state == "PENDING" || slurm_state == "REQUEUED" || slurm_state == "CONFIGURING" ||
+      slurm_state == "REQUEUE_HOLD" || slurm_state == "SUSPENDED")
+    return RunState::pending;
+  if (summary || fs::exists(folder / "checkpoints" / "trainer.json", ec)) return RunState::interrupted;
+  if (!slurm_state.empty() && slurm_state != "COMPLETED") return RunState::failed;  // ended (sacct) without a checkpoint
+  return fs::exists(folder, ec) ? RunState::interrupted : RunState::not_started;
+}
+
+// The run's summary if its folder has a readable one.
+std::optional<RunSummary> summary_in(const fs::path& folder) {
+  std::error_code ec;
+  if (!fs::exists(folder / "summary.json", ec)) return std::nullopt;
+  try {
+    return read_run_summary(folder);
+  } catch (const UserError&) {
+    return std::nullopt;  // unreadable: told as a run that did not finish
+  }
+}
+
 // Each run's state, from its folder and from the queue.
 int show_status(const fs::path& dir) {
   std::string backend;
@@ -176,7 +208,7 @@ int show_status(const fs::path& dir) {
   // asked whenever the folder's runs were ever submitted, whichever backend planned it last
   const std::map<int, QueuedTask> tasks = slurm_tasks(dir);
   if (!tasks.empty()) backend = "slurm";
-  std::map<std::string, int> counts;
+  std::array<int, kRunStateNames.size()> counts{};
   size_t width = 4;
   for (const PlannedRun& run : sweep.runs) width = std::max(width, run.name.size() + 2);
   std::cout << std::left << std::setw(static_cast<int>(width)) << "run" << std::setw(13) << "state" << std::setw(20)
@@ -184,47 +216,24 @@ int show_status(const fs::path& dir) {
   for (size_t i = 0; i < sweep.runs.size(); ++i) {
     const PlannedRun& run = sweep.runs[i];
     const fs::path folder = dir / run.name;
-    std::error_code ec;
-    std::optional<RunSummary> summary;
-    if (fs::exists(folder / "summary.json", ec)) {
-      try {
-        summary = read_run_summary(folder);
-      } catch (const UserError&) {
-      }
-    }
     const auto task = tasks.find(static_cast<int>(i));
     const bool queued = task != tasks.end();
     const std::string slurm_state = queued ? task->second.state : "";
-    std::string state;
-    if (summary && summary->status == RunStatus::failed)
-      state = "failed";
-    else if (summary && summary->status != RunStatus::interrupted)
-      state = "finished";
-    else if (slurm_state == "RUNNING" || slurm_state == "COMPLETING" || FolderLock::is_held(folder))
-      state = "running";
-    else if (slurm_state == "PENDING" || slurm_state == "REQUEUED" || slurm_state == "CONFIGURING" ||
-             slurm_state == "REQUEUE_HOLD" || slurm_state == "SUSPENDED")
-      state = "pending";
-    else if (summary || fs::exists(folder / "checkpoints" / "trainer.json", ec))
-      state = "interrupted";
-    else if (!slurm_state.empty() && slurm_state != "COMPLETED")
-      state = "failed";  // ended (sacct) without a checkpoint
-    else
-      state = fs::exists(folder, ec) ? "interrupted" : "not started";
-    ++counts[state];
+    const RunState state = run_state(folder, summary_in(folder), slurm_state);
+    ++counts[static_cast<size_t>(state)];
     const int64_t done = steps_done(folder);
     const int64_t total = load_config(run.config, run.overrides).run.total_steps;
     std::string slurm;
     if (queued) slurm = task->second.id + " " + slurm_state + (task->second.reason.empty() ? "" : " (" + task->second.reason + ")");
-    std::cout << std::setw(static_cast<int>(width)) << run.name << std::setw(13) << state << std::setw(20)
+    std::cout << std::setw(static_cast<int>(width)) << run.name << std::setw(13) << to_string(state) << std::setw(20)
               << ((done < 0 ? std::string("-") : std::to_string(done)) + " / " + std::to_string(total)) << slurm
               << "\n";
   }
   std::cout << sweep.runs.size() << " runs:";
   bool first = true;
-  for (const char* s : {"finished", "running", "pending", "interrupted", "failed", "not started"})
+  for (size_t s = 0; s < counts.size(); ++s)
     if (counts[s]) {
-      std::cout << (first ? " " : ", ") << counts[s] << " " << s;
+      std::cout << (first ? " " : ", ") << counts[s] << " " << kRunStateNames[s];
       first = false;
     }
   std::cout << "\n";

@@ -180,144 +180,178 @@ std::array<double, kMetricCsvColumns.size()> metric_csv_values(const SeedAggrega
 // Then one line per cell and metric: the mean and the interquartile mean
 // with their 95% bootstrap intervals, and P(improvement) on the status quo.
 // Printed, and written to table.txt, NAME.csv and NAME.json.
-std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& report) {
-  const std::string name = sweep.report_name();
-  std::vector<const RunMetric*> metrics;
-  for (const auto& m : sweep.spec.metrics) metrics.push_back(&run_metric(m));
-  const std::vector<const RunMetric*> all_metrics = with_eval_trends(metrics);
-  size_t width = 30;
-  for (const Cell& c : r.cells) width = std::max(width, c.planned->cell.size() + 2);
-  std::ostringstream table, intervals;
-  std::ofstream csv(sweep.out / (name + ".csv"));
-  table << std::left << std::setw(static_cast<int>(width)) << "config" << std::setw(6) << "runs" << std::setw(10)
-        << "vs s.quo" << std::setw(9) << "per ep." << std::setw(9) << "per fwd";
-  csv << "config,runs";
-  for (const GridAxis& axis : sweep.spec.grid) csv << ',' << axis.key;
-  csv << ",hard_resets_vs_status_quo,hard_resets_per_episode_vs_status_quo,hard_resets_per_forward_step_vs_status_quo,"
-         "never_aborted";
-  bool any_headline = false, any_never_aborted = false, any_few_seeds = false;
-  constexpr size_t kFewSeeds = 3;  // Below this many seeds an interval is marked.
-  for (const RunMetric* m : metrics) table << std::setw(column_width(*m)) << m->header;
-  // the idle return beside "learned", unless one of the metrics' columns already shows it
-  const bool idle_column = std::find(sweep.spec.metrics.begin(), sweep.spec.metrics.end(), "idle_return") ==
-                           sweep.spec.metrics.end();
-  if (idle_column) table << std::setw(14) << "idle return";
-  table << "learned";
-  for (const RunMetric* m : all_metrics)
-    for (const char* column : kMetricCsvColumns) csv << ',' << m->name << column;
-  csv << ",idle_return,beats_idle";
-  table << '\n';
-  csv << '\n';
-  constexpr int kEstimateWidth = 30;
-  int metric_width = 8;
-  for (const RunMetric* m : all_metrics) metric_width = std::max(metric_width, static_cast<int>(std::strlen(m->name)) + 2);
-  intervals << "\n95% bootstrap intervals over seeds (" << BootstrapOptions{}.resamples
-            << " resamples); P(> s.quo): chance that a run of the config does better than one of the status quo\n"
-            << std::left << std::setw(static_cast<int>(width)) << "config" << std::setw(metric_width) << "metric"
-            << std::setw(kEstimateWidth) << "mean [95% CI]" << std::setw(kEstimateWidth) << "IQM [95% CI]"
-            << "P(> s.quo) [95% CI]\n";
-  report["cells"] = nlohmann::json::array();
-  for (const Cell& cell_runs : r.cells) {
-    const std::vector<RunSummary>& runs = cell_runs.runs;
-    const PlannedRun& planned = *cell_runs.planned;
+class TableWriter {
+ public:
+  TableWriter(const Sweep& sweep, const Results& r, nlohmann::json& report)
+      : sweep_(sweep), r_(r), report_(report), csv_(sweep.out / (sweep.report_name() + ".csv")) {
+    for (const auto& m : sweep.spec.metrics) metrics_.push_back(&run_metric(m));
+    all_metrics_ = with_eval_trends(metrics_);
+    for (const Cell& c : r.cells) width_ = std::max(width_, static_cast<int>(c.planned->cell.size()) + 2);
+    for (const RunMetric* m : all_metrics_)
+      metric_width_ = std::max(metric_width_, static_cast<int>(std::strlen(m->name)) + 2);
+    // the idle return beside "learned", unless one of the metrics' columns already shows it
+    const auto& names = sweep.spec.metrics;
+    idle_column_ = std::find(names.begin(), names.end(), "idle_return") == names.end();
+  }
+
+  std::string write() {
+    write_headers();
+    report_["cells"] = nlohmann::json::array();
+    for (const Cell& cell : r_.cells) write_cell(cell);
+    if (any_headline_)
+      table_ << "vs s.quo: hard resets against the status quo of the same task over the same env steps; per ep.: per "
+                "forward episode; per fwd: per forward step\n";
+    if (any_never_aborted_)
+      table_ << "* never aborted: its fewer hard resets are fewer forward episodes (its reset phases took the steps), "
+                "not early aborts\n";
+    table_ << intervals_.str();
+    if (any_few_seeds_) table_ << "! fewer than " << kFewSeeds << " seeds: the interval says little\n";
+    write_file_atomically(sweep_.out / (sweep_.report_name() + ".json"), report_.dump(2) + "\n");
+    std::ofstream(sweep_.out / "table.txt") << table_.str();
+    return table_.str();
+  }
+
+ private:
+  static constexpr size_t kFewSeeds = 3;  // Below this many seeds an interval is marked.
+  static constexpr int kEstimateWidth = 30;
+
+  void write_headers() {
+    table_ << std::left << std::setw(width_) << "config" << std::setw(6) << "runs" << std::setw(10) << "vs s.quo"
+           << std::setw(9) << "per ep." << std::setw(9) << "per fwd";
+    for (const RunMetric* m : metrics_) table_ << std::setw(column_width(*m)) << m->header;
+    if (idle_column_) table_ << std::setw(14) << "idle return";
+    table_ << "learned\n";
+    csv_ << "config,runs";
+    for (const GridAxis& axis : sweep_.spec.grid) csv_ << ',' << axis.key;
+    csv_ << ",hard_resets_vs_status_quo,hard_resets_per_episode_vs_status_quo,"
+            "hard_resets_per_forward_step_vs_status_quo,never_aborted";
+    for (const RunMetric* m : all_metrics_)
+      for (const char* column : kMetricCsvColumns) csv_ << ',' << m->name << column;
+    csv_ << ",idle_return,beats_idle\n";
+    intervals_ << "\n95% bootstrap intervals over seeds (" << BootstrapOptions{}.resamples
+               << " resamples); P(> s.quo): chance that a run of the config does better than one of the status quo\n"
+               << std::left << std::setw(width_) << "config" << std::setw(metric_width_) << "metric"
+               << std::setw(kEstimateWidth) << "mean [95% CI]" << std::setw(kEstimateWidth) << "IQM [95% CI]"
+               << "P(> s.quo) [95% CI]\n";
+  }
+
+  // The cell's line in the table, its row in the CSV, its entries in the JSON, its interval lines.
+  void write_cell(const Cell& cell) {
+    const PlannedRun& planned = *cell.planned;
     const std::string& c = planned.cell;
-    const Headline vs = vs_status_quo(r, cell_runs);
-    any_headline = any_headline || vs.per_run.has_value();
-    any_never_aborted = any_never_aborted || vs.never_aborted;
-    table << std::setw(static_cast<int>(width)) << c << std::setw(6) << runs.size() << std::setw(10)
-          << percent_text(vs.per_run) + (vs.never_aborted ? "*" : "") << std::setw(9) << percent_text(vs.per_episode)
-          << std::setw(9) << percent_text(vs.per_forward_step);
-    csv << c << ',' << runs.size();
+    const Headline vs = vs_status_quo(r_, cell);
+    any_headline_ = any_headline_ || vs.per_run.has_value();
+    any_never_aborted_ = any_never_aborted_ || vs.never_aborted;
+    table_ << std::setw(width_) << c << std::setw(6) << cell.runs.size() << std::setw(10)
+           << percent_text(vs.per_run) + (vs.never_aborted ? "*" : "") << std::setw(9) << percent_text(vs.per_episode)
+           << std::setw(9) << percent_text(vs.per_forward_step);
+    csv_ << c << ',' << cell.runs.size();
     nlohmann::json grid = nlohmann::json::object();
-    for (const GridAxis& axis : sweep.spec.grid) {
+    for (const GridAxis& axis : sweep_.spec.grid) {
       std::string label;
       for (const auto& [key, value] : planned.grid)
         if (key == axis.key) label = value;
-      csv << ',' << label;
+      csv_ << ',' << label;
       if (!label.empty()) grid[axis.key] = label;
     }
-    csv << ',' << csv_number(vs.per_run) << ',' << csv_number(vs.per_episode) << ',' << csv_number(vs.per_forward_step)
-        << ',' << (vs.never_aborted ? "true" : "false");
+    csv_ << ',' << csv_number(vs.per_run) << ',' << csv_number(vs.per_episode) << ','
+         << csv_number(vs.per_forward_step) << ',' << (vs.never_aborted ? "true" : "false");
     const nlohmann::json headline{{"hard_resets_vs_status_quo", or_null(vs.per_run)},
                                   {"hard_resets_per_episode_vs_status_quo", or_null(vs.per_episode)},
                                   {"hard_resets_per_forward_step_vs_status_quo", or_null(vs.per_forward_step)},
                                   {"never_aborted", vs.never_aborted}};
-    nlohmann::json group{{"runs", runs.size()}};
+    nlohmann::json group{{"runs", cell.runs.size()}};
     group.update(headline);
-    nlohmann::json cell{{"cell", c},
-                        {"config", planned.config_name},
-                        {"baseline", planned.baseline},
-                        {"env", runs.front().env},
-                        {"mode", to_string(runs.front().mode)},
-                        {"grid", grid},
-                        {"runs", cell_runs.folders},
-                        {"metrics", nlohmann::json::object()}};
-    cell.update(headline);
+    nlohmann::json entry{{"cell", c},
+                         {"config", planned.config_name},
+                         {"baseline", planned.baseline},
+                         {"env", cell.runs.front().env},
+                         {"mode", to_string(cell.runs.front().mode)},
+                         {"grid", grid},
+                         {"runs", cell.folders},
+                         {"metrics", nlohmann::json::object()}};
+    entry.update(headline);
     // Each metric's aggregate once, for both parts of the table.
     std::map<const RunMetric*, CellMetric> by_metric;
-    for (const RunMetric* m : all_metrics) by_metric.emplace(m, cell_metric(r, cell_runs, *m));
-    for (const RunMetric* m : metrics) {
+    for (const RunMetric* m : all_metrics_) by_metric.emplace(m, cell_metric(r_, cell, *m));
+    write_metric_columns(by_metric);
+    write_idle(cell, entry);
+    for (const RunMetric* m : all_metrics_) write_metric(c, *m, by_metric.at(m), group, entry);
+    csv_ << idle_csv_;
+    table_ << '\n';
+    report_["groups"][c] = group;
+    report_["cells"].push_back(entry);
+  }
+
+  // The table's mean +- sd columns of the cell.
+  void write_metric_columns(const std::map<const RunMetric*, CellMetric>& by_metric) {
+    for (const RunMetric* m : metrics_) {
       const std::optional<SeedAggregate>& a = by_metric.at(m).aggregate;
       const std::string text = a ? mean_sd_text(*a, m->precision) : "-";
       // a value wider than its column still ends with a space before the next one
-      table << std::setw(column_width(*m)) << (text.size() < static_cast<size_t>(column_width(*m)) ? text : text + ' ');
+      table_ << std::setw(column_width(*m)) << (text.size() < static_cast<size_t>(column_width(*m)) ? text : text + ' ');
     }
-    const IdleComparison idle = compare_with_idle(runs, c + "|eval_return_last_k");
-    if (idle_column) {
+  }
+
+  // The idle return and whether the cell beats it: the table's last columns, the JSON's entries.
+  void write_idle(const Cell& cell, nlohmann::json& entry) {
+    const IdleComparison idle = compare_with_idle(cell.runs, cell.planned->cell + "|eval_return_last_k");
+    if (idle_column_) {
       std::ostringstream idle_text;
       if (idle.idle_return) idle_text << std::fixed << std::setprecision(1) << *idle.idle_return;
-      table << std::setw(14) << (idle.idle_return ? idle_text.str() : "-");
+      table_ << std::setw(14) << (idle.idle_return ? idle_text.str() : "-");
     }
-    table << (idle.beats_idle ? (*idle.beats_idle ? "yes" : "not learned") : "-");
-    cell["idle_return"] = or_null(idle.idle_return);
-    cell["beats_idle"] = idle.beats_idle ? nlohmann::json(*idle.beats_idle) : nlohmann::json();
-    for (const RunMetric* m : all_metrics) {
-      const CellMetric& cm = by_metric.at(m);
-      const std::string key = m->name;
-      if (!cm.aggregate) {
-        csv << std::string(kMetricCsvColumns.size(), ',');
-        group[key + "_mean"] = group[key + "_sd"] = nullptr;
-        cell["metrics"][key] = nullptr;
-        continue;
-      }
+    table_ << (idle.beats_idle ? (*idle.beats_idle ? "yes" : "not learned") : "-");
+    entry["idle_return"] = or_null(idle.idle_return);
+    entry["beats_idle"] = idle.beats_idle ? nlohmann::json(*idle.beats_idle) : nlohmann::json();
+    idle_csv_ = "," + csv_number(idle.idle_return) + "," +
+                (idle.beats_idle ? (*idle.beats_idle ? "true" : "false") : "") + "\n";
+  }
+
+  // One metric of the cell: its CSV columns, JSON entries and interval line.
+  void write_metric(const std::string& c, const RunMetric& m, const CellMetric& cm, nlohmann::json& group,
+                    nlohmann::json& entry) {
+    const std::string key = m.name;
+    if (!cm.aggregate) {
+      csv_ << std::string(kMetricCsvColumns.size(), ',');
+      group[key + "_mean"] = group[key + "_sd"] = nullptr;
+      entry["metrics"][key] = nullptr;
+    } else {
       const SeedAggregate& a = *cm.aggregate;
       const Estimate p = cm.vs_status_quo.value_or(Estimate{NAN, NAN, NAN});
-      for (const double v : metric_csv_values(a, p)) csv << ',' << csv_number(v);
+      for (const double v : metric_csv_values(a, p)) csv_ << ',' << csv_number(v);
       group[key + "_mean"] = a.mean;
       group[key + "_sd"] = a.sd;
       group[key + "_iqm"] = a.iqm.value;
-      nlohmann::json& entry = cell["metrics"][key] = aggregate_json(a);
-      entry["values"] = cm.values;
-      entry["better"] = to_string(m->better);
-      entry["p_vs_status_quo"] = cm.vs_status_quo ? estimate_json(*cm.vs_status_quo) : nlohmann::json();
+      nlohmann::json& e = entry["metrics"][key] = aggregate_json(a);
+      e["values"] = cm.values;
+      e["better"] = to_string(m.better);
+      e["p_vs_status_quo"] = cm.vs_status_quo ? estimate_json(*cm.vs_status_quo) : nlohmann::json();
       // an interval over fewer than 3 seeds is marked: it says little
       const bool few_seeds = cm.values.size() < kFewSeeds;
-      entry["few_seeds"] = few_seeds;
-      any_few_seeds = any_few_seeds || few_seeds;
+      e["few_seeds"] = few_seeds;
+      any_few_seeds_ = any_few_seeds_ || few_seeds;
       const std::string mark = few_seeds ? " !" : "";
-      intervals << std::setw(static_cast<int>(width)) << c << std::setw(metric_width) << key
-                << std::setw(kEstimateWidth) << format_estimate(a.mean_ci, m->precision) + mark
-                << std::setw(kEstimateWidth) << format_estimate(a.iqm, m->precision) + mark
-                << (cm.vs_status_quo ? format_estimate(p, 2) + mark : "-") << '\n';
+      intervals_ << std::setw(width_) << c << std::setw(metric_width_) << key << std::setw(kEstimateWidth)
+                 << format_estimate(a.mean_ci, m.precision) + mark << std::setw(kEstimateWidth)
+                 << format_estimate(a.iqm, m.precision) + mark
+                 << (cm.vs_status_quo ? format_estimate(p, 2) + mark : "-") << '\n';
     }
-    csv << ',' << csv_number(idle.idle_return) << ','
-        << (idle.beats_idle ? (*idle.beats_idle ? "true" : "false") : "");
-    table << '\n';
-    csv << '\n';
-    report["groups"][c] = group;
-    report["cells"].push_back(cell);
   }
-  if (any_headline)
-    table << "vs s.quo: hard resets against the status quo of the same task over the same env steps; per ep.: per "
-             "forward episode; per fwd: per forward step\n";
-  if (any_never_aborted)
-    table << "* never aborted: its fewer hard resets are fewer forward episodes (its reset phases took the steps), "
-             "not early aborts\n";
-  table << intervals.str();
-  if (any_few_seeds) table << "! fewer than " << kFewSeeds << " seeds: the interval says little\n";
-  write_file_atomically(sweep.out / (name + ".json"), report.dump(2) + "\n");
-  std::ofstream(sweep.out / "table.txt") << table.str();
-  return table.str();
+
+  const Sweep& sweep_;
+  const Results& r_;
+  nlohmann::json& report_;
+  std::ofstream csv_;
+  std::ostringstream table_, intervals_;
+  std::vector<const RunMetric*> metrics_, all_metrics_;
+  int width_ = 30, metric_width_ = 8;
+  bool idle_column_ = true, any_headline_ = false, any_never_aborted_ = false, any_few_seeds_ = false;
+  std::string idle_csv_;  // The cell's idle columns, which end its CSV row after the metrics'.
+};
+
+std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& report) {
+  return TableWriter(sweep, r, report).write();
 }
 
 // A percentage of a reference, "30%"; "-" without one.

@@ -1,6 +1,7 @@
 // The trainer's state in a checkpoint: counters, the failed resets in a row,
 // the generator, where the system is and the action due next.
 #include <sstream>
+#include <string>
 #include <stdexcept>
 
 #include "lnt/trainer/trainer.hpp"
@@ -18,18 +19,40 @@ TrainerCounters counters_from_json(const nlohmann::json& written) {
   return counters.get<TrainerCounters>();
 }
 
+template <class Self, class Visit>
+void Trainer::visit_state(Self& self, Visit&& visit) {
+  visit("counters", self.counters_);
+  visit("started", self.started_);
+  visit("at_reset_state", self.at_reset_state_);
+  visit("in_irreversible", self.in_irreversible_);
+  visit("fresh_start", self.fresh_start_, false);
+  visit("forward_action_pending", self.forward_action_pending_, false);
+  visit("observation", self.observation_);
+}
+
+namespace {
+
+// Reading one member back: counters through their older forms, vectors of the size they had.
+void read_member(const char*, const nlohmann::json& value, TrainerCounters& member) {
+  member = counters_from_json(value);
+}
+void read_member(const char*, const nlohmann::json& value, bool& member) { member = value.get<bool>(); }
+void read_member(const char* key, const nlohmann::json& value, std::vector<float>& member) {
+  auto values = value.get<std::vector<float>>();
+  if (values.size() != member.size())
+    throw std::invalid_argument(std::string("Trainer::load_state: the ") + key + "'s size differs");
+  member = std::move(values);
+}
+
+}  // namespace
+
 nlohmann::json Trainer::state() const {
+  nlohmann::json state;
+  visit_state(*this, [&](const char* key, const auto& member, auto... /*fallback*/) { state[key] = member; });
   std::ostringstream rng;
   rng << rng_;
-  nlohmann::json state{{"counters", counters_},
-                       {"failed_resets_in_a_row", attempts_.failed_in_a_row()},
-                       {"rng", rng.str()},
-                       {"started", started_},
-                       {"at_reset_state", at_reset_state_},
-                       {"in_irreversible", in_irreversible_},
-                       {"fresh_start", fresh_start_},
-                       {"forward_action_pending", forward_action_pending_},
-                       {"observation", observation_}};
+  state["rng"] = rng.str();
+  state["failed_resets_in_a_row"] = attempts_.failed_in_a_row();
   if (forward_action_pending_) {  // the action that passed at a hand-back, taken next
     state["forward_action"] = forward_action_.values;
     state["forward_action_index"] = forward_action_.index;
@@ -38,26 +61,22 @@ nlohmann::json Trainer::state() const {
 }
 
 void Trainer::load_state(const nlohmann::json& state) {
-  counters_ = counters_from_json(state.at("counters"));
-  attempts_.set_failed_in_a_row(state.at("failed_resets_in_a_row").get<int64_t>());
+  visit_state(*this, [&](const char* key, auto& member, auto... fallback) {
+    if constexpr (sizeof...(fallback) > 0) {
+      if (!state.contains(key)) {
+        ((member = fallback), ...);
+        return;
+      }
+    }
+    read_member(key, state.at(key), member);
+  });
   std::istringstream rng(state.at("rng").get<std::string>());
   rng >> rng_;
-  started_ = state.at("started").get<bool>();
-  at_reset_state_ = state.at("at_reset_state").get<bool>();
-  in_irreversible_ = state.at("in_irreversible").get<bool>();
-  fresh_start_ = state.value("fresh_start", false);
-  forward_action_pending_ = state.value("forward_action_pending", false);
+  attempts_.set_failed_in_a_row(state.at("failed_resets_in_a_row").get<int64_t>());
   if (forward_action_pending_) {
-    auto values = state.at("forward_action").get<std::vector<float>>();
-    if (values.size() != forward_action_.values.size())
-      throw std::invalid_argument("Trainer::load_state: forward action size differs");
-    forward_action_.values = std::move(values);
+    read_member("forward_action", state.at("forward_action"), forward_action_.values);
     forward_action_.index = state.at("forward_action_index").get<int64_t>();
   }
-  auto obs = state.at("observation").get<std::vector<float>>();
-  if (obs.size() != observation_.size())
-    throw std::invalid_argument("Trainer::load_state: observation size differs");
-  observation_ = std::move(obs);
 }
 
 }  // namespace lnt

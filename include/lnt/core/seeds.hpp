@@ -1,6 +1,7 @@
 // The seeds a run derives from its run.seed, one per consumer: run seed s
 // gives consumer u the seed 1000 s + u, so that no two generators of a run
-// share a stream.
+// share a stream. Evaluation episode e takes 1000 s + 4 + e: a run of seed s
+// meets the seeds of run s + 1 only beyond 996 evaluation episodes.
 #pragma once
 
 #include <cstdint>

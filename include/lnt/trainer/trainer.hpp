@@ -62,6 +62,11 @@ class Trainer {
   void load_state(const nlohmann::json& state);
 
  private:
+  // The checkpointed members, each named once for state() and load_state(): visit(key, member)
+  // for those every checkpoint has, visit(key, member, fallback) for those older ones lack.
+  template <class Self, class Visit>
+  static void visit_state(Self& self, Visit&& visit);
+
   void hard_reset();
   void step_forward_phase(EpisodeRecord& record);
   // What follows the forward phase in this mode (the reset phase in lnt
