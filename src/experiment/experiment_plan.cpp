@@ -243,14 +243,10 @@ bool is_experiment_file(const fs::path& file) {
   }
 }
 
-ExperimentSpec load_experiment_spec(const fs::path& file) {
-  const SpecReader r(file);
-  const toml::table root = r.parse();
-  r.only_keys(root, "", {"experiment", "grid", "tiers", "slurm"});
-  ExperimentSpec spec;
-  spec.file = file;
+namespace {
 
-  const toml::table& e = r.table(root, "experiment", "");
+// [experiment]: what the experiment runs and shows.
+void read_experiment_table(const SpecReader& r, const toml::table& e, const fs::path& file, ExperimentSpec& spec) {
   r.only_keys(e, "experiment.",
               {"name", "title", "paper", "configs", "baselines", "seeds", "metrics", "trade_off", "headline", "set"});
   spec.name = r.string(e, "name", "experiment.", file.stem().string());
@@ -279,29 +275,33 @@ ExperimentSpec load_experiment_spec(const fs::path& file) {
   if (e.contains("set"))
     for (const auto& [key, node] : r.config_keys(r.table(e, "set", "experiment."), "experiment.set."))
       spec.overrides.push_back(override_of(key, *node));
+}
 
-  if (root.contains("grid")) {
-    for (const auto& [key, node] : r.config_keys(r.table(root, "grid", ""), "grid.")) {
-      const toml::array* values = node->as_array();
-      if (!values) r.fail("'grid." + key + "' must be an array of the values the key takes, e.g. [1, 2, 4]");
-      if (values->empty()) r.fail("'grid." + key + "' is an empty list: give at least one value");
-      GridAxis axis;
-      axis.key = key;
-      std::set<std::string> seen;
-      for (const auto& v : *values) {
-        if (v.is_table()) r.fail("'grid." + key + "': a value must be a number, string, boolean or array, not a table");
-        if (!seen.insert(value_text(v)).second) r.fail("'grid." + key + "' lists " + value_text(v) + " twice");
-        axis.values.push_back(value_text(v));
-        axis.labels.push_back(value_label(v));
-      }
-      spec.grid.push_back(std::move(axis));
+// [grid]: one axis per key, in the file's order.
+std::vector<GridAxis> read_grid(const SpecReader& r, const toml::table& grid) {
+  std::vector<GridAxis> axes;
+  for (const auto& [key, node] : r.config_keys(grid, "grid.")) {
+    const toml::array* values = node->as_array();
+    if (!values) r.fail("'grid." + key + "' must be an array of the values the key takes, e.g. [1, 2, 4]");
+    if (values->empty()) r.fail("'grid." + key + "' is an empty list: give at least one value");
+    GridAxis axis;
+    axis.key = key;
+    std::set<std::string> seen;
+    for (const auto& v : *values) {
+      if (v.is_table()) r.fail("'grid." + key + "': a value must be a number, string, boolean or array, not a table");
+      if (!seen.insert(value_text(v)).second) r.fail("'grid." + key + "' lists " + value_text(v) + " twice");
+      axis.values.push_back(value_text(v));
+      axis.labels.push_back(value_label(v));
     }
+    axes.push_back(std::move(axis));
   }
+  return axes;
+}
 
-  if (root.contains("slurm")) spec.slurm = r.slurm(r.table(root, "slurm", ""), "slurm.");
-
-  if (!root.contains("tiers")) r.fail("no [tiers]: give at least one budget tier, e.g. [tiers.quick]");
-  for (const auto& [key, node] : r.table(root, "tiers", "")) {
+// [tiers.NAME]: the budgets, in the file's order.
+std::vector<ExperimentTier> read_tiers(const SpecReader& r, const toml::table& tiers) {
+  std::vector<ExperimentTier> out;
+  for (const auto& [key, node] : tiers) {
     const std::string name(key.str());
     const std::string where = "tiers." + name + ".";
     if (!node.is_table()) r.fail("'tiers." + name + "' must be a table [tiers." + name + "]");
@@ -315,13 +315,28 @@ ExperimentSpec load_experiment_spec(const fs::path& file) {
       for (const auto& [k, v] : r.config_keys(r.table(t, "set", where), where + "set."))
         tier.overrides.push_back(override_of(k, *v));
     if (t.contains("slurm")) tier.slurm = r.slurm(r.table(t, "slurm", where), where + "slurm.");
-    spec.tiers.push_back(std::move(tier));
+    out.push_back(std::move(tier));
   }
-  std::stable_sort(spec.tiers.begin(), spec.tiers.end(), [&](const ExperimentTier& a, const ExperimentTier& b) {
-    const auto* tiers = root.get("tiers")->as_table();
-    return tiers->get(a.name)->source().begin.line < tiers->get(b.name)->source().begin.line;
+  std::stable_sort(out.begin(), out.end(), [&](const ExperimentTier& a, const ExperimentTier& b) {
+    return tiers.get(a.name)->source().begin.line < tiers.get(b.name)->source().begin.line;
   });
-  if (spec.tiers.empty()) r.fail("[tiers] is empty: give at least one budget tier, e.g. [tiers.quick]");
+  if (out.empty()) r.fail("[tiers] is empty: give at least one budget tier, e.g. [tiers.quick]");
+  return out;
+}
+
+}  // namespace
+
+ExperimentSpec load_experiment_spec(const fs::path& file) {
+  const SpecReader r(file);
+  const toml::table root = r.parse();
+  r.only_keys(root, "", {"experiment", "grid", "tiers", "slurm"});
+  ExperimentSpec spec;
+  spec.file = file;
+  read_experiment_table(r, r.table(root, "experiment", ""), file, spec);
+  if (root.contains("grid")) spec.grid = read_grid(r, r.table(root, "grid", ""));
+  if (root.contains("slurm")) spec.slurm = r.slurm(r.table(root, "slurm", ""), "slurm.");
+  if (!root.contains("tiers")) r.fail("no [tiers]: give at least one budget tier, e.g. [tiers.quick]");
+  spec.tiers = read_tiers(r, r.table(root, "tiers", ""));
   spec.default_tier = spec.find_tier("local") ? "local" : spec.tiers.front().name;
   return spec;
 }
@@ -345,29 +360,28 @@ GridAxis parse_grid_option(const std::string& option) {
   return axis;
 }
 
-std::vector<PlannedRun> plan_runs(const ExperimentSpec& spec, const ExperimentTier* tier,
-                                  const std::vector<std::string>& extra, const fs::path& out) {
-  std::vector<std::string> common = spec.overrides;
-  if (tier) common.insert(common.end(), tier->overrides.begin(), tier->overrides.end());
-  common.insert(common.end(), extra.begin(), extra.end());
-  const int seeds = tier && tier->seeds > 0 ? tier->seeds : spec.seeds;
+namespace {
 
-  // grid labels name the key's last part, unless two keys share it
+// Each grid key's name in labels and folders: its last part, unless two keys share it.
+std::vector<std::string> short_grid_keys(const std::vector<GridAxis>& grid) {
+  for (size_t i = 0; i < grid.size(); ++i)
+    for (size_t j = i + 1; j < grid.size(); ++j)
+      if (grid[i].key == grid[j].key) throw ConfigError("the grid names '" + grid[i].key + "' twice");
   std::vector<std::string> short_keys;
-  for (const GridAxis& axis : spec.grid) {
+  for (const GridAxis& axis : grid) {
     const std::string last = axis.key.substr(axis.key.find('.') + 1);
-    const bool shared = std::count_if(spec.grid.begin(), spec.grid.end(), [&](const GridAxis& a) {
+    const bool shared = std::count_if(grid.begin(), grid.end(), [&](const GridAxis& a) {
                           return a.key.substr(a.key.find('.') + 1) == last;
                         }) > 1;
     short_keys.push_back(shared ? axis.key : last);
   }
-  for (size_t i = 0; i < spec.grid.size(); ++i)
-    for (size_t j = i + 1; j < spec.grid.size(); ++j)
-      if (spec.grid[i].key == spec.grid[j].key) throw ConfigError("the grid names '" + spec.grid[i].key + "' twice");
+  return short_keys;
+}
 
-  // every combination of grid values, the last key varying fastest
+// Every combination of grid values (their indices), the last key varying fastest.
+std::vector<std::vector<size_t>> grid_cells(const std::vector<GridAxis>& grid) {
   std::vector<std::vector<size_t>> cells{{}};
-  for (const GridAxis& axis : spec.grid) {
+  for (const GridAxis& axis : grid) {
     std::vector<std::vector<size_t>> next;
     for (const auto& cell : cells)
       for (size_t v = 0; v < axis.values.size(); ++v) {
@@ -376,57 +390,77 @@ std::vector<PlannedRun> plan_runs(const ExperimentSpec& spec, const ExperimentTi
       }
     cells = std::move(next);
   }
+  return cells;
+}
 
-  std::set<std::string> stems;
-  for (const auto* list : {&spec.configs, &spec.baselines})
-    for (const auto& config : *list)
-      if (!stems.insert(fs::path(config).stem().string()).second)
-        throw ConfigError("two configs are named '" + fs::path(config).stem().string() +
-                          "'; their runs would share folders: rename one");
+// The runs of one config in one cell, a run per seed, each config loaded to check it.
+class RunPlanner {
+ public:
+  RunPlanner(const ExperimentSpec& spec, std::vector<std::string> common, int seeds, const fs::path& out)
+      : spec_(spec), common_(std::move(common)), seeds_(seeds), out_(out), short_keys_(short_grid_keys(spec.grid)) {
+    std::set<std::string> stems;
+    for (const auto* list : {&spec.configs, &spec.baselines})
+      for (const auto& config : *list)
+        if (!stems.insert(fs::path(config).stem().string()).second)
+          throw ConfigError("two configs are named '" + fs::path(config).stem().string() +
+                            "'; their runs would share folders: rename one");
+  }
 
-  std::vector<PlannedRun> runs;
-  std::set<std::string> names;
-  const auto add = [&](const std::string& config, bool baseline, const std::vector<size_t>& cell) {
+  void add(const std::string& config, bool baseline, const std::vector<size_t>& cell) {
     const std::string stem = fs::path(config).stem().string();
     std::string label = stem, folder = stem;
-    std::vector<std::string> overrides = common;
+    std::vector<std::string> overrides = common_;
     std::vector<std::pair<std::string, std::string>> grid;
     for (size_t a = 0; a < cell.size(); ++a) {
-      const GridAxis& axis = spec.grid[a];
-      label += " " + short_keys[a] + "=" + axis.labels[cell[a]];
-      folder += "-" + short_keys[a] + "=" + axis.labels[cell[a]];
+      const GridAxis& axis = spec_.grid[a];
+      label += " " + short_keys_[a] + "=" + axis.labels[cell[a]];
+      folder += "-" + short_keys_[a] + "=" + axis.labels[cell[a]];
       overrides.push_back(axis.key + "=" + axis.values[cell[a]]);
       grid.emplace_back(axis.key, axis.labels[cell[a]]);
     }
     folder = folder_safe(folder);
-    for (int seed = 0; seed < seeds; ++seed) {
-      PlannedRun run;
-      run.cell = label;
-      run.config = config;
-      run.config_name = stem;
-      run.baseline = baseline;
-      run.grid = grid;
-      run.seed = seed;
-      run.name = folder + "-seed" + std::to_string(seed);
-      if (!names.insert(run.name).second)
+    for (int seed = 0; seed < seeds_; ++seed) {
+      PlannedRun run{.cell = label, .config = config, .config_name = stem, .baseline = baseline, .grid = grid,
+                     .seed = seed, .name = folder + "-seed" + std::to_string(seed), .overrides = overrides};
+      if (!names_.insert(run.name).second)
         throw ConfigError("two runs would share the folder '" + run.name + "': rename a config");
-      run.overrides = overrides;
       run.overrides.insert(run.overrides.end(), {"run.seed=" + std::to_string(seed),
-                                                 "run.output_dir=" + toml_string(out.string()),
+                                                 "run.output_dir=" + toml_string(out_.string()),
                                                  "run.name=" + toml_string(run.name)});
       try {
         load_config(config, run.overrides);
       } catch (const ConfigError& error) {
-        const std::string where = spec.file.empty() ? "" : spec.file.string() + ": ";
+        const std::string where = spec_.file.empty() ? "" : spec_.file.string() + ": ";
         throw ConfigError(where + "run " + run.name + ": " + error.what());
       }
-      runs.push_back(std::move(run));
+      runs_.push_back(std::move(run));
     }
-  };
+  }
+
+  std::vector<PlannedRun> runs() && { return std::move(runs_); }
+
+ private:
+  const ExperimentSpec& spec_;
+  const std::vector<std::string> common_;
+  const int seeds_;
+  const fs::path out_;
+  const std::vector<std::string> short_keys_;
+  std::vector<PlannedRun> runs_;
+  std::set<std::string> names_;
+};
+
+}  // namespace
+
+std::vector<PlannedRun> plan_runs(const ExperimentSpec& spec, const ExperimentTier* tier,
+                                  const std::vector<std::string>& extra, const fs::path& out) {
+  std::vector<std::string> common = spec.overrides;
+  if (tier) common.insert(common.end(), tier->overrides.begin(), tier->overrides.end());
+  common.insert(common.end(), extra.begin(), extra.end());
+  RunPlanner planner(spec, std::move(common), tier && tier->seeds > 0 ? tier->seeds : spec.seeds, out);
   for (const auto& config : spec.configs)
-    for (const auto& cell : cells) add(config, false, cell);
-  for (const auto& config : spec.baselines) add(config, true, {});
-  return runs;
+    for (const auto& cell : grid_cells(spec.grid)) planner.add(config, false, cell);
+  for (const auto& config : spec.baselines) planner.add(config, true, {});
+  return std::move(planner).runs();
 }
 
 }  // namespace lnt
