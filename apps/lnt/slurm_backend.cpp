@@ -16,7 +16,7 @@
 #include "lnt/experiment/folder_lock.hpp"
 #include "lnt/experiment/run_folder.hpp"
 #include "lnt/experiment/runtime.hpp"
-#include "sweep_report.hpp"
+#include "lnt/sweep/sweep_report.hpp"
 
 extern char** environ;
 

@@ -26,7 +26,7 @@
 #include "run_pool.hpp"
 #include "slurm_backend.hpp"
 #include "sweep_plan.hpp"
-#include "sweep_report.hpp"
+#include "lnt/sweep/sweep_report.hpp"
 
 namespace lnt::cli {
 namespace fs = std::filesystem;

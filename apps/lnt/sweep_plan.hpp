@@ -12,21 +12,11 @@
 
 #include "commands.hpp"
 #include "lnt/experiment/experiment_plan.hpp"
+#include "lnt/sweep/sweep.hpp"
 
 namespace lnt::cli {
 
-// What the sweep runs: an experiment file at a tier, or configs from the command line.
-struct Sweep {
-  ExperimentSpec spec;
-  std::optional<ExperimentTier> tier;  // With the command line's seeds, if given.
-  bool from_file = false;
-  std::filesystem::path out;
-  std::vector<std::string> overrides;  // Every run's, on top of the plan's: --set and the thread policy.
-  std::vector<PlannedRun> runs;        // By seed, then cell: the order they start in, and Slurm's array index.
-
-  // The name of its report files: experiment.json or sweep.json, ...
-  std::string report_name() const { return from_file ? "experiment" : "sweep"; }
-};
+using lnt::Sweep;  // lnt/sweep/sweep.hpp
 
 // The experiment the options name, with its tier, seeds, grid and out folder; no runs yet.
 Sweep describe_sweep(const SweepOptions& options);

@@ -1,6 +1,6 @@
 // The public API of lnt in one include: agents and their registry, configs,
 // environments and their registry, the trainer, runs, experiment plans and
-// their statistics. Installed beside it but not included here: the learners'
+// their statistics, and a sweep's tables and figures. Installed beside it but not included here: the learners'
 // internals (hand-written passes, Adam, the update threads), the MuJoCo and
 // Box2D tasks' own headers (make them by name through the registry) and the
 // renderer.
@@ -49,6 +49,8 @@
 #include "lnt/experiment/session.hpp"
 #include "lnt/experiment/statistics.hpp"
 #include "lnt/render/view.hpp"
+#include "lnt/sweep/sweep.hpp"
+#include "lnt/sweep/sweep_report.hpp"
 #include "lnt/trainer/abort_rule.hpp"
 #include "lnt/trainer/episode_record.hpp"
 #include "lnt/trainer/evaluation.hpp"

@@ -1,7 +1,8 @@
 // What a sweep shows once its runs are done: the finished runs' summaries by
 // cell, one table line per cell (mean +- sd over seeds, hard resets against the
-// status quo of the same task), written as table.txt, NAME.csv and NAME.json,
-// and the figures. The same from a local sweep, a Slurm one or `--collect`.
+// status quo of the same task), written as table.txt, headline.md, NAME.csv and
+// NAME.json, and the figures. The same from a local sweep, a Slurm one or
+// `--collect`, or from a program of its own that plans a Sweep.
 #pragma once
 
 #include <filesystem>
@@ -9,16 +10,16 @@
 #include <string>
 #include <vector>
 
-#include "sweep_plan.hpp"
+#include "lnt/sweep/sweep.hpp"
 
-namespace lnt::cli {
+namespace lnt {
 
-// Read the runs' folders and write the table, JSON, CSV and figures; prints
-// the table. `exit_codes`, when given, are this sitting's (a run that did not
-// exit 0 is missing). `wall_seconds` is the tier's total over its sittings.
-// Returns the runs that did not finish, with their status if they have one.
+// Read the runs' folders and write the table, headline, JSON, CSV and, with `figures`, the
+// figures; prints the table. `exit_codes`, when given, are this sitting's (a run that did not
+// exit 0 is missing). `wall_seconds` is the tier's total over its sittings. Returns the runs
+// that did not finish, with their status if they have one.
 std::vector<std::string> report_sweep(const Sweep& sweep, const std::vector<int>* exit_codes,
-                                      std::optional<double> wall_seconds);
+                                      std::optional<double> wall_seconds, bool figures = true);
 
 // Append "UTC time,row" to a CSV file, its header first if the file is new.
 void append_stamped_row(const std::filesystem::path& file, const std::string& header, const std::string& row);
@@ -28,4 +29,4 @@ double record_sitting(const std::filesystem::path& out, double seconds, size_t r
 // The total of OUT/sittings.csv's lines, 0 if there is none.
 double sittings_total(const std::filesystem::path& out);
 
-}  // namespace lnt::cli
+}  // namespace lnt

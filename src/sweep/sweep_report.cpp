@@ -1,5 +1,5 @@
 // The sweep's table, JSON, CSV and figures from its runs' folders.
-#include "sweep_report.hpp"
+#include "lnt/sweep/sweep_report.hpp"
 
 #include <array>
 #include <algorithm>
@@ -23,7 +23,7 @@
 #include "lnt/experiment/run_summary.hpp"
 #include "lnt/experiment/seed_aggregate.hpp"
 
-namespace lnt::cli {
+namespace lnt {
 namespace fs = std::filesystem;
 
 namespace {
@@ -510,7 +510,7 @@ void write_figures(const Sweep& sweep, const Results& r) {
 }  // namespace
 
 std::vector<std::string> report_sweep(const Sweep& sweep, const std::vector<int>* exit_codes,
-                                      std::optional<double> wall_seconds) {
+                                      std::optional<double> wall_seconds, bool figures) {
   nlohmann::json report{{"runs", nlohmann::json::array()}, {"groups", nlohmann::json::object()}};
   if (sweep.from_file || !sweep.spec.grid.empty()) {
     report["experiment"] = describe_json(sweep);
@@ -525,8 +525,8 @@ std::vector<std::string> report_sweep(const Sweep& sweep, const std::vector<int>
   else
     write_file_atomically(sweep.out / "headline.md", headline + headline_notes());
   if (!sweep.spec.paper.empty()) std::cout << "paper: " << sweep.spec.paper << "\n";
-  write_figures(sweep, results);
+  if (figures) write_figures(sweep, results);
   return results.missing;
 }
 
-}  // namespace lnt::cli
+}  // namespace lnt

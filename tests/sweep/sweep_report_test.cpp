@@ -1,0 +1,51 @@
+// A program of its own makes a sweep's table from run folders with the library alone: the
+// experiment file planned at its tier, the runs' folders read, the same table.txt and
+// headline.md as `lnt sweep --collect` kept in results/.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "lnt/sweep/sweep_report.hpp"
+
+namespace lnt {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string contents(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(SweepReport, AProgramMakesTheTableOfAResultsFolder) {
+  const fs::path results = fs::path(LNT_SOURCE_DIR) / "results" / "pendulum";
+  const fs::path out = fs::temp_directory_path() / ("lnt-sweep-report-" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  fs::copy(results, out, fs::copy_options::recursive);
+  fs::remove(out / "table.txt");
+
+  Sweep sweep;
+  sweep.spec = load_experiment_spec(out / "inputs" / "experiments" / "pendulum.toml");
+  sweep.tier = *sweep.spec.find_tier("local");
+  sweep.from_file = true;
+  sweep.out = out;
+  sweep.runs = plan_runs(sweep.spec, &*sweep.tier, {}, out);
+  ASSERT_EQ(sweep.runs.size(), 6u);
+  testing::internal::CaptureStdout();
+  const std::vector<std::string> missing = report_sweep(sweep, nullptr, std::nullopt, /*figures=*/false);
+  const std::string printed = testing::internal::GetCapturedStdout();
+  EXPECT_TRUE(missing.empty());
+  EXPECT_EQ(contents(out / "table.txt"), contents(results / "table.txt"));
+  EXPECT_NE(printed.find(contents(results / "table.txt")), std::string::npos) << printed;
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace lnt
