@@ -27,6 +27,8 @@ namespace fs = std::filesystem;
 namespace {
 
 pid_t spawn(const std::vector<std::string>& argv, const fs::path& log_path) {
+  std::cout.flush();  // this process's lines first in a file or a pipe
+  std::cerr.flush();
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   // appended to: a resumed run's log keeps its first part

@@ -58,6 +58,8 @@ CommandOutput run_command(const std::vector<std::string>& argv) {
   char err_name[] = "/tmp/lnt-command-XXXXXX";
   const int err_fd = ::mkostemp(err_name, O_CLOEXEC);
   if (err_fd >= 0) ::unlink(err_name);  // gone with its descriptor, however this process ends
+  std::cout.flush();  // this process's lines first in a file or a pipe
+  std::cerr.flush();
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDOUT_FILENO);

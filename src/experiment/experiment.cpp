@@ -57,6 +57,10 @@ int run_plot_script(const std::vector<std::string>& arguments, std::ostream& log
     for (char ch : a) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
     command += " '" + quoted + "'";
   }
+  // what this process printed comes first in a file or a pipe, not inside the script's lines
+  std::cout.flush();
+  std::cerr.flush();
+  log.flush();
   const int status = std::system(command.c_str());
   if (status == -1) return -1;
   return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
