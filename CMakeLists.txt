@@ -85,6 +85,7 @@ add_executable(lnt_cli ${LNT_CLI_SOURCES})
 set_target_properties(lnt_cli PROPERTIES OUTPUT_NAME lnt RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(lnt_cli PRIVATE lnt CLI11::CLI11)
 target_compile_options(lnt_cli PRIVATE -Wall -Wextra)
+target_compile_definitions(lnt_cli PRIVATE LNT_VERSION="${PROJECT_VERSION}")
 target_precompile_headers(lnt_cli PRIVATE <torch/torch.h>)
 add_dependencies(lnt_cli lnt_share)
 

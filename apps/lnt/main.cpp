@@ -1,7 +1,11 @@
 // The lnt command line: one binary, a subcommand each for training, reading
 // and comparing runs, listing what is registered, benchmarks and rendering.
 // This file only parses the command line and maps errors to exit codes.
+#include <algorithm>
 #include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <c10/util/Exception.h>
@@ -198,12 +202,54 @@ struct Commands {
   }
 };
 
+// Edits (insertions, deletions, substitutions) from a to b.
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// "unknown command 'trian'; did you mean 'train'?" when the first word names no command.
+std::optional<std::string> unknown_command(const CLI::App& app, const std::string& word) {
+  std::string nearest;
+  size_t best = 3;  // more edits than this is no suggestion
+  std::vector<std::string> names;
+  for (const CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; })) {
+    if (command->get_name() == word) return std::nullopt;
+    names.push_back(command->get_name());
+    if (const size_t d = edit_distance(word, command->get_name()); d < best) {
+      best = d;
+      nearest = command->get_name();
+    }
+  }
+  std::string message = "unknown command '" + word + "'";
+  if (!nearest.empty()) message += "; did you mean '" + nearest + "'?";
+  std::string list;
+  for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
+  return message + "\ncommands: " + list + " (lnt --help says what each does)";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"lnt: Leave No Trace, safe and reset-free reinforcement learning"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("lnt ") + LNT_VERSION);
   Commands commands(app);
+  if (argc > 1 && argv[1][0] != '-')
+    if (const std::optional<std::string> message = unknown_command(app, argv[1])) {
+      std::cerr << "error: " << *message << "\n";
+      return kUserErrorExit;
+    }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -32,6 +32,18 @@ TEST(Cli, EveryMalformedFixtureExitsTwoWithItsMessage) {
   fs::remove_all(cwd);
 }
 
+TEST(Cli, AnUnknownCommandIsNamedWithTheNearestOne) {
+  const Output typo = lnt("trian configs/gridworld4x4-lnt.toml");
+  EXPECT_EQ(typo.code, 2);
+  EXPECT_NE(typo.text.find("error: unknown command 'trian'; did you mean 'train'?"), std::string::npos) << typo.text;
+  const Output far = lnt("foo");
+  EXPECT_EQ(far.code, 2);
+  EXPECT_NE(far.text.find("error: unknown command 'foo'\ncommands: train, eval,"), std::string::npos) << far.text;
+  const Output version = lnt("--version");
+  EXPECT_EQ(version.code, 0);
+  EXPECT_EQ(version.text.rfind("lnt ", 0), 0u) << version.text;
+}
+
 TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(lnt("").code, 2);
   EXPECT_EQ(lnt("fly").code, 2);
