@@ -171,14 +171,17 @@ int64_t steps_done(const fs::path& folder) {
 }
 
 // Where a planned run stands, as `--status` tells it; the summary line counts them in this order.
-enum class RunState { finished, running, pending, interrupted, failed, not_started };
-constexpr std::array<const char*, 6> kRunStateNames{"finished", "running", "pending", "interrupted", "failed",
-                                                    "not started"};
+enum class RunState { finished, running, pending, interrupted, failed, not_started, damaged };
+constexpr std::array<const char*, 7> kRunStateNames{"finished", "running",     "pending", "interrupted",
+                                                    "failed",   "not started", "damaged"};
 const char* to_string(RunState s) { return kRunStateNames[static_cast<size_t>(s)]; }
 
 // A run's state from its folder (summary, checkpoint, lock) and, when it was submitted, its Slurm state.
 RunState run_state(const fs::path& folder, const std::optional<RunSummary>& summary, const std::string& slurm_state) {
   std::error_code ec;
+  // a summary that cannot be read (cut short, edited) is told as such, not as a run to resume
+  if (!summary && fs::exists(folder / "summary.json", ec) && !FolderLock::is_held(folder) && slurm_state.empty())
+    return RunState::damaged;
   if (summary && summary->status == RunStatus::failed) return RunState::failed;
   if (summary && summary->status != RunStatus::interrupted) return RunState::finished;
   if (slurm_state == "RUNNING" || slurm_state == "COMPLETING" || FolderLock::is_held(folder)) return RunState::running;
@@ -244,6 +247,19 @@ int show_status(const fs::path& dir) {
 int collect(const fs::path& dir) {
   Sweep sweep = read_plan(dir);
   const FolderLock lock(sweep.out, "lnt sweep --collect");
+  // a table of every run is not replaced by one of some of them
+  std::vector<std::string> unfinished;
+  for (const PlannedRun& run : sweep.runs)
+    if (const RunState state = run_state(dir / run.name, summary_in(dir / run.name), ""); state != RunState::finished)
+      unfinished.push_back(run.name + " (" + to_string(state) + ")");
+  std::error_code ec;
+  if (!unfinished.empty() && fs::exists(sweep.out / "table.txt", ec)) {
+    std::cerr << "error: " << unfinished.size() << " of " << sweep.runs.size() << " runs are not finished:";
+    for (const auto& name : unfinished) std::cerr << " " << name;
+    std::cerr << "\nthe table, headline, JSON, CSV and figures in " << dir.string()
+              << " are kept as they are; `lnt sweep --status " << dir.string() << "` shows each run's state\n";
+    return 1;
+  }
   const double total = sittings_total(sweep.out);
   const std::vector<std::string> missing =
       report_sweep(sweep, nullptr, total > 0 ? std::optional<double>(total) : std::nullopt);

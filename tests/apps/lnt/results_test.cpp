@@ -96,6 +96,23 @@ TEST(Results, EveryResultsFolderRebuildsItsTable) {
   fs::remove_all(dir);
 }
 
+TEST(Results, ADamagedSummaryKeepsTheTableOfEveryRun) {
+  const fs::path dir = temp_dir("damaged");
+  const fs::path copy = dir / "pendulum";
+  fs::copy(kResults / "pendulum", copy, fs::copy_options::recursive);
+  const std::string summary = read_file(copy / "pendulum-sac-seed1" / "summary.json");
+  std::ofstream(copy / "pendulum-sac-seed1" / "summary.json") << summary.substr(0, summary.size() / 2);  // cut short
+  const Output status = lnt("sweep --status " + copy.string());
+  EXPECT_EQ(status.code, 0) << status.text;
+  EXPECT_NE(status.text.find("6 runs: 5 finished, 1 damaged"), std::string::npos) << status.text;
+  const Output collect = lnt("sweep --collect " + copy.string());
+  EXPECT_EQ(collect.code, 1) << collect.text;
+  EXPECT_NE(collect.text.find("pendulum-sac-seed1 (damaged)"), std::string::npos) << collect.text;
+  EXPECT_NE(collect.text.find("are kept as they are"), std::string::npos) << collect.text;
+  EXPECT_EQ(read_file(copy / "table.txt"), read_file(kResults / "pendulum" / "table.txt"));
+  fs::remove_all(dir);
+}
+
 TEST(Results, TheDocsQuoteEachResultsTableAsItIs) {
   std::vector<std::string> quoted;
   for (const char* doc : {"docs/results.md", "README.md"})
