@@ -16,6 +16,8 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/clock.hpp"
@@ -243,17 +245,24 @@ int show_status(const fs::path& dir) {
   return 0;
 }
 
+// Whether the sweep's folder holds a report (NAME.json) of every one of its runs.
+bool holds_every_run(const Sweep& sweep) {
+  std::ifstream in(sweep.out / (sweep.report_name() + ".json"));
+  if (!in) return false;
+  const nlohmann::json report = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  return report.is_object() && report.contains("runs") && report["runs"].size() == sweep.runs.size();
+}
+
 // The table and figures of the sweep in `dir`, from its run folders.
 int collect(const fs::path& dir) {
   Sweep sweep = read_plan(dir);
   const FolderLock lock(sweep.out, "lnt sweep --collect");
-  // a table of every run is not replaced by one of some of them
+  // a table of every run is not replaced by one of some of them (one of some runs is, as they finish)
   std::vector<std::string> unfinished;
   for (const PlannedRun& run : sweep.runs)
     if (const RunState state = run_state(dir / run.name, summary_in(dir / run.name), ""); state != RunState::finished)
       unfinished.push_back(run.name + " (" + to_string(state) + ")");
-  std::error_code ec;
-  if (!unfinished.empty() && fs::exists(sweep.out / "table.txt", ec)) {
+  if (!unfinished.empty() && holds_every_run(sweep)) {
     std::cerr << "error: " << unfinished.size() << " of " << sweep.runs.size() << " runs are not finished:";
     for (const auto& name : unfinished) std::cerr << " " << name;
     std::cerr << "\nthe table, headline, JSON, CSV and figures in " << dir.string()

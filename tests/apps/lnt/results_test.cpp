@@ -110,6 +110,13 @@ TEST(Results, ADamagedSummaryKeepsTheTableOfEveryRun) {
   EXPECT_NE(collect.text.find("pendulum-sac-seed1 (damaged)"), std::string::npos) << collect.text;
   EXPECT_NE(collect.text.find("are kept as they are"), std::string::npos) << collect.text;
   EXPECT_EQ(read_file(copy / "table.txt"), read_file(kResults / "pendulum" / "table.txt"));
+  // a table of some runs is rebuilt as more finish: here, one of the five readable ones
+  fs::remove(copy / "experiment.json");
+  const Output partial = lnt("sweep --collect " + copy.string());
+  EXPECT_EQ(partial.code, 1) << partial.text;
+  EXPECT_NE(read_file(copy / "table.txt"), read_file(kResults / "pendulum" / "table.txt"));
+  EXPECT_NE(read_file(copy / "table.txt").find("pendulum-sac                  2 "), std::string::npos)
+      << read_file(copy / "table.txt");
   fs::remove_all(dir);
 }
 
