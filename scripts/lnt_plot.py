@@ -772,9 +772,17 @@ def tasks_of(report):
     return list(dict.fromkeys(c["env"] for c in report["cells"]))
 
 
+def panel_key(report):
+    """How the panels of an experiment over several tasks tell cells apart: by mode when each task
+    has one cell per mode (the same colour in every panel), else by cell. Returns {cell: key}."""
+    pairs = [(c["env"], c.get("mode", c["cell"])) for c in report["cells"]]
+    by_mode = len(set(pairs)) == len(pairs)
+    return {c["cell"]: c.get("mode", c["cell"]) if by_mode else c["cell"] for c in report["cells"]}
+
+
 def mode_colours(report):
-    """One colour per mode, the same in every task's panel, for experiments over several tasks."""
-    return group_colours(dict.fromkeys(c.get("mode", c["cell"]) for c in report["cells"]))
+    """One colour per panel key (see panel_key), the same in every task's panel."""
+    return group_colours(dict.fromkeys(panel_key(report).values()))
 
 
 def plot_experiment_curves(report, runs_by_cell, colours, path):
@@ -805,6 +813,7 @@ def plot_curves_by_task(report, runs_by_cell, tasks, path):
     """curves.png of an experiment over several tasks: a column of the three training panels per task."""
     e = report["experiment"]
     modes = mode_colours(report)
+    key_of = panel_key(report)
     cell_of = {c["cell"]: c for c in report["cells"]}
     fig, axes = plt.subplots(3, len(tasks), figsize=(max(11.0, 3.6 * len(tasks) + 1.6), 8.5), layout="constrained",
                              squeeze=False)
@@ -814,8 +823,7 @@ def plot_curves_by_task(report, runs_by_cell, tasks, path):
         runs = [r for members in cells.values() for r in members]
         steps = np.linspace(0, min(r["progress"]["env_steps"][-1] for r in runs), COMPARE_POINTS)
         for name, members in cells.items():
-            mode = cell_of[name].get("mode", name)
-            draw_group_training(reward_ax, resets_ax, falls_ax, steps, members, modes[mode], mode)
+            draw_group_training(reward_ax, resets_ax, falls_ax, steps, members, modes[key_of[name]], key_of[name])
         reward_ax.set_title(task, fontsize="medium")
         for ax in (resets_ax, falls_ax):
             ax.set_ylim(bottom=0)
@@ -878,7 +886,8 @@ def plot_experiment_trade_off(report, colours, path):
         return
     modes = mode_colours(report)
     env_of = {label: points[0][1]["env"] for label, points in groups}
-    mode_of = {label: points[0][1].get("mode", label) for label, points in groups}
+    key_of = panel_key(report)
+    mode_of = {label: key_of[points[0][1]["cell"]] for label, points in groups}
     fig, axes = metric_panels(len(tasks))
     for ax, task in zip(axes, tasks):
         draw_trade_off(ax, [g for g in groups if env_of[g[0]] == task], names, first, colours,
