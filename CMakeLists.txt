@@ -54,6 +54,8 @@ endforeach()
 target_include_directories(lnt PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Headers of the library's own, not installed (config/toml_fields.hpp).
+target_include_directories(lnt PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(lnt PUBLIC torch nlohmann_json::nlohmann_json mujoco::mujoco
                           PRIVATE tomlplusplus::tomlplusplus OpenGL::EGL box2d::box2d ZLIB::ZLIB BLAS::BLAS ${CMAKE_DL_LIBS})
 target_compile_options(lnt PRIVATE -Wall -Wextra)

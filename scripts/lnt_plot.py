@@ -208,7 +208,7 @@ def on_grid(grid, x, y, extrapolate=True):
     return values
 
 
-BOOTSTRAP_RESAMPLES = 2000  # as lnt's tables (experiment/statistics.hpp)
+BOOTSTRAP_RESAMPLES = 2000  # as lnt's tables (core/statistics.hpp)
 
 
 def band(stack):

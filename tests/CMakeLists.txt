@@ -13,13 +13,13 @@ include(GoogleTest)
 file(GLOB_RECURSE LNT_UNIT_TESTS CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/agents/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/trainer/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/envs/*_test.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/config/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/experiment/*_test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/config/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/run/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*_test.cpp)
-list(FILTER LNT_UNIT_TESTS EXCLUDE REGEX "experiment/experiment_test\\.cpp$")
+list(FILTER LNT_UNIT_TESTS EXCLUDE REGEX "run/run_test\\.cpp$")
 file(GLOB LNT_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/lnt/*_test.cpp)
 list(FILTER LNT_CLI_TESTS EXCLUDE REGEX "apps/lnt/slurm_test\\.cpp$")
 set(LNT_SLURM_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/lnt/slurm_test.cpp)
-set(LNT_LEARNING_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/experiment/experiment_test.cpp)
+set(LNT_LEARNING_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/run/run_test.cpp)
 
 # One ctest test per unit test file (its suites, in one process: loading
 # LibTorch costs about 0.7 s a process, more than most unit tests take), and

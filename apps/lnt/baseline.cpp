@@ -9,7 +9,7 @@
 
 #include "commands.hpp"
 #include "lnt/core/error.hpp"
-#include "lnt/experiment/baseline.hpp"
+#include "lnt/run/baseline.hpp"
 
 namespace lnt::cli {
 

@@ -17,8 +17,8 @@
 #include "lnt/agents/td3.hpp"
 #include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
-#include "lnt/experiment/experiment.hpp"
-#include "lnt/experiment/runtime.hpp"
+#include "lnt/run/run.hpp"
+#include "lnt/run/runtime.hpp"
 #include "lnt/trainer/update_worker.hpp"
 
 namespace lnt::cli {

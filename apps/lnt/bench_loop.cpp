@@ -15,18 +15,23 @@
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
-#include "lnt/experiment/runtime.hpp"
-#include "lnt/experiment/session.hpp"
+#include "lnt/run/runtime.hpp"
+#include "lnt/run/session.hpp"
 
 namespace lnt::cli {
 
 namespace {
 
-std::string describe_agent(const std::string& algo, const Agent& agent) {
+// "sac K=5 (1.2 MFLOP per update)": a learner, its ensemble and its cost.
+std::string describe_learner(const std::string& name, int64_t ensemble_size, double update_flops) {
   std::ostringstream s;
-  s << algo << " K=" << agent.ensemble_size() << " (" << std::fixed << std::setprecision(1)
-    << agent.update_flops() / 1e6 << " MFLOP per update)";
+  s << name << " K=" << ensemble_size << " (" << std::fixed << std::setprecision(1) << update_flops / 1e6
+    << " MFLOP per update)";
   return s.str();
+}
+
+std::string describe_agent(const std::string& algo, const Agent& agent) {
+  return describe_learner(algo, agent.ensemble_size(), agent.update_flops());
 }
 
 // A config's loop as measured: its learners' FLOPs per update and what the measurement saw.
@@ -59,8 +64,7 @@ void describe_loop(std::ostream& out, const BenchOptions& o, const ExperimentCon
       << to_string(run.mode) << ", forward " << describe_agent(config.forward.algo, *session.forward);
   if (session.reset) out << ", reset " << describe_agent(config.reset.algo, *session.reset);
   if (session.failure)
-    out << ", failure critic K=" << session.failure->ensemble_size() << " (" << run.failure_flops / 1e6
-        << " MFLOP per update)";
+    out << ", " << describe_learner("failure critic", session.failure->ensemble_size(), run.failure_flops);
   out << ", " << run.threads << (run.threads == 1 ? " thread" : " threads") << ", BLAS " << blas_backend() << "\n";
   run.gemm = gemm_rate(std::min(o.seconds, 3.0));
   out << "GEMM 256x256x256: " << run.gemm / 1e9 << " GFLOP/s per thread\n";

@@ -10,7 +10,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "lnt/experiment/slurm_job.hpp"
+#include "lnt/sweep/slurm_job.hpp"
 
 namespace lnt::cli {
 
@@ -38,7 +38,7 @@ int run_plot(const std::vector<std::string>& run_dirs, const std::string& out);
 int run_envs();
 // Every config key (of one section, if given) with its default, range and doc; as Markdown, the
 // reference docs/configuration.md.
-int run_keys(const std::string& section, bool markdown);
+int run_keys(const std::string& section, bool markdown, bool experiment);
 // Every metric an experiment file may name (`metrics`, `trade_off`), with the way it
 // improves and what it counts; as Markdown, the table of docs/experiments.md.
 int run_metrics_list(bool markdown);

@@ -12,11 +12,11 @@
 
 #include "commands.hpp"
 #include "lnt/core/error.hpp"
-#include "lnt/experiment/run_folder.hpp"
-#include "lnt/experiment/baseline.hpp"
-#include "lnt/experiment/run_metrics.hpp"
-#include "lnt/experiment/run_summary.hpp"
-#include "lnt/experiment/seed_aggregate.hpp"
+#include "lnt/run/run_folder.hpp"
+#include "lnt/run/baseline.hpp"
+#include "lnt/sweep/run_metrics.hpp"
+#include "lnt/run/run_summary.hpp"
+#include "lnt/sweep/seed_aggregate.hpp"
 
 namespace lnt::cli {
 namespace fs = std::filesystem;

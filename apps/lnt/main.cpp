@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "lnt/core/error.hpp"
+#include "lnt/core/fields.hpp"
 
 namespace {
 
@@ -26,38 +27,58 @@ void add_sweep_options(CLI::App* cmd, lnt::cli::SweepOptions& o) {
   cmd->add_flag("--overwrite", o.overwrite, "start every run again, even those finished");
 }
 
-// Flags of the Slurm backend, as text until parsed: unset ones stay unset.
-struct SlurmFlags {
-  std::string partition, time, mem, account;
-  int cpus_per_task = 0, max_running = 0;
-  std::vector<std::string> extra;
+// Command-line options made from a field list, each bound to its field:
+// `--<prefix><key, with - for _>`, with the field's range and doc.
+class FieldFlags : public lnt::FieldVisitor {
+ public:
+  FieldFlags(CLI::App* cmd, std::string prefix, std::string help) : cmd_(cmd), prefix_(prefix), help_(help) {}
 
-  void add(CLI::App* cmd) {
-    cmd->add_option("--slurm-partition", partition, "Slurm: partition (sbatch --partition)");
-    cmd->add_option("--slurm-time", time, "Slurm: time limit of each run, e.g. 1-00:00:00 (sbatch --time)");
-    cmd->add_option("--slurm-cpus-per-task", cpus_per_task, "Slurm: CPUs of each run (default 2)")
-        ->check(CLI::Range(1, 1024));
-    cmd->add_option("--slurm-mem", mem, "Slurm: memory of each run, e.g. 8G (sbatch --mem)");
-    cmd->add_option("--slurm-account", account, "Slurm: account to charge (sbatch --account)");
-    cmd->add_option("--slurm-max-running", max_running, "Slurm: runs at once at most (--array=...%N)")
-        ->check(CLI::Range(1, 100000));
-    cmd->add_option("--slurm-extra", extra, "Slurm: one more #SBATCH option, e.g. --qos=long (repeat)");
+  void integer(const char* key, int64_t& v, lnt::IntRange r, const char* doc) override {
+    add(cmd_->add_option(flag(key), v, help_ + doc)->check(CLI::Range(r.min, r.max)));
   }
-  lnt::SlurmOptions options() const {
-    lnt::SlurmOptions o;
-    if (!partition.empty()) o.partition = partition;
-    if (!time.empty()) o.time = time;
-    if (!mem.empty()) o.mem = mem;
-    if (!account.empty()) o.account = account;
-    if (cpus_per_task > 0) o.cpus_per_task = cpus_per_task;
-    if (max_running > 0) o.max_running = max_running;
-    o.extra = extra;
-    return o;
+  void number(const char* key, double& v, lnt::RealRange, const char* doc) override {
+    add(cmd_->add_option(flag(key), v, help_ + doc));
   }
+  void optional_number(const char* key, double& v, const char* doc) override {
+    add(cmd_->add_option(flag(key), v, help_ + doc));
+  }
+  void boolean(const char* key, bool& v, const char* doc) override { add(cmd_->add_flag(flag(key), v, help_ + doc)); }
+  void string(const char* key, std::string& v, bool, const char* doc) override {
+    add(cmd_->add_option(flag(key), v, help_ + doc));
+  }
+  void integer_list(const char* key, std::vector<int64_t>& v, lnt::IntRange, const char* doc) override {
+    add(cmd_->add_option(flag(key), v, help_ + doc + " (repeat)"));
+  }
+  void string_list(const char* key, std::vector<std::string>& v, const char* doc) override {
+    add(cmd_->add_option(flag(key), v, help_ + doc + " (repeat)"));
+  }
+  void choice_index(const char* key, size_t& index, const std::vector<std::string>& names, const char* doc) override {
+    add(cmd_->add_option_function<std::string>(
+                flag(key),
+                [&index, names](const std::string& name) {
+                  index = static_cast<size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+                },
+                help_ + doc)
+            ->check(CLI::IsMember(names)));
+  }
+  void require(bool, const char*, const std::string&) override {}
+
+  // Whether any of the options was given.
   bool any() const {
-    return !partition.empty() || !time.empty() || !mem.empty() || !account.empty() || cpus_per_task > 0 ||
-           max_running > 0 || !extra.empty();
+    return std::any_of(options_.begin(), options_.end(), [](const CLI::Option* o) { return o->count() > 0; });
   }
+
+ private:
+  std::string flag(const char* key) const {
+    std::string name = prefix_ + key;
+    std::replace(name.begin(), name.end(), '_', '-');
+    return name;
+  }
+  void add(CLI::Option* option) { options_.push_back(option); }
+
+  CLI::App* cmd_;
+  std::string prefix_, help_;
+  std::vector<CLI::Option*> options_;
 };
 
 // Every subcommand's options, filled in by parsing.
@@ -70,9 +91,9 @@ struct Commands {
   std::string baseline_json;
   std::string compare_a, compare_b, compare_json;
   int64_t episodes = 10, check_steps = 10000;
-  bool markdown = false;
+  bool markdown = false, keys_experiment = false;
   lnt::cli::SweepOptions sweep, demo;
-  SlurmFlags slurm;
+  std::optional<FieldFlags> slurm;  // --slurm-*, from SlurmOptions::fields, bound to sweep.slurm.
   lnt::cli::BenchOptions bench;
   lnt::cli::RenderOptions render;
   CLI::App *train_cmd, *eval_cmd, *envs_cmd, *keys_cmd, *metrics_cmd, *check_cmd, *plot_cmd, *bench_cmd, *render_cmd,
@@ -95,8 +116,10 @@ struct Commands {
 
     envs_cmd = app.add_subcommand("envs", "list the registered environments");
     keys_cmd = app.add_subcommand("keys", "every config key with its default, range and doc");
-    keys_cmd->add_option("section", keys_section, "only this section: run, env, lnt, forward or reset");
+    keys_cmd->add_option("section", keys_section, "only this section: run, env, lnt, forward, reset or failure (with --experiment: experiment, tiers.NAME or slurm)");
     keys_cmd->add_flag("--markdown", markdown, "as the Markdown reference (docs/configuration.md)");
+    keys_cmd->add_flag("--experiment", keys_experiment,
+                       "the keys of experiment files instead ([experiment], [tiers.NAME], [slurm])");
     metrics_cmd = app.add_subcommand("metrics", "every metric an experiment file may name, with what it counts");
     metrics_cmd->add_flag("--markdown", markdown, "as the Markdown table of docs/experiments.md");
     check_cmd = app.add_subcommand("check-env", "run the conformance checks on registered environments");
@@ -148,7 +171,8 @@ struct Commands {
     add_sweep_options(sweep_cmd, sweep);
     sweep_cmd->add_option("--backend", sweep.backend, "local: child processes here; slurm: one job array (sbatch)")
         ->check(CLI::IsMember({"local", "slurm"}));
-    slurm.add(sweep_cmd);
+    slurm.emplace(sweep_cmd, "--slurm-", "Slurm: ");
+    sweep.slurm.fields(*slurm);
     sweep_cmd->add_option("--status", sweep.status, "instead: the state of each run of the sweep in this folder");
     sweep_cmd->add_option("--collect", sweep.collect, "instead: the table and figures of the sweep in this folder");
     sweep_cmd->add_option("--archive", sweep.archive,
@@ -176,14 +200,13 @@ struct Commands {
     }
     if (*eval_cmd) return lnt::cli::run_eval(run_dir, episodes);
     if (*envs_cmd) return lnt::cli::run_envs();
-    if (*keys_cmd) return lnt::cli::run_keys(keys_section, markdown);
+    if (*keys_cmd) return lnt::cli::run_keys(keys_section, markdown, keys_experiment);
     if (*metrics_cmd) return lnt::cli::run_metrics_list(markdown);
     if (*check_cmd) return lnt::cli::run_check_env(check_names, check_steps);
     if (*plot_cmd) return lnt::cli::run_plot(run_dirs, out);
     if (*baseline_cmd) return lnt::cli::run_baseline(baseline_tasks, baseline_episodes, baseline_horizon, markdown, baseline_json);
     if (*sweep_cmd) {
-      if (slurm.any() && sweep.backend != "slurm") throw lnt::UserError("--slurm-* options need --backend slurm");
-      sweep.slurm = slurm.options();
+      if (slurm->any() && sweep.backend != "slurm") throw lnt::UserError("--slurm-* options need --backend slurm");
       return lnt::cli::run_sweep(sweep);
     }
     if (*bench_cmd) {

@@ -1,4 +1,4 @@
-// `lnt envs`, `lnt keys` and `lnt check-env`: what is registered, and whether
+// `lnt envs`, `lnt keys` (of configs and of experiment files) and `lnt check-env`: what is registered, and whether
 // an environment conforms.
 #include <algorithm>
 #include <iomanip>
@@ -10,7 +10,8 @@
 #include "lnt/core/error.hpp"
 #include "lnt/envs/check_environment.hpp"
 #include "lnt/envs/registry.hpp"
-#include "lnt/experiment/run_metrics.hpp"
+#include "lnt/sweep/experiment_plan.hpp"
+#include "lnt/sweep/run_metrics.hpp"
 
 namespace lnt::cli {
 
@@ -32,7 +33,11 @@ std::string cell(const std::string& text) {
 const std::vector<std::string> kSectionDocs{
     "run", "budget, seeds and outputs", "env", "the environment", "lnt", "the training protocol",
     "forward", "the forward agent", "reset", "the reset agent (lnt mode only)",
-    "failure", "the failure critic and its veto (lnt mode only, off by default)"};
+    "failure", "the failure critic and its veto (lnt mode only, off by default)",
+    "experiment", "what the experiment runs and shows; also `set`, a table of config keys for every run",
+    "tiers.NAME", "one budget tier; also `set`, config keys for its runs, and `slurm`, its own [slurm] keys",
+    "slurm", "sbatch options of `--backend slurm`: a tier's `slurm` table wins over these, a flag --slurm-KEY "
+             "(`_` written `-`) wins over both"};
 
 std::string section_doc(const std::string& section) {
   for (size_t i = 0; i + 1 < kSectionDocs.size(); i += 2)
@@ -57,6 +62,20 @@ void print_markdown(const std::vector<KeyDoc>& keys) {
       algo = k.algo;
       if (!algo.empty()) std::cout << "\n### algo = \"" << algo << "\"\n";
       std::cout << "\n| key | default | allowed | what it does |\n|---|---|---|---|\n";
+    }
+    std::cout << "| `" << k.key << "` | `" << cell(k.default_value) << "` | " << cell(k.allowed) << " | "
+              << cell(k.doc) << " |\n";
+  }
+}
+
+// An experiment file's keys, one table per section, as docs/experiments.md and docs/cluster.md hold them.
+void print_experiment_markdown(const std::vector<KeyDoc>& keys) {
+  std::string section;
+  for (const KeyDoc& k : keys) {
+    if (k.section != section) {
+      section = k.section;
+      std::cout << (&k == &keys.front() ? "" : "\n") << "`[" << section << "]`: " << cell(section_doc(section))
+                << "\n\n| key | default | allowed | what it does |\n|---|---|---|---|\n";
     }
     std::cout << "| `" << k.key << "` | `" << cell(k.default_value) << "` | " << cell(k.allowed) << " | "
               << cell(k.doc) << " |\n";
@@ -100,8 +119,8 @@ int run_envs() {
   return 0;
 }
 
-int run_keys(const std::string& section, bool markdown) {
-  std::vector<KeyDoc> keys = config_keys();
+int run_keys(const std::string& section, bool markdown, bool experiment) {
+  std::vector<KeyDoc> keys = experiment ? experiment_keys() : config_keys();
   if (!section.empty()) {
     std::vector<KeyDoc> kept;
     std::copy_if(keys.begin(), keys.end(), std::back_inserter(kept), [&](const KeyDoc& k) { return k.section == section; });
@@ -113,7 +132,9 @@ int run_keys(const std::string& section, bool markdown) {
     }
     keys = std::move(kept);
   }
-  if (markdown)
+  if (markdown && experiment)
+    print_experiment_markdown(keys);
+  else if (markdown)
     print_markdown(keys);
   else
     print_plain(keys);

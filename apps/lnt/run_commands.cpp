@@ -8,9 +8,9 @@
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/envs/registry.hpp"
-#include "lnt/experiment/checkpoint_store.hpp"
-#include "lnt/experiment/experiment.hpp"
-#include "lnt/experiment/runtime.hpp"
+#include "lnt/run/checkpoint_store.hpp"
+#include "lnt/run/run.hpp"
+#include "lnt/run/runtime.hpp"
 #include "lnt/trainer/evaluation.hpp"
 
 namespace lnt::cli {
@@ -30,11 +30,11 @@ int run_train(TrainOptions o) {
   if (!o.resume.empty()) {
     // with --resume every positional argument is an override
     if (!o.config.empty()) o.overrides.insert(o.overrides.begin(), o.config);
-    result = resume_experiment(o.resume, o.overrides, options,
+    result = resume_run(o.resume, o.overrides, options,
                                o.resume_previous ? CheckpointGeneration::previous : CheckpointGeneration::latest);
   } else {
     if (o.config.empty()) throw UserError("train needs a config file, or --resume RUN_DIR");
-    result = run_experiment(load_config(o.config, o.overrides), options);
+    result = train_run(load_config(o.config, o.overrides), options);
   }
   const RunSummary& s = result.summary;
   std::cout << "run folder: " << result.folder.string() << "\n"

@@ -17,7 +17,7 @@
 
 #include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
-#include "lnt/experiment/runtime.hpp"
+#include "lnt/run/runtime.hpp"
 
 extern char** environ;
 

@@ -13,9 +13,9 @@
 #include <sstream>
 
 #include "lnt/core/error.hpp"
-#include "lnt/experiment/folder_lock.hpp"
-#include "lnt/experiment/run_folder.hpp"
-#include "lnt/experiment/runtime.hpp"
+#include "lnt/run/folder_lock.hpp"
+#include "lnt/run/run_folder.hpp"
+#include "lnt/run/runtime.hpp"
 #include "lnt/sweep/sweep_report.hpp"
 
 extern char** environ;
@@ -190,7 +190,7 @@ int submit_to_slurm(const Sweep& sweep, const SlurmOptions& slurm, const std::ve
   // the script's array holds every run; this submission only those not finished (the
   // command line's --array replaces the script's, its throttle included)
   std::string array = array_list(unfinished);
-  if (slurm.max_running) array += "%" + std::to_string(*slurm.max_running);
+  if (slurm.max_running > 0) array += "%" + std::to_string(slurm.max_running);
   std::vector<std::string> command = {"sbatch", "--parsable", "--array=" + array, script.string()};
   // runs to start again: held until their old folders are gone, which happens only once sbatch took the job
   if (!replaced.empty()) command.insert(command.begin() + 1, "--hold");

@@ -22,9 +22,9 @@
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
-#include "lnt/experiment/folder_lock.hpp"
-#include "lnt/experiment/run_summary.hpp"
-#include "lnt/experiment/runtime.hpp"
+#include "lnt/run/folder_lock.hpp"
+#include "lnt/run/run_summary.hpp"
+#include "lnt/run/runtime.hpp"
 #include "run_pool.hpp"
 #include "slurm_backend.hpp"
 #include "sweep_plan.hpp"
@@ -259,10 +259,11 @@ int collect(const fs::path& dir) {
   const FolderLock lock(sweep.out, "lnt sweep --collect");
   // a table of every run is not replaced by one of some of them (one of some runs is, as they finish)
   std::vector<std::string> unfinished;
-  for (const PlannedRun& run : sweep.runs)
-    if (const RunState state = run_state(dir / run.name, summary_in(dir / run.name), ""); state != RunState::finished)
-      unfinished.push_back(run.name + " (" + to_string(state) + ")");
-  if (!unfinished.empty() && holds_every_run(sweep)) {
+  if (holds_every_run(sweep))
+    for (const PlannedRun& run : sweep.runs)
+      if (const RunState state = run_state(dir / run.name, summary_in(dir / run.name), ""); state != RunState::finished)
+        unfinished.push_back(run.name + " (" + to_string(state) + ")");
+  if (!unfinished.empty()) {
     std::cerr << "error: " << unfinished.size() << " of " << sweep.runs.size() << " runs are not finished:";
     for (const auto& name : unfinished) std::cerr << " " << name;
     std::cerr << "\nthe table, headline, JSON, CSV and figures in " << dir.string()

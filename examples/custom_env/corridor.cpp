@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
 
   try {
     const lnt::ExperimentConfig config = lnt::load_config(argv[1], {argv + 2, argv + argc});
-    const lnt::RunResult result = lnt::run_experiment(config);
+    const lnt::RunResult result = lnt::train_run(config);
     const lnt::RunSummary& s = result.summary;
     std::cout << "run folder " << result.folder.string() << ": hard resets " << s.counters.hard_resets << " in "
               << s.counters.episodes << " episodes, final deployed success " << s.final_eval.success_rate << "\n";

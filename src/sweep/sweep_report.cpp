@@ -16,17 +16,19 @@
 
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
-#include "lnt/experiment/baseline.hpp"
-#include "lnt/experiment/experiment.hpp"
-#include "lnt/experiment/run_folder.hpp"
-#include "lnt/experiment/run_metrics.hpp"
-#include "lnt/experiment/run_summary.hpp"
-#include "lnt/experiment/seed_aggregate.hpp"
+#include "lnt/run/baseline.hpp"
+#include "lnt/run/run.hpp"
+#include "lnt/run/run_folder.hpp"
+#include "lnt/sweep/run_metrics.hpp"
+#include "lnt/run/run_summary.hpp"
+#include "lnt/sweep/seed_aggregate.hpp"
 
 namespace lnt {
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr size_t kFewSeeds = 3;  // Below this many seeds an interval is marked.
 
 std::vector<double> values_of(const std::vector<RunSummary>& summaries, const RunMetric& metric) {
   std::vector<double> out;
@@ -163,7 +165,12 @@ std::string mean_sd_text(const SeedAggregate& a, int precision) {
   return o.str();
 }
 
-std::string csv_number(double v) { return std::isfinite(v) ? std::to_string(v) : ""; }
+// NaN (no value) is an empty field; an infinity stays one ("inf", "-inf": what CSV readers parse).
+std::string csv_number(double v) {
+  if (std::isnan(v)) return "";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return std::to_string(v);
+}
 std::string csv_number(const std::optional<double>& v) { return v ? csv_number(*v) : ""; }
 
 // A metric's columns in the CSV: mean, sd, the mean's interval, the IQM with its interval, and
@@ -212,7 +219,6 @@ class TableWriter {
   }
 
  private:
-  static constexpr size_t kFewSeeds = 3;  // Below this many seeds an interval is marked.
   static constexpr int kEstimateWidth = 30;
 
   void write_headers() {
@@ -369,7 +375,7 @@ std::string headline_text(const Results& r, const Cell& cell, const Cell& status
   const CellMetric mine = cell_metric(r, cell, m);
   const std::vector<double> theirs = values_of(status_quo.runs, m);
   if (!mine.aggregate || theirs.empty()) return "-";
-  const std::string mark = mine.values.size() < 3 ? " !" : "";
+  const std::string mark = mine.values.size() < kFewSeeds ? " !" : "";
   std::ostringstream o;
   o << format_estimate(mine.aggregate->mean_ci, m.precision) << mark;
   if (&cell == &status_quo) return o.str();

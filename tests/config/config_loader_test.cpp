@@ -134,6 +134,24 @@ TEST(ConfigLoader, ResolvedConfigRoundTrips) {
   EXPECT_EQ(again.run_name(), c.run_name());
 }
 
+TEST(ConfigLoader, AResolvedConfigEditedByCodeIsValidatedAgainButNotRederived) {
+  ExperimentConfig c = parse_config("", {"env.horizon=40"});
+  const double q_min = c.q_min();
+  c.lnt.safety = 0.0;  // derived values stay as resolved
+  resolve_config(c);
+  EXPECT_DOUBLE_EQ(c.q_min(), q_min);
+  c.env.name = "no-such-env";
+  EXPECT_THROW(resolve_config(c), ConfigError);
+  c = parse_config("", {"lnt.mode=status_quo"});
+  c.failure.enabled = true;
+  try {
+    resolve_config(c);
+    ADD_FAILURE() << "an enabled failure critic outside lnt mode was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("failure.enabled"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ConfigLoader, BundledConfigsLoad) {
   int n = 0;
   for (const auto& entry : fs::directory_iterator(fs::path(LNT_SOURCE_DIR) / "configs")) {

@@ -86,7 +86,8 @@ struct ExperimentConfig {
 // agent) and run.name (empty: "<env>-<mode>-seed<seed>"). Validates the
 // environment settings against the registry, and that an enabled [failure]
 // runs in lnt mode; throws ConfigError. A resolved config (load_config's,
-// say) is left as it is: the values are derived once.
+// say) is validated again, since code may have edited it, but its values are
+// derived once.
 void resolve_config(ExperimentConfig& config);
 
 }  // namespace lnt

@@ -14,6 +14,8 @@
 #include <utility>
 #include <vector>
 
+#include "lnt/core/error.hpp"
+
 namespace lnt {
 
 // Inclusive bounds of an integer key.
@@ -89,6 +91,42 @@ class FieldVisitor {
     choice_index(key, index, names, doc);
     value = choices[index].second;
   }
+};
+
+// Checks a field list's integer ranges and rules (its `require` lines) on
+// values that no reader read: set by code or by command-line flags. Throws ConfigError
+// "<where><key> <what>" at the first rule that does not hold; after a flag
+// prefix ("--slurm-") the key is written as its flag, with - for _.
+class RuleChecker : public FieldVisitor {
+ public:
+  explicit RuleChecker(std::string where) : where_(std::move(where)) {}
+  void integer(const char* key, int64_t& v, IntRange r, const char*) override {
+    if (v < r.min || v > r.max)
+      throw ConfigError(name(key) + " = " + std::to_string(v) + " is out of range: must be " +
+                        (r.max == INT64_MAX ? ">= " + std::to_string(r.min)
+                                            : "between " + std::to_string(r.min) + " and " + std::to_string(r.max)));
+  }
+  void number(const char*, double&, RealRange, const char*) override {}
+  void optional_number(const char*, double&, const char*) override {}
+  void boolean(const char*, bool&, const char*) override {}
+  void string(const char*, std::string&, bool, const char*) override {}
+  void integer_list(const char*, std::vector<int64_t>&, IntRange, const char*) override {}
+  void string_list(const char*, std::vector<std::string>&, const char*) override {}
+  void choice_index(const char*, size_t&, const std::vector<std::string>&, const char*) override {}
+  void require(bool holds, const char* key, const std::string& what) override {
+    if (!holds) throw ConfigError(name(key) + " " + what);
+  }
+
+ private:
+  std::string name(const char* key) const {
+    std::string out = where_ + key;
+    if (where_.rfind("--", 0) == 0)
+      for (size_t i = where_.size(); i < out.size(); ++i)
+        if (out[i] == '_') out[i] = '-';
+    return out;
+  }
+
+  std::string where_;
 };
 
 }  // namespace lnt

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "lnt/experiment/experiment_plan.hpp"
+#include "lnt/sweep/experiment_plan.hpp"
 
 namespace lnt {
 

@@ -231,11 +231,11 @@ TEST(Experiment, MalformedFilesExitTwoBeforeAnyRun) {
   expect_refused(kHead + "[grid]\n\"lnt.reset_attempts\" = [\"many\"]\n" + kTier, "reset_attempts");
   expect_refused(kHead + "[grid]\n\"lnt.reset_attempts\" = 4\n" + kTier, "'grid.lnt.reset_attempts' must be an array");
   expect_refused(kHead + kTier, "unknown tier 'huge'; its tiers: quick", "--tier huge");
-  expect_refused(kHead + "seed = 3\n" + kTier, "unknown key 'experiment.seed'");
+  expect_refused(kHead + "seed = 3\n" + kTier, "experiment.seed: unknown key; allowed keys in [experiment]: baselines, configs");
   expect_refused(kHead + "metrics = [\"falls\"]\n" + kTier, "unknown metric 'falls'");
   expect_refused(kHead, "no [tiers]");
   expect_refused("[experiment]\nconfigs = [\"nowhere.toml\"]\n" + kTier, "nowhere.toml' does not exist");
-  expect_refused(kHead + "[tiers.quick]\nseeds = \"two\"\n", "'tiers.quick.seeds' must be an integer");
+  expect_refused(kHead + "[tiers.quick]\nseeds = \"two\"\n", "tiers.quick.seeds must be an integer, got a string");
   expect_refused(kHead + "[grid\n" + kTier, "malformed TOML");
 }
 

@@ -32,19 +32,32 @@ TEST(Cli, TheConfigurationReferenceIsWhatLntKeysPrints) {
                                           "`lnt keys --markdown > docs/configuration.md`";
 }
 
-// docs/experiments.md holds the table `lnt metrics --markdown` prints, between its markers, as it is:
-// a metric added to the code and not to the docs (or the other way round) fails here.
-TEST(Cli, TheExperimentDocsMetricTableIsWhatLntMetricsPrints) {
-  const Output out = lnt("metrics --markdown");
-  ASSERT_EQ(out.code, 0) << out.text;
-  EXPECT_NE(out.text.find("| `hard_resets` | lower | hard resets over the run |"), std::string::npos) << out.text;
-  const std::string docs = read_file(LNT_SOURCE_DIR "/docs/experiments.md");
-  const std::string begin = "<!-- lnt metrics --markdown -->\n", end = "<!-- end of lnt metrics -->";
+// The text of `doc` between `<!-- COMMAND -->` and `<!-- end of COMMAND -->`, or why there is none.
+std::string generated_block(const std::string& doc, const std::string& command) {
+  const std::string docs = read_file(std::string(LNT_SOURCE_DIR) + "/" + doc);
+  const std::string begin = "<!-- " + command + " -->\n", end = "<!-- end of " + command + " -->";
   const size_t from = docs.find(begin), to = docs.find(end);
-  ASSERT_NE(from, std::string::npos) << "docs/experiments.md lacks the marker " << begin;
-  ASSERT_NE(to, std::string::npos) << "docs/experiments.md lacks the marker " << end;
-  EXPECT_EQ(docs.substr(from + begin.size(), to - from - begin.size()), out.text)
-      << "the metric table of docs/experiments.md is stale: paste `lnt metrics --markdown` between its markers";
+  if (from == std::string::npos || to == std::string::npos) return doc + " lacks the markers of " + command;
+  return docs.substr(from + begin.size(), to - from - begin.size());
+}
+
+// The docs hold the tables `lnt metrics --markdown` and `lnt keys --experiment --markdown` print, between
+// their markers, as they are: a metric or an experiment-file key added to the code and not to the docs (or
+// the other way round) fails here.
+TEST(Cli, TheDocsTablesOfMetricsAndExperimentKeysAreWhatLntPrints) {
+  const Output metrics = lnt("metrics --markdown");
+  ASSERT_EQ(metrics.code, 0) << metrics.text;
+  EXPECT_NE(metrics.text.find("| `hard_resets` | lower | hard resets over the run |"), std::string::npos);
+  for (const auto& [doc, command] : {std::pair{"docs/experiments.md", "lnt metrics --markdown"},
+                                     std::pair{"docs/experiments.md", "lnt keys --experiment --markdown"},
+                                     std::pair{"docs/cluster.md", "lnt keys --experiment slurm --markdown"}}) {
+    const Output out = lnt(std::string(command).substr(4));
+    ASSERT_EQ(out.code, 0) << command << "\n" << out.text;
+    EXPECT_EQ(generated_block(doc, command), out.text)
+        << "the table of " << doc << " is stale: paste `" << command << "` between its markers";
+  }
+  const Output slurm = lnt("keys --experiment slurm --markdown");
+  EXPECT_NE(slurm.text.find("| `max_running` | `0` | between 0 and 100000 |"), std::string::npos) << slurm.text;
 }
 
 TEST(Cli, KeysListsASectionWithDefaultsRangesAndDocs) {

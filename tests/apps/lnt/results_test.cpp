@@ -34,41 +34,31 @@ std::string cell_lines(const std::string& table) {
   return end == std::string::npos ? table : table.substr(0, end + 1);
 }
 
-// Each docs block `<!-- results/NAME/table.txt -->` followed by a ``` fence: NAME and the fence's text.
-std::vector<std::pair<std::string, std::string>> quoted_tables(const fs::path& doc) {
+// Each docs quote of results/NAME/FILE: NAME and the quoted text. A quote is the marker
+// `<!-- results/NAME/FILE -->` then either the text up to `<!-- end of results/NAME/FILE -->`
+// (headline.md, a markdown table) or the next ``` fence (table.txt).
+std::vector<std::pair<std::string, std::string>> quotes_of(const fs::path& doc, const std::string& file) {
   const std::string text = read_file(doc);
   std::vector<std::pair<std::string, std::string>> quotes;
-  const std::string open = "<!-- results/", close = "/table.txt -->";
+  const std::string open = "<!-- results/", close = "/" + file + " -->";
   for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
     const size_t name_end = text.find(close, at);
     if (name_end == std::string::npos) break;
-    if (text.find('\n', at) < name_end) continue;  // another kind of quote, a headline
-    const std::string name = text.substr(at + open.size(), name_end - at - open.size());
-    const size_t fence = text.find("```\n", name_end);
-    const size_t fence_end = fence == std::string::npos ? fence : text.find("```", fence + 4);
-    if (fence_end == std::string::npos) break;
-    quotes.emplace_back(name, text.substr(fence + 4, fence_end - fence - 4));
-  }
-  return quotes;
-}
-
-// Each docs block between `<!-- results/NAME/headline.md -->` and `<!-- end of results/NAME/headline.md -->`:
-// NAME and the block's text.
-std::vector<std::pair<std::string, std::string>> quoted_headlines(const fs::path& doc) {
-  const std::string text = read_file(doc);
-  std::vector<std::pair<std::string, std::string>> quotes;
-  const std::string open = "<!-- results/", close = "/headline.md -->\n";
-  for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
-    const size_t name_end = text.find(close, at);
-    if (name_end == std::string::npos || text.find('\n', at) < name_end) continue;
+    if (text.find('\n', at) < name_end) continue;  // a quote of another file
     const std::string name = text.substr(at + open.size(), name_end - at - open.size());
     const size_t start = name_end + close.size();
-    const size_t end = text.find("<!-- end of results/" + name + "/headline.md -->", start);
-    if (end == std::string::npos) {
-      quotes.emplace_back(name, "(no end marker)");
+    const size_t end = text.find("<!-- end of results/" + name + "/" + file + " -->", start);
+    if (end != std::string::npos && end < text.find(open, start)) {
+      quotes.emplace_back(name, text.substr(start + 1, end - start - 1));  // after the marker's line end
+      continue;
+    }
+    const size_t fence = text.find("```\n", start);
+    const size_t fence_end = fence == std::string::npos ? fence : text.find("```", fence + 4);
+    if (fence_end == std::string::npos) {
+      quotes.emplace_back(name, "(neither an end marker nor a ``` fence)");
       break;
     }
-    quotes.emplace_back(name, text.substr(start, end - start));
+    quotes.emplace_back(name, text.substr(fence + 4, fence_end - fence - 4));
   }
   return quotes;
 }
@@ -123,14 +113,14 @@ TEST(Results, ADamagedSummaryKeepsTheTableOfEveryRun) {
 TEST(Results, TheDocsQuoteEachResultsTableAsItIs) {
   std::vector<std::string> quoted;
   for (const char* doc : {"docs/results.md", "README.md"})
-    for (const auto& [name, text] : quoted_tables(fs::path(LNT_SOURCE_DIR) / doc)) {
+    for (const auto& [name, text] : quotes_of(fs::path(LNT_SOURCE_DIR) / doc, "table.txt")) {
       quoted.push_back(name);
       ASSERT_TRUE(fs::exists(kResults / name / "table.txt")) << doc << " quotes results/" << name;
       EXPECT_EQ(text, cell_lines(read_file(kResults / name / "table.txt")))
           << doc << ": the table quoted from results/" << name << " is not its table.txt";
     }
   for (const char* doc : {"docs/results.md", "README.md"})
-    for (const auto& [name, text] : quoted_headlines(fs::path(LNT_SOURCE_DIR) / doc)) {
+    for (const auto& [name, text] : quotes_of(fs::path(LNT_SOURCE_DIR) / doc, "headline.md")) {
       ASSERT_TRUE(fs::exists(kResults / name / "headline.md")) << doc << " quotes results/" << name << "/headline.md";
       EXPECT_EQ(text, cell_lines(read_file(kResults / name / "headline.md")))
           << doc << ": the table quoted from results/" << name << " is not its headline.md";

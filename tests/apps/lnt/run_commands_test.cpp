@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "lnt/experiment/run_folder.hpp"
+#include "lnt/run/run_folder.hpp"
 #include "support/cli.hpp"
 
 namespace lnt {

@@ -186,7 +186,7 @@ TEST(Slurm, BadInputIsRefusedBeforeAnythingIsSubmitted) {
   const fs::path file = dir / "bad.toml";
   std::ofstream(file) << "[experiment]\nconfigs = [\"" LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml\"]\n"
                       << "[slurm]\nqos = \"high\"\n[tiers.quick]\n";
-  refused("sweep " + file.string() + " --backend slurm" + out, "unknown key 'slurm.qos'");
+  refused("sweep " + file.string() + " --backend slurm" + out, "slurm.qos: unknown key");
   // sbatch itself refuses: its stderr is shown, and the job script is kept to read
   refused("sweep " + config + " --slurm-partition nosuch" + out, "sbatch failed", 1);
   refused("sweep " + config + " --slurm-partition nosuch" + out, "partition", 1);

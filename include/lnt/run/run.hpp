@@ -1,0 +1,55 @@
+// One training run from a config: builds the environment and agents, runs the
+// trainer to its budget with deployed evaluations, and writes the run folder.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "lnt/config/config.hpp"
+#include "lnt/run/checkpoint_store.hpp"
+#include "lnt/run/run_summary.hpp"
+
+namespace lnt {
+
+// How a run behaves around its config.
+struct RunOptions {
+  bool overwrite = false;       // Reuse a run folder that already holds a run.
+  bool progress = true;         // Print a progress line every run.progress_every_seconds.
+  bool plots = true;            // Write plots/ with the plot script at the end.
+  bool plots_when_stopped = true;  // Also when a signal stopped the run (off under a time limit).
+  std::ostream* log = nullptr;  // Progress and messages (default: std::cerr).
+};
+
+// The outcome of a run.
+struct RunResult {
+  std::filesystem::path folder;  // The run folder.
+  RunSummary summary;            // What summary.json holds.
+  bool ok = true;                // False when the run stopped on an error (summary says which).
+};
+
+// Train as the config says and write the run folder.
+// Throws ConfigError/UserError for bad input found before training starts.
+RunResult train_run(const ExperimentConfig& config, const RunOptions& options = {});
+
+// Continue a run from its last checkpoint (config.toml and checkpoints/ in
+// `folder`), e.g. with a larger run.total_steps; progress.csv is cut to the
+// checkpoint's episodes and appended to. With one thread and a fixed seed the
+// numbers equal those of a run never stopped. `from` previous: from the
+// generation before the latest, which becomes the latest (the damaged one is
+// kept as checkpoints.damaged/). Both take the run folder's lock (folder_lock.hpp).
+RunResult resume_run(const std::filesystem::path& folder, const std::vector<std::string>& overrides,
+                            const RunOptions& options = {},
+                            CheckpointGeneration from = CheckpointGeneration::latest);
+
+// Run the plot script with the given arguments (run folders, --out ...).
+// Returns its exit code; -1 when python3 or the script cannot be found.
+int run_plot_script(const std::vector<std::string>& arguments, std::ostream& log);
+
+// Where the plot script is: $LNT_PLOT_SCRIPT, beside the binary, or installed.
+std::filesystem::path plot_script_path();
+
+}  // namespace lnt

@@ -1,0 +1,47 @@
+// Everything one run holds: its resolved config, the environment and the
+// evaluation environment, the agents (and the failure critic, if enabled),
+// the trainer and the abort map, built
+// from the config before a run folder is touched (so bad input leaves no
+// trace), and the checkpoints of all of it. `lnt train` and `lnt bench
+// --loop` run the same session.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+
+#include "lnt/agents/failure_critic.hpp"
+#include "lnt/config/config.hpp"
+#include "lnt/core/agent.hpp"
+#include "lnt/core/environment.hpp"
+#include "lnt/run/abort_map.hpp"
+#include "lnt/run/checkpoint_store.hpp"
+#include "lnt/trainer/trainer.hpp"
+
+namespace lnt {
+
+struct Session {
+  ExperimentConfig config;  // Resolved.
+  TrainerConfig trainer_config;
+  std::unique_ptr<Environment> env, eval_env;
+  std::unique_ptr<Agent> forward, reset;  // reset: lnt mode only.
+  std::unique_ptr<FailureCritic> failure;  // With [failure] enabled only.
+  std::unique_ptr<Trainer> trainer;
+  std::unique_ptr<AbortMap> abort_map;
+
+  // Build it all; throws ConfigError for a config the environment or agents reject.
+  explicit Session(const ExperimentConfig& config);
+
+  // Write a new checkpoint generation of `folder` (checkpoint_store.hpp).
+  // Throws IoError naming the file that could not be written; the generations
+  // already there are untouched then.
+  void save_checkpoint(const std::filesystem::path& folder, double wall_seconds) const;
+  // Restore a checkpoint generation of `folder`, verified against its
+  // manifest; returns the wall seconds the run had used. Throws
+  // CheckpointError naming a damaged file (and, for the latest, whether the
+  // previous generation can be resumed instead), UserError when the
+  // environment cannot restore its state.
+  double load_checkpoint(const std::filesystem::path& folder,
+                         CheckpointGeneration generation = CheckpointGeneration::latest);
+};
+
+}  // namespace lnt

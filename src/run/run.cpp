@@ -1,0 +1,359 @@
+// A training run end to end.
+#include "lnt/run/run.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "lnt/config/config_loader.hpp"
+#include "lnt/core/clock.hpp"
+#include "lnt/core/error.hpp"
+#include "lnt/run/baseline.hpp"
+#include "lnt/run/folder_lock.hpp"
+#include "lnt/run/run_folder.hpp"
+#include "lnt/run/runtime.hpp"
+#include "lnt/run/session.hpp"
+#include "lnt/trainer/evaluation.hpp"
+
+#ifndef LNT_INSTALLED_PLOT_SCRIPT
+#define LNT_INSTALLED_PLOT_SCRIPT ""
+#endif
+
+namespace lnt {
+
+std::filesystem::path plot_script_path() {
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv("LNT_PLOT_SCRIPT"); env && *env) return env;
+  std::error_code ec;
+  if (const fs::path exe = own_executable(); !exe.empty()) {
+    const fs::path beside = exe.parent_path().parent_path() / "share" / "lnt" / "lnt_plot.py";
+    if (fs::exists(beside, ec)) return beside;
+  }
+  return LNT_INSTALLED_PLOT_SCRIPT;
+}
+
+int run_plot_script(const std::vector<std::string>& arguments, std::ostream& log) {
+  const auto script = plot_script_path();
+  std::error_code ec;
+  if (script.empty() || !std::filesystem::exists(script, ec)) {
+    log << "warning: the plot script lnt_plot.py was not found; set LNT_PLOT_SCRIPT\n";
+    return -1;
+  }
+  // Debian's python3 has matplotlib; a python3 earlier on the PATH may not
+  std::string python = "python3";
+  if (const char* env = std::getenv("LNT_PYTHON"); env && *env)
+    python = env;
+  else if (std::filesystem::exists("/usr/bin/python3", ec))
+    python = "/usr/bin/python3";
+  std::string command = "'" + python + "' '" + script.string() + "'";
+  for (const auto& a : arguments) {
+    std::string quoted;
+    for (char ch : a) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    command += " '" + quoted + "'";
+  }
+  // what this process printed comes first in a file or a pipe, not inside the script's lines
+  std::cout.flush();
+  std::cerr.flush();
+  log.flush();
+  const int status = std::system(command.c_str());
+  if (status == -1) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+}
+
+namespace {
+
+// The smallest multiple of `period` above `steps` (0 when periodic work is off).
+int64_t next_multiple(int64_t steps, int64_t period) { return period > 0 ? (steps / period + 1) * period : 0; }
+
+// Keep the header and the rows of the episodes a checkpoint covers.
+void truncate_progress(const std::filesystem::path& path, int64_t episodes) {
+  std::ifstream in(path);
+  std::string line, kept;
+  int64_t row = -1;
+  while (std::getline(in, line) && row < episodes) {
+    kept += line + "\n";
+    ++row;
+  }
+  in.close();
+  write_file_atomically(path, kept);
+}
+
+// The clock of a run: wall seconds since it began, a resumed run's earlier ones included.
+struct RunClock {
+  double offset = 0.0;
+  Clock::time_point start = Clock::now();
+  double seconds() const { return offset + seconds_since(start); }
+};
+
+// The training loop of one run: episodes, periodic evaluations and
+// checkpoints, progress lines, and the reasons a run stops early.
+class RunLoop {
+ public:
+  RunLoop(Session& session, const std::filesystem::path& folder, bool resumed, double wall_offset,
+          const RunOptions& options)
+      : session_(session),
+        config_(session.config),
+        folder_(folder),
+        options_(options),
+        log_(options.log ? *options.log : std::cerr),
+        clock_{wall_offset},
+        csv_(folder / "progress.csv", /*append=*/resumed),
+        eval_seed_(evaluation_seed(config_.run.seed)) {
+    const TrainerCounters& c = session_.trainer->counters();
+    next_eval_ = next_multiple(c.env_steps, config_.run.eval_every_steps);
+    next_checkpoint_ = next_multiple(c.env_steps, config_.run.checkpoint_every_steps);
+    checkpoint_steps_ = resumed ? c.env_steps : -1;
+  }
+
+  // Train to the budget, or until a signal, a stall or a numerical error;
+  // then evaluate, checkpoint and summarise. `resumed` goes into the summary.
+  RunSummary run(bool resumed) {
+    try {
+      while (within_budget()) {
+        const EpisodeRecord record = session_.trainer->run_episode();
+        log_episode_events(record);
+        const std::optional<EvalResult> eval = evaluate_if_due();
+        csv_.write(record, counters(), eval, clock_.seconds());
+        checkpoint_if_due();
+        if (stopped_early()) break;
+        print_progress_if_due();
+      }
+    } catch (const NumericalError& e) {
+      status_ = RunStatus::failed;
+      message_ = e.what();
+      log_ << "error: " << message_ << "\n";
+    } catch (const IoError& e) {
+      stop_on_write_failure(e);
+    }
+    // final deployed evaluation, checkpoint and summary: written whatever happened above
+    last_eval_ = evaluate_policy();
+    idle_eval_ = idle_evaluation(*session_.eval_env, session_.trainer_config.horizon,
+                                 std::max<int64_t>(config_.run.eval_episodes, 1), eval_seed_);
+    if (status_ != RunStatus::failed && !write_failed_) {
+      try {
+        session_.save_checkpoint(folder_, clock_.seconds());
+      } catch (const IoError& e) {
+        stop_on_write_failure(e);
+      }
+    }
+    if (options_.progress) print_progress();
+    return summary(resumed);
+  }
+
+  // True when a file could not be written and the run stopped on it.
+  bool write_failed() const { return write_failed_; }
+
+ private:
+  const TrainerCounters& counters() const { return session_.trainer->counters(); }
+  std::string tag() const { return "[" + config_.run.name + "]"; }
+
+  // A file could not be written (a full disk): the run stops at once, no
+  // checkpoint is attempted, and the last complete one is where it resumes.
+  void stop_on_write_failure(const IoError& e) {
+    write_failed_ = true;
+    status_ = RunStatus::interrupted;
+    message_ = std::string(e.what()) +
+               (checkpoint_steps_ < 0 ? std::string("; no checkpoint was written yet: make room, then start the run again")
+                                      : "; the checkpoint of step " + std::to_string(checkpoint_steps_) +
+                                            " and the rows before it are kept: make room, then lnt train --resume " +
+                                            folder_.string() + " continues the run");
+    log_ << "error: " << message_ << "\n";
+  }
+
+  bool within_budget() const {
+    return counters().env_steps < config_.run.total_steps &&
+           (config_.run.max_episodes == 0 || counters().episodes < config_.run.max_episodes);
+  }
+
+  // The counted, logged events of an episode: stall hard resets and simulation failures.
+  void log_episode_events(const EpisodeRecord& record) {
+    const TrainerCounters& c = counters();
+    if (record.stall_hard_reset)
+      log_ << tag() << " episode " << record.episode << ", step " << c.env_steps << ": "
+           << session_.trainer_config.stall_limit
+           << " forward episodes in a row vetoed before their first step; hard reset (" << c.stall_hard_resets
+           << " so far)" << std::endl;
+    if (record.simulation_failure)
+      log_ << tag() << " episode " << record.episode << ", step " << c.env_steps << ": "
+           << record.simulation_failure << "; hard reset (" << c.simulation_failures << " so far)" << std::endl;
+  }
+
+  EvalResult evaluate_policy() {
+    return evaluate(*session_.eval_env, *session_.forward, session_.trainer_config.horizon,
+                    std::max<int64_t>(config_.run.eval_episodes, 1), eval_seed_);
+  }
+
+  std::optional<EvalResult> evaluate_if_due() {
+    if (next_eval_ <= 0 || counters().env_steps < next_eval_) return std::nullopt;
+    last_eval_ = evaluate_policy();
+    next_eval_ = next_multiple(counters().env_steps, config_.run.eval_every_steps);
+    return last_eval_;
+  }
+
+  void checkpoint_if_due() {
+    if (next_checkpoint_ <= 0 || counters().env_steps < next_checkpoint_) return;
+    session_.save_checkpoint(folder_, clock_.seconds());
+    checkpoint_steps_ = counters().env_steps;
+    next_checkpoint_ = next_multiple(counters().env_steps, config_.run.checkpoint_every_steps);
+  }
+
+  // A stop signal (checkpointed, resumable) or a stalled trainer ends the run here.
+  bool stopped_early() {
+    if (const int signal = stop_signal()) {
+      status_ = RunStatus::interrupted;
+      message_ = "stopped by signal " + std::to_string(signal) + " (" + strsignal(signal) + ") at step " +
+                 std::to_string(counters().env_steps) + "; lnt train --resume " + folder_.string() + " continues it";
+    } else if (session_.trainer->stalled()) {
+      status_ = RunStatus::stalled;
+      message_ = "stopped: " + std::to_string(session_.trainer_config.stall_limit) +
+                 " forward episodes in a row were aborted before their first step";
+    } else {
+      return false;
+    }
+    log_ << "warning: " << message_ << "\n";
+    return true;
+  }
+
+  void print_progress_if_due() {
+    if (!options_.progress || seconds_since(last_progress_) < config_.run.progress_every_seconds) return;
+    print_progress();
+    last_progress_ = Clock::now();
+  }
+
+  void print_progress() {
+    const TrainerCounters& c = counters();
+    std::ostringstream line;
+    line << tag() << " step " << c.env_steps << "/" << config_.run.total_steps << " | ep " << c.episodes
+         << " | hard resets " << c.hard_resets << " | aborts " << c.early_aborts;
+    if (last_eval_)
+      line << " | eval success " << std::fixed << std::setprecision(2) << last_eval_->success_rate << " return "
+           << std::setprecision(1) << last_eval_->mean_return;
+    line << " | " << std::setprecision(0) << std::fixed << c.env_steps / std::max(clock_.seconds(), 1e-9)
+         << " steps/s";
+    log_ << line.str() << std::endl;
+  }
+
+  RunSummary summary(bool resumed) const {
+    const TrainerCounters& c = counters();
+    const TrainerConfig& t = session_.trainer_config;
+    RunSummary s;
+    s.status = status_;
+    s.message = message_;
+    s.run = config_.run.name;
+    s.env = config_.env.name;
+    s.mode = t.mode;
+    s.seed = config_.run.seed;
+    s.total_steps = config_.run.total_steps;
+    s.horizon = t.horizon;
+    s.q_min = t.q_min;
+    s.reset_attempts_budget = t.reset_attempts;
+    s.abort_rule = t.abort_rule;
+    s.reset_ensemble_size = session_.reset ? session_.reset->ensemble_size() : 0;
+    s.counters = c;
+    s.lifetime_reward_per_step = c.env_steps ? c.lifetime_forward_reward / c.env_steps : 0.0;
+    s.final_eval = *last_eval_;
+    s.idle_eval = idle_eval_;
+    s.eval_trend =
+        eval_trend(run_evaluations(folder_ / "progress.csv", s.final_eval, c.env_steps), config_.run.eval_last_k);
+    s.resumed = resumed;
+    s.wall_seconds = clock_.seconds();
+    s.env_steps_per_second = c.env_steps / std::max(s.wall_seconds, 1e-9);
+    s.grid = session_.abort_map->summary();
+    return s;
+  }
+
+  Session& session_;
+  const ExperimentConfig& config_;
+  std::filesystem::path folder_;
+  const RunOptions& options_;
+  std::ostream& log_;
+  RunClock clock_;
+  ProgressCsv csv_;
+  uint64_t eval_seed_;
+  int64_t next_eval_ = 0, next_checkpoint_ = 0;
+  int64_t checkpoint_steps_ = -1;  // Env steps of the last checkpoint written or resumed from; -1: none.
+  bool write_failed_ = false;
+  std::optional<EvalResult> last_eval_;
+  std::optional<EvalResult> idle_eval_;  // The zero action on the final evaluation's episodes.
+  Clock::time_point last_progress_ = Clock::now();
+  RunStatus status_ = RunStatus::completed;
+  std::string message_;
+};
+
+// Train, then write summary.json and the plots.
+RunResult train(Session& session, const std::filesystem::path& folder, bool resumed, double wall_offset,
+                const RunOptions& options) {
+  std::ostream& log = options.log ? *options.log : std::cerr;
+  RunResult result;
+  result.folder = folder;
+  RunLoop loop(session, folder, resumed, wall_offset, options);
+  result.summary = loop.run(resumed);
+  result.ok = result.summary.status != RunStatus::failed && !loop.write_failed();
+  try {
+    write_file_atomically(folder / "summary.json", nlohmann::json(result.summary).dump(2) + "\n");
+  } catch (const IoError& e) {
+    log << "error: " << e.what() << "\n";
+    result.ok = false;
+    return result;
+  }
+  const bool stopped = result.summary.status == RunStatus::interrupted;
+  if (options.plots && !loop.write_failed() && (options.plots_when_stopped || !stopped)) {
+    const int rc = run_plot_script({folder.string()}, log);
+    if (rc > 0) log << "warning: the plot script failed (exit " << rc << "); the run's data is complete\n";
+  }
+  return result;
+}
+
+}  // namespace
+
+RunResult train_run(const ExperimentConfig& config, const RunOptions& options) {
+  std::ostream& log = options.log ? *options.log : std::cerr;
+  if (const std::string warning = configure_runtime(); !warning.empty()) log << warning << "\n";
+  Session session(config);
+  const std::filesystem::path folder = std::filesystem::path(session.config.run.output_dir) / session.config.run.name;
+  const FolderLock lock(folder, "lnt train");  // before anything in the folder is looked at
+  prepare_run_folder(folder, options.overwrite);
+  write_file_atomically(folder / "config.toml", to_toml(session.config));
+  return train(session, folder, /*resumed=*/false, 0.0, options);
+}
+
+RunResult resume_run(const std::filesystem::path& folder, const std::vector<std::string>& overrides,
+                            const RunOptions& options, CheckpointGeneration from) {
+  std::ostream& log = options.log ? *options.log : std::cerr;
+  const auto config_path = folder / "config.toml";
+  if (!std::filesystem::exists(config_path))
+    throw UserError("'" + folder.string() + "' is not a run folder (no config.toml)");
+  const FolderLock lock(folder, "lnt train --resume");
+  const ExperimentConfig saved = load_config(config_path.string());
+  const ExperimentConfig config = load_config(config_path.string(), overrides);
+  // only the budget and the bookkeeping may change: anything else would not be the same run
+  ExperimentConfig same = config;
+  same.run.total_steps = saved.run.total_steps;
+  same.run.max_episodes = saved.run.max_episodes;
+  same.run.eval_every_steps = saved.run.eval_every_steps;
+  same.run.checkpoint_every_steps = saved.run.checkpoint_every_steps;
+  same.run.progress_every_seconds = saved.run.progress_every_seconds;
+  if (to_toml(same) != to_toml(saved))
+    throw ConfigError("a resumed run may change only run.total_steps, run.max_episodes, run.eval_every_steps, "
+                      "run.checkpoint_every_steps and run.progress_every_seconds");
+
+  if (const std::string warning = configure_runtime(); !warning.empty()) log << warning << "\n";
+  Session session(config);
+  const double wall = session.load_checkpoint(folder, from);
+  if (from == CheckpointGeneration::previous) {
+    promote_previous_checkpoint(folder);
+    log << "resuming from the previous checkpoint (step " << session.trainer->counters().env_steps
+        << "); the damaged latest one is kept in " << (folder / "checkpoints.damaged").string() << "\n";
+  }
+  truncate_progress(folder / "progress.csv", session.trainer->counters().episodes);
+  write_file_atomically(config_path, to_toml(config));
+  return train(session, folder, /*resumed=*/true, wall, options);
+}
+
+}  // namespace lnt
