@@ -86,6 +86,7 @@ int run_local(Sweep& sweep, const SweepOptions& options) {
   plan_sweep(sweep, overrides);
   // one sweep at a time in an out folder: its runs' folders are read and written from here on
   const FolderLock lock(sweep.out, "lnt sweep");
+  check_plan_folder(sweep, options.overwrite);
   std::vector<Job> jobs = plan_jobs(sweep, options.overwrite);
   std::error_code ec;
   fs::create_directories(sweep.out / "logs", ec);
@@ -111,6 +112,7 @@ int run_on_slurm(Sweep& sweep, const SweepOptions& options) {
   check_slurm_submission(sweep, slurm);
   plan_sweep(sweep, thread_policy(options.overrides, slurm.cpus()));
   const FolderLock lock(sweep.out, "lnt sweep --backend slurm");
+  check_plan_folder(sweep, options.overwrite);
   const std::vector<std::string> queued = slurm_jobs_in_queue(sweep.out);
   if (!queued.empty())
     throw UserError("job " + queued.front() + " of this sweep is still in the queue: see `lnt sweep --status " +

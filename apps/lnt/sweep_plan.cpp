@@ -10,9 +10,9 @@
 
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
-#include "lnt/experiment/run_folder.hpp"
-#include "lnt/experiment/run_metrics.hpp"
-#include "lnt/experiment/run_summary.hpp"
+#include "lnt/run/run_folder.hpp"
+#include "lnt/sweep/run_metrics.hpp"
+#include "lnt/run/run_summary.hpp"
 
 namespace lnt::cli {
 namespace fs = std::filesystem;
@@ -114,6 +114,25 @@ void write_plan(const Sweep& sweep, const SweepOptions& options, const std::stri
                             {"overrides", sweep.overrides},
                             {"runs", names_of(sweep.runs)}};
   write_file_atomically(sweep.out / kPlanFile, plan.dump(2) + "\n");
+}
+
+void check_plan_folder(const Sweep& sweep, bool overwrite) {
+  const fs::path path = sweep.out / kPlanFile;
+  std::error_code ec;
+  if (overwrite || !fs::exists(path, ec)) return;
+  std::vector<std::string> held;
+  try {
+    std::ifstream in(path);
+    held = nlohmann::json::parse(in).at("runs").get<std::vector<std::string>>();
+  } catch (const nlohmann::json::exception&) {
+    throw UserError("'" + path.string() + "' is damaged: give another --out, or --overwrite to plan this sweep there");
+  }
+  const std::vector<std::string> planned = names_of(sweep.runs);
+  for (const std::string& name : held)
+    if (std::find(planned.begin(), planned.end(), name) == planned.end())
+      throw UserError("'" + sweep.out.string() + "' holds another sweep (" + std::to_string(held.size()) +
+                      " runs; this one does not plan its run " + name + "), whose plan, table and figures this one "
+                      "would replace: give another --out, or --overwrite to replace it");
 }
 
 Sweep read_plan(const fs::path& folder, std::string* backend, nlohmann::json* written) {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "lnt/experiment/experiment_plan.hpp"
+#include "lnt/sweep/experiment_plan.hpp"
 #include "lnt/sweep/sweep.hpp"
 
 namespace lnt::cli {
@@ -30,6 +30,11 @@ void plan_sweep(Sweep& sweep, const std::vector<std::string>& overrides);
 std::vector<std::string> thread_policy(const std::vector<std::string>& user_overrides, double cores_per_run);
 
 // Write OUT/sweep-plan.json: what `read_plan` needs to find the same runs.
+// Refuses (UserError) an out folder that holds the plan of another sweep, one
+// with a run this sweep does not plan, unless `overwrite`: the same sweep, or
+// one with more seeds or cells, goes on in it.
+void check_plan_folder(const Sweep& sweep, bool overwrite);
+
 void write_plan(const Sweep& sweep, const SweepOptions& options, const std::string& backend);
 // The sweep planned in `folder` by an earlier `lnt sweep`; throws UserError
 // when there is none, or when its files have changed since. `plan`, if given,

@@ -139,6 +139,16 @@ TEST(Cli, SweepComparesEachConfigWithTheStatusQuoOfTheSameTask) {
   const nlohmann::json other_report = nlohmann::json::parse(in2);
   EXPECT_TRUE(other_report["groups"]["gridworld4x4-lnt"]["hard_resets_vs_status_quo"].is_null());
   EXPECT_FALSE(other_report["groups"]["gridworld8x8-status_quo"]["hard_resets_vs_status_quo"].is_null());
+  // a sweep of other configs into that folder is refused: its plan and table stay
+  const std::string other_table = read_file(dir / "other" / "table.txt");
+  const Output into_other = lnt("sweep " LNT_SOURCE_DIR "/configs/gridworld8x8-status_quo.toml --seeds 1 "
+                                "--set run.total_steps=200 --out " + (dir / "other").string());
+  EXPECT_EQ(into_other.code, 2) << into_other.text;
+  EXPECT_NE(into_other.text.find("holds another sweep (2 runs; this one does not plan its run gridworld4x4-lnt-seed0)"),
+            std::string::npos) << into_other.text;
+  EXPECT_EQ(read_file(dir / "other" / "table.txt"), other_table);
+  const Output status = lnt("sweep --status " + (dir / "other").string());
+  EXPECT_NE(status.text.find("2 runs: 2 finished"), std::string::npos) << status.text;
 
   const Output twice = lnt("sweep " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml " LNT_SOURCE_DIR
                            "/configs/gridworld4x4-lnt.toml --out " + (dir / "twice").string());
