@@ -51,6 +51,7 @@
 #include "lnt/render/view.hpp"
 #include "lnt/sweep/sweep.hpp"
 #include "lnt/sweep/sweep_report.hpp"
+#include "lnt/sweep/sweep_table.hpp"
 #include "lnt/trainer/abort_rule.hpp"
 #include "lnt/trainer/episode_record.hpp"
 #include "lnt/trainer/evaluation.hpp"

@@ -22,111 +22,12 @@
 #include "lnt/sweep/run_metrics.hpp"
 #include "lnt/run/run_summary.hpp"
 #include "lnt/sweep/seed_aggregate.hpp"
+#include "lnt/sweep/sweep_table.hpp"
 
 namespace lnt {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr size_t kFewSeeds = 3;  // Below this many seeds an interval is marked.
-
-std::vector<double> values_of(const std::vector<RunSummary>& summaries, const RunMetric& metric) {
-  std::vector<double> out;
-  for (const auto& s : summaries)
-    if (const auto v = metric.value(s)) out.push_back(*v);
-  return out;
-}
-
-double mean_of_metric(const std::vector<RunSummary>& runs, const char* metric) {
-  const std::vector<double> v = values_of(runs, run_metric(metric));
-  return v.empty() ? 0.0 : mean_of(v);
-}
-
-// A cell's finished runs: their summaries and folder names, with its first planned run.
-struct Cell {
-  const PlannedRun* planned;
-  std::vector<RunSummary> runs;
-  std::vector<std::string> folders;
-};
-
-// The finished runs' summaries, by cell in the order planned.
-struct Results {
-  std::vector<Cell> cells;
-  std::vector<std::string> run_folders;
-  std::vector<std::string> missing;  // Runs that did not finish: stopped, failed.
-
-  // The task a run solved: runs compare with the status quo of the same task and budget.
-  static std::string task_of(const RunSummary& s) {
-    std::string task = s.env + "|" + std::to_string(s.horizon) + "|" + std::to_string(s.total_steps);
-    if (s.grid)
-      for (const auto& row : s.grid->cells) task += "|" + row;
-    return task;
-  }
-  // The status-quo cell of that task, if there is one.
-  const Cell* status_quo_of(const std::string& task) const {
-    for (const Cell& c : cells) {
-      const RunSummary& first = c.runs.front();
-      if (first.mode == Mode::status_quo && task_of(first) == task) return &c;
-    }
-    return nullptr;
-  }
-};
-
-Results gather(const std::vector<PlannedRun>& runs, const std::vector<int>* exit_codes, const fs::path& out,
-               nlohmann::json& report) {
-  Results r;
-  for (size_t i = 0; i < runs.size(); ++i) {
-    const PlannedRun& run = runs[i];
-    const fs::path folder = out / run.name;
-    std::optional<RunSummary> s;
-    std::error_code ec;
-    if ((!exit_codes || (*exit_codes)[i] == 0) && fs::exists(folder / "summary.json", ec)) {
-      try {
-        s = read_run_summary(folder);
-      } catch (const UserError&) {  // unreadable: missing, as a run that did not finish
-      }
-    }
-    if (!s || s->status == RunStatus::failed || s->status == RunStatus::interrupted) {
-      r.missing.push_back(run.name + (s ? " (" + to_string(s->status) + ")" : ""));
-      continue;
-    }
-    auto cell = std::find_if(r.cells.begin(), r.cells.end(), [&](const Cell& c) { return c.planned->cell == run.cell; });
-    if (cell == r.cells.end()) cell = r.cells.insert(r.cells.end(), Cell{&run, {}, {}});
-    cell->runs.push_back(*s);
-    cell->folders.push_back(run.name);
-    report["runs"].push_back(*s);
-    r.run_folders.push_back(folder.string());
-  }
-  return r;
-}
-
-// The headline: a cell's hard resets against the status quo of its task, as relative changes
-// (x / status quo - 1) per run (the same env steps), per forward episode and per forward step,
-// and whether an LNT cell never aborted (then its fewer resets per run are only fewer episodes:
-// its reset phases took steps the forward agent would otherwise have had).
-struct Headline {
-  std::optional<double> per_run, per_episode, per_forward_step;
-  bool never_aborted = false;
-};
-
-Headline vs_status_quo(const Results& r, const Cell& cell) {
-  Headline h;
-  const std::vector<RunSummary>& runs = cell.runs;
-  const Cell* status_quo = r.status_quo_of(Results::task_of(runs.front()));
-  if (!status_quo) return h;
-  const auto change = [](double x, double reference) -> std::optional<double> {
-    if (!(reference > 0)) return std::nullopt;
-    return x / reference - 1.0;
-  };
-  const std::vector<RunSummary>& sq = status_quo->runs;
-  const double resets = mean_of_metric(runs, "hard_resets"), sq_resets = mean_of_metric(sq, "hard_resets");
-  h.per_run = change(resets, sq_resets);
-  h.per_episode = change(mean_of_metric(runs, "hard_resets_per_episode"), mean_of_metric(sq, "hard_resets_per_episode"));
-  const double steps = mean_of_metric(runs, "forward_steps"), sq_steps = mean_of_metric(sq, "forward_steps");
-  if (steps > 0 && sq_steps > 0) h.per_forward_step = change(resets / steps, sq_resets / sq_steps);
-  h.never_aborted = runs.front().mode == Mode::lnt && mean_of_metric(runs, "early_aborts") == 0.0;
-  return h;
-}
 
 std::string percent_text(const std::optional<double>& v) {
   if (!v) return "-";
@@ -139,25 +40,6 @@ std::string percent_text(const std::optional<double>& v) {
 int column_width(const RunMetric& m) { return std::max(m.width, static_cast<int>(std::strlen(m.header)) + 1); }
 
 nlohmann::json or_null(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
-
-// What one metric of one cell gives: its aggregate over seeds and, against
-// the status-quo cell of the same task, the probability of improvement.
-struct CellMetric {
-  std::vector<double> values;
-  std::optional<SeedAggregate> aggregate;
-  std::optional<Estimate> vs_status_quo;
-};
-
-CellMetric cell_metric(const Results& r, const Cell& cell, const RunMetric& m) {
-  CellMetric out;
-  out.values = values_of(cell.runs, m);
-  const std::string key = cell.planned->cell + "|" + m.name;
-  out.aggregate = aggregate_seeds(out.values, key);
-  const Cell* status_quo = r.status_quo_of(Results::task_of(cell.runs.front()));
-  if (status_quo && status_quo != &cell)
-    out.vs_status_quo = improvement(out.values, values_of(status_quo->runs, m), m.better, key + "|vs status quo");
-  return out;
-}
 
 std::string mean_sd_text(const SeedAggregate& a, int precision) {
   std::ostringstream o;
@@ -189,11 +71,10 @@ std::array<double, kMetricCsvColumns.size()> metric_csv_values(const SeedAggrega
 // Printed, and written to table.txt, NAME.csv and NAME.json.
 class TableWriter {
  public:
-  TableWriter(const Sweep& sweep, const Results& r, nlohmann::json& report)
-      : sweep_(sweep), r_(r), report_(report), csv_(sweep.out / (sweep.report_name() + ".csv")) {
-    for (const auto& m : sweep.spec.metrics) metrics_.push_back(&run_metric(m));
-    all_metrics_ = with_eval_trends(metrics_);
-    for (const Cell& c : r.cells) width_ = std::max(width_, static_cast<int>(c.planned->cell.size()) + 2);
+  TableWriter(const Sweep& sweep, const SweepTable& t, nlohmann::json& report)
+      : sweep_(sweep), t_(t), report_(report), csv_(sweep.out / (sweep.report_name() + ".csv")),
+        metrics_(t.columns), all_metrics_(t.metrics.begin(), t.metrics.begin() + t.reported_metrics) {
+    for (const SweepRow& row : t.rows) width_ = std::max(width_, static_cast<int>(row.cell().size()) + 2);
     for (const RunMetric* m : all_metrics_)
       metric_width_ = std::max(metric_width_, static_cast<int>(std::strlen(m->name)) + 2);
     // the idle return beside "learned", unless one of the metrics' columns already shows it
@@ -204,7 +85,7 @@ class TableWriter {
   std::string write() {
     write_headers();
     report_["cells"] = nlohmann::json::array();
-    for (const Cell& cell : r_.cells) write_cell(cell);
+    for (const SweepRow& row : t_.rows) write_cell(row);
     if (any_headline_)
       table_ << "vs s.quo: hard resets against the status quo of the same task over the same env steps; per ep.: per "
                 "forward episode; per fwd: per forward step\n";
@@ -242,16 +123,16 @@ class TableWriter {
   }
 
   // The cell's line in the table, its row in the CSV, its entries in the JSON, its interval lines.
-  void write_cell(const Cell& cell) {
-    const PlannedRun& planned = *cell.planned;
+  void write_cell(const SweepRow& row) {
+    const PlannedRun& planned = *row.planned;
     const std::string& c = planned.cell;
-    const Headline vs = vs_status_quo(r_, cell);
+    const HardResetChange& vs = row.vs_status_quo;
     any_headline_ = any_headline_ || vs.per_run.has_value();
     any_never_aborted_ = any_never_aborted_ || vs.never_aborted;
-    table_ << std::setw(width_) << c << std::setw(6) << cell.runs.size() << std::setw(10)
+    table_ << std::setw(width_) << c << std::setw(6) << row.runs.size() << std::setw(10)
            << percent_text(vs.per_run) + (vs.never_aborted ? "*" : "") << std::setw(9) << percent_text(vs.per_episode)
            << std::setw(9) << percent_text(vs.per_forward_step);
-    csv_ << c << ',' << cell.runs.size();
+    csv_ << c << ',' << row.runs.size();
     nlohmann::json grid = nlohmann::json::object();
     for (const GridAxis& axis : sweep_.spec.grid) {
       std::string label;
@@ -266,23 +147,20 @@ class TableWriter {
                                   {"hard_resets_per_episode_vs_status_quo", or_null(vs.per_episode)},
                                   {"hard_resets_per_forward_step_vs_status_quo", or_null(vs.per_forward_step)},
                                   {"never_aborted", vs.never_aborted}};
-    nlohmann::json group{{"runs", cell.runs.size()}};
+    nlohmann::json group{{"runs", row.runs.size()}};
     group.update(headline);
     nlohmann::json entry{{"cell", c},
                          {"config", planned.config_name},
                          {"baseline", planned.baseline},
-                         {"env", cell.runs.front().env},
-                         {"mode", to_string(cell.runs.front().mode)},
+                         {"env", row.runs.front().env},
+                         {"mode", to_string(row.runs.front().mode)},
                          {"grid", grid},
-                         {"runs", cell.folders},
+                         {"runs", row.folders},
                          {"metrics", nlohmann::json::object()}};
     entry.update(headline);
-    // Each metric's aggregate once, for both parts of the table.
-    std::map<const RunMetric*, CellMetric> by_metric;
-    for (const RunMetric* m : all_metrics_) by_metric.emplace(m, cell_metric(r_, cell, *m));
-    write_metric_columns(by_metric);
-    write_idle(cell, entry);
-    for (const RunMetric* m : all_metrics_) write_metric(c, *m, by_metric.at(m), group, entry);
+    write_metric_columns(row);
+    write_idle(row.idle, entry);
+    for (const RunMetric* m : all_metrics_) write_metric(c, row.metric(*m), group, entry);
     csv_ << idle_csv_;
     table_ << '\n';
     report_["groups"][c] = group;
@@ -290,9 +168,9 @@ class TableWriter {
   }
 
   // The table's mean +- sd columns of the cell.
-  void write_metric_columns(const std::map<const RunMetric*, CellMetric>& by_metric) {
+  void write_metric_columns(const SweepRow& row) {
     for (const RunMetric* m : metrics_) {
-      const std::optional<SeedAggregate>& a = by_metric.at(m).aggregate;
+      const std::optional<SeedAggregate>& a = row.metric(*m).aggregate;
       const std::string text = a ? mean_sd_text(*a, m->precision) : "-";
       // a value wider than its column still ends with a space before the next one
       table_ << std::setw(column_width(*m)) << (text.size() < static_cast<size_t>(column_width(*m)) ? text : text + ' ');
@@ -300,8 +178,7 @@ class TableWriter {
   }
 
   // The idle return and whether the cell beats it: the table's last columns, the JSON's entries.
-  void write_idle(const Cell& cell, nlohmann::json& entry) {
-    const IdleComparison idle = compare_with_idle(cell.runs, cell.planned->cell + "|eval_return_last_k");
+  void write_idle(const IdleComparison& idle, nlohmann::json& entry) {
     if (idle_column_) {
       std::ostringstream idle_text;
       if (idle.idle_return) idle_text << std::fixed << std::setprecision(1) << *idle.idle_return;
@@ -315,8 +192,8 @@ class TableWriter {
   }
 
   // One metric of the cell: its CSV columns, JSON entries and interval line.
-  void write_metric(const std::string& c, const RunMetric& m, const CellMetric& cm, nlohmann::json& group,
-                    nlohmann::json& entry) {
+  void write_metric(const std::string& c, const MetricCell& cm, nlohmann::json& group, nlohmann::json& entry) {
+    const RunMetric& m = *cm.metric;
     const std::string key = m.name;
     if (!cm.aggregate) {
       csv_ << std::string(kMetricCsvColumns.size(), ',');
@@ -334,7 +211,7 @@ class TableWriter {
       e["better"] = to_string(m.better);
       e["p_vs_status_quo"] = cm.vs_status_quo ? estimate_json(*cm.vs_status_quo) : nlohmann::json();
       // an interval over fewer than 3 seeds is marked: it says little
-      const bool few_seeds = cm.values.size() < kFewSeeds;
+      const bool few_seeds = cm.few_seeds();
       e["few_seeds"] = few_seeds;
       any_few_seeds_ = any_few_seeds_ || few_seeds;
       const std::string mark = few_seeds ? " !" : "";
@@ -346,7 +223,7 @@ class TableWriter {
   }
 
   const Sweep& sweep_;
-  const Results& r_;
+  const SweepTable& t_;
   nlohmann::json& report_;
   std::ofstream csv_;
   std::ostringstream table_, intervals_;
@@ -356,8 +233,8 @@ class TableWriter {
   std::string idle_csv_;  // The cell's idle columns, which end its CSV row after the metrics'.
 };
 
-std::string write_tables(const Sweep& sweep, const Results& r, nlohmann::json& report) {
-  return TableWriter(sweep, r, report).write();
+std::string write_tables(const Sweep& sweep, const SweepTable& t, nlohmann::json& report) {
+  return TableWriter(sweep, t, report).write();
 }
 
 // A percentage of a reference, "30%"; "-" without one.
@@ -371,15 +248,15 @@ std::string share_text(double x, double reference) {
 // One headline cell: the cell's mean with its interval, the status quo's mean, and P(the cell
 // does better) with its interval; for hard resets also the cell's share of the status quo's.
 // The status quo's own cell: its mean with its interval.
-std::string headline_text(const Results& r, const Cell& cell, const Cell& status_quo, const RunMetric& m) {
-  const CellMetric mine = cell_metric(r, cell, m);
-  const std::vector<double> theirs = values_of(status_quo.runs, m);
-  if (!mine.aggregate || theirs.empty()) return "-";
-  const std::string mark = mine.values.size() < kFewSeeds ? " !" : "";
+std::string headline_text(const SweepRow& row, const RunMetric& m) {
+  const MetricCell& mine = row.metric(m);
+  const MetricCell& theirs = row.status_quo->metric(m);
+  if (!mine.aggregate || theirs.values.empty()) return "-";
+  const std::string mark = mine.few_seeds() ? " !" : "";
   std::ostringstream o;
   o << format_estimate(mine.aggregate->mean_ci, m.precision) << mark;
-  if (&cell == &status_quo) return o.str();
-  const double reference = mean_of(theirs);
+  if (&row == row.status_quo) return o.str();
+  const double reference = mean_of(theirs.values);
   if (std::strcmp(m.name, "hard_resets") == 0)
     o << ", " << share_text(mine.aggregate->mean_ci.value, reference) << " ["
       << share_text(mine.aggregate->mean_ci.low, reference) << ", " << share_text(mine.aggregate->mean_ci.high, reference)
@@ -412,7 +289,7 @@ std::string headline_notes() {
 // headline.md, the table the docs quote: every cell with a status quo to compare with (the
 // status quo itself too, against itself, for its idle line), over the experiment's headline
 // metrics (its trade-off unless it names them). Empty when nothing compares.
-std::string headline_markdown(const Sweep& sweep, const Results& r) {
+std::string headline_markdown(const Sweep& sweep, const SweepTable& t) {
   const std::vector<std::string>& names = sweep.spec.headline.empty() ? sweep.spec.trade_off : sweep.spec.headline;
   std::ostringstream md;
   md << "| config | runs |";
@@ -423,16 +300,14 @@ std::string headline_markdown(const Sweep& sweep, const Results& r) {
     return rule;
   }() << '\n';
   bool any = false;
-  for (const Cell& cell : r.cells) {
-    const Cell* status_quo = r.status_quo_of(Results::task_of(cell.runs.front()));
-    if (!status_quo || names.empty()) continue;
+  for (const SweepRow& row : t.rows) {
+    if (!row.status_quo || names.empty()) continue;
     any = true;
-    md << "| " << cell.planned->cell << " | " << cell.runs.size() << " |";
-    for (const std::string& name : names) md << ' ' << headline_text(r, cell, *status_quo, run_metric(name)) << " |";
-    const IdleComparison idle = compare_with_idle(cell.runs, cell.planned->cell + "|eval_return_last_k");
+    md << "| " << row.cell() << " | " << row.runs.size() << " |";
+    for (const std::string& name : names) md << ' ' << headline_text(row, run_metric(name)) << " |";
     std::ostringstream idle_text;
-    if (idle.idle_return) idle_text << std::fixed << std::setprecision(1) << *idle.idle_return;
-    md << ' ' << (idle.idle_return ? idle_text.str() : "-") << " | " << seeds_above_idle(cell.runs) << " |\n";
+    if (row.idle.idle_return) idle_text << std::fixed << std::setprecision(1) << *row.idle.idle_return;
+    md << ' ' << (row.idle.idle_return ? idle_text.str() : "-") << " | " << seeds_above_idle(row.runs) << " |\n";
   }
   return any ? md.str() : "";
 }
@@ -498,14 +373,14 @@ double record_sitting(const fs::path& out, double seconds, size_t ran, size_t pl
 
 namespace {
 
-void write_figures(const Sweep& sweep, const Results& r) {
+void write_figures(const Sweep& sweep, const SweepTable& t) {
   const std::string name = sweep.report_name();
-  if (r.run_folders.empty()) return;
+  if (t.run_folders.empty()) return;
   std::vector<std::string> args;
   if (sweep.from_file || !sweep.spec.grid.empty()) {
     args = {"--experiment", (sweep.out / (name + ".json")).string(), "--out", (sweep.out / "plots").string()};
   } else {
-    args = r.run_folders;
+    args = t.run_folders;
     args.insert(args.end(), {"--out", (sweep.out / "plots").string(), "--compare-only"});
   }
   if (run_plot_script(args, std::cerr) == 0)
@@ -522,17 +397,18 @@ std::vector<std::string> report_sweep(const Sweep& sweep, const std::vector<int>
     report["experiment"] = describe_json(sweep);
     if (wall_seconds) report["experiment"]["wall_seconds_all_sittings"] = *wall_seconds;
   }
-  const Results results = gather(sweep.runs, exit_codes, sweep.out, report);
-  std::cout << "\n" << write_tables(sweep, results, report);
-  const std::string headline = headline_markdown(sweep, results);
+  const SweepTable table = make_sweep_table(sweep, exit_codes);
+  for (const RunSummary& s : table.summaries) report["runs"].push_back(s);
+  std::cout << "\n" << write_tables(sweep, table, report);
+  const std::string headline = headline_markdown(sweep, table);
   std::error_code ec;
   if (headline.empty())
     fs::remove(sweep.out / "headline.md", ec);
   else
     write_file_atomically(sweep.out / "headline.md", headline + headline_notes());
   if (!sweep.spec.paper.empty()) std::cout << "paper: " << sweep.spec.paper << "\n";
-  if (figures) write_figures(sweep, results);
-  return results.missing;
+  if (figures) write_figures(sweep, table);
+  return table.missing;
 }
 
 }  // namespace lnt

@@ -1,6 +1,6 @@
 // A program of its own makes a sweep's table from run folders with the library alone: the
 // experiment file planned at its tier, the runs' folders read, the same table.txt and
-// headline.md as `lnt sweep --collect` kept in results/.
+// headline.md as `lnt sweep --collect` kept in results/, and the same numbers typed (SweepTable).
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -11,6 +11,7 @@
 #include <string>
 
 #include "lnt/sweep/sweep_report.hpp"
+#include "lnt/sweep/sweep_table.hpp"
 
 namespace lnt {
 namespace {
@@ -44,6 +45,22 @@ TEST(SweepReport, AProgramMakesTheTableOfAResultsFolder) {
   EXPECT_TRUE(missing.empty());
   EXPECT_EQ(contents(out / "table.txt"), contents(results / "table.txt"));
   EXPECT_NE(printed.find(contents(results / "table.txt")), std::string::npos) << printed;
+
+  // the same numbers, typed: the rows the table prints
+  const SweepTable table = make_sweep_table(sweep);
+  ASSERT_EQ(table.rows.size(), 2u);
+  EXPECT_EQ(table.rows[0].cell(), "pendulum-sac");
+  EXPECT_EQ(table.rows[0].runs.size(), 3u);
+  EXPECT_EQ(table.rows[1].status_quo, &table.rows[0]);  // both run the status quo's protocol: the first is the reference
+  const MetricCell& eval_return = table.rows[0].metric(run_metric("eval_return"));
+  ASSERT_TRUE(eval_return.aggregate);
+  EXPECT_NEAR(eval_return.aggregate->mean, -121.1, 0.05);
+  EXPECT_NEAR(eval_return.aggregate->sd, 27.4, 0.05);
+  EXPECT_FALSE(eval_return.few_seeds());
+  ASSERT_TRUE(table.rows[0].idle.idle_return);
+  EXPECT_NEAR(*table.rows[0].idle.idle_return, -1131.0, 0.05);
+  EXPECT_EQ(table.rows[0].idle.beats_idle, true);
+  EXPECT_EQ(table.summaries.size(), 6u);
   fs::remove_all(out);
 }
 

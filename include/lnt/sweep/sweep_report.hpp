@@ -1,6 +1,6 @@
-// What a sweep shows once its runs are done: the finished runs' summaries by
-// cell, one table line per cell (mean +- sd over seeds, hard resets against the
-// status quo of the same task), written as table.txt, headline.md, NAME.csv and
+// What a sweep shows once its runs are done: its SweepTable (sweep_table.hpp),
+// one line per cell (mean +- sd over seeds, hard resets against the status quo
+// of the same task), written as table.txt, headline.md, NAME.csv and
 // NAME.json, and the figures. The same from a local sweep, a Slurm one or
 // `--collect`, or from a program of its own that plans a Sweep.
 #pragma once
