@@ -81,14 +81,20 @@ add_custom_target(lnt_share ALL
 target_compile_definitions(lnt PRIVATE
   LNT_INSTALLED_PLOT_SCRIPT="${CMAKE_INSTALL_FULL_DATADIR}/lnt/lnt_plot.py")
 
-# The command line.
+# The command line: the library lnt::cli (lnt::cli_main, every subcommand),
+# and the lnt binary, which is cli_main alone.
 file(GLOB LNT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/lnt/*.cpp)
-add_executable(lnt_cli ${LNT_CLI_SOURCES})
+list(FILTER LNT_CLI_SOURCES EXCLUDE REGEX "apps/lnt/main\\.cpp$")
+add_library(lnt_command_line ${LNT_CLI_SOURCES})
+add_library(lnt::cli ALIAS lnt_command_line)
+set_target_properties(lnt_command_line PROPERTIES EXPORT_NAME cli POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(lnt_command_line PUBLIC lnt PRIVATE CLI11::CLI11)
+target_compile_options(lnt_command_line PRIVATE -Wall -Wextra)
+target_compile_definitions(lnt_command_line PRIVATE LNT_VERSION="${PROJECT_VERSION}")
+target_precompile_headers(lnt_command_line PRIVATE <torch/torch.h>)
+add_executable(lnt_cli apps/lnt/main.cpp)
 set_target_properties(lnt_cli PROPERTIES OUTPUT_NAME lnt RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-target_link_libraries(lnt_cli PRIVATE lnt CLI11::CLI11)
-target_compile_options(lnt_cli PRIVATE -Wall -Wextra)
-target_compile_definitions(lnt_cli PRIVATE LNT_VERSION="${PROJECT_VERSION}")
-target_precompile_headers(lnt_cli PRIVATE <torch/torch.h>)
+target_link_libraries(lnt_cli PRIVATE lnt_command_line)
 add_dependencies(lnt_cli lnt_share)
 
 if(LNT_BUILD_TESTS)
@@ -96,8 +102,8 @@ if(LNT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# Install rules: find_package(lnt) gives lnt::lnt.
-install(TARGETS lnt EXPORT lntTargets
+# Install rules: find_package(lnt) gives lnt::lnt and lnt::cli.
+install(TARGETS lnt lnt_command_line EXPORT lntTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

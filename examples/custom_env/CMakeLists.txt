@@ -1,8 +1,12 @@
-# A user's own environment trained with Leave No Trace, built against the
-# installed lnt package: cmake -S . -B build -DCMAKE_PREFIX_PATH=<lnt prefix>
+# A user's own environment with Leave No Trace, built against the installed
+# lnt package: cmake -S . -B build -DCMAKE_PREFIX_PATH=<lnt prefix>
+# - corridor: the library alone, one run of a config (lnt::lnt);
+# - corridor-lnt: the whole lnt command line with the corridor registered (lnt::cli).
 cmake_minimum_required(VERSION 3.18)
 project(lnt_custom_env CXX)
 set(CMAKE_CXX_STANDARD 20)
 find_package(lnt REQUIRED)
 add_executable(corridor corridor.cpp)
 target_link_libraries(corridor PRIVATE lnt::lnt)
+add_executable(corridor-lnt corridor_lnt.cpp)
+target_link_libraries(corridor-lnt PRIVATE lnt::cli)

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs lnt from a build tree into a temporary prefix, builds this example
-# against the installed package and trains it briefly. Used by the test suite.
+# against the installed package, trains it briefly with the library, then
+# uses the whole command line on it (corridor-lnt: check-env, a sweep whose
+# runs start corridor-lnt again, eval). Used by the test suite.
 # Usage: check.sh LNT_BUILD_DIR WORK_DIR
 set -euo pipefail
 build=$1
@@ -16,3 +18,13 @@ LNT_PLOT_SCRIPT="$work/prefix/share/lnt/lnt_plot.py" \
   "$work/build/corridor" "$here/corridor.toml" run.output_dir="$work/runs" run.progress_every_seconds=100
 test -f "$work/runs/corridor-lnt-seed0/summary.json"
 test -f "$work/runs/corridor-lnt-seed0/plots/training.png"
+# the whole command line, with the corridor registered
+cli="$work/build/corridor-lnt"
+"$cli" --version
+"$cli" check-env corridor --steps 500
+LNT_PLOT_SCRIPT="$work/prefix/share/lnt/lnt_plot.py" \
+  "$cli" sweep "$here/corridor.toml" --seeds 2 --jobs 2 --set run.total_steps=600 --out "$work/sweep" > "$work/sweep.log" 2>&1 \
+  || { cat "$work/sweep.log"; exit 1; }
+grep -q "^corridor  *2 " "$work/sweep/table.txt" || { cat "$work/sweep/table.txt"; exit 1; }
+"$cli" eval "$work/sweep/corridor-seed1" --episodes 2
+"$cli" sweep --status "$work/sweep" | grep -q "2 runs: 2 finished"

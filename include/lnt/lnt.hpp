@@ -2,8 +2,8 @@
 // environments and their registry, the trainer, runs, experiment plans and
 // their statistics, and a sweep's tables and figures. Installed beside it but not included here: the learners'
 // internals (hand-written passes, Adam, the update threads), the MuJoCo and
-// Box2D tasks' own headers (make them by name through the registry) and the
-// renderer.
+// Box2D tasks' own headers (make them by name through the registry), the
+// renderer, and lnt/cli.hpp (lnt::cli_main, the whole command line: target lnt::cli).
 #pragma once
 
 #include "lnt/agents/actor_critic.hpp"

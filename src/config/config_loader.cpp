@@ -40,7 +40,13 @@ AgentConfig read_agent(const toml::table* table, const std::string& name, AgentR
   s.choice_index("algo", index, algos, nullptr);
   AgentConfig agent = AgentConfig::of(algos[index], role);
   AgentRegistry::global().get(agent.algo).fields(s, agent.settings);
-  s.finish();
+  // a key of another algorithm, left over when a config or an override switched algo
+  s.finish([&](const std::string& key) -> std::string {
+    for (const KeyDoc& k : config_keys())
+      if (k.section == name && !k.algo.empty() && k.algo != agent.algo && k.key == key)
+        return "it belongs to algo = \"" + k.algo + "\", and this [" + name + "] has algo = \"" + agent.algo + "\"";
+    return "";
+  });
   return agent;
 }
 

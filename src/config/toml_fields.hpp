@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -145,15 +146,26 @@ class Reader : public FieldVisitor {
   void also(const char* key) { asked_.insert(key); }
 
   // Report keys of the section that no reader asked for.
-  void finish() const {
+  // `hint`, if given, says more of an unknown key (whose it is), or nothing. The message starts
+  // with FILE:LINE of the key when it comes from a file, not an override.
+  void finish(const std::function<std::string(const std::string&)>& hint = {}) const {
     if (!table_) return;
     for (auto&& [k, v] : *table_) {
       const std::string key(k.str());
       if (!asked_.count(key)) {
         std::vector<std::string> allowed(asked_.begin(), asked_.end());
-        throw ConfigError(name_ + "." + key + ": unknown key; allowed keys in [" + name_ + "]: " + join(allowed));
+        const std::string more = hint ? hint(key) : "";
+        throw ConfigError(location(v) + name_ + "." + key + ": unknown key" + (more.empty() ? "" : ": " + more) +
+                          "; allowed keys in [" + name_ + "]: " + join(allowed));
       }
     }
+  }
+
+  // "FILE:LINE: " of a value read from a file; empty for one an override set.
+  static std::string location(const toml::node& n) {
+    const toml::source_region& where = n.source();
+    if (!where.path || where.path->empty() || where.begin.line == 0) return "";
+    return *where.path + ":" + std::to_string(where.begin.line) + ": ";
   }
 
   [[noreturn]] void fail(const char* key, const std::string& what) const {

@@ -111,6 +111,18 @@ TEST(ConfigLoader, BadOverridesNameTheProblem) {
   EXPECT_NE(error_of("", {"run.seed=three"}).find("run.seed must be an integer"), std::string::npos);
 }
 
+TEST(ConfigLoader, AnUnknownKeyInAFileIsNamedWithItsLine) {
+  EXPECT_EQ(error_of("[run]\nseed = 1\nsead = 3\n", {}).rfind("config:3: run.sead: unknown key", 0), 0u)
+      << error_of("[run]\nseed = 1\nsead = 3\n", {});
+  EXPECT_EQ(error_of("", {"run.sead=3"}).rfind("run.sead: unknown key", 0), 0u);  // an override has no line
+  // a key of another algorithm, left over by a switch of algo, says whose it is
+  const std::string switched = error_of("[forward]\nalgo = \"ddqn\"\nepsilon_decay_steps = 100\n", {"forward.algo=sac"});
+  EXPECT_NE(switched.find("config:3: forward.epsilon_decay_steps: unknown key: it belongs to algo = \"ddqn\", and this "
+                          "[forward] has algo = \"sac\""),
+            std::string::npos)
+      << switched;
+}
+
 TEST(ConfigLoader, MissingFileIsNamed) {
   try {
     load_config("/nonexistent/lnt.toml");

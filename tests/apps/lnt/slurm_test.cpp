@@ -60,7 +60,7 @@ const std::string kConfigs = LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml " LN
 // (120,000 steps: about 20 s a run here since the updates were written by hand; at 30,000 a resumed
 // run could end before the test's next step reached it)
 const std::string kRuns =
-    " --seeds 2 --set run.total_steps=120000 run.checkpoint_every_steps=8000 --set lnt.parallel_updates=false";
+    " --seeds 2 --set run.total_steps=120000 --set run.checkpoint_every_steps=8000 --set lnt.parallel_updates=false";
 
 TEST(Slurm, ASweepSurvivesRequeueTimeLimitAndKillAndCollectsTheLocalTable) {
   const fs::path dir = temp_dir("slurm_sweep");

@@ -157,6 +157,18 @@ TEST(Cli, SweepComparesEachConfigWithTheStatusQuoOfTheSameTask) {
   fs::remove_all(dir);
 }
 
+TEST(Cli, EachSetTakesOneValueSoAConfigMayFollowIt) {
+  const fs::path dir = temp_dir("sweep_set");
+  const Output out = lnt("sweep --set run.total_steps=100 " LNT_SOURCE_DIR "/configs/gridworld4x4-status_quo.toml "
+                         "--set run.eval_episodes=1 --seeds 1 --jobs 1 --out " + (dir / "out").string());
+  ASSERT_EQ(out.code, 0) << out.text;
+  EXPECT_NE(read_file(dir / "out" / "table.txt").find("gridworld4x4-status_quo       1 "), std::string::npos)
+      << read_file(dir / "out" / "table.txt");
+  EXPECT_NE(read_file(dir / "out" / "gridworld4x4-status_quo-seed0" / "config.toml").find("total_steps = 100\n"),
+            std::string::npos);
+  fs::remove_all(dir);
+}
+
 TEST(Cli, ASignalStopsASweepAndEachRunItStarted) {
   const fs::path dir = temp_dir("sweep_signal");
   const fs::path out = dir / "sweep";

@@ -1,0 +1,63 @@
+// The corridor: a user-defined environment outside the lnt source tree, with a
+// cliff at its left end. The task rewards standing at the far right end; the
+// reset task is to come back to the start; falling off the cliff is forever.
+// Shared by the two programs of this example (corridor.cpp, corridor_lnt.cpp).
+#pragma once
+
+#include <algorithm>
+#include <memory>
+
+#include <lnt/lnt.hpp>
+
+namespace corridor {
+
+class Corridor : public lnt::Environment {
+ public:
+  static constexpr int64_t kLength = 8, kStart = 2;  // cells 0..7; cell 0 is the cliff
+
+  const lnt::Space& observation_space() const override { return obs_; }
+  const lnt::Space& action_space() const override { return act_; }
+
+  void reset(uint64_t, std::span<float> o) override {
+    cell_ = kStart;
+    write(o);
+  }
+
+  lnt::StepResult step(const lnt::Action& a, std::span<float> o) override {
+    if (cell_ != 0) cell_ = std::clamp<int64_t>(cell_ + (a.index == 1 ? 1 : -1), 0, kLength - 1);
+    write(o);
+    lnt::StepResult r;
+    r.success = cell_ == kLength - 1;
+    r.reward = r.success ? 0.0 : -1.0;
+    r.reset_done = cell_ == kStart;
+    r.reset_reward = r.reset_done ? 0.0 : -1.0;
+    r.irreversible = cell_ == 0;
+    return r;
+  }
+
+ private:
+  void write(std::span<float> o) const {
+    std::fill(o.begin(), o.end(), 0.0f);
+    o[static_cast<size_t>(cell_)] = 1.0f;
+  }
+
+  lnt::Space obs_ = lnt::Space::box(kLength, 0.0f, 1.0f);
+  lnt::Space act_ = lnt::Space::discrete(2);  // 0 left, 1 right
+  int64_t cell_ = kStart;
+};
+
+// The corridor's spec, added to lnt's registry: from here on lnt knows "corridor".
+inline lnt::EnvSpec register_corridor() {
+  lnt::EnvSpec spec;
+  spec.name = "corridor";
+  spec.description = "a corridor with a cliff at its left end";
+  spec.tags = {"example", "discrete"};
+  spec.default_horizon = 20;
+  // its two actions both leave the start, so no first step from reset() stays in the reset set
+  spec.starts_in_reset_set = false;
+  spec.make = [](const lnt::EnvConfig&) { return std::make_unique<Corridor>(); };
+  lnt::EnvRegistry::global().add(spec);
+  return spec;
+}
+
+}  // namespace corridor
