@@ -444,9 +444,9 @@ def plot_abort_falls(run, path):
     print(f"  post-abort reset phases {split}")
 
 
-def write_run_plots(run):
-    """All single-run plots of one run into RUN_DIR/plots/."""
-    plots = run["dir"] / "plots"
+def write_run_plots(run, plots=None):
+    """All single-run plots of one run into `plots` (default: RUN_DIR/plots/)."""
+    plots = plots or run["dir"] / "plots"
     plot_training(run, plots / "training.png")
     grid = run["summary"].get("grid")
     if grid and sum(grid["aborts_by_cell"]) > 0:
@@ -931,7 +931,9 @@ def parse_args(argv):
     parser = argparse.ArgumentParser(description="Plot lnt run folders; compare several into --out.")
     parser.add_argument("run_dirs", nargs="*", metavar="RUN_DIR", help="a run folder (progress.csv, summary.json)")
     parser.add_argument("--experiment", metavar="EXPERIMENT_JSON", help="an experiment's results: its figures")
-    parser.add_argument("--out", metavar="OUT_DIR", help="folder for comparison plots (needed with several runs)")
+    parser.add_argument("--out", metavar="OUT_DIR",
+                        help="where the plots go instead of each RUN_DIR/plots: one run's into OUT_DIR, several "
+                        "runs' into OUT_DIR/RUN and their comparison into OUT_DIR (needed with several runs)")
     parser.add_argument("--compare-only", action="store_true", help="write the comparison plots only")
     return parser.parse_args(argv)
 
@@ -959,8 +961,14 @@ def main(argv=None):
             raise PlotError("--out OUT_DIR is needed when several run folders are given")
         runs = [run for run in map(load_run, args.run_dirs) if has_rows(run)]
         if not args.compare_only:
+            # with --out, no run's own plots/ is touched: one run's go into OUT, several into OUT/RUN
             for run in runs:
-                write_run_plots(run)
+                if not args.out:
+                    write_run_plots(run)
+                elif len(args.run_dirs) == 1:
+                    write_run_plots(run, Path(args.out))
+                else:
+                    write_run_plots(run, Path(args.out) / run["dir"].name)
         if len(args.run_dirs) > 1:
             write_comparison(runs, Path(args.out))
     except PlotError as exc:

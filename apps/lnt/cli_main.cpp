@@ -143,7 +143,7 @@ struct Commands {
 
     plot_cmd = app.add_subcommand("plot", "plot one run folder, or compare several");
     plot_cmd->add_option("run_dirs", run_dirs, "run folders")->required();
-    plot_cmd->add_option("--out", out, "folder of the comparison plots (several runs)");
+    plot_cmd->add_option("--out", out, "where the plots go instead of each RUN/plots: one run's into OUT, several runs' into OUT/RUN with their comparison");
 
     bench_cmd = app.add_subcommand("bench", "learner throughput: SAC and TD3 updates/s, both agents at once, GEMM");
     bench_cmd->add_option("--obs", bench.observations, "observation size")->check(CLI::Range(int64_t{1}, int64_t{4096}));

@@ -155,7 +155,13 @@ int run_render(const RenderOptions& o) {
     replay([&](const Moment& m) { writer.add(draw(m)); });
     writer.close();
   }
-  std::cout << "wrote " << o.out << ": " << moments << " moments of " << scene.env_config.name;
+  std::cout << "wrote " << o.out << ": ";
+  // a moment is the start or a step after it
+  if (extension == ".png")
+    std::cout << std::min<int64_t>(std::max(o.frames, 1), moments) << " frames from the start and " << moments - 1
+              << " steps of " << scene.env_config.name;
+  else
+    std::cout << moments << " frames, the start and " << moments - 1 << " steps, of " << scene.env_config.name;
   if (scene.forward) std::cout << " | forward return " << forward_return;
   std::cout << "\n";
   return 0;

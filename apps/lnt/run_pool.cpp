@@ -13,10 +13,12 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <thread>
 
 #include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
+#include "lnt/config/config_loader.hpp"
 #include "lnt/run/runtime.hpp"
 
 extern char** environ;
@@ -91,6 +93,7 @@ class Pool {
       int status = 0;
       const pid_t pid = waitpid(-1, &status, WNOHANG);  // polled, so that no signal waits behind it
       if (pid == 0) {
+        report_progress();
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
         continue;
       }
@@ -132,6 +135,8 @@ class Pool {
       } else {
         running_[pid] = i;
         if (started_) ++*started_;
+        // where it starts (a resumed run: its checkpoint's steps), for its rate
+        first_seen_[i] = {std::max<int64_t>(0, steps_done(logs_.parent_path() / jobs_[i].run.name)), seconds_since(start_)};
       }
     }
   }
@@ -149,6 +154,59 @@ class Pool {
     }
     running_[again] = i;
     return true;
+  }
+
+  // Every 10 s to a terminal (60 s to a file or pipe), one line: each running run's env steps,
+  // its rate since this sitting first saw it, and the time left, its own and the sweep's.
+  void report_progress() {
+    const double now = seconds_since(start_);
+    if (now < next_report_) return;
+    next_report_ = now + (isatty(STDOUT_FILENO) ? 10.0 : 60.0);
+    std::ostringstream line;
+    double rate_sum = 0.0, steps_left = 0.0;
+    for (const auto& [pid, i] : running_) {
+      const int64_t done = steps_done(logs_.parent_path() / jobs_[i].run.name);
+      if (done < 0) continue;
+      const auto first = first_seen_.try_emplace(i, std::pair{done, now}).first;
+      const double rate = now > first->second.second ? (done - first->second.first) / (now - first->second.second) : 0;
+      const int64_t total = total_steps(i);
+      rate_sum += rate;
+      steps_left += static_cast<double>(std::max<int64_t>(0, total - done));
+      line << "; " << jobs_[i].run.name << " " << done << "/" << total;
+      if (rate > 0) line << " (" << std::fixed << std::setprecision(0) << rate << " steps/s, " << duration(
+                            static_cast<double>(std::max<int64_t>(0, total - done)) / rate) << " left)";
+    }
+    if (line.str().empty()) return;
+    for (size_t k = next_; k < queue_.size(); ++k) steps_left += static_cast<double>(total_steps(queue_[k]));
+    std::cout << "  sweep at " << std::fixed << std::setprecision(0) << now << " s: " << ended_ << "/"
+              << queue_.size() << " ended" << line.str();
+    if (rate_sum > 0) std::cout << "; about " << duration(steps_left / rate_sum) << " left in all";
+    std::cout << "\n" << std::flush;
+  }
+
+  // "42 s", "17 min", "3.2 h".
+  static std::string duration(double seconds) {
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(0);
+    if (seconds < 120) o << seconds << " s";
+    else if (seconds < 7200) o << seconds / 60 << " min";
+    else o << std::setprecision(1) << seconds / 3600 << " h";
+    return o.str();
+  }
+
+  // The run's budget, from its config (read once).
+  int64_t total_steps(size_t i) {
+    auto it = total_steps_.find(i);
+    if (it == total_steps_.end()) {
+      const PlannedRun& run = jobs_[i].run;
+      int64_t total = 0;
+      try {
+        total = load_config(run.config, run.overrides).run.total_steps;
+      } catch (const UserError&) {  // told by the run itself
+      }
+      it = total_steps_.emplace(i, total).first;
+    }
+    return it->second;
   }
 
   void ended(size_t i) {
@@ -175,6 +233,9 @@ class Pool {
   size_t next_ = 0, finished_ = 0, ended_ = 0;  // finished: ended or never started; ended: ran and ended
   bool stopping_ = false;
   const Clock::time_point start_ = Clock::now();
+  double next_report_ = 10.0;                                // Seconds since start_ of the next progress line.
+  std::map<size_t, std::pair<int64_t, double>> first_seen_;  // Per job: its steps and the time it started.
+  std::map<size_t, int64_t> total_steps_;
 };
 
 }  // namespace

@@ -162,17 +162,6 @@ int run_task(const SweepOptions& options) {
   return run_in_process(job, log);
 }
 
-// The last env step in a run's progress.csv, or -1.
-int64_t steps_done(const fs::path& folder) {
-  std::ifstream in(folder / "progress.csv");
-  std::string line, last;
-  std::getline(in, line);
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  if (last.empty()) return -1;
-  const auto a = last.find(',');
-  return a == std::string::npos ? -1 : std::atoll(last.c_str() + a + 1);  // env_steps is the second column
-}
 
 // Where a planned run stands, as `--status` tells it; the summary line counts them in this order.
 enum class RunState { finished, running, pending, interrupted, failed, not_started, damaged };

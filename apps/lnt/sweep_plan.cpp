@@ -116,6 +116,25 @@ void write_plan(const Sweep& sweep, const SweepOptions& options, const std::stri
   write_file_atomically(sweep.out / kPlanFile, plan.dump(2) + "\n");
 }
 
+int64_t steps_done(const fs::path& folder) {
+  std::ifstream in(folder / "progress.csv", std::ios::binary);
+  if (!in) return -1;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  const std::streamoff from = std::max<std::streamoff>(0, size - 4096);  // the last rows are enough
+  in.seekg(from);
+  std::string text(static_cast<size_t>(size - from), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  std::istringstream lines(text);
+  std::string line, last;
+  std::getline(lines, line);  // the header, or a row the seek cut short
+  while (std::getline(lines, line))
+    if (!line.empty()) last = line;
+  if (last.empty()) return -1;
+  const auto a = last.find(',');
+  return a == std::string::npos ? -1 : std::atoll(last.c_str() + a + 1);  // env_steps is the second column
+}
+
 void check_plan_folder(const Sweep& sweep, bool overwrite) {
   const fs::path path = sweep.out / kPlanFile;
   std::error_code ec;

@@ -30,6 +30,9 @@ void plan_sweep(Sweep& sweep, const std::vector<std::string>& overrides);
 std::vector<std::string> thread_policy(const std::vector<std::string>& user_overrides, double cores_per_run);
 
 // Write OUT/sweep-plan.json: what `read_plan` needs to find the same runs.
+// The env steps of the last row of FOLDER/progress.csv; -1 without one.
+int64_t steps_done(const std::filesystem::path& folder);
+
 // Refuses (UserError) an out folder that holds the plan of another sweep, one
 // with a run this sweep does not plan, unless `overwrite`: the same sweep, or
 // one with more seeds or cells, goes on in it.

@@ -34,6 +34,7 @@ TEST(Cli, MujocoRunResumesBitForBitAndRenders) {
                            "--height 120 --out " + (dir / "strip.png").string());
   ASSERT_EQ(strip.code, 0) << strip.text;
   EXPECT_GT(fs::file_size(dir / "strip.png"), 1000u);
+  EXPECT_NE(strip.text.find(": 3 frames from the start and "), std::string::npos) << strip.text;
   const Output task = lnt("render --env pusher --width 160 --height 120 --out " + (dir / "pusher.png").string());
   ASSERT_EQ(task.code, 0) << task.text;
   EXPECT_TRUE(fs::exists(dir / "pusher.png"));

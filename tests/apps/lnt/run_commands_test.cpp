@@ -85,7 +85,9 @@ TEST(Cli, ARunWithTheFailureCriticResumesExactly) {
   const Output plot = lnt("plot " + (dir / "straight").string() + " " + (dir / "sq").string() + " --out " +
                           (dir / "compare").string());
   ASSERT_EQ(plot.code, 0) << plot.text;
-  EXPECT_TRUE(fs::exists(dir / "straight" / "plots" / "abort_falls.png")) << plot.text;
+  // with --out, each run's plots go into OUT/RUN: no run's own plots/ is written
+  EXPECT_TRUE(fs::exists(dir / "compare" / "straight" / "abort_falls.png")) << plot.text;
+  EXPECT_FALSE(fs::exists(dir / "straight" / "plots")) << plot.text;
   // the share that fell is split by the critic that vetoed, with the counts of the run's counters
   const int64_t by_failure = sa["counters"]["aborts_by_failure_critic"].get<int64_t>();
   const int64_t by_reset = sa["counters"]["early_aborts"].get<int64_t>() - by_failure;
@@ -97,8 +99,14 @@ TEST(Cli, ARunWithTheFailureCriticResumesExactly) {
   } else {
     EXPECT_EQ(alone, std::string::npos) << plot.text;
   }
-  EXPECT_FALSE(fs::exists(dir / "sq" / "plots" / "abort_falls.png")) << plot.text;
+  EXPECT_FALSE(fs::exists(dir / "compare" / "sq" / "abort_falls.png")) << plot.text;
+  EXPECT_TRUE(fs::exists(dir / "compare" / "sq" / "training.png")) << plot.text;
   EXPECT_TRUE(fs::exists(dir / "compare" / "compare_abort_falls.png")) << plot.text;
+  // one run with --out: its plots into OUT itself
+  const Output one = lnt("plot " + (dir / "sq").string() + " --out " + (dir / "one").string());
+  ASSERT_EQ(one.code, 0) << one.text;
+  EXPECT_TRUE(fs::exists(dir / "one" / "training.png")) << one.text;
+  EXPECT_FALSE(fs::exists(dir / "sq" / "plots")) << one.text;
   fs::remove_all(dir);
 }
 
