@@ -133,7 +133,10 @@ int run_render(const RenderOptions& o) {
   }
   Scene scene = load_scene(o);
   const EnvSpec& spec = check_env_config(scene.env_config);
-  if (!spec.view) throw UserError("render: '" + spec.name + "' does not say how it is drawn (EnvSpec::view); nothing to draw");
+  if (!spec.view)
+    throw UserError("render: '" + spec.name + "' does not say how it is drawn: give its EnvSpec a view, a function "
+                    "(Environment&, width, height) -> std::unique_ptr<View> that draws the current state (a Canvas "
+                    "does for a 2-D task; docs/environments.md)");
   const auto extension = fs::path(o.out).extension();
   if (extension != ".png" && extension != ".mp4")
     throw UserError("render: '" + o.out + "' must end in .mp4 (a video) or .png (an image)");
@@ -157,9 +160,10 @@ int run_render(const RenderOptions& o) {
   }
   std::cout << "wrote " << o.out << ": ";
   // a moment is the start or a step after it
+  const int64_t frames = extension == ".png" ? std::min<int64_t>(std::max(o.frames, 1), moments) : moments;
   if (extension == ".png")
-    std::cout << std::min<int64_t>(std::max(o.frames, 1), moments) << " frames from the start and " << moments - 1
-              << " steps of " << scene.env_config.name;
+    std::cout << frames << (frames == 1 ? " frame" : " frames") << " from the start and " << moments - 1
+              << (moments == 2 ? " step" : " steps") << " of " << scene.env_config.name;
   else
     std::cout << moments << " frames, the start and " << moments - 1 << " steps, of " << scene.env_config.name;
   if (scene.forward) std::cout << " | forward return " << forward_return;

@@ -165,6 +165,9 @@ EnvSpec gridworld_spec(std::string name, std::string description, int64_t horizo
   spec.make = [default_map](const EnvConfig& c) {
     return std::make_unique<GridWorld>(c.map.empty() ? default_map() : c.map);
   };
+  spec.view = [](Environment& env, int width, int height) {
+    return grid_view(static_cast<GridWorld&>(env), width, height);
+  };
   return spec;
 }
 

@@ -76,6 +76,7 @@ EnvSpec pendulum_spec() {
   spec.reward_high = 0.0;
   spec.starts_in_reset_set = false;  // it starts anywhere; the reset set is hanging down
   spec.make = [](const EnvConfig&) { return std::make_unique<Pendulum>(); };
+  spec.view = [](Environment& env, int width, int height) { return static_cast<Pendulum&>(env).view(width, height); };
   return spec;
 }
 

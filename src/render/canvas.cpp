@@ -1,4 +1,4 @@
-// Scanline polygon filling and line drawing on an RGB buffer.
+// Scanline polygon filling and line drawing on an RGB buffer, and the canvas views' phase bar.
 #include "lnt/render/canvas.hpp"
 
 #include <algorithm>
@@ -54,6 +54,11 @@ void Canvas::line(Point2 from, Point2 to, Rgb c) {
     put(static_cast<int>(std::lround(from[0] + t * (to[0] - from[0]))),
         static_cast<int>(std::lround(from[1] + t * (to[1] - from[1]))), c);
   }
+}
+
+void draw_phase_bar(Canvas& canvas, const std::string& phase) {
+  const Rgb colour = phase == "reset" ? Rgb{230, 140, 30} : phase == "forward" ? Rgb{40, 90, 200} : Rgb{90, 90, 90};
+  canvas.rectangle(0, 0, canvas.width(), std::max(4, canvas.height() / 60), colour);
 }
 
 }  // namespace lnt

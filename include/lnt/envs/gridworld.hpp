@@ -4,11 +4,13 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "lnt/core/environment.hpp"
 #include "lnt/envs/grid_cells.hpp"
+#include "lnt/render/view.hpp"
 #include "lnt/envs/registry.hpp"
 
 namespace lnt {
@@ -21,6 +23,10 @@ constexpr char hole = 'H';             // Absorbing, irreversible, reward -1 for
 constexpr char goal = 'G';             // Goal, reversible: reward 0 while on it.
 constexpr char absorbing_goal = 'A';   // Goal that is absorbing: reward 0 forever, irreversible.
 }  // namespace grid_cell
+
+// A view of any grid environment (GridCells): its tiles, the agent, the phase
+// (src/envs/gridworld_view.cpp). The gridworlds' EnvSpec::view.
+std::unique_ptr<View> grid_view(const GridCells& grid, int width, int height);
 
 // The FrozenLake 4x4 map.
 std::vector<std::string> frozen_lake_4x4();

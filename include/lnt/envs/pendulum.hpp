@@ -4,10 +4,12 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <random>
 
 #include "lnt/core/environment.hpp"
 #include "lnt/envs/registry.hpp"
+#include "lnt/render/view.hpp"
 
 namespace lnt {
 
@@ -39,6 +41,11 @@ class Pendulum : public Environment {
 
   // Set the state directly (tests).
   void set_state(double theta, double theta_dot, std::span<float> observation);
+  // The angle from upright (radians) and seconds per step: what its view draws.
+  double angle() const { return theta_; }
+  double seconds_per_step() const { return params_.dt; }
+  // Its view: the rod and its bob about the pivot, the phase as a bar (src/envs/pendulum_view.cpp).
+  std::unique_ptr<View> view(int width, int height) const;
 
  private:
   void write_observation(std::span<float> observation) const;

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace lnt {
@@ -31,5 +32,9 @@ class Canvas {
   int width_, height_;
   std::vector<uint8_t> pixels_;
 };
+
+// The phase of a frame as a bar along the top of the canvas views: blue
+// forward, orange reset, grey at the start.
+void draw_phase_bar(Canvas& canvas, const std::string& phase);
 
 }  // namespace lnt

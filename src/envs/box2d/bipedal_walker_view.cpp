@@ -43,10 +43,7 @@ class WalkerView : public View {
       : walker_(walker), canvas_(width, height, {0, 0, 0}) {}
   const std::vector<uint8_t>& draw(const Caption& caption) override {
     draw_bipedal_walker(walker_, canvas_);
-    const Rgb bar = caption.phase == "reset"     ? Rgb{230, 140, 30}
-                    : caption.phase == "forward" ? Rgb{40, 90, 200}
-                                                 : Rgb{90, 90, 90};
-    canvas_.rectangle(0, 0, canvas_.width(), std::max(4, canvas_.height() / 60), bar);
+    draw_phase_bar(canvas_, caption.phase);
     return canvas_.pixels();
   }
   double seconds_per_step() const override { return 1.0 / BipedalWalkerConstants::kFps; }

@@ -39,9 +39,13 @@ TEST(Cli, MujocoRunResumesBitForBitAndRenders) {
   ASSERT_EQ(task.code, 0) << task.text;
   EXPECT_TRUE(fs::exists(dir / "pusher.png"));
 
-  const Output grid = lnt("render --env gridworld-4x4 --out " + (dir / "grid.png").string());
-  EXPECT_EQ(grid.code, 2);
-  EXPECT_NE(grid.text.find("nothing to draw"), std::string::npos) << grid.text;
+  // the gridworlds draw their tiles and the agent on the software canvas
+  const Output grid = lnt("render --env gridworld-8x8 --width 160 --height 160 --out " + (dir / "grid.png").string());
+  ASSERT_EQ(grid.code, 0) << grid.text;
+  EXPECT_GT(fs::file_size(dir / "grid.png"), 500u);
+  const Output pendulum = lnt("render --env pendulum --width 120 --height 120 --out " + (dir / "pendulum.png").string());
+  ASSERT_EQ(pendulum.code, 0) << pendulum.text;
+  EXPECT_GT(fs::file_size(dir / "pendulum.png"), 500u);
   const Output gif = lnt("render --env pusher --out " + (dir / "x.gif").string());
   EXPECT_EQ(gif.code, 2);
   EXPECT_NE(gif.text.find("must end in .mp4"), std::string::npos) << gif.text;
