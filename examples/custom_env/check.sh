@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs lnt from a build tree into a temporary prefix, builds this example
-# against the installed package, trains it briefly with the library, then
+# against the installed package (moved after the install), trains it briefly
+# with the library, plotting without being told where the plot script is, then
 # uses the whole command line on it (corridor-lnt: check-env, a sweep whose
 # runs start corridor-lnt again, eval). Used by the test suite.
 # Usage: check.sh LNT_BUILD_DIR WORK_DIR
@@ -9,12 +10,14 @@ build=$1
 work=$2
 here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$work"
-cmake --install "$build" --prefix "$work/prefix" > "$work.install.log" 2>&1 || { cat "$work.install.log"; exit 1; }
+# installed into one prefix, then moved: nothing may depend on where it was installed
+cmake --install "$build" --prefix "$work/installed" > "$work.install.log" 2>&1 || { cat "$work.install.log"; exit 1; }
+mv "$work/installed" "$work/prefix"
 cmake -S "$here" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release > "$work.configure.log" 2>&1 \
   || { cat "$work.configure.log"; exit 1; }
 cmake --build "$work/build" > "$work.build.log" 2>&1 || { cat "$work.build.log"; exit 1; }
 cd "$work"
-LNT_PLOT_SCRIPT="$work/prefix/share/lnt/lnt_plot.py" \
+env -u LNT_PLOT_SCRIPT \
   "$work/build/corridor" "$here/corridor.toml" run.output_dir="$work/runs" run.progress_every_seconds=100
 test -f "$work/runs/corridor-lnt-seed0/summary.json"
 test -f "$work/runs/corridor-lnt-seed0/plots/training.png"
@@ -22,9 +25,13 @@ test -f "$work/runs/corridor-lnt-seed0/plots/training.png"
 cli="$work/build/corridor-lnt"
 "$cli" --version
 "$cli" check-env corridor --steps 500
-LNT_PLOT_SCRIPT="$work/prefix/share/lnt/lnt_plot.py" \
+env -u LNT_PLOT_SCRIPT \
   "$cli" sweep "$here/corridor.toml" --seeds 2 --jobs 2 --set run.total_steps=600 --out "$work/sweep" > "$work/sweep.log" 2>&1 \
   || { cat "$work/sweep.log"; exit 1; }
 grep -q "^corridor  *2 " "$work/sweep/table.txt" || { cat "$work/sweep/table.txt"; exit 1; }
 "$cli" eval "$work/sweep/corridor-seed1" --episodes 2
 "$cli" sweep --status "$work/sweep" | grep -q "2 runs: 2 finished"
+test -f "$work/sweep/plots/compare_training.png"
+# the moved install's own binary finds its plot script too
+env -u LNT_PLOT_SCRIPT "$work/prefix/bin/lnt" plot "$work/runs/corridor-lnt-seed0" --out "$work/replot"
+test -f "$work/replot/training.png"

@@ -5,6 +5,8 @@
 // executable again, so they see the same registrations. Link lnt::cli.
 #pragma once
 
+#include "lnt/run/package_dir.hpp"
+
 namespace lnt {
 
 // Parse argv as the lnt binary does, run the subcommand, and return the

@@ -38,6 +38,7 @@
 #include "lnt/run/baseline.hpp"
 #include "lnt/run/checkpoint_store.hpp"
 #include "lnt/run/eval_trend.hpp"
+#include "lnt/run/package_dir.hpp"
 #include "lnt/run/run.hpp"
 #include "lnt/sweep/experiment_plan.hpp"
 #include "lnt/run/folder_lock.hpp"

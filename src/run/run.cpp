@@ -27,6 +27,17 @@
 
 namespace lnt {
 
+namespace {
+
+std::filesystem::path& package_share_dir() {
+  static std::filesystem::path dir;
+  return dir;
+}
+
+}  // namespace
+
+void set_package_share_dir(const std::filesystem::path& dir) { package_share_dir() = dir; }
+
 std::filesystem::path plot_script_path() {
   namespace fs = std::filesystem;
   if (const char* env = std::getenv("LNT_PLOT_SCRIPT"); env && *env) return env;
@@ -35,6 +46,8 @@ std::filesystem::path plot_script_path() {
     const fs::path beside = exe.parent_path().parent_path() / "share" / "lnt" / "lnt_plot.py";
     if (fs::exists(beside, ec)) return beside;
   }
+  if (const fs::path package = package_share_dir() / "lnt_plot.py"; !package_share_dir().empty() && fs::exists(package, ec))
+    return package;
   return LNT_INSTALLED_PLOT_SCRIPT;
 }
 

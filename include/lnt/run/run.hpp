@@ -49,7 +49,15 @@ RunResult resume_run(const std::filesystem::path& folder, const std::vector<std:
 // Returns its exit code; -1 when python3 or the script cannot be found.
 int run_plot_script(const std::vector<std::string>& arguments, std::ostream& log);
 
-// Where the plot script is: $LNT_PLOT_SCRIPT, beside the binary, or installed.
+// Where the plot script is, the first that exists of: $LNT_PLOT_SCRIPT; the
+// share/lnt folder beside the binary's bin/ (a build tree, an install tree
+// wherever it was moved); the share folder of the lnt package the program was
+// built against (set_package_share_dir); the install prefix lnt was configured with.
 std::filesystem::path plot_script_path();
+
+// The share/lnt folder of the installed lnt package a program was built
+// against. lnt/lnt.hpp and lnt/cli.hpp register it by themselves in a program
+// built with find_package(lnt), which knows where the package is now.
+void set_package_share_dir(const std::filesystem::path& dir);
 
 }  // namespace lnt
