@@ -168,7 +168,9 @@ class Pool {
       const int64_t done = steps_done(logs_.parent_path() / jobs_[i].run.name);
       if (done < 0) continue;
       const auto first = first_seen_.try_emplace(i, std::pair{done, now}).first;
-      const double rate = now > first->second.second ? (done - first->second.first) / (now - first->second.second) : 0;
+      // a folder that held an older run (--overwrite) may start above where this one is
+      const double rate =
+          now > first->second.second ? std::max(0.0, (done - first->second.first) / (now - first->second.second)) : 0;
       const int64_t total = total_steps(i);
       rate_sum += rate;
       steps_left += static_cast<double>(std::max<int64_t>(0, total - done));

@@ -67,6 +67,7 @@ class SpecReader {
     try {
       toml_fields::read(t, name, s, also);
     } catch (const ConfigError& e) {
+      if (std::string(e.what()).rfind(file_.string() + ":", 0) == 0) throw;  // it names the file and line already
       fail(e.what());
     }
   }

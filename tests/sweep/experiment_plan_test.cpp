@@ -158,6 +158,10 @@ TEST_F(ExperimentPlan, MalformedFilesNameTheFileAndTheKey) {
   EXPECT_NE(message(head + "[tiers]\n").find("[tiers] is empty"), std::string::npos);
   EXPECT_NE(message(head + "[tiers.quick]\nseeds = 1001\n").find("between 0 and 1000"), std::string::npos);
   EXPECT_NE(message(head + "[tiers.quick]\nsteps = 5\n").find("tiers.quick.steps: unknown key"), std::string::npos);
+  // an unknown key is named once with its file and line
+  EXPECT_EQ(message(head + "seed = 3\n" + tier).rfind((dir_ / "e.toml").string() + ":3: experiment.seed: unknown key", 0),
+            0u)
+      << message(head + "seed = 3\n" + tier);
   EXPECT_NE(message("[experiment]\n" + tier).find("at least one config"), std::string::npos);
   EXPECT_EQ(message(head + tier), "no error");
   // [slurm] and a tier's slurm table: their keys and values are checked too

@@ -231,7 +231,7 @@ TEST(Experiment, MalformedFilesExitTwoBeforeAnyRun) {
   expect_refused(kHead + "[grid]\n\"lnt.reset_attempts\" = [\"many\"]\n" + kTier, "reset_attempts");
   expect_refused(kHead + "[grid]\n\"lnt.reset_attempts\" = 4\n" + kTier, "'grid.lnt.reset_attempts' must be an array");
   expect_refused(kHead + kTier, "unknown tier 'huge'; its tiers: quick", "--tier huge");
-  expect_refused(kHead + "seed = 3\n" + kTier, "experiment.seed: unknown key; allowed keys in [experiment]: baselines, configs");
+  expect_refused(kHead + "seed = 3\n" + kTier, "bad.toml:3: experiment.seed: unknown key; allowed keys in [experiment]: baselines, configs");
   expect_refused(kHead + "metrics = [\"falls\"]\n" + kTier, "unknown metric 'falls'");
   expect_refused(kHead, "no [tiers]");
   expect_refused("[experiment]\nconfigs = [\"nowhere.toml\"]\n" + kTier, "nowhere.toml' does not exist");
