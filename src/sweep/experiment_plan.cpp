@@ -434,11 +434,9 @@ std::vector<PlannedRun> plan_runs(const ExperimentSpec& spec, const ExperimentTi
 
 std::vector<KeyDoc> experiment_keys() {
   std::vector<KeyDoc> keys = toml_fields::keys("experiment", ExperimentSpec{});
-  for (const std::string& section : {"tiers.NAME", "slurm"}) {
-    std::vector<KeyDoc> more = section == "slurm" ? toml_fields::keys(section, SlurmOptions{})
-                                                  : toml_fields::keys(section, ExperimentTier{});
+  for (const std::vector<KeyDoc>& more : {toml_fields::keys("tiers.NAME", ExperimentTier{}),
+                                           toml_fields::keys("slurm", SlurmOptions{})})
     keys.insert(keys.end(), more.begin(), more.end());
-  }
   return keys;
 }
 
