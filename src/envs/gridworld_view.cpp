@@ -2,7 +2,6 @@
 // the agent as a disc in its cell, the phase as a bar along the top, on a
 // software canvas. Any environment with the GridCells facet can use it.
 #include <algorithm>
-#include <cmath>
 
 #include "lnt/envs/gridworld.hpp"
 #include "lnt/render/canvas.hpp"
@@ -28,7 +27,7 @@ class GridView : public View {
 
   const std::vector<uint8_t>& draw(const Caption& caption) override {
     const GridLayout& layout = *grid_.grid_layout();
-    const int bar = std::max(4, canvas_.height() / 60);
+    const int bar = phase_bar_height(canvas_);
     const double tile = std::min(static_cast<double>(canvas_.width()) / layout.cols,
                                  static_cast<double>(canvas_.height() - bar) / layout.rows);
     const double x0 = (canvas_.width() - tile * layout.cols) / 2, y0 = bar + (canvas_.height() - bar - tile * layout.rows) / 2;
@@ -39,15 +38,10 @@ class GridView : public View {
         const int right = static_cast<int>(x0 + (c + 1) * tile), bottom = static_cast<int>(y0 + (r + 1) * tile);
         canvas_.rectangle(left + 1, top + 1, right - 1, bottom - 1, tile_colour(layout.cells[r][c]));
       }
-    // the agent: a disc of 16 sides in its cell
+    // the agent: a disc in its cell
     const int64_t cell = grid_.grid_cell();
-    const double cx = x0 + (cell % layout.cols + 0.5) * tile, cy = y0 + (cell / layout.cols + 0.5) * tile;
-    std::vector<Point2> disc;
-    for (int k = 0; k < 16; ++k) {
-      const double a = 2.0 * M_PI * k / 16;
-      disc.push_back({cx + 0.3 * tile * std::cos(a), cy + 0.3 * tile * std::sin(a)});
-    }
-    canvas_.polygon(disc, {200, 40, 40});
+    canvas_.disc({x0 + (cell % layout.cols + 0.5) * tile, y0 + (cell / layout.cols + 0.5) * tile}, 0.3 * tile,
+                 {200, 40, 40});
     draw_phase_bar(canvas_, caption.phase);
     return canvas_.pixels();
   }

@@ -26,23 +26,14 @@ class PendulumView : public View {
     canvas_.polygon({{cx - half_width * uy, cy + half_width * ux}, {tip[0] - half_width * uy, tip[1] + half_width * ux},
                      {tip[0] + half_width * uy, tip[1] - half_width * ux}, {cx + half_width * uy, cy - half_width * ux}},
                     {204, 77, 77});
-    disc(tip, 2.0 * half_width, {150, 40, 40});
-    disc({cx, cy}, half_width, {40, 40, 40});
+    canvas_.disc(tip, 2.0 * half_width, {150, 40, 40});
+    canvas_.disc({cx, cy}, half_width, {40, 40, 40});
     draw_phase_bar(canvas_, caption.phase);
     return canvas_.pixels();
   }
   double seconds_per_step() const override { return pendulum_.seconds_per_step(); }
 
  private:
-  void disc(Point2 centre, double radius, Rgb colour) {
-    std::vector<Point2> points;
-    for (int k = 0; k < 24; ++k) {
-      const double a = 2.0 * M_PI * k / 24;
-      points.push_back({centre[0] + radius * std::cos(a), centre[1] + radius * std::sin(a)});
-    }
-    canvas_.polygon(points, colour);
-  }
-
   const Pendulum& pendulum_;
   Canvas canvas_;
 };

@@ -1,4 +1,4 @@
-// Scanline polygon filling and line drawing on an RGB buffer, and the canvas views' phase bar.
+// Scanline polygon and disc filling and line drawing on an RGB buffer, and the canvas views' phase bar.
 #include "lnt/render/canvas.hpp"
 
 #include <algorithm>
@@ -56,9 +56,20 @@ void Canvas::line(Point2 from, Point2 to, Rgb c) {
   }
 }
 
+void Canvas::disc(Point2 centre, double radius, Rgb colour) {
+  std::vector<Point2> points;
+  for (int k = 0; k < 24; ++k) {
+    const double a = 2.0 * M_PI * k / 24;
+    points.push_back({centre[0] + radius * std::cos(a), centre[1] + radius * std::sin(a)});
+  }
+  polygon(points, colour);
+}
+
+int phase_bar_height(const Canvas& canvas) { return std::max(4, canvas.height() / 60); }
+
 void draw_phase_bar(Canvas& canvas, const std::string& phase) {
   const Rgb colour = phase == "reset" ? Rgb{230, 140, 30} : phase == "forward" ? Rgb{40, 90, 200} : Rgb{90, 90, 90};
-  canvas.rectangle(0, 0, canvas.width(), std::max(4, canvas.height() / 60), colour);
+  canvas.rectangle(0, 0, canvas.width(), phase_bar_height(canvas), colour);
 }
 
 }  // namespace lnt

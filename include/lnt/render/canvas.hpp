@@ -23,6 +23,8 @@ class Canvas {
   void polygon(const std::vector<Point2>& points, Rgb colour);
   // A one-pixel line.
   void line(Point2 from, Point2 to, Rgb colour);
+  // Fill a disc (a polygon of 24 sides).
+  void disc(Point2 centre, double radius, Rgb colour);
   // Fill the rectangle [x0, x1) x [y0, y1), clipped to the image.
   void rectangle(int x0, int y0, int x1, int y1, Rgb colour);
   const std::vector<uint8_t>& pixels() const { return pixels_; }
@@ -36,5 +38,7 @@ class Canvas {
 // The phase of a frame as a bar along the top of the canvas views: blue
 // forward, orange reset, grey at the start.
 void draw_phase_bar(Canvas& canvas, const std::string& phase);
+// The bar's height in pixels: a view draws its scene below it.
+int phase_bar_height(const Canvas& canvas);
 
 }  // namespace lnt
