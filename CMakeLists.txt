@@ -35,6 +35,8 @@ find_package(mujoco REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(box2d REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(ONNX REQUIRED)
 # The updates' hand-written passes call sgemm directly: OpenBLAS, the BLAS libtorch itself uses.
 set(BLA_VENDOR OpenBLAS)
 find_package(BLAS REQUIRED)
@@ -57,7 +59,8 @@ target_include_directories(lnt PUBLIC
 # Headers of the library's own, not installed (config/toml_fields.hpp).
 target_include_directories(lnt PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(lnt PUBLIC torch nlohmann_json::nlohmann_json mujoco::mujoco
-                          PRIVATE tomlplusplus::tomlplusplus OpenGL::EGL box2d::box2d ZLIB::ZLIB BLAS::BLAS ${CMAKE_DL_LIBS})
+                          PRIVATE tomlplusplus::tomlplusplus OpenGL::EGL box2d::box2d ZLIB::ZLIB BLAS::BLAS onnx_proto
+                                  ${CMAKE_DL_LIBS})
 target_compile_options(lnt PRIVATE -Wall -Wextra)
 # The updates' elementwise loops: vectorised (their square roots need no errno), outside the unity units.
 set_source_files_properties(src/agents/ensemble_pass.cpp src/agents/fused_adam.cpp PROPERTIES

@@ -14,7 +14,7 @@ file(GLOB_RECURSE LNT_UNIT_TESTS CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/agents/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/trainer/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/envs/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/config/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/run/*_test.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*_test.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/deploy/*_test.cpp)
 list(FILTER LNT_UNIT_TESTS EXCLUDE REGEX "run/run_test\\.cpp$")
 file(GLOB LNT_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/lnt/*_test.cpp)
 list(FILTER LNT_CLI_TESTS EXCLUDE REGEX "apps/lnt/slurm_test\\.cpp$")
@@ -80,3 +80,8 @@ target_precompile_headers(lnt_unit_tests PRIVATE <torch/torch.h> <gtest/gtest.h>
 add_test(NAME InstalledPackage.CustomEnvironmentBuildsAndTrains
   COMMAND ${PROJECT_SOURCE_DIR}/examples/custom_env/check.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/example_check)
 set_tests_properties(InstalledPackage.CustomEnvironmentBuildsAndTrains PROPERTIES LABELS cli)
+
+# lnt export: the models pass onnx.checker and ONNX Runtime gives lnt's own answers.
+add_test(NAME Export.OnnxModelsRunInOnnxRuntimeAsLntAnswers
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_export.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/export_check)
+set_tests_properties(Export.OnnxModelsRunInOnnxRuntimeAsLntAnswers PROPERTIES LABELS cli)

@@ -101,7 +101,7 @@ struct Commands {
   std::optional<FieldFlags> slurm;  // --slurm-*, from SlurmOptions::fields, bound to sweep.slurm.
   lnt::cli::BenchOptions bench;
   lnt::cli::RenderOptions render;
-  CLI::App *train_cmd, *eval_cmd, *envs_cmd, *keys_cmd, *metrics_cmd, *check_cmd, *plot_cmd, *bench_cmd, *render_cmd,
+  CLI::App *train_cmd, *eval_cmd, *export_cmd, *envs_cmd, *keys_cmd, *metrics_cmd, *check_cmd, *plot_cmd, *bench_cmd, *render_cmd,
       *sweep_cmd, *demo_cmd, *compare_cmd, *baseline_cmd;
 
   explicit Commands(CLI::App& app) {
@@ -118,6 +118,10 @@ struct Commands {
     eval_cmd = app.add_subcommand("eval", "deployed evaluation of a run's forward policy");
     eval_cmd->add_option("run_dir", run_dir, "run folder")->required();
     eval_cmd->add_option("--episodes", episodes, "evaluation episodes")->check(CLI::Range(int64_t{1}, int64_t{1000000}));
+
+    export_cmd = app.add_subcommand("export", "a run's policies and abort test as ONNX models, for use outside lnt");
+    export_cmd->add_option("run_dir", run_dir, "run folder")->required();
+    export_cmd->add_option("--out", out, "folder of the export (default: RUN/export)");
 
     envs_cmd = app.add_subcommand("envs", "list the registered environments");
     keys_cmd = app.add_subcommand("keys", "every config key with its default, range and doc");
@@ -204,6 +208,7 @@ struct Commands {
       return lnt::cli::run_train(train);
     }
     if (*eval_cmd) return lnt::cli::run_eval(run_dir, episodes);
+    if (*export_cmd) return lnt::cli::run_export(run_dir, out);
     if (*envs_cmd) return lnt::cli::run_envs();
     if (*keys_cmd) return lnt::cli::run_keys(keys_section, markdown, keys_experiment);
     if (*metrics_cmd) return lnt::cli::run_metrics_list(markdown);

@@ -30,6 +30,8 @@ struct TrainOptions {
 int run_train(TrainOptions options);
 // Deployed evaluation of a run's forward policy over `episodes` episodes.
 int run_eval(const std::string& run_dir, int64_t episodes);
+// The ONNX export of a run folder (lnt/deploy/export.hpp) into `out` (empty: RUN/export).
+int run_export(const std::string& run_dir, const std::string& out);
 // Plots of one run folder, or a comparison of several into `out`.
 int run_plot(const std::vector<std::string>& run_dirs, const std::string& out);
 

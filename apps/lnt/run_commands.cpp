@@ -1,4 +1,4 @@
-// `lnt train`, `lnt eval` and `lnt plot`: making, reading and drawing one run folder.
+// `lnt train`, `lnt eval`, `lnt export` and `lnt plot`: making, reading and drawing one run folder.
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -7,6 +7,7 @@
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
+#include "lnt/deploy/export.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/run/checkpoint_store.hpp"
 #include "lnt/run/run.hpp"
@@ -66,6 +67,16 @@ int run_eval(const std::string& run_dir, int64_t episodes) {
   std::cout << "deployed evaluation of " << run_dir << " over " << r.episodes << " episodes: mean return "
             << r.mean_return << ", success rate " << r.success_rate << ", irreversible rate " << r.irreversible_rate
             << "\n";
+  return 0;
+}
+
+int run_export(const std::string& run_dir, const std::string& out) {
+  configure_runtime();
+  const fs::path folder = out.empty() ? fs::path(run_dir) / "export" : fs::path(out);
+  const auto files = export_run(run_dir, folder);
+  std::cout << "exported " << run_dir << " into " << folder.string() << ":";
+  for (const auto& f : files) std::cout << " " << f.filename().string();
+  std::cout << "\n";
   return 0;
 }
 

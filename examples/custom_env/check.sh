@@ -3,7 +3,8 @@
 # against the installed package (moved after the install), trains it briefly
 # with the library, plotting without being told where the plot script is, then
 # uses the whole command line on it (corridor-lnt: check-env, a sweep whose
-# runs start corridor-lnt again, eval). Used by the test suite.
+# runs start corridor-lnt again, eval, export), and acts with the export
+# (corridor-deploy). Used by the test suite.
 # Usage: check.sh LNT_BUILD_DIR WORK_DIR
 set -euo pipefail
 build=$1
@@ -31,6 +32,10 @@ env -u LNT_PLOT_SCRIPT \
 grep -q "^corridor  *2 " "$work/sweep/table.txt" || { cat "$work/sweep/table.txt"; exit 1; }
 "$cli" eval "$work/sweep/corridor-seed1" --episodes 2
 "$cli" sweep --status "$work/sweep" | grep -q "2 runs: 2 finished"
+# the trained policy and its abort test, exported and used outside training
+"$cli" export "$work/runs/corridor-lnt-seed0" --out "$work/export"
+"$work/build/corridor-deploy" "$work/export" | tee "$work/deploy.log"
+grep -q "^deployed corridor episode: " "$work/deploy.log"
 test -f "$work/sweep/plots/compare_training.png"
 # the moved install's own binary finds its plot script too
 env -u LNT_PLOT_SCRIPT "$work/prefix/bin/lnt" plot "$work/runs/corridor-lnt-seed0" --out "$work/replot"

@@ -14,6 +14,8 @@ ActorCriticAgent::ActorCriticAgent(const ActorCriticConfig& config, const Space&
                                    const Space& action_space, uint64_t seed, std::string name)
     : config_(config),
       name_(std::move(name)),
+      observation_space_(observation_space),
+      action_space_(action_space),
       observation_size_(observation_space.flat_size()),
       action_size_(action_space.flat_size()),
       rng_(seed),
@@ -280,6 +282,20 @@ void ActorCriticAgent::save(const std::string& path) const {
 
 void ActorCriticAgent::load(const std::string& path) {
   archive::load_from_file(path, [this](archive::Reader& a) { checkpoint_parts(*this, a); });
+}
+
+std::optional<AgentNetworks> ActorCriticAgent::networks() const {
+  AgentNetworks n{observation_space_, action_space_, policy_network().dense(action_size_), critics_->dense()};
+  return n;
+}
+
+bool ActorCriticAgent::load_networks(const std::string& path) {
+  archive::load_from_file(path, [this](archive::Reader& a) {
+    a.part("critics", *critics_);
+    auto& policy = const_cast<EnsembleMlpImpl&>(policy_network());
+    a.nested("algorithm", [&policy](archive::Reader& algorithm) { algorithm.part("actor", policy); });
+  });
+  return true;
 }
 
 }  // namespace lnt

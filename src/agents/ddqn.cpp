@@ -16,6 +16,8 @@ DdqnAgent::DdqnAgent(const DdqnConfig& config, const Space& observation_space,
                      const Space& action_space, uint64_t seed, std::string name)
     : config_(config),
       name_(std::move(name)),
+      observation_space_(observation_space),
+      action_space_(action_space),
       observation_size_(observation_space.flat_size()),
       num_actions_(action_space.n),
       online_(nullptr),
@@ -202,6 +204,16 @@ void DdqnAgent::save(const std::string& path) const {
 
 void DdqnAgent::load(const std::string& path) {
   archive::load_from_file(path, [this](archive::Reader& a) { checkpoint_parts(*this, a); });
+}
+
+std::optional<AgentNetworks> DdqnAgent::networks() const {
+  AgentNetworks n{observation_space_, action_space_, online_->dense(), online_->dense()};
+  return n;
+}
+
+bool DdqnAgent::load_networks(const std::string& path) {
+  archive::load_from_file(path, [this](archive::Reader& a) { a.part("online", *online_); });
+  return true;
 }
 
 }  // namespace lnt

@@ -3,6 +3,7 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -71,6 +72,23 @@ void EnsembleMlpImpl::copy_parameters_from(EnsembleMlpImpl& other) {
   auto theirs = other.parameters();
   if (mine.size() != theirs.size()) throw std::invalid_argument("EnsembleMlp: shapes differ");
   for (size_t i = 0; i < mine.size(); ++i) mine[i].copy_(theirs[i]);
+}
+
+DenseEnsemble EnsembleMlpImpl::dense(int64_t outputs) const {
+  DenseEnsemble d;
+  d.members = options_.members;
+  d.widths = {options_.inputs};
+  d.widths.insert(d.widths.end(), options_.hidden.begin(), options_.hidden.end());
+  const int64_t kept = outputs > 0 ? std::min(outputs, options_.outputs) : options_.outputs;
+  d.widths.push_back(kept);
+  for (size_t l = 0; l < weights_.size(); ++l) {
+    const bool last = l + 1 == weights_.size();
+    const torch::Tensor w = (last ? weights_[l].narrow(2, 0, kept) : weights_[l]).detach().contiguous();
+    const torch::Tensor b = (last ? biases_[l].narrow(2, 0, kept) : biases_[l]).detach().contiguous();
+    d.weights.emplace_back(w.data_ptr<float>(), w.data_ptr<float>() + w.numel());
+    d.biases.emplace_back(b.data_ptr<float>(), b.data_ptr<float>() + b.numel());
+  }
+  return d;
 }
 
 double mlp_flops(int64_t inputs, const std::vector<int64_t>& hidden, int64_t outputs) {

@@ -31,7 +31,7 @@ BaselineReturn baseline_return(const EnvConfig& config, BaselinePolicy policy, i
   const int64_t horizon = config.horizon > 0 ? config.horizon : spec.default_horizon;
   const Space& space = env->action_space();
   std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
-  Policy act = idle_action;
+  PolicyFunction act = idle_action;
   if (policy == BaselinePolicy::random && !space.is_discrete())
     for (size_t i = 0; i < space.low.size(); ++i)
       if (!std::isfinite(space.low[i]) || !std::isfinite(space.high[i]))

@@ -5,7 +5,7 @@
 
 namespace lnt {
 
-EvalResult evaluate(Environment& env, const Policy& policy, int64_t horizon, int64_t episodes, uint64_t seed,
+EvalResult evaluate(Environment& env, const PolicyFunction& policy, int64_t horizon, int64_t episodes, uint64_t seed,
                     std::vector<double>* returns) {
   EvalResult out;
   out.episodes = episodes;

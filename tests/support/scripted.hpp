@@ -58,10 +58,10 @@ class LineEnv : public Environment {
 // An agent whose action and critic values are functions of the observation.
 class ScriptedAgent : public Agent {
  public:
-  using Policy = std::function<int64_t(float position)>;
+  using PolicyFunction = std::function<int64_t(float position)>;
   using Critic = std::function<std::vector<float>(float position, int64_t action)>;
 
-  ScriptedAgent(Policy policy, Critic critic = nullptr, int64_t k = 1)
+  ScriptedAgent(PolicyFunction policy, Critic critic = nullptr, int64_t k = 1)
       : policy_(std::move(policy)), critic_(std::move(critic)), k_(k) {}
 
   void act(std::span<const float> o, bool explore, Action& a) override {
@@ -100,7 +100,7 @@ class ScriptedAgent : public Agent {
   bool warm = false;      // what warming_up() says
 
  private:
-  Policy policy_;
+  PolicyFunction policy_;
   Critic critic_;
   int64_t k_;
 };

@@ -55,6 +55,8 @@ class ActorCriticAgent : public Agent {
   void share_work(WorkShare* work) final { work_ = work; }
   void save(const std::string& path) const final;
   void load(const std::string& path) final;
+  std::optional<AgentNetworks> networks() const final;      // The deterministic policy and the K critics.
+  bool load_networks(const std::string& path) final;         // The actor and the online critics alone.
 
   int64_t updates() const { return updates_; }
 
@@ -74,6 +76,8 @@ class ActorCriticAgent : public Agent {
   // The policy's action for one observation, in [-1, 1]^act, into `unit`: policy() on one row
   // by default; an algorithm may act by hand, without LibTorch's per-operation cost.
   virtual void act_unit(const float* observation, bool explore, float* unit);
+  // The network whose first A outputs are the deterministic policy's unit action before tanh.
+  virtual const EnsembleMlpImpl& policy_network() const = 0;
   // One learning step on a batch; returns the mean critic loss.
   virtual double learn(const ReplayBatch& batch) = 0;
   // The algorithm's own state (actor, its optimiser, noise...), for checkpoints.
@@ -101,6 +105,7 @@ class ActorCriticAgent : public Agent {
 
   ActorCriticConfig config_;
   std::string name_;
+  Space observation_space_, action_space_;
   int64_t observation_size_;
   int64_t action_size_;
   std::mt19937_64 rng_;

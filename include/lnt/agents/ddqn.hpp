@@ -62,6 +62,8 @@ class DdqnAgent : public Agent {
   double update_flops() const override;
   void save(const std::string& path) const override;
   void load(const std::string& path) override;
+  std::optional<AgentNetworks> networks() const override;  // The online members, as policy and critics.
+  bool load_networks(const std::string& path) override;     // The online members alone.
   // The K members' passes of an update are shared with `work` member range by member range.
   void share_work(WorkShare* work) override { work_ = work; }
 
@@ -84,6 +86,7 @@ class DdqnAgent : public Agent {
 
   DdqnConfig config_;
   std::string name_;
+  Space observation_space_, action_space_;
   int64_t observation_size_;
   int64_t num_actions_;
   EnsembleMlp online_;

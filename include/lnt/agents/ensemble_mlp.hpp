@@ -8,6 +8,8 @@
 
 #include <torch/torch.h>
 
+#include "lnt/core/agent_networks.hpp"
+
 namespace lnt {
 
 // Shape of an ensemble MLP.
@@ -53,6 +55,9 @@ class EnsembleMlpImpl : public torch::nn::Module {
   const std::vector<torch::Tensor>& layer_weights() const { return weights_; }
   const std::vector<torch::Tensor>& layer_biases() const { return biases_; }
   const EnsembleMlpOptions& options() const { return options_; }
+  // The parameters as plain numbers, keeping the first `outputs` outputs of the last
+  // layer (all of them when < 1).
+  DenseEnsemble dense(int64_t outputs = 0) const;
 
  private:
   EnsembleMlpOptions options_;

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 
+#include "lnt/core/agent_networks.hpp"
 #include "lnt/core/space.hpp"
 #include "lnt/core/work_share.hpp"
 
@@ -77,6 +79,15 @@ class Agent {
   virtual void save(const std::string& path) const = 0;
   // Load what save() wrote; the agent must have been built with the same config.
   virtual void load(const std::string& path) = 0;
+  // The networks that act() without exploring and q_values() answer with, as plain
+  // numbers (exports, lnt::Policy); nullopt for an agent that cannot give them.
+  virtual std::optional<AgentNetworks> networks() const { return std::nullopt; }
+  // Read only those networks from a file save() wrote (no optimiser, no replay buffer);
+  // false for an agent that cannot.
+  virtual bool load_networks(const std::string& path) {
+    (void)path;
+    return false;
+  }
 };
 
 // The agent's best actions for n observations (Agent::act_batch), or, for an

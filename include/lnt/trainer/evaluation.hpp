@@ -22,12 +22,12 @@ struct EvalResult {
 };
 
 // A fixed policy: writes the action for an observation.
-using Policy = std::function<void(std::span<const float> observation, Action& action)>;
+using PolicyFunction = std::function<void(std::span<const float> observation, Action& action)>;
 
 // Run `episodes` episodes of at most `horizon` steps with `policy`, episode e
 // from the initial state of seed + e; `returns`, if given, receives each
 // episode's return.
-EvalResult evaluate(Environment& env, const Policy& policy, int64_t horizon, int64_t episodes, uint64_t seed,
+EvalResult evaluate(Environment& env, const PolicyFunction& policy, int64_t horizon, int64_t episodes, uint64_t seed,
                     std::vector<double>* returns = nullptr);
 
 // The same with the agent's greedy actions; the agent does not learn.
