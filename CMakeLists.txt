@@ -98,7 +98,19 @@ target_precompile_headers(lnt_command_line PRIVATE <torch/torch.h>)
 add_executable(lnt_cli apps/lnt/main.cpp)
 set_target_properties(lnt_cli PROPERTIES OUTPUT_NAME lnt RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(lnt_cli PRIVATE lnt_command_line)
+# plugins (lnt --plugin) call into the binary: it holds all of lnt and exports its symbols
+set_target_properties(lnt_cli PROPERTIES ENABLE_EXPORTS ON)
+target_link_options(lnt_cli PRIVATE "LINKER:--whole-archive" "$<TARGET_FILE:lnt>" "LINKER:--no-whole-archive")
 add_dependencies(lnt_cli lnt_share)
+
+# What a plugin builds against: lnt's headers and their dependencies' headers, no copy of lnt
+add_library(lnt_plugin_api INTERFACE)
+add_library(lnt::plugin ALIAS lnt_plugin_api)
+set_target_properties(lnt_plugin_api PROPERTIES EXPORT_NAME plugin)
+target_include_directories(lnt_plugin_api INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(lnt_plugin_api INTERFACE torch nlohmann_json::nlohmann_json mujoco::mujoco)
 
 if(LNT_BUILD_TESTS)
   enable_testing()
@@ -106,7 +118,7 @@ if(LNT_BUILD_TESTS)
 endif()
 
 # Install rules: find_package(lnt) gives lnt::lnt and lnt::cli.
-install(TARGETS lnt lnt_command_line EXPORT lntTargets
+install(TARGETS lnt lnt_command_line lnt_plugin_api EXPORT lntTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -4,6 +4,7 @@
 // lnt binary is cli_main alone; a user's program that registers its own
 // environments or algorithms first and then calls it is a complete lnt too.
 #include <algorithm>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -16,6 +17,7 @@
 #include "lnt/cli.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/core/fields.hpp"
+#include "lnt/core/plugins.hpp"
 
 namespace {
 
@@ -200,6 +202,14 @@ struct Commands {
     add_sweep_options(demo_cmd, demo);
   }
 
+  // The run folder the command given reads, whose recorded plugins it needs (empty: none).
+  std::string run_folder() const {
+    if (*train_cmd) return train.resume;
+    if (*eval_cmd || *export_cmd) return run_dir;
+    if (*render_cmd) return render.run_dir;
+    return "";
+  }
+
   // Run the subcommand that was given.
   int run() {
     if (*train_cmd) {
@@ -271,12 +281,27 @@ std::optional<std::string> unknown_command(const CLI::App& app, const std::strin
   return message + "\ncommands: " + list + " (lnt --help says what each does)";
 }
 
+// LNT_PLUGINS, then --plugin, then those a run folder recorded; LNT_PLUGINS is then set to
+// them all, so that the processes this one starts (sweep runs, Slurm tasks) load them too.
+void load_plugins(const std::vector<std::string>& given, const std::string& run_folder) {
+  lnt::load_plugins_from_environment();
+  for (const std::string& path : given) lnt::load_plugin(path);
+  if (!run_folder.empty()) lnt::load_recorded_plugins(run_folder);
+  std::string list;
+  for (const std::string& path : lnt::loaded_plugins()) list += (list.empty() ? "" : ":") + path;
+  if (!list.empty()) setenv("LNT_PLUGINS", list.c_str(), 1);
+}
+
 }  // namespace
 
 int lnt::cli_main(int argc, char** argv) {
   CLI::App app{"lnt: Leave No Trace, safe and reset-free reinforcement learning"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("lnt ") + LNT_VERSION);
+  std::vector<std::string> plugins;
+  app.add_option("--plugin", plugins,
+                 "load this plugin first, a shared library defining LNT_PLUGIN (repeat; also LNT_PLUGINS=A.so:B.so)")
+      ->allow_extra_args(false);
   Commands commands(app);
   if (argc > 1 && argv[1][0] != '-')
     if (const std::optional<std::string> message = unknown_command(app, argv[1])) {
@@ -290,6 +315,7 @@ int lnt::cli_main(int argc, char** argv) {
   }
 
   try {
+    load_plugins(plugins, commands.run_folder());
     return commands.run();
   } catch (const lnt::UserError& e) {
     std::cerr << "error: " << e.what() << "\n";

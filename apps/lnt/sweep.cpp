@@ -254,17 +254,28 @@ int collect(const fs::path& dir) {
     for (const PlannedRun& run : sweep.runs)
       if (const RunState state = run_state(dir / run.name, summary_in(dir / run.name), ""); state != RunState::finished)
         unfinished.push_back(run.name + " (" + to_string(state) + ")");
+  const double total = sittings_total(sweep.out);
   if (!unfinished.empty()) {
+    // the table of the runs that are finished goes beside the complete one, in partial/
+    const fs::path partial = sweep.out / "partial";
+    std::error_code ec;
+    fs::create_directories(partial, ec);
+    if (ec) throw IoError("cannot create '" + partial.string() + "': " + ec.message());
+    report_sweep(sweep, nullptr, total > 0 ? std::optional<double>(total) : std::nullopt, /*figures=*/false, partial);
     std::cerr << "error: " << unfinished.size() << " of " << sweep.runs.size() << " runs are not finished:";
     for (const auto& name : unfinished) std::cerr << " " << name;
-    std::cerr << "\nthe table, headline, JSON, CSV and figures in " << dir.string()
-              << " are kept as they are; `lnt sweep --status " << dir.string() << "` shows each run's state\n";
+    std::cerr << "\nthe table, headline, JSON, CSV and figures of every run in " << dir.string()
+              << " are kept as they are; the table of the finished runs is in " << partial.string()
+              << "; `lnt sweep --status " << dir.string() << "` shows each run's state\n";
     return 1;
   }
-  const double total = sittings_total(sweep.out);
   const std::vector<std::string> missing =
       report_sweep(sweep, nullptr, total > 0 ? std::optional<double>(total) : std::nullopt);
-  if (missing.empty()) return 0;
+  if (missing.empty()) {
+    std::error_code ec;
+    fs::remove_all(sweep.out / "partial", ec);  // a table of fewer runs, from an earlier --collect
+    return 0;
+  }
   std::cerr << "error: " << missing.size() << " of " << sweep.runs.size() << " runs are not finished:";
   for (const auto& m : missing) std::cerr << " " << m;
   std::cerr << "\nthe table holds the others; `lnt sweep --status " << dir.string() << "` shows each run's state\n";

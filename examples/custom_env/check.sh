@@ -2,15 +2,32 @@
 # Installs lnt from a build tree into a temporary prefix, builds this example
 # against the installed package (moved after the install), trains it briefly
 # with the library, plotting without being told where the plot script is, then
-# uses the whole command line on it (corridor-lnt: check-env, a sweep whose
-# runs start corridor-lnt again, eval, export), and acts with the export
-# (corridor-deploy). Used by the test suite.
+# uses the whole command line on it (corridor-lnt: check-env, train, train
+# --resume with rows equal to an unbroken run's, a sweep whose runs start
+# corridor-lnt again, eval, export), and acts with the export
+# (corridor-deploy); then the installed lnt with the corridor as a plugin:
+# check-env, train, train --resume (rows equal to an unbroken run's), eval,
+# export and a 2-seed sweep, the last ones finding the plugin in the run folder
+# or in LNT_PLUGINS. Used by the test suite.
 # Usage: check.sh LNT_BUILD_DIR WORK_DIR
 set -euo pipefail
 build=$1
 work=$2
 here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$work"
+
+# Train the corridor to 1500 steps, and to 700 then resumed to 1500 (the resume without the
+# arguments after the program: a plugin is found in the run folder): the same progress.csv
+# rows but for the last column (wall_seconds). Usage: expect_resume_equals_unbroken DIR PROGRAM [ARGS]
+expect_resume_equals_unbroken() {
+  local dir=$1
+  shift
+  "$@" train "$here/corridor.toml" run.total_steps=1500 run.output_dir="$dir" run.name=whole --no-plots --no-progress
+  "$@" train "$here/corridor.toml" run.total_steps=700 run.output_dir="$dir" run.name=resumed --no-plots --no-progress
+  "$1" train --resume "$dir/resumed" run.total_steps=1500 --no-plots --no-progress
+  cmp <(cut -d, -f1-21 "$dir/whole/progress.csv") <(cut -d, -f1-21 "$dir/resumed/progress.csv")
+  echo "resumed run: $(wc -l < "$dir/resumed/progress.csv") lines of progress.csv equal to the unbroken run's"
+}
 # installed into one prefix, then moved: nothing may depend on where it was installed
 cmake --install "$build" --prefix "$work/installed" > "$work.install.log" 2>&1 || { cat "$work.install.log"; exit 1; }
 mv "$work/installed" "$work/prefix"
@@ -26,6 +43,7 @@ test -f "$work/runs/corridor-lnt-seed0/plots/training.png"
 cli="$work/build/corridor-lnt"
 "$cli" --version
 "$cli" check-env corridor --steps 500
+expect_resume_equals_unbroken "$work/cli" "$cli"
 env -u LNT_PLOT_SCRIPT \
   "$cli" sweep "$here/corridor.toml" --seeds 2 --jobs 2 --set run.total_steps=600 --out "$work/sweep" > "$work/sweep.log" 2>&1 \
   || { cat "$work/sweep.log"; exit 1; }
@@ -40,3 +58,27 @@ test -f "$work/sweep/plots/compare_training.png"
 # the moved install's own binary finds its plot script too
 env -u LNT_PLOT_SCRIPT "$work/prefix/bin/lnt" plot "$work/runs/corridor-lnt-seed0" --out "$work/replot"
 test -f "$work/replot/training.png"
+
+# the installed lnt itself, with the corridor as a plugin
+lnt_bin="$work/prefix/bin/lnt"
+plugin="$work/build/libcorridor_plugin.so"
+"$lnt_bin" --plugin "$plugin" check-env corridor --steps 500
+expect_resume_equals_unbroken "$work/plugin" "$lnt_bin" --plugin "$plugin"
+grep -qx "$plugin" "$work/plugin/resumed/plugins.txt"
+"$lnt_bin" eval "$work/plugin/whole" --episodes 2
+"$lnt_bin" export "$work/plugin/whole" --out "$work/plugin-export"
+"$work/build/corridor-deploy" "$work/plugin-export"
+LNT_PLUGINS="$plugin" "$lnt_bin" sweep "$here/corridor.toml" --seeds 2 --jobs 2 --set run.total_steps=600 \
+  --out "$work/plugin-sweep" > "$work/plugin-sweep.log" 2>&1 || { cat "$work/plugin-sweep.log"; exit 1; }
+grep -q "^corridor  *2 " "$work/plugin-sweep/table.txt" || { cat "$work/plugin-sweep/table.txt"; exit 1; }
+# without it the corridor is unknown, and a plugin that is no plugin is named
+set +e
+"$lnt_bin" check-env corridor > "$work/unknown.txt" 2>&1
+unknown=$?
+"$lnt_bin" --plugin "$work/build/corridor" envs > "$work/notaplugin.txt" 2>&1
+notaplugin=$?
+set -e
+cat "$work/unknown.txt" "$work/notaplugin.txt"
+[ "$unknown" -eq 2 ] && grep -q "unknown environment 'corridor'" "$work/unknown.txt"
+[ "$notaplugin" -eq 2 ] && grep -q "cannot be loaded" "$work/notaplugin.txt"
+echo "custom environment: checked"

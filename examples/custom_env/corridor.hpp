@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <vector>
 
 #include <lnt/lnt.hpp>
 
@@ -34,6 +35,10 @@ class Corridor : public lnt::Environment {
     r.irreversible = cell_ == 0;
     return r;
   }
+
+  // Its state, so that a run can be resumed from a checkpoint.
+  std::vector<double> save_state() const override { return {static_cast<double>(cell_)}; }
+  void load_state(const std::vector<double>& state) override { cell_ = static_cast<int64_t>(state.at(0)); }
 
  private:
   void write(std::span<float> o) const {

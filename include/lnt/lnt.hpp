@@ -26,6 +26,7 @@
 #include "lnt/core/error.hpp"
 #include "lnt/core/failure_estimator.hpp"
 #include "lnt/core/fields.hpp"
+#include "lnt/core/plugins.hpp"
 #include "lnt/core/registry.hpp"
 #include "lnt/core/seeds.hpp"
 #include "lnt/core/space.hpp"

@@ -14,6 +14,7 @@
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
+#include "lnt/core/plugins.hpp"
 #include "lnt/run/baseline.hpp"
 #include "lnt/run/folder_lock.hpp"
 #include "lnt/run/run_folder.hpp"
@@ -333,6 +334,7 @@ RunResult train_run(const ExperimentConfig& config, const RunOptions& options) {
   const FolderLock lock(folder, "lnt train");  // before anything in the folder is looked at
   prepare_run_folder(folder, options.overwrite);
   write_file_atomically(folder / "config.toml", to_toml(session.config));
+  record_plugins(folder);  // so that --resume, eval, export and render load them again
   return train(session, folder, /*resumed=*/false, 0.0, options);
 }
 

@@ -71,8 +71,8 @@ std::array<double, kMetricCsvColumns.size()> metric_csv_values(const SeedAggrega
 // Printed, and written to table.txt, NAME.csv and NAME.json.
 class TableWriter {
  public:
-  TableWriter(const Sweep& sweep, const SweepTable& t, nlohmann::json& report)
-      : sweep_(sweep), t_(t), report_(report), csv_(sweep.out / (sweep.report_name() + ".csv")),
+  TableWriter(const Sweep& sweep, const SweepTable& t, nlohmann::json& report, const fs::path& into)
+      : sweep_(sweep), t_(t), report_(report), into_(into), csv_(into / (sweep.report_name() + ".csv")),
         metrics_(t.columns), all_metrics_(t.metrics.begin(), t.metrics.begin() + t.reported_metrics) {
     for (const SweepRow& row : t.rows) width_ = std::max(width_, static_cast<int>(row.cell().size()) + 2);
     for (const RunMetric* m : all_metrics_)
@@ -94,8 +94,8 @@ class TableWriter {
                 "not early aborts\n";
     table_ << intervals_.str();
     if (any_few_seeds_) table_ << "! fewer than " << kFewSeeds << " seeds: the interval says little\n";
-    write_file_atomically(sweep_.out / (sweep_.report_name() + ".json"), report_.dump(2) + "\n");
-    std::ofstream(sweep_.out / "table.txt") << table_.str();
+    write_file_atomically(into_ / (sweep_.report_name() + ".json"), report_.dump(2) + "\n");
+    std::ofstream(into_ / "table.txt") << table_.str();
     return table_.str();
   }
 
@@ -187,8 +187,12 @@ class TableWriter {
     table_ << (idle.beats_idle ? (*idle.beats_idle ? "yes" : "not learned") : "-");
     entry["idle_return"] = or_null(idle.idle_return);
     entry["beats_idle"] = idle.beats_idle ? nlohmann::json(*idle.beats_idle) : nlohmann::json();
-    idle_csv_ = "," + csv_number(idle.idle_return) + "," +
-                (idle.beats_idle ? (*idle.beats_idle ? "true" : "false") : "") + "\n";
+    // appended, not "," + ...: GCC 12 warns (wrongly) of an overflow in that operator+
+    idle_csv_.assign(1, ',');
+    idle_csv_ += csv_number(idle.idle_return);
+    idle_csv_ += ',';
+    idle_csv_ += idle.beats_idle ? (*idle.beats_idle ? "true" : "false") : "";
+    idle_csv_ += '\n';
   }
 
   // One metric of the cell: its CSV columns, JSON entries and interval line.
@@ -225,6 +229,7 @@ class TableWriter {
   const Sweep& sweep_;
   const SweepTable& t_;
   nlohmann::json& report_;
+  fs::path into_;  // The folder of table.txt, the JSON and the CSV.
   std::ofstream csv_;
   std::ostringstream table_, intervals_;
   std::vector<const RunMetric*> metrics_, all_metrics_;
@@ -233,8 +238,8 @@ class TableWriter {
   std::string idle_csv_;  // The cell's idle columns, which end its CSV row after the metrics'.
 };
 
-std::string write_tables(const Sweep& sweep, const SweepTable& t, nlohmann::json& report) {
-  return TableWriter(sweep, t, report).write();
+std::string write_tables(const Sweep& sweep, const SweepTable& t, nlohmann::json& report, const fs::path& into) {
+  return TableWriter(sweep, t, report, into).write();
 }
 
 // A percentage of a reference, "30%"; "-" without one.
@@ -391,7 +396,8 @@ void write_figures(const Sweep& sweep, const SweepTable& t) {
 }  // namespace
 
 std::vector<std::string> report_sweep(const Sweep& sweep, const std::vector<int>* exit_codes,
-                                      std::optional<double> wall_seconds, bool figures) {
+                                      std::optional<double> wall_seconds, bool figures, const fs::path& into_folder) {
+  const fs::path into = into_folder.empty() ? sweep.out : into_folder;
   nlohmann::json report{{"runs", nlohmann::json::array()}, {"groups", nlohmann::json::object()}};
   if (sweep.from_file || !sweep.spec.grid.empty()) {
     report["experiment"] = describe_json(sweep);
@@ -399,13 +405,13 @@ std::vector<std::string> report_sweep(const Sweep& sweep, const std::vector<int>
   }
   const SweepTable table = make_sweep_table(sweep, exit_codes);
   for (const RunSummary& s : table.summaries) report["runs"].push_back(s);
-  std::cout << "\n" << write_tables(sweep, table, report);
+  std::cout << "\n" << write_tables(sweep, table, report, into);
   const std::string headline = headline_markdown(sweep, table);
   std::error_code ec;
   if (headline.empty())
-    fs::remove(sweep.out / "headline.md", ec);
+    fs::remove(into / "headline.md", ec);
   else
-    write_file_atomically(sweep.out / "headline.md", headline + headline_notes());
+    write_file_atomically(into / "headline.md", headline + headline_notes());
   if (!sweep.spec.paper.empty()) std::cout << "paper: " << sweep.spec.paper << "\n";
   if (figures) write_figures(sweep, table);
   return table.missing;

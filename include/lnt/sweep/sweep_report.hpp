@@ -17,9 +17,11 @@ namespace lnt {
 // Read the runs' folders and write the table, headline, JSON, CSV and, with `figures`, the
 // figures; prints the table. `exit_codes`, when given, are this sitting's (a run that did not
 // exit 0 is missing). `wall_seconds` is the tier's total over its sittings. Returns the runs
-// that did not finish, with their status if they have one.
+// that did not finish, with their status if they have one. `into`: the folder of the table,
+// headline, JSON and CSV, when not the sweep's own (the figures always go to the sweep's plots/).
 std::vector<std::string> report_sweep(const Sweep& sweep, const std::vector<int>* exit_codes,
-                                      std::optional<double> wall_seconds, bool figures = true);
+                                      std::optional<double> wall_seconds, bool figures = true,
+                                      const std::filesystem::path& into = {});
 
 // Append "UTC time,row" to a CSV file, its header first if the file is new.
 void append_stamped_row(const std::filesystem::path& file, const std::string& header, const std::string& row);

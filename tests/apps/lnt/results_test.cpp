@@ -100,6 +100,12 @@ TEST(Results, ADamagedSummaryKeepsTheTableOfEveryRun) {
   EXPECT_NE(collect.text.find("pendulum-sac-seed1 (damaged)"), std::string::npos) << collect.text;
   EXPECT_NE(collect.text.find("are kept as they are"), std::string::npos) << collect.text;
   EXPECT_EQ(read_file(copy / "table.txt"), read_file(kResults / "pendulum" / "table.txt"));
+  // the table of the five readable runs is beside it, and says so
+  EXPECT_NE(collect.text.find("the table of the finished runs is in " + (copy / "partial").string()), std::string::npos)
+      << collect.text;
+  EXPECT_NE(read_file(copy / "partial" / "table.txt").find("pendulum-sac                  2 "), std::string::npos)
+      << read_file(copy / "partial" / "table.txt");
+  EXPECT_TRUE(fs::exists(copy / "partial" / "experiment.json"));
   // a table of some runs is rebuilt as more finish: here, one of the five readable ones
   fs::remove(copy / "experiment.json");
   const Output partial = lnt("sweep --collect " + copy.string());

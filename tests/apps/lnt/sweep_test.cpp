@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -154,6 +155,38 @@ TEST(Cli, SweepComparesEachConfigWithTheStatusQuoOfTheSameTask) {
                            "/configs/gridworld4x4-lnt.toml --out " + (dir / "twice").string());
   EXPECT_EQ(twice.code, 2);
   EXPECT_NE(twice.text.find("two configs are named 'gridworld4x4-lnt'"), std::string::npos) << twice.text;
+  fs::remove_all(dir);
+}
+
+// Every line of `table` is a whole line of `output`, and every "wrote ..." line of the plot
+// script begins a line: nothing another process printed landed inside a row.
+void expect_rows_whole(const std::string& output, const std::string& table) {
+  std::istringstream rows(table);
+  int checked = 0;
+  for (std::string row; std::getline(rows, row); ++checked)
+    EXPECT_NE(("\n" + output).find("\n" + row + "\n"), std::string::npos) << "row broken in the output: " << row;
+  EXPECT_GT(checked, 3);
+  // and the plot script's lines come after the table, as they were made
+  const size_t first_row = output.find(table.substr(0, table.find('\n')));
+  EXPECT_LT(first_row, output.find("wrote ")) << output;
+  for (size_t at = output.find("wrote "); at != std::string::npos; at = output.find("wrote ", at + 1))
+    EXPECT_TRUE(at == 0 || output[at - 1] == '\n') << output.substr(at > 60 ? at - 60 : 0, 120);
+}
+
+// In a file (as in CI, `| tee`, the README demo's log), the tables of a sweep and of the
+// demo come out whole, the plot script's lines after them, not inside their rows.
+TEST(Cli, TheTablesOfASweepAndOfTheDemoStayWholeInAFile) {
+  const fs::path dir = temp_dir("sweep_file");
+  const Output sweep = lnt("sweep " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml " LNT_SOURCE_DIR
+                           "/configs/gridworld4x4-status_quo.toml --seeds 2 --jobs 2 --set run.total_steps=600 "
+                           "--out " + (dir / "sweep").string() + " > " + (dir / "sweep.log").string() + " 2>&1");
+  ASSERT_EQ(sweep.code, 0) << read_file(dir / "sweep.log");
+  expect_rows_whole(read_file(dir / "sweep.log"), read_file(dir / "sweep" / "table.txt"));
+  EXPECT_TRUE(fs::exists(dir / "sweep" / "plots" / "compare_training.png"));
+  const Output demo = lnt("demo --seeds 1 --set run.total_steps=600 --out " + (dir / "demo").string() + " > " +
+                          (dir / "demo.log").string() + " 2>&1");
+  ASSERT_EQ(demo.code, 0) << read_file(dir / "demo.log");
+  expect_rows_whole(read_file(dir / "demo.log"), read_file(dir / "demo" / "table.txt"));
   fs::remove_all(dir);
 }
 
