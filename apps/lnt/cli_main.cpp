@@ -202,11 +202,13 @@ struct Commands {
     add_sweep_options(demo_cmd, demo);
   }
 
-  // The run folder the command given reads, whose recorded plugins it needs (empty: none).
+  // The run or sweep folder the command given reads, whose recorded plugins it needs (empty: none).
   std::string run_folder() const {
     if (*train_cmd) return train.resume;
     if (*eval_cmd || *export_cmd) return run_dir;
     if (*render_cmd) return render.run_dir;
+    if (*sweep_cmd) return !sweep.status.empty() ? sweep.status : !sweep.collect.empty() ? sweep.collect
+                           : !sweep.archive.empty() ? sweep.archive : sweep.task >= 0 ? sweep.out : "";
     return "";
   }
 

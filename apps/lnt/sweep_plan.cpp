@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lnt/core/plugins.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/run/run_folder.hpp"
@@ -114,6 +115,7 @@ void write_plan(const Sweep& sweep, const SweepOptions& options, const std::stri
                             {"overrides", sweep.overrides},
                             {"runs", names_of(sweep.runs)}};
   write_file_atomically(sweep.out / kPlanFile, plan.dump(2) + "\n");
+  record_plugins(sweep.out);  // --status, --collect and Slurm tasks load them again
 }
 
 int64_t steps_done(const fs::path& folder) {

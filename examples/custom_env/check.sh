@@ -71,6 +71,9 @@ grep -qx "$plugin" "$work/plugin/resumed/plugins.txt"
 LNT_PLUGINS="$plugin" "$lnt_bin" sweep "$here/corridor.toml" --seeds 2 --jobs 2 --set run.total_steps=600 \
   --out "$work/plugin-sweep" > "$work/plugin-sweep.log" 2>&1 || { cat "$work/plugin-sweep.log"; exit 1; }
 grep -q "^corridor  *2 " "$work/plugin-sweep/table.txt" || { cat "$work/plugin-sweep/table.txt"; exit 1; }
+# the sweep's folder names the plugin too
+"$lnt_bin" sweep --status "$work/plugin-sweep" | grep -q "2 runs: 2 finished"
+"$lnt_bin" sweep --collect "$work/plugin-sweep" > /dev/null
 # without it the corridor is unknown, and a plugin that is no plugin is named
 set +e
 "$lnt_bin" check-env corridor > "$work/unknown.txt" 2>&1
