@@ -112,6 +112,21 @@ target_include_directories(lnt_plugin_api INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(lnt_plugin_api INTERFACE torch nlohmann_json::nlohmann_json mujoco::mujoco)
 
+# The Python package (python/), with Debian's pybind11 and /usr/bin/python3, whose numpy it uses
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python 3 COMPONENTS Interpreter Development.Module)
+if(Python_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+option(LNT_PYTHON "Build the Python package lnt (pybind11)" ${pybind11_FOUND})
+if(LNT_PYTHON)
+  set(LNT_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python)
+  add_subdirectory(python)
+endif()
+
 if(LNT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

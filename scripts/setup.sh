@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages that lnt needs to build, test and plot.
 # Works as root or through sudo; does nothing when everything is there.
-# --with-reference also installs python3-torch, for `lnt bench --python`.
+# python3-torch is among them: the PyTorch reference of `lnt bench --python` and the Python tests.
 # Then ONNX Runtime from the npm registry into tests/deploy, for the export test.
 set -euo pipefail
 
@@ -22,10 +22,10 @@ packages=(
   libonnx-dev libprotobuf-dev    # ONNX models of exported policies (lnt export)
   python3-onnx                   # onnx.checker, in the export test
   slurm-wlm munge                # the Slurm backend's test cluster (scripts/slurm_cluster.sh)
+  python3-dev pybind11-dev python3-numpy  # the Python package lnt (python/)
+  python3-pytest python3-torch   # its tests (python3-torch: one libtorch with lnt in a process)
+  python3-venv python3-pip python3-setuptools  # pip install ./python, in a venv
 )
-if [ "${1:-}" = "--with-reference" ]; then
-  packages+=(python3-torch)       # the PyTorch reference of lnt bench
-fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -5,7 +5,8 @@
 #   cli      - the lnt binary's commands, exit codes and messages, and the
 #              installed package building a user's own environment;
 #   slurm    - the Slurm backend on a one-node cluster of this
-#              machine, which a ctest fixture starts and stops.
+#              machine, which a ctest fixture starts and stops;
+# and python, the Python package's pytest suite (tests/python).
 # `ctest -L unit` is the quick loop; the README's test command runs them all.
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -85,3 +86,15 @@ set_tests_properties(InstalledPackage.CustomEnvironmentBuildsAndTrains PROPERTIE
 add_test(NAME Export.OnnxModelsRunInOnnxRuntimeAsLntAnswers
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_export.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/export_check)
 set_tests_properties(Export.OnnxModelsRunInOnnxRuntimeAsLntAnswers PROPERTIES LABELS cli)
+
+# The Python package: its pytest suite (tests/python), on the package as built here.
+if(LNT_PYTHON)
+  add_test(NAME Python.PytestSuite
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.PytestSuite PROPERTIES LABELS python ENVIRONMENT
+    "PYTHONPATH=${LNT_PYTHON_PACKAGE_DIR};PYTHONDONTWRITEBYTECODE=1;LNT_SOURCE_DIR=${PROJECT_SOURCE_DIR};LNT_BINARY=$<TARGET_FILE:lnt_cli>")
+  add_test(NAME Python.PipInstallsThePackageIntoAVenv
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/pip_install.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+            ${PROJECT_BINARY_DIR}/pip_check)
+  set_tests_properties(Python.PipInstallsThePackageIntoAVenv PROPERTIES LABELS python)
+endif()

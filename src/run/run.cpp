@@ -223,6 +223,10 @@ class RunLoop {
       status_ = RunStatus::interrupted;
       message_ = "stopped by signal " + std::to_string(signal) + " (" + strsignal(signal) + ") at step " +
                  std::to_string(counters().env_steps) + "; lnt train --resume " + folder_.string() + " continues it";
+    } else if (options_.should_stop && options_.should_stop()) {
+      status_ = RunStatus::interrupted;
+      message_ = "stopped by the caller at step " + std::to_string(counters().env_steps) + "; resuming " +
+                 folder_.string() + " continues it";
     } else if (session_.trainer->stalled()) {
       status_ = RunStatus::stalled;
       message_ = "stopped: " + std::to_string(session_.trainer_config.stall_limit) +

@@ -22,6 +22,9 @@ struct RunOptions {
   bool plots = true;            // Write plots/ with the plot script at the end.
   bool plots_when_stopped = true;  // Also when a signal stopped the run (off under a time limit).
   std::ostream* log = nullptr;  // Progress and messages (default: std::cerr).
+  // Asked after every episode: true stops the run as a stop signal does (checkpointed,
+  // resumable). The Python module asks whether Ctrl-C was pressed.
+  std::function<bool()> should_stop;
 };
 
 // The outcome of a run.

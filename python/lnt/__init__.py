@@ -1,0 +1,188 @@
+"""lnt from Python: Leave No Trace training in lnt's C++ core, lnt's environments
+with the Gymnasium API, Python environments for lnt, and trained policies.
+
+    import lnt
+    result = lnt.train("configs/gridworld4x4-lnt.toml", overrides=["run.total_steps=3000"])
+    env = lnt.make("cliff-cheetah")
+    obs, info = env.reset(seed=0)
+    obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+"""
+from __future__ import annotations
+
+import json
+import pathlib
+from dataclasses import dataclass, field
+from typing import Any, Callable, Optional, Sequence
+
+import numpy as np
+
+from . import _lnt
+from ._lnt import AbortMonitor, Policy, UserError
+
+__all__ = ["AbortMonitor", "Box", "Discrete", "Env", "Policy", "RunResult", "UserError", "check_environment",
+           "envs", "make", "register_env", "resume", "train"]
+
+try:  # a gymnasium.Env when Gymnasium is there; the same API without it
+    import gymnasium as _gym
+    _EnvBase: type = _gym.Env
+except ImportError:  # Debian 12 has no gymnasium
+    _gym = None
+    _EnvBase = object
+
+
+class Discrete:
+    """The actions {0, ..., n - 1}."""
+
+    def __init__(self, n: int, seed: Optional[int] = None):
+        self.n = int(n)
+        self.shape = ()
+        self.dtype = np.dtype(np.int64)
+        self._rng = np.random.default_rng(seed)
+
+    def sample(self) -> int:
+        return int(self._rng.integers(self.n))
+
+    def contains(self, x) -> bool:
+        return isinstance(x, (int, np.integer)) and 0 <= int(x) < self.n
+
+    def __repr__(self) -> str:
+        return f"Discrete({self.n})"
+
+
+class Box:
+    """Float32 vectors between `low` and `high` (bounds may be infinite)."""
+
+    def __init__(self, low, high, seed: Optional[int] = None):
+        self.low = np.asarray(low, dtype=np.float32)
+        self.high = np.asarray(high, dtype=np.float32)
+        self.shape = self.low.shape
+        self.dtype = np.dtype(np.float32)
+        self._rng = np.random.default_rng(seed)
+
+    def sample(self) -> np.ndarray:
+        low = np.where(np.isfinite(self.low), self.low, -1.0)
+        high = np.where(np.isfinite(self.high), self.high, 1.0)
+        return self._rng.uniform(low, high).astype(np.float32)
+
+    def contains(self, x) -> bool:
+        x = np.asarray(x)
+        return x.shape == self.shape and bool(np.all(x >= self.low) and np.all(x <= self.high))
+
+    def __repr__(self) -> str:
+        return f"Box({self.shape[0]})"
+
+
+def _space(d: dict):
+    return Discrete(d["n"]) if d["kind"] == "discrete" else Box(d["low"], d["high"])
+
+
+class Env(_EnvBase):
+    """One of lnt's registered environments with the Gymnasium API. `truncated` comes
+    from the task's horizon T; `info` holds reset_reward, reset_done, irreversible, cost
+    and success. Every observation is a fresh float32 array; step_into writes into yours."""
+
+    metadata: dict = {"render_modes": []}
+
+    def __init__(self, name: str, horizon: int = 0):
+        self._env = _lnt.LntEnv(name, horizon)
+        self.name = name
+        self.horizon = self._env.horizon()
+        self.observation_space = _space(self._env.observation_space())
+        self.action_space = _space(self._env.action_space())
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        return self._env.reset(seed)
+
+    def step(self, action):
+        return self._env.step(action)
+
+    def step_into(self, action, out: np.ndarray):
+        """step() writing the observation into `out` (float32, C order); returns
+        (reward, terminated, truncated, info)."""
+        return self._env.step_into(action, out)
+
+    def close(self):
+        pass
+
+    def __repr__(self) -> str:
+        return f"lnt.Env({self.name!r})"
+
+
+def make(name: str, horizon: int = 0) -> Env:
+    """An lnt environment by its registered name (lnt.envs() lists them)."""
+    return Env(name, horizon)
+
+
+def envs() -> list:
+    """The registered environments' names."""
+    return list(_lnt.env_names())
+
+
+def register_env(name: str, factory: Callable[[], Any], horizon: int,
+                 reset_rewards: Sequence[tuple] = (), description: str = "",
+                 starts_in_reset_set: bool = True) -> None:
+    """Add a Python environment to lnt: `factory()` returns an object with the Gymnasium
+    API whose step() info holds 'reset_reward' (and optionally 'reset_done',
+    'irreversible', 'cost', 'success'); get_state()/set_state(list) make runs resumable.
+    `reset_rewards`: (name, lowest per step, value reset_done implies it is above) for each
+    reset reward; empty: one, in [-1, 0], reset_done above -0.3."""
+    _lnt.register_env(name, factory, int(horizon), [tuple(r) for r in reset_rewards], description,
+                      starts_in_reset_set)
+
+
+def check_environment(name: str, steps: int = 10000) -> list:
+    """lnt's conformance checks of a registered environment: each problem in words."""
+    return list(_lnt.check_environment(name, steps))
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """A run: its folder and what its summary.json says (all of it in `summary`)."""
+    folder: pathlib.Path
+    status: str
+    env_steps: int
+    episodes: int
+    hard_resets: int
+    early_aborts: int
+    eval_return: float
+    eval_success: float
+    idle_return: Optional[float]
+    summary: dict = field(repr=False)
+
+    def as_dict(self) -> dict:
+        return dict(self.summary)
+
+
+def _result(folder: str, summary_text: str) -> RunResult:
+    s = json.loads(summary_text)
+    c = s["counters"]
+    idle = s.get("idle_eval")
+    return RunResult(folder=pathlib.Path(folder), status=s["status"], env_steps=c["env_steps"],
+                     episodes=c["episodes"], hard_resets=c["hard_resets"], early_aborts=c["early_aborts"],
+                     eval_return=s["final_eval"]["mean_return"], eval_success=s["final_eval"]["success_rate"],
+                     idle_return=idle["mean_return"] if idle else None, summary=s)
+
+
+def train(config, overrides: Sequence[str] = (), env: Optional[str] = None,
+          run_dir=None, progress: bool = False, plots: bool = False, overwrite: bool = False) -> RunResult:
+    """Train from a TOML config file with key=value overrides, as `lnt train`. `env` sets
+    env.name; `run_dir` the run folder (run.output_dir and run.name). The run goes on in
+    C++ with the GIL released; Ctrl-C stops it with its checkpoint and summary written,
+    then raises KeyboardInterrupt (lnt.resume continues it). Bad input raises
+    lnt.UserError with the message `lnt train` prints. `overwrite`: reuse a run folder
+    that already holds a run (`lnt train --overwrite`)."""
+    extra = list(overrides)
+    if env is not None:
+        extra.append(f"env.name={env}")
+    if run_dir is not None:
+        run_dir = pathlib.Path(run_dir).absolute()
+        extra += [f"run.output_dir={run_dir.parent}", f"run.name={run_dir.name}"]
+    folder, summary, _ = _lnt.train(str(config), extra, progress, plots, overwrite)
+    return _result(folder, summary)
+
+
+def resume(run_dir, overrides: Sequence[str] = (), progress: bool = False, plots: bool = False) -> RunResult:
+    """Continue the run in `run_dir` from its last checkpoint (overrides: a larger
+    run.total_steps, say), as `lnt train --resume`."""
+    folder, summary, _ = _lnt.resume(str(run_dir), list(overrides), progress, plots)
+    return _result(folder, summary)

@@ -1,0 +1,39 @@
+"""pip's build of the Python package lnt: CMake builds lnt's module (the target
+lnt_python) in a build folder of its own, or in the one LNT_BUILD_DIR names (an
+existing build of the project: only what changed is built), and the module goes
+into the package beside lnt/__init__.py."""
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+
+from setuptools import Distribution, setup
+from setuptools.command.build_py import build_py
+
+SOURCE = pathlib.Path(__file__).resolve().parent.parent
+
+
+class BuildWithCMake(build_py):
+    def run(self):
+        super().run()
+        build = os.environ.get("LNT_BUILD_DIR")
+        if not build:
+            build = str(pathlib.Path(self.get_finalized_command("build").build_temp) / "cmake")
+            subprocess.check_call(["cmake", "-S", str(SOURCE), "-B", build, "-DLNT_BUILD_TESTS=OFF",
+                                   f"-DPython_EXECUTABLE={sys.executable}", "-DCMAKE_BUILD_TYPE=Release"])
+        subprocess.check_call(["cmake", "--build", build, "--target", "lnt_python", "-j2"])
+        modules = list((pathlib.Path(build) / "python" / "lnt").glob("_lnt*.so"))
+        if not modules:
+            raise RuntimeError(f"the build in {build} made no _lnt module")
+        target = pathlib.Path(self.build_lib) / "lnt"
+        target.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(modules[0], target / modules[0].name)
+
+
+class BinaryDistribution(Distribution):
+    def has_ext_modules(self):  # the wheel holds a compiled module
+        return True
+
+
+setup(packages=["lnt"], cmdclass={"build_py": BuildWithCMake}, distclass=BinaryDistribution)

@@ -1,0 +1,270 @@
+// lnt's environments for Python (the Gymnasium API's numbers, which
+// lnt/__init__.py dresses as spaces and an Env), and Python environments for
+// lnt: an adapter that takes the GIL for each call.
+#include "module.hpp"
+
+#include <random>
+
+namespace lnt::python {
+
+namespace {
+
+py::dict space_dict(const Space& s) {
+  py::dict d;
+  if (s.is_discrete()) {
+    d["kind"] = "discrete";
+    d["n"] = s.n;
+  } else {
+    d["kind"] = "box";
+    d["low"] = py::array_t<float>(static_cast<py::ssize_t>(s.low.size()), s.low.data());
+    d["high"] = py::array_t<float>(static_cast<py::ssize_t>(s.high.size()), s.high.data());
+  }
+  return d;
+}
+
+py::dict info_dict(const StepResult& r) {
+  py::dict info;
+  info["reset_reward"] = r.reset_reward;
+  info["reset_done"] = r.reset_done;
+  info["irreversible"] = r.irreversible;
+  info["cost"] = r.cost;
+  info["success"] = r.success;
+  if (r.failure) info["simulation_failure"] = r.failure;
+  return info;
+}
+
+// One of lnt's registered environments, stepped from Python.
+class LntEnv {
+ public:
+  explicit LntEnv(const std::string& name, int64_t horizon) {
+    EnvConfig config;
+    config.name = name;
+    config.horizon = horizon;
+    const EnvSpec& spec = check_env_config(config);
+    horizon_ = horizon > 0 ? horizon : spec.default_horizon;
+    env_ = make_environment(config);
+    action_ = Action::for_space(env_->action_space());
+    rng_.seed(std::random_device{}());
+  }
+
+  py::dict observation_space() const { return space_dict(env_->observation_space()); }
+  py::dict action_space() const { return space_dict(env_->action_space()); }
+  int64_t horizon() const { return horizon_; }
+
+  py::tuple reset(std::optional<uint64_t> seed) {
+    if (seed) rng_.seed(*seed);  // as Gymnasium: a seed starts a new sequence of episodes
+    const uint64_t episode_seed = seed ? *seed : rng_();
+    py::array_t<float> obs(env_->observation_space().flat_size());
+    env_->reset(episode_seed, std::span<float>(obs.mutable_data(), static_cast<size_t>(obs.size())));
+    t_ = 0;
+    return py::make_tuple(obs, py::dict());
+  }
+
+  py::tuple step(const py::handle& action) {
+    py::array_t<float> obs(env_->observation_space().flat_size());
+    py::tuple rest = step_into(action, obs);
+    return py::make_tuple(obs, rest[0], rest[1], rest[2], rest[3]);
+  }
+
+  // The step's observation into `out` (float32, as many values as an observation); returns
+  // (reward, terminated, truncated, info).
+  py::tuple step_into(const py::handle& action, py::array_t<float, py::array::c_style> out) {
+    if (out.size() != env_->observation_space().flat_size())
+      throw py::value_error("step_into: out has " + std::to_string(out.size()) + " values; an observation has " +
+                            std::to_string(env_->observation_space().flat_size()));
+    read_action(env_->action_space(), action, action_);
+    const StepResult r = env_->step(action_, std::span<float>(out.mutable_data(), static_cast<size_t>(out.size())));
+    ++t_;
+    const bool truncated = !r.terminated && (t_ >= horizon_ || r.failure);
+    return py::make_tuple(r.reward, r.terminated, truncated, info_dict(r));
+  }
+
+ private:
+  std::unique_ptr<Environment> env_;
+  Action action_;
+  int64_t horizon_ = 0, t_ = 0;
+  std::mt19937_64 rng_;
+};
+
+// A Python object with the Gymnasium API, as an lnt::Environment. Every call takes the GIL;
+// a Python exception is kept (python_error()) and stops the run.
+class PythonEnv : public Environment {
+ public:
+  PythonEnv(std::string name, py::object env) : name_(std::move(name)), env_(std::move(env)) {
+    observation_space_ = space_from_python(env_.attr("observation_space"), name_ + ".observation_space");
+    action_space_ = space_from_python(env_.attr("action_space"), name_ + ".action_space");
+    action_ = py::none();
+  }
+  ~PythonEnv() override {
+    py::gil_scoped_acquire gil;
+    env_ = py::object();
+    action_ = py::object();
+  }
+
+  const Space& observation_space() const override { return observation_space_; }
+  const Space& action_space() const override { return action_space_; }
+
+  void reset(uint64_t seed, std::span<float> observation) override {
+    py::gil_scoped_acquire gil;
+    guarded([&] {
+      py::object result = env_.attr("reset")(py::arg("seed") = seed);
+      copy_observation(py::tuple(result)[0], observation);
+    });
+  }
+
+  StepResult step(const Action& action, std::span<float> observation) override {
+    py::gil_scoped_acquire gil;
+    StepResult r;
+    guarded([&] {
+      py::object a;
+      if (action_space_.is_discrete())
+        a = py::int_(action.index);
+      else
+        a = py::array_t<float>(static_cast<py::ssize_t>(action.values.size()), action.values.data());
+      py::tuple out(env_.attr("step")(a));
+      if (out.size() != 5)
+        throw UserError(name_ + ".step must return (observation, reward, terminated, truncated, info)");
+      copy_observation(out[0], observation);
+      r.reward = out[1].cast<double>();
+      r.terminated = out[2].cast<bool>();
+      py::dict info = out[4].cast<py::dict>();
+      if (!info.contains("reset_reward"))
+        throw UserError("environment '" + name_ + "': the info of step() has no 'reset_reward'");
+      r.reset_reward = info["reset_reward"].cast<double>();
+      if (info.contains("reset_done")) r.reset_done = info["reset_done"].cast<bool>();
+      if (info.contains("irreversible")) r.irreversible = info["irreversible"].cast<bool>();
+      if (info.contains("cost")) r.cost = info["cost"].cast<double>();
+      if (info.contains("success")) r.success = info["success"].cast<bool>();
+    });
+    return r;
+  }
+
+  std::vector<double> save_state() const override {
+    py::gil_scoped_acquire gil;
+    if (!py::hasattr(env_, "get_state")) return {};
+    std::vector<double> state;
+    guarded([&] { state = env_.attr("get_state")().cast<std::vector<double>>(); });
+    return state;
+  }
+  void load_state(const std::vector<double>& state) override {
+    py::gil_scoped_acquire gil;
+    if (!py::hasattr(env_, "set_state")) return;
+    guarded([&] { env_.attr("set_state")(state); });
+  }
+
+ private:
+  void copy_observation(const py::handle& value, std::span<float> observation) const {
+    auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(value);
+    if (!a || a.size() != static_cast<py::ssize_t>(observation.size()))
+      throw UserError("environment '" + name_ + "': an observation must have " + std::to_string(observation.size()) +
+                      " numbers");
+    std::copy_n(a.data(), observation.size(), observation.begin());
+  }
+
+  std::string name_;
+  py::object env_, action_;
+  Space observation_space_, action_space_;
+};
+
+}  // namespace
+
+Space space_from_python(const py::handle& space, const std::string& what) {
+  if (py::hasattr(space, "n")) return Space::discrete(space.attr("n").cast<int64_t>());
+  if (!py::hasattr(space, "low") || !py::hasattr(space, "high"))
+    throw UserError(what + " is neither Discrete (n) nor Box (low, high)");
+  auto flat = [](const py::handle& v) {
+    return py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(v).cast<std::vector<float>>();
+  };
+  return Space::box(flat(space.attr("low").attr("flatten")()), flat(space.attr("high").attr("flatten")()));
+}
+
+void read_action(const Space& space, const py::handle& value, Action& action) {
+  if (space.is_discrete()) {
+    int64_t index;
+    try {
+      index = py::int_(py::reinterpret_borrow<py::object>(value)).cast<int64_t>();
+    } catch (const py::error_already_set&) {
+      throw py::value_error("the action must be an integer in [0, " + std::to_string(space.n) + ")");
+    }
+    if (index < 0 || index >= space.n)
+      throw py::value_error("the action " + std::to_string(index) + " is not in [0, " + std::to_string(space.n) + ")");
+    action.index = index;
+    return;
+  }
+  auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (!a || a.ndim() != 1 || a.size() != space.flat_size())
+    throw py::value_error("the action must have shape (" + std::to_string(space.flat_size()) + ",)");
+  std::copy_n(a.data(), a.size(), action.values.begin());
+}
+
+void register_env(const std::string& name, py::object factory, int64_t horizon, py::list reset_rewards,
+                  const std::string& description, bool starts_in_reset_set) {
+  EnvSpec spec;
+  spec.name = name;
+  spec.description = description.empty() ? "a Python environment" : description;
+  spec.tags = {"python"};
+  spec.default_horizon = horizon;
+  spec.starts_in_reset_set = starts_in_reset_set;
+  if (!reset_rewards.empty()) {
+    spec.reset_rewards.clear();
+    for (const auto& r : reset_rewards) {
+      py::tuple t = r.cast<py::tuple>();
+      spec.reset_rewards.push_back({t[0].cast<std::string>(), t[1].cast<double>(), t[2].cast<double>()});
+    }
+  }
+  // kept for the life of the process: the registry outlives the interpreter, and must not
+  // release a Python object after it
+  PyObject* made = factory.release().ptr();
+  spec.make = [name, made](const EnvConfig&) -> std::unique_ptr<Environment> {
+    py::gil_scoped_acquire gil;
+    py::object env;
+    guarded([&] { env = py::reinterpret_borrow<py::object>(made)(); });
+    return std::make_unique<PythonEnv>(name, env);
+  };
+  EnvRegistry::global().add(std::move(spec));
+}
+
+// The C++ loop's trajectory of `name` from reset(seed) under `actions` (one row each):
+// (observations [T + 1, obs], rewards [T], reset rewards [T]), for comparing lnt.make's.
+py::tuple cpp_rollout(const std::string& name, uint64_t seed, py::array_t<float, py::array::c_style | py::array::forcecast> actions) {
+  EnvConfig config;
+  config.name = name;
+  check_env_config(config);
+  auto env = make_environment(config);
+  const Space& space = env->action_space();
+  const int64_t steps = actions.ndim() == 0 ? 0 : actions.shape(0), width = space.flat_size();
+  const int64_t obs_size = env->observation_space().flat_size();
+  py::array_t<float> observations({steps + 1, obs_size});
+  py::array_t<double> rewards(steps), reset_rewards(steps);
+  float* o = observations.mutable_data();
+  env->reset(seed, std::span<float>(o, static_cast<size_t>(obs_size)));
+  Action action = Action::for_space(space);
+  for (int64_t t = 0; t < steps; ++t) {
+    const float* a = actions.data() + t * (space.is_discrete() ? 1 : width);
+    if (space.is_discrete())
+      action.index = static_cast<int64_t>(a[0]);
+    else
+      std::copy_n(a, width, action.values.begin());
+    const StepResult r = env->step(action, std::span<float>(o + (t + 1) * obs_size, static_cast<size_t>(obs_size)));
+    rewards.mutable_data()[t] = r.reward;
+    reset_rewards.mutable_data()[t] = r.reset_reward;
+  }
+  return py::make_tuple(observations, rewards, reset_rewards);
+}
+
+void bind_environments(py::module_& m) {
+  m.def("cpp_rollout", &cpp_rollout, py::arg("name"), py::arg("seed"), py::arg("actions"));
+  py::class_<LntEnv>(m, "LntEnv")
+      .def(py::init<const std::string&, int64_t>(), py::arg("name"), py::arg("horizon") = 0)
+      .def("observation_space", &LntEnv::observation_space)
+      .def("action_space", &LntEnv::action_space)
+      .def("horizon", &LntEnv::horizon)
+      .def("reset", &LntEnv::reset, py::arg("seed") = py::none())
+      .def("step", &LntEnv::step, py::arg("action"))
+      .def("step_into", &LntEnv::step_into, py::arg("action"), py::arg("out"));
+  m.def("register_env", &register_env, py::arg("name"), py::arg("factory"), py::arg("horizon"),
+        py::arg("reset_rewards"), py::arg("description"), py::arg("starts_in_reset_set"));
+  m.def("env_names", [] { return EnvRegistry::global().names(); });
+}
+
+}  // namespace lnt::python

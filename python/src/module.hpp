@@ -1,0 +1,52 @@
+// What the parts of lnt's Python module share: pybind11, lnt, and how an
+// exception raised by a Python environment inside a run is carried out of it.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <lnt/lnt.hpp>
+
+namespace lnt::python {
+
+namespace py = pybind11;
+
+// Thrown through lnt's C++ code when a Python call inside a run raised; the Python
+// exception itself, traceback included, is kept until the binding raises it again.
+struct PythonError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The Python exception kept by guarded(), if any (call with the GIL).
+std::optional<py::error_already_set>& kept_python_error();
+
+// Run `call` (GIL held); a Python exception it raises is kept and thrown on as PythonError.
+template <class Call>
+void guarded(Call&& call) {
+  try {
+    call();
+  } catch (py::error_already_set& e) {
+    const std::string what = e.what();
+    kept_python_error() = std::move(e);
+    throw PythonError(what);
+  }
+}
+
+// A Gymnasium space (Discrete: n; Box: low and high) as an lnt::Space.
+Space space_from_python(const py::handle& space, const std::string& what);
+// A Python action (an integer, or an array of the box's size) into `action`; ValueError otherwise.
+void read_action(const Space& space, const py::handle& value, Action& action);
+// Add a Python environment factory to lnt's registry.
+void register_env(const std::string& name, py::object factory, int64_t horizon, py::list reset_rewards,
+                  const std::string& description, bool starts_in_reset_set);
+
+void bind_environments(py::module_& m);
+void bind_training(py::module_& m);
+void bind_policies(py::module_& m);
+
+}  // namespace lnt::python

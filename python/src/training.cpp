@@ -1,0 +1,73 @@
+// lnt.train and lnt.resume: a run in C++ with the GIL released, stopped cleanly
+// (checkpoint and summary written) when Python has a signal to handle (Ctrl-C),
+// which is then raised; a Python environment's exception is raised as it was.
+#include "module.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace lnt::python {
+
+namespace {
+
+// (run folder, summary.json's text) of a new run of `config` with `overrides`, or of the
+// run in `resume_dir` continued.
+py::tuple run(const std::string& config, const std::vector<std::string>& overrides, const std::string& resume_dir,
+              bool progress, bool plots, bool overwrite) {
+  std::optional<py::error_already_set> signal_error;
+  RunOptions options;
+  options.progress = progress;
+  options.plots = plots;
+  options.plots_when_stopped = plots;
+  options.overwrite = overwrite;
+  // Python's own signal handlers run here, in this (the main) thread: Ctrl-C stops the run
+  options.should_stop = [&signal_error] {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() == 0) return false;
+    signal_error.emplace();  // the KeyboardInterrupt, raised once the run is saved
+    return true;
+  };
+  RunResult result;
+  bool python_failed = false;
+  {
+    py::gil_scoped_release release;
+    try {
+      result = resume_dir.empty() ? train_run(load_config(config, overrides), options)
+                                  : resume_run(resume_dir, overrides, options);
+    } catch (const PythonError&) {
+      python_failed = true;
+    }
+  }
+  if (python_failed && kept_python_error()) {
+    py::error_already_set e = std::move(*kept_python_error());
+    kept_python_error().reset();
+    throw e;
+  }
+  if (signal_error) throw std::move(*signal_error);
+  return py::make_tuple(result.folder.string(), nlohmann::json(result.summary).dump(), result.ok);
+}
+
+}  // namespace
+
+void bind_training(py::module_& m) {
+  m.def("train", [](const std::string& config, const std::vector<std::string>& overrides, bool progress,
+                    bool plots, bool overwrite) { return run(config, overrides, "", progress, plots, overwrite); },
+        py::arg("config"), py::arg("overrides"), py::arg("progress"), py::arg("plots"), py::arg("overwrite"));
+  m.def("resume", [](const std::string& run_dir, const std::vector<std::string>& overrides, bool progress,
+                     bool plots) { return run("", overrides, run_dir, progress, plots, false); },
+        py::arg("run_dir"), py::arg("overrides"), py::arg("progress"), py::arg("plots"));
+  m.def("check_environment", [](const std::string& name, int64_t steps) {
+    CheckOptions options;
+    options.steps = steps;
+    py::gil_scoped_release release;  // a Python environment takes the GIL for each call
+    try {
+      return check_environment(EnvRegistry::global().get(name), options);
+    } catch (const PythonError&) {
+      py::gil_scoped_acquire gil;
+      py::error_already_set e = std::move(*kept_python_error());
+      kept_python_error().reset();
+      throw e;
+    }
+  }, py::arg("name"), py::arg("steps"));
+}
+
+}  // namespace lnt::python
