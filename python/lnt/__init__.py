@@ -19,6 +19,9 @@ import numpy as np
 from . import _lnt
 from ._lnt import AbortMonitor, Policy, UserError
 
+# the package's own copy of the plot script, for plots=True
+_lnt.set_share_dir(str(pathlib.Path(__file__).resolve().parent / "share"))
+
 __all__ = ["AbortMonitor", "Box", "Discrete", "Env", "Policy", "RunResult", "UserError", "check_environment",
            "envs", "make", "register_env", "resume", "train"]
 

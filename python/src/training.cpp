@@ -55,6 +55,8 @@ void bind_training(py::module_& m) {
   m.def("resume", [](const std::string& run_dir, const std::vector<std::string>& overrides, bool progress,
                      bool plots) { return run("", overrides, run_dir, progress, plots, false); },
         py::arg("run_dir"), py::arg("overrides"), py::arg("progress"), py::arg("plots"));
+  m.def("set_share_dir", [](const std::string& dir) { set_package_share_dir(dir); }, py::arg("dir"),
+        "Where the plot script lnt_plot.py is (the package's own copy).");
   m.def("check_environment", [](const std::string& name, int64_t steps) {
     CheckOptions options;
     options.steps = steps;

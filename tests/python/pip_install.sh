@@ -14,8 +14,9 @@ cp -r "$source/python" "$work/package"
 LNT_BUILD_DIR="$build" "$work/venv/bin/pip" install --no-build-isolation --no-index --quiet "$work/package"
 cd "$work"
 "$work/venv/bin/python" -c "
-import lnt
+import lnt, pathlib
 assert lnt.__file__.startswith('$work/venv'), lnt.__file__
+assert (pathlib.Path(lnt.__file__).parent / 'share' / 'lnt_plot.py').exists()
 obs, info = lnt.make('cliff-cheetah').reset(seed=0)
 print('pip-installed', lnt.__file__, obs.shape)
 "

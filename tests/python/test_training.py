@@ -19,12 +19,13 @@ GRID = SOURCE_DIR / "configs" / "gridworld4x4-lnt.toml"
 
 
 def test_train_returns_the_run_and_its_summary(tmp_path):
-    result = lnt.train(GRID, ["run.total_steps=1500"], run_dir=tmp_path / "grid")
+    result = lnt.train(GRID, ["run.total_steps=1500"], run_dir=tmp_path / "grid", plots=True)
     assert result.folder == tmp_path / "grid" and result.status == "completed"
     assert result.env_steps >= 1500 and result.episodes > 0
     summary = json.loads((tmp_path / "grid" / "summary.json").read_text())
     assert result.as_dict() == summary and result.hard_resets == summary["counters"]["hard_resets"]
     assert result.idle_return == summary["idle_eval"]["mean_return"]
+    assert (tmp_path / "grid" / "plots" / "training.png").exists()  # the package's own plot script
     # the policies it learnt, from Python
     policy, monitor = lnt.Policy.load(str(result.folder)), lnt.AbortMonitor.load(str(result.folder))
     obs, _ = lnt.make("gridworld-4x4").reset(seed=0)
