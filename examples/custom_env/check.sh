@@ -54,6 +54,8 @@ grep -q "^corridor  *2 " "$work/sweep/table.txt" || { cat "$work/sweep/table.txt
 "$cli" export "$work/runs/corridor-lnt-seed0" --out "$work/export"
 "$work/build/corridor-deploy" "$work/export" | tee "$work/deploy.log"
 grep -q "^deployed corridor episode: " "$work/deploy.log"
+# the run folder itself gives the same episode
+"$work/build/corridor-deploy" "$work/runs/corridor-lnt-seed0" | cmp - "$work/deploy.log"
 test -f "$work/sweep/plots/compare_training.png"
 # the moved install's own binary finds its plot script too
 env -u LNT_PLOT_SCRIPT "$work/prefix/bin/lnt" plot "$work/runs/corridor-lnt-seed0" --out "$work/replot"

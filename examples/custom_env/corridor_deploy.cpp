@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    corridor::register_corridor();  // a run folder names its environment, which must be known
     const lnt::Policy policy = lnt::Policy::load(argv[1]);
     const lnt::AbortMonitor monitor = lnt::AbortMonitor::load(argv[1]);
     corridor::Corridor env;

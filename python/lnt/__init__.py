@@ -171,7 +171,8 @@ def train(config, overrides: Sequence[str] = (), env: Optional[str] = None,
     """Train from a TOML config file with key=value overrides, as `lnt train`. `env` sets
     env.name; `run_dir` the run folder (run.output_dir and run.name). The run goes on in
     C++ with the GIL released; Ctrl-C stops it with its checkpoint and summary written,
-    then raises KeyboardInterrupt (lnt.resume continues it). Bad input raises
+    then raises KeyboardInterrupt (lnt.resume continues it); with a Python environment,
+    at once from inside its call, the run keeping its last periodic checkpoint. Bad input raises
     lnt.UserError with the message `lnt train` prints. `overwrite`: reuse a run folder
     that already holds a run (`lnt train --overwrite`)."""
     extra = list(overrides)

@@ -66,9 +66,13 @@ class LntEnv {
     return py::make_tuple(obs, rest[0], rest[1], rest[2], rest[3]);
   }
 
-  // The step's observation into `out` (float32, as many values as an observation); returns
-  // (reward, terminated, truncated, info).
-  py::tuple step_into(const py::handle& action, py::array_t<float, py::array::c_style> out) {
+  // The step's observation into `out` (a writeable, contiguous float32 array of as many
+  // values as an observation: never a converted copy); returns (reward, terminated, truncated, info).
+  py::tuple step_into(const py::handle& action, const py::array& out_array) {
+    if (!out_array.dtype().is(py::dtype::of<float>()) || !(out_array.flags() & py::array::c_style) ||
+        !out_array.writeable())
+      throw py::value_error("step_into: out must be a writeable, C-contiguous float32 array");
+    auto out = py::array_t<float>::ensure(out_array);
     if (out.size() != env_->observation_space().flat_size())
       throw py::value_error("step_into: out has " + std::to_string(out.size()) + " values; an observation has " +
                             std::to_string(env_->observation_space().flat_size()));
@@ -93,12 +97,10 @@ class PythonEnv : public Environment {
   PythonEnv(std::string name, py::object env) : name_(std::move(name)), env_(std::move(env)) {
     observation_space_ = space_from_python(env_.attr("observation_space"), name_ + ".observation_space");
     action_space_ = space_from_python(env_.attr("action_space"), name_ + ".action_space");
-    action_ = py::none();
   }
   ~PythonEnv() override {
     py::gil_scoped_acquire gil;
     env_ = py::object();
-    action_ = py::object();
   }
 
   const Space& observation_space() const override { return observation_space_; }
@@ -162,7 +164,7 @@ class PythonEnv : public Environment {
   }
 
   std::string name_;
-  py::object env_, action_;
+  py::object env_;
   Space observation_space_, action_space_;
 };
 
@@ -180,12 +182,13 @@ Space space_from_python(const py::handle& space, const std::string& what) {
 
 void read_action(const Space& space, const py::handle& value, Action& action) {
   if (space.is_discrete()) {
-    int64_t index;
-    try {
-      index = py::int_(py::reinterpret_borrow<py::object>(value)).cast<int64_t>();
-    } catch (const py::error_already_set&) {
+    // an integer (Python's or numpy's): PyNumber_Index refuses 1.7 and "3"
+    py::object as_index = py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
+    if (!as_index) {
+      PyErr_Clear();
       throw py::value_error("the action must be an integer in [0, " + std::to_string(space.n) + ")");
     }
+    const int64_t index = as_index.cast<int64_t>();
     if (index < 0 || index >= space.n)
       throw py::value_error("the action " + std::to_string(index) + " is not in [0, " + std::to_string(space.n) + ")");
     action.index = index;
@@ -232,7 +235,11 @@ py::tuple cpp_rollout(const std::string& name, uint64_t seed, py::array_t<float,
   check_env_config(config);
   auto env = make_environment(config);
   const Space& space = env->action_space();
-  const int64_t steps = actions.ndim() == 0 ? 0 : actions.shape(0), width = space.flat_size();
+  const int64_t width = space.flat_size();
+  if (!(space.is_discrete() ? actions.ndim() == 1 : actions.ndim() == 2 && actions.shape(1) == width))
+    throw py::value_error("cpp_rollout: actions must be " +
+                          (space.is_discrete() ? std::string("[T] indices") : "[T, " + std::to_string(width) + "]"));
+  const int64_t steps = actions.shape(0);
   const int64_t obs_size = env->observation_space().flat_size();
   py::array_t<float> observations({steps + 1, obs_size});
   py::array_t<double> rewards(steps), reset_rewards(steps);
@@ -241,9 +248,10 @@ py::tuple cpp_rollout(const std::string& name, uint64_t seed, py::array_t<float,
   Action action = Action::for_space(space);
   for (int64_t t = 0; t < steps; ++t) {
     const float* a = actions.data() + t * (space.is_discrete() ? 1 : width);
-    if (space.is_discrete())
+    if (space.is_discrete()) {
       action.index = static_cast<int64_t>(a[0]);
-    else
+      if (action.index < 0 || action.index >= space.n) throw py::value_error("cpp_rollout: an action is out of range");
+    } else
       std::copy_n(a, width, action.values.begin());
     const StepResult r = env->step(action, std::span<float>(o + (t + 1) * obs_size, static_cast<size_t>(obs_size)));
     rewards.mutable_data()[t] = r.reward;

@@ -1,6 +1,8 @@
 // lnt.train and lnt.resume: a run in C++ with the GIL released, stopped cleanly
 // (checkpoint and summary written) when Python has a signal to handle (Ctrl-C),
-// which is then raised; a Python environment's exception is raised as it was.
+// which is then raised. A Python environment's exception is raised as it was; a
+// Ctrl-C that arrives inside a Python environment's call is raised from there,
+// the run keeping its last periodic checkpoint.
 #include "module.hpp"
 
 #include <nlohmann/json.hpp>
@@ -27,20 +29,10 @@ py::tuple run(const std::string& config, const std::vector<std::string>& overrid
     return true;
   };
   RunResult result;
-  bool python_failed = false;
   {
-    py::gil_scoped_release release;
-    try {
-      result = resume_dir.empty() ? train_run(load_config(config, overrides), options)
-                                  : resume_run(resume_dir, overrides, options);
-    } catch (const PythonError&) {
-      python_failed = true;
-    }
-  }
-  if (python_failed && kept_python_error()) {
-    py::error_already_set e = std::move(*kept_python_error());
-    kept_python_error().reset();
-    throw e;
+    py::gil_scoped_release release;  // a PythonError from the environment is raised as it was (module.cpp)
+    result = resume_dir.empty() ? train_run(load_config(config, overrides), options)
+                                : resume_run(resume_dir, overrides, options);
   }
   if (signal_error) throw std::move(*signal_error);
   return py::make_tuple(result.folder.string(), nlohmann::json(result.summary).dump(), result.ok);
@@ -60,15 +52,13 @@ void bind_training(py::module_& m) {
   m.def("check_environment", [](const std::string& name, int64_t steps) {
     CheckOptions options;
     options.steps = steps;
-    py::gil_scoped_release release;  // a Python environment takes the GIL for each call
-    try {
-      return check_environment(EnvRegistry::global().get(name), options);
-    } catch (const PythonError&) {
-      py::gil_scoped_acquire gil;
-      py::error_already_set e = std::move(*kept_python_error());
-      kept_python_error().reset();
-      throw e;
+    std::vector<std::string> problems;
+    {
+      py::gil_scoped_release release;  // a Python environment takes the GIL for each call
+      problems = check_environment(EnvRegistry::global().get(name), options);
     }
+    kept_python_error().reset();  // an exception it raised is among the problems, in words
+    return problems;
   }, py::arg("name"), py::arg("steps"));
 }
 

@@ -33,14 +33,16 @@ void load_plugin(const std::string& path) {
   if (!handle) throw UserError("plugin '" + path + "' cannot be loaded: " + dlerror());
   using Entry = void (*)();
   auto entry = reinterpret_cast<Entry>(dlsym(handle, kPluginEntry));
-  if (!entry)
+  if (!entry) {
+    dlclose(handle);
     throw UserError("plugin '" + path + "' has no function " + kPluginEntry + " (define it with LNT_PLUGIN)");
+  }
+  plugins().push_back(file.string());  // entered once, even if its registration fails part-way
   try {
     entry();
   } catch (const std::exception& e) {
     throw UserError("plugin '" + path + "': its registration failed: " + e.what());
   }
-  plugins().push_back(file.string());
 }
 
 void load_plugins_from_environment() {

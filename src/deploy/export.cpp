@@ -1,5 +1,4 @@
-// Loading a run's trained networks, and writing its export: the ONNX models,
-// export.json and the check rows.
+// Writing a run's export: the ONNX models, export.json and the check rows.
 #include "lnt/deploy/export.hpp"
 
 #include <cmath>
@@ -8,68 +7,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "lnt/agents/agent_registry.hpp"
-#include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/deploy/onnx_model.hpp"
 #include "lnt/deploy/space_json.hpp"
-#include "lnt/envs/registry.hpp"
-#include "lnt/run/checkpoint_store.hpp"
+#include "lnt/deploy/trained_run.hpp"
 
 namespace lnt {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-// The run's config with the agents' replay buffers at one transition: loading
-// only the networks needs none. A config whose agents have no such keys is read as it is.
-ExperimentConfig config_without_buffers(const fs::path& config_file, bool lnt_mode) {
-  std::vector<std::string> overrides{"forward.buffer_size=1", "forward.learning_starts=0"};
-  if (lnt_mode) overrides.insert(overrides.end(), {"reset.buffer_size=1", "reset.learning_starts=0"});
-  try {
-    return load_config(config_file.string(), overrides);
-  } catch (const ConfigError&) {
-    return load_config(config_file.string());
-  }
-}
-
-std::unique_ptr<Agent> trained_agent(const AgentConfig& config, const Environment& env, const fs::path& file,
-                                     const std::string& role) {
-  auto agent = make_agent(config, env.observation_space(), env.action_space(), 0, role);
-  if (!fs::exists(file)) throw UserError("the run has no checkpoint file '" + file.string() + "'");
-  bool loaded = false;
-  try {
-    loaded = agent->load_networks(file.string());
-  } catch (const std::exception& e) {
-    const std::string what = e.what();
-    throw UserError("cannot read the networks of '" + file.string() + "': " + what.substr(0, what.find('\n')));
-  }
-  if (!loaded || !agent->networks())
-    throw UserError("algorithm '" + config.algo + "' of the " + role +
-                    " agent does not give its networks (Agent::networks and Agent::load_networks)");
-  return agent;
-}
-
-}  // namespace
-
-TrainedRun load_trained_run(const fs::path& folder) {
-  const fs::path config_file = folder / "config.toml";
-  if (!fs::exists(config_file)) throw UserError("'" + folder.string() + "' is not a run folder (no config.toml)");
-  const fs::path checkpoints = checkpoint_dir(folder, CheckpointGeneration::latest);
-  if (!fs::exists(checkpoints)) throw UserError("run folder '" + folder.string() + "' has no checkpoint (checkpoints/)");
-  verify_checkpoint(checkpoints);
-  TrainedRun run;
-  run.config = load_config(config_file.string());
-  run.config = config_without_buffers(config_file, run.config.lnt.mode == Mode::lnt);
-  run.env = make_environment(run.config.env);
-  run.forward = trained_agent(run.config.forward, *run.env, checkpoints / "forward.pt", "forward");
-  if (run.config.lnt.mode == Mode::lnt)
-    run.reset = trained_agent(run.config.reset, *run.env, checkpoints / "reset.pt", "reset");
-  return run;
-}
-
-bool is_export_folder(const fs::path& path) { return fs::exists(path / "export.json"); }
 
 namespace {
 
@@ -159,6 +104,8 @@ std::vector<fs::path> export_run(const fs::path& run_folder, const fs::path& out
                                  {"q_min", run.config.lnt.q_min},
                                  {"ensemble_size", reset.critics.members}};
   }
+  if (run.config.failure.enabled)  // in training it vetoes too; the exported test is the reset critics' alone
+    description["failure_critic"] = "not exported: in training this run's failure critic vetoed forward actions too";
   description["models"] = models;
   description["check"] = "check.json";
   files.push_back(out / "check.json");

@@ -105,7 +105,7 @@ class GraphBuilder {
 
 onnx::ModelProto new_model(const std::string& graph_name, const std::string& description) {
   onnx::ModelProto model;
-  model.set_ir_version(onnx::IR_VERSION);
+  model.set_ir_version(kOnnxIrVersion);  // opset 17's, whatever the libonnx at hand writes by default
   model.set_producer_name("lnt");
   model.set_doc_string(description);
   onnx::OperatorSetIdProto* opset = model.add_opset_import();
@@ -124,7 +124,7 @@ void write_model(const onnx::ModelProto& model, const std::string& path) {
   if (!out) throw IoError("cannot write '" + path + "'");
 }
 
-// low + scale and scale of a box: env action = low + (u + 1) scale.
+// The scale of a box's actions, (high - low) / 2: env action = low + (u + 1) scale.
 std::vector<float> box_scale(const Space& s) {
   std::vector<float> scale(s.low.size());
   for (size_t i = 0; i < scale.size(); ++i) scale[i] = 0.5f * (s.high[i] - s.low[i]);
@@ -136,6 +136,10 @@ std::vector<float> box_scale(const Space& s) {
 void write_policy_model(const AgentNetworks& n, const std::string& path, const std::string& description) {
   n.check();
   if (n.policy.weights.empty()) throw std::invalid_argument("write_policy_model: there is no policy network");
+  // the graph reads every output of one member: a box policy must be exactly that
+  if (!n.action_space.is_discrete() && (n.policy.members != 1 || n.policy.outputs() != n.action_space.flat_size()))
+    throw std::invalid_argument("write_policy_model: a box policy must be one network with one output per action "
+                                "dimension (DenseEnsemble of 1 member, A outputs)");
   onnx::ModelProto model = new_model("policy", description);
   GraphBuilder g(*model.mutable_graph());
   const int64_t obs = n.observation_space.flat_size();

@@ -9,6 +9,7 @@
 
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
+#include "lnt/deploy/abort_monitor.hpp"
 #include "lnt/deploy/export.hpp"
 #include "lnt/deploy/policy.hpp"
 #include "lnt/run/run.hpp"

@@ -79,3 +79,8 @@ def test_step_into_writes_the_callers_array():
     assert np.array_equal(out, reference.step(np.zeros(6, dtype=np.float32))[0])
     with pytest.raises(ValueError, match="out has 3 values"):
         env.step_into(np.zeros(6, dtype=np.float32), np.empty(3, dtype=np.float32))
+    # never into a converted copy the caller does not see
+    with pytest.raises(ValueError, match="float32"):
+        env.step_into(np.zeros(6, dtype=np.float32), np.empty(obs.shape, dtype=np.float64))
+    with pytest.raises(ValueError, match="must be an integer"):
+        lnt.make("gridworld-4x4").step(1.7)

@@ -11,11 +11,13 @@
 
 namespace lnt {
 
-// The ONNX opset the models use.
+// The ONNX opset the models use, and the IR version it needs (runtimes from ONNX 1.10 on read it).
 inline constexpr int kOnnxOpset = 17;
+inline constexpr int kOnnxIrVersion = 8;
 
 // Write the policy model: input "observation" [N, obs] float; output "action":
-// [N, A] float in env units (box) or [N] int64 (discrete). Throws IoError naming the file.
+// [N, A] float in env units (box) or [N] int64 (discrete). Throws IoError naming the file;
+// std::invalid_argument for a box policy that is not one network of A outputs.
 void write_policy_model(const AgentNetworks& networks, const std::string& path, const std::string& description);
 
 // Write the abort-test model of a reset agent's networks: inputs "observation"
