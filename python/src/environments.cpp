@@ -157,6 +157,7 @@ class PythonEnv : public Environment {
  private:
   void copy_observation(const py::handle& value, std::span<float> observation) const {
     auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(value);
+    if (!a) PyErr_Clear();  // not numbers: said below, in lnt's words
     if (!a || a.size() != static_cast<py::ssize_t>(observation.size()))
       throw UserError("environment '" + name_ + "': an observation must have " + std::to_string(observation.size()) +
                       " numbers");
@@ -195,6 +196,7 @@ void read_action(const Space& space, const py::handle& value, Action& action) {
     return;
   }
   auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (!a) PyErr_Clear();
   if (!a || a.ndim() != 1 || a.size() != space.flat_size())
     throw py::value_error("the action must have shape (" + std::to_string(space.flat_size()) + ",)");
   std::copy_n(a.data(), a.size(), action.values.begin());

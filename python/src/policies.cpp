@@ -7,7 +7,10 @@ namespace {
 
 std::vector<float> floats(const py::handle& value) {
   auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(value);
-  if (!a) throw py::value_error("the observation must be an array of numbers");
+  if (!a) {
+    PyErr_Clear();
+    throw py::value_error("the observation must be an array of numbers");
+  }
   return std::vector<float>(a.data(), a.data() + a.size());
 }
 
