@@ -132,7 +132,7 @@ if(LNT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# Install rules: find_package(lnt) gives lnt::lnt and lnt::cli.
+# Install rules: find_package(lnt) gives lnt::lnt, lnt::cli and lnt::plugin.
 install(TARGETS lnt lnt_command_line lnt_plugin_api EXPORT lntTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
