@@ -27,10 +27,8 @@ ActorCriticAgent::ActorCriticAgent(const ActorCriticConfig& config, const Space&
   if (action_space.is_discrete())
     throw ConfigError(name_ + ".algo needs a box action space; this environment's actions are " +
                       action_space.describe() + " (use algo = \"ddqn\")");
-  std::vector<float> low = action_space.low, scale(action_space.low.size());
-  for (size_t i = 0; i < low.size(); ++i) scale[i] = 0.5f * (action_space.high[i] - action_space.low[i]);
-  action_low_ = torch::tensor(low);
-  action_scale_ = torch::tensor(scale);
+  action_low_ = torch::tensor(action_space.low);
+  action_scale_ = torch::tensor(box_action_scale(action_space));
 
   EnsembleMlpOptions critic{config.replay.ensemble_size, observation_size_ + action_size_, 1, config.hidden, seed + 1};
   critics_ = EnsembleMlp(critic);

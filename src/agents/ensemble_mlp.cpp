@@ -22,8 +22,10 @@ EnsembleMlpImpl::EnsembleMlpImpl(const EnsembleMlpOptions& options) : options_(o
     const double bound = 1.0 / std::sqrt(static_cast<double>(widths[l]));
     auto w = torch::empty({options.members, widths[l], widths[l + 1]}).uniform_(-bound, bound, generator);
     auto b = torch::empty({options.members, 1, widths[l + 1]}).uniform_(-bound, bound, generator);
-    weights_.push_back(register_parameter("w" + std::to_string(l), w));
-    biases_.push_back(register_parameter("b" + std::to_string(l), b));
+    // "w0", "b0", ...: appended, not "w" + ...: GCC 12 warns (wrongly) of an overflow in that operator+
+    const std::string layer = std::to_string(l);
+    weights_.push_back(register_parameter(std::string("w").append(layer), w));
+    biases_.push_back(register_parameter(std::string("b").append(layer), b));
   }
 }
 

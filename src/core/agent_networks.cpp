@@ -36,11 +36,16 @@ void DenseEnsemble::evaluate(int64_t m, std::span<const float> input, std::span<
   for (size_t j = 0; j < out.size(); ++j) out[j] = static_cast<float>(h[j]);
 }
 
+std::vector<float> box_action_scale(const Space& space) {
+  std::vector<float> scale(space.low.size());
+  for (size_t i = 0; i < scale.size(); ++i) scale[i] = 0.5f * (space.high[i] - space.low[i]);
+  return scale;
+}
+
 void unit_action(const Space& space, std::span<const float> action, std::span<float> unit) {
-  for (size_t i = 0; i < unit.size(); ++i) {
-    const float scale = 0.5f * (space.high[i] - space.low[i]);
-    unit[i] = std::clamp((action[i] - space.low[i]) / scale - 1.0f, -1.0f, 1.0f);
-  }
+  const std::vector<float> scale = box_action_scale(space);
+  for (size_t i = 0; i < unit.size(); ++i)
+    unit[i] = std::clamp((action[i] - space.low[i]) / scale[i] - 1.0f, -1.0f, 1.0f);
 }
 
 void AgentNetworks::check() const {
@@ -49,10 +54,11 @@ void AgentNetworks::check() const {
   const bool discrete = action_space.is_discrete();
   if (!policy.weights.empty()) {
     policy.check();
-    if (policy.inputs() != obs || policy.outputs() < (discrete ? action_space.n : act) ||
-        (discrete && policy.outputs() != action_space.n))
+    // discrete: K members, a value per action; box: one network, the unit action before tanh
+    if (policy.inputs() != obs || policy.outputs() != (discrete ? action_space.n : act) ||
+        (!discrete && policy.members != 1))
       throw std::invalid_argument("the policy network does not fit the spaces (" + observation_space.describe() +
-                                  " in, " + action_space.describe() + " out)");
+                                  " in, " + action_space.describe() + " out; a box policy is one network)");
   }
   if (!critics.weights.empty()) {
     critics.check();
@@ -67,11 +73,10 @@ void AgentNetworks::act(std::span<const float> observation, Action& action) cons
   std::vector<float> out(static_cast<size_t>(policy.outputs()));
   if (!action_space.is_discrete()) {
     policy.evaluate(0, observation, out);
-    action.values.resize(action_space.low.size());
-    for (size_t i = 0; i < action.values.size(); ++i) {
-      const float scale = 0.5f * (action_space.high[i] - action_space.low[i]);
-      action.values[i] = action_space.low[i] + (std::tanh(out[i]) + 1.0f) * scale;
-    }
+    const std::vector<float> scale = box_action_scale(action_space);
+    action.values.resize(scale.size());
+    for (size_t i = 0; i < scale.size(); ++i)
+      action.values[i] = action_space.low[i] + (std::tanh(out[i]) + 1.0f) * scale[i];
     return;
   }
   std::vector<double> mean(out.size(), 0.0);

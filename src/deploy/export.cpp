@@ -2,7 +2,6 @@
 #include "lnt/deploy/export.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <random>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +10,7 @@
 #include "lnt/deploy/onnx_model.hpp"
 #include "lnt/deploy/space_json.hpp"
 #include "lnt/deploy/trained_run.hpp"
+#include "lnt/run/run_folder.hpp"
 
 namespace lnt {
 
@@ -60,13 +60,6 @@ nlohmann::json check_rows(TrainedRun& run, const ExportOptions& options) {
   return rows;
 }
 
-void write_json(const fs::path& path, const nlohmann::json& value) {
-  std::ofstream out(path, std::ios::trunc);
-  out << value.dump(1) << "\n";
-  out.close();
-  if (!out) throw IoError("cannot write '" + path.string() + "'");
-}
-
 }  // namespace
 
 std::vector<fs::path> export_run(const fs::path& run_folder, const fs::path& out, const ExportOptions& options) {
@@ -109,9 +102,9 @@ std::vector<fs::path> export_run(const fs::path& run_folder, const fs::path& out
   description["models"] = models;
   description["check"] = "check.json";
   files.push_back(out / "check.json");
-  write_json(files.back(), check_rows(run, options));
+  write_file_atomically(files.back(), check_rows(run, options).dump(1) + "\n");
   files.push_back(out / "export.json");
-  write_json(files.back(), description);
+  write_file_atomically(files.back(), description.dump(1) + "\n");
   return files;
 }
 

@@ -124,22 +124,11 @@ void write_model(const onnx::ModelProto& model, const std::string& path) {
   if (!out) throw IoError("cannot write '" + path + "'");
 }
 
-// The scale of a box's actions, (high - low) / 2: env action = low + (u + 1) scale.
-std::vector<float> box_scale(const Space& s) {
-  std::vector<float> scale(s.low.size());
-  for (size_t i = 0; i < scale.size(); ++i) scale[i] = 0.5f * (s.high[i] - s.low[i]);
-  return scale;
-}
-
 }  // namespace
 
 void write_policy_model(const AgentNetworks& n, const std::string& path, const std::string& description) {
   n.check();
   if (n.policy.weights.empty()) throw std::invalid_argument("write_policy_model: there is no policy network");
-  // the graph reads every output of one member: a box policy must be exactly that
-  if (!n.action_space.is_discrete() && (n.policy.members != 1 || n.policy.outputs() != n.action_space.flat_size()))
-    throw std::invalid_argument("write_policy_model: a box policy must be one network with one output per action "
-                                "dimension (DenseEnsemble of 1 member, A outputs)");
   onnx::ModelProto model = new_model("policy", description);
   GraphBuilder g(*model.mutable_graph());
   const int64_t obs = n.observation_space.flat_size();
@@ -157,7 +146,7 @@ void write_policy_model(const AgentNetworks& n, const std::string& path, const s
   } else {
     const std::string unit = g.node("Tanh", {g.node("Squeeze", {out, "axis0"})});  // [N, A]
     const std::string shifted = g.node("Add", {unit, g.scalar("one", 1.0f)});
-    g.node("Add", {g.node("Mul", {shifted, g.floats("action_scale", box_scale(n.action_space))}),
+    g.node("Add", {g.node("Mul", {shifted, g.floats("action_scale", box_action_scale(n.action_space))}),
                    g.floats("action_low", n.action_space.low)},
            "action");
     g.value(false, "action", onnx::TensorProto::FLOAT, {-1, n.action_space.flat_size()});
@@ -187,7 +176,7 @@ void write_abort_model(const AgentNetworks& n, AbortRule rule, double q_min, con
     g.value(true, "action", onnx::TensorProto::FLOAT, {-1, n.action_space.flat_size()});
     // the critics read the action scaled to [-1, 1], clamped
     const std::string scaled = g.node("Div", {g.node("Sub", {"action", g.floats("action_low", n.action_space.low)}),
-                                              g.floats("action_scale", box_scale(n.action_space))});
+                                              g.floats("action_scale", box_action_scale(n.action_space))});
     const std::string unit = g.node("Clip", {g.node("Sub", {scaled, g.scalar("one", 1.0f)}),
                                              g.scalar("minus_one", -1.0f), "one"});
     const std::string x = g.node("Concat", {"observation", unit});

@@ -20,9 +20,9 @@ namespace {
 
 // The run's config with the agents' replay buffers at one transition: loading
 // only the networks needs none. A config whose agents have no such keys is read as it is.
-ExperimentConfig config_without_buffers(const fs::path& config_file, bool lnt_mode) {
-  std::vector<std::string> overrides{"forward.buffer_size=1", "forward.learning_starts=0"};
-  if (lnt_mode) overrides.insert(overrides.end(), {"reset.buffer_size=1", "reset.learning_starts=0"});
+ExperimentConfig config_without_buffers(const fs::path& config_file) {
+  const std::vector<std::string> overrides{"forward.buffer_size=1", "forward.learning_starts=0",
+                                           "reset.buffer_size=1", "reset.learning_starts=0"};
   try {
     return load_config(config_file.string(), overrides);
   } catch (const ConfigError&) {
@@ -57,8 +57,7 @@ TrainedRun load_trained_run(const fs::path& folder) {
   verify_checkpoint(checkpoints);
   load_recorded_plugins(folder);  // the run's environment may come from a plugin
   TrainedRun run;
-  run.config = load_config(config_file.string());
-  run.config = config_without_buffers(config_file, run.config.lnt.mode == Mode::lnt);
+  run.config = config_without_buffers(config_file);
   run.env = make_environment(run.config.env);
   run.forward = trained_agent(run.config.forward, *run.env, checkpoints / "forward.pt", "forward");
   if (run.config.lnt.mode == Mode::lnt)

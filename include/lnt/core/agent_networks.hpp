@@ -27,7 +27,7 @@ struct DenseEnsemble {
   void check() const;
 };
 
-// A policy and its critics. Box actions: the policy's first A outputs of member 0
+// A policy and its critics. Box actions: the policy is one network whose A outputs
 // are the unit action before tanh (env action = low + (tanh + 1) (high - low) / 2);
 // the critics read (s, unit action) and give one value each. Discrete actions: the
 // policy's K members give a value per action and it takes the first argmax of
@@ -46,6 +46,8 @@ struct AgentNetworks {
   void check() const;
 };
 
+// The scale of a box's actions, (high - low) / 2: env action = low + (unit + 1) scale.
+std::vector<float> box_action_scale(const Space& action_space);
 // An action in env units scaled to [-1, 1] (clamped), as the critics read it.
 void unit_action(const Space& action_space, std::span<const float> action, std::span<float> unit);
 

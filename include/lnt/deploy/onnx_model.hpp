@@ -17,7 +17,7 @@ inline constexpr int kOnnxIrVersion = 8;
 
 // Write the policy model: input "observation" [N, obs] float; output "action":
 // [N, A] float in env units (box) or [N] int64 (discrete). Throws IoError naming the file;
-// std::invalid_argument for a box policy that is not one network of A outputs.
+// std::invalid_argument for networks that do not fit their spaces (AgentNetworks::check).
 void write_policy_model(const AgentNetworks& networks, const std::string& path, const std::string& description);
 
 // Write the abort-test model of a reset agent's networks: inputs "observation"
