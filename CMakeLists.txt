@@ -47,7 +47,18 @@ include(cmake/embed_model.cmake)
 # new task or algorithm is its own files plus one registration line.
 file(GLOB_RECURSE LNT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 file(GLOB LNT_MODELS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/envs/mujoco/*.xml)
-add_library(lnt ${LNT_SOURCES})
+# The build's commit, type and compiler, written anew at every build (run summaries record them).
+set(LNT_BUILD_INFO ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
+add_custom_target(lnt_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${LNT_BUILD_INFO}
+          -DBUILD_TYPE=${CMAKE_BUILD_TYPE} "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${LNT_BUILD_INFO}
+  COMMENT "Recording the build's commit")
+add_library(lnt ${LNT_SOURCES} ${LNT_BUILD_INFO})
+add_dependencies(lnt lnt_build_info)
+set_source_files_properties(${LNT_BUILD_INFO} PROPERTIES GENERATED ON SKIP_UNITY_BUILD_INCLUSION ON
+                            SKIP_PRECOMPILE_HEADERS ON)
 add_library(lnt::lnt ALIAS lnt)
 foreach(xml ${LNT_MODELS})
   get_filename_component(model ${xml} NAME_WE)

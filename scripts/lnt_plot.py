@@ -1,18 +1,27 @@
 #!/usr/bin/env python3
 # lnt_plot.py: plots for lnt ("Leave No Trace") run folders.
 #
-# Reads each run folder's progress.csv and summary.json and writes
+# Reads each run folder's progress.csv and summary.json (and phases.csv, if there) and writes
 #   RUN_DIR/plots/training.png        step reward, cumulative hard resets and irreversible visits
+#   RUN_DIR/plots/paper_axes.png      deployed return against cumulative hard resets (the paper's
+#                                     figure), env steps and forward steps, with the idle return
+#                                     (if the run evaluated)
 #   RUN_DIR/plots/aborts_heatmap.png  early aborts per grid cell (grid envs)
 #   RUN_DIR/plots/abort_falls.png     after early aborts: steps to the fall, and the share that fell
+#   RUN_DIR/plots/calibration.png     from phases.csv: the reset critics' value against the discounted
+#                                     reset return each reset phase earned, and the share of reset
+#                                     phases that reached the reset set over env steps
 # and, given several run folders, comparison plots in OUT_DIR:
 #   compare_training.png, compare_final.png (one curve / bar per config group),
+#   compare_paper_axes.png (deployed return against cumulative hard resets per config group, a
+#   panel per task),
 #   compare_episodes.png (steps and reward per episode and per life),
 #   compare_abort_falls.png (abort_falls.png per config group, if any run aborted);
 # and, given an experiment's results (`lnt sweep`'s experiment.json), its figures in OUT_DIR:
-#   metrics.png    each metric against the grid value: mean, 95% CI error bars and every seed
-#   curves.png     learning curves per cell (config x grid value) against env steps
-#   trade_off.png  one metric against another per cell (the experiment's trade_off)
+#   metrics.png     each metric against the grid value: mean, 95% CI error bars and every seed
+#   curves.png      learning curves per cell (config x grid value) against env steps
+#   paper_axes.png  deployed return against cumulative hard resets per cell, a panel per task
+#   trade_off.png   one metric against another per cell (the experiment's trade_off)
 #
 # Usage: python3 lnt_plot.py RUN_DIR [RUN_DIR ...] [--out OUT_DIR]
 #        python3 lnt_plot.py --experiment EXPERIMENT_JSON --out OUT_DIR
@@ -49,6 +58,19 @@ STATUS_QUO_LABEL = "status quo\n(one hard reset per episode)"
 SMOOTHING_FRACTION = 0.05  # moving-average window, as a fraction of the episodes
 COMPARE_POINTS = 200  # points of the common env-step grid in comparisons
 ABSORBING = ("H", "A")
+IDLE_LABEL = "idle (zero action)"
+# paper_axes.png's panels: the x column (at the evaluation rows), its axis label and the panel's title
+PAPER_AXES = (("hard_resets", "cumulative hard resets", "(a) against cumulative hard resets (the paper's figure)"),
+              ("env_steps", "environment steps", "(b) against environment steps"),
+              ("forward_steps", "forward steps (cumulative)", "(c) against forward steps"))
+SEED_CURVES = ("thin lines: single seeds; thick line and dots: the mean over seeds at each evaluation (x and y)\n"
+               f"dashed grey: {IDLE_LABEL}, mean over the seeds that have it")
+# phases.csv columns this script reads (of the reset rows only)
+PHASE_COLUMNS = ("kind", "start_step", "steps", "outcome", "began_fallen", "q_first_mean", "discounted_reset_return")
+PHASE_NUMBERS = PHASE_COLUMNS[1:3] + PHASE_COLUMNS[4:]  # parsed as numbers; the last two may be empty
+OUTCOME_COLOURS = {"reached": "C2", "failed": "C1", "fell": "C3", "terminated": "C4", "handed_back": "C0",
+                   "simulation_failure": "black"}  # a reset phase's outcome; others grey
+REACH_BINS = 12  # env-step bins of calibration.png's share of reset phases that reached the reset set
 
 
 class PlotError(Exception):
@@ -167,6 +189,54 @@ def config_group(run_name):
     return re.sub(r"-seed\d+$", "", run_name)
 
 
+def read_phases(path):
+    """Read the reset rows of phases.csv (forward rows are skipped unparsed) into a dict of column ->
+    array: start_step, steps, began_fallen, q_first_mean, discounted_reset_return (NaN where empty)
+    as floats, outcome as strings."""
+    with path.open(newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader, None)
+        if not header:
+            raise PlotError(f"{path}: the file is empty (no header line)")
+        missing = [c for c in PHASE_COLUMNS if c not in header]
+        if missing:
+            raise PlotError(f"{path}: missing column(s) {', '.join(missing)}")
+        kind, start, steps, outcome, fallen, q, ret = (header.index(c) for c in PHASE_COLUMNS)
+        width = max(kind, start, steps, outcome, fallen, q, ret) + 1
+        numbers, outcomes = [], []
+        nan = float("nan")
+        for fields in reader:
+            if len(fields) < width:
+                if not fields:
+                    continue  # a blank line
+                raise PlotError(f"{path}: line {reader.line_num}: {len(fields)} fields, the header has {len(header)}")
+            if fields[kind] != "reset":
+                continue
+            try:
+                numbers.append((float(fields[start]), float(fields[steps]), float(fields[fallen]),
+                                float(fields[q]) if fields[q] else nan, float(fields[ret]) if fields[ret] else nan))
+            except ValueError:
+                raise phase_error(path, reader.line_num, header, fields) from None
+            outcomes.append(fields[outcome])
+    table = np.array(numbers, dtype=float).reshape(len(numbers), len(PHASE_NUMBERS))
+    phases = {c: table[:, i] for i, c in enumerate(PHASE_NUMBERS)}
+    phases["outcome"] = np.array(outcomes, dtype=object)
+    return phases
+
+
+def phase_error(path, line, header, fields):
+    """The PlotError of a phases.csv row with a field that is not a number (or empty where it may not be)."""
+    for column in PHASE_NUMBERS:
+        text = fields[header.index(column)]
+        if not text and column in PHASE_NUMBERS[:3]:
+            return PlotError(f"{path}: line {line}: column {column} is empty")
+        try:
+            float(text or "nan")
+        except ValueError:
+            return PlotError(f"{path}: line {line}: column {column} is not a number: {text!r}")
+    return PlotError(f"{path}: line {line}: malformed row")
+
+
 # ----------------------------------------------------------------------------- series
 
 
@@ -191,6 +261,42 @@ def eval_per_step(progress, horizon):
     """Deployed evaluation return per step (eval_return / horizon) where evaluated."""
     keep = np.isfinite(progress["eval_return"])
     return progress["env_steps"][keep], progress["eval_return"][keep] / horizon
+
+
+def deployed_points(progress):
+    """The deployed return at each evaluation row, and the x values of paper_axes.png there:
+    {column: array} for cumulative hard resets, env steps and forward steps (summed over the episodes)."""
+    keep = np.isfinite(progress["eval_return"])
+    xs = {"hard_resets": progress["hard_resets"], "env_steps": progress["env_steps"],
+          "forward_steps": np.cumsum(progress["forward_steps"])}
+    return progress["eval_return"][keep], {c: x[keep] for c, x in xs.items()}
+
+
+def has_evaluations(run):
+    """True when the run has a deployed evaluation (an eval_return) on some row."""
+    return bool(np.isfinite(run["progress"]["eval_return"]).any())
+
+
+def idle_return(summary):
+    """The task's idle return (summary.json's idle_eval.mean_return); None when absent, as in older summaries."""
+    idle = summary.get("idle_eval")
+    value = idle.get("mean_return") if isinstance(idle, dict) else None
+    return float(value) if is_number(value) else None
+
+
+def task_of(runs):
+    """The one task (summary env) of runs; None when they are on several."""
+    envs = {str(r["summary"]["env"]) for r in runs}
+    return envs.pop() if len(envs) == 1 else None
+
+
+def shared_idle(runs):
+    """The mean idle return of runs on one task over those that have one (it differs a little by seed:
+    other evaluation episodes); None when they are on several tasks or none has one."""
+    values = [v for v in (idle_return(r["summary"]) for r in runs) if v is not None]
+    if not values or task_of(runs) is None:
+        return None
+    return float(np.mean(values))
 
 
 def cumulative(progress, column):
@@ -263,6 +369,12 @@ def draw_status_quo(ax, last_step, horizon, label=STATUS_QUO_LABEL):
     ax.plot(steps, steps / horizon, "--", color="grey", linewidth=1.2, label=label, zorder=3)
 
 
+def draw_idle(ax, value, label=IDLE_LABEL):
+    """Dashed grey line at the idle return (the zero action's deployed return); nothing if None."""
+    if value is not None:
+        ax.axhline(value, color="grey", linestyle="--", linewidth=1.2, label=label, zorder=2)
+
+
 def draw_band(ax, grid, curves, colour, label):
     """Mean of curves (one per seed) with a shaded band: the 95% bootstrap CI of the mean."""
     mean, low, high = band(curves)
@@ -320,6 +432,110 @@ def plot_training(run, path):
     falls_ax.plot(*cumulative(progress, "irreversible_visits"), color="C0", linewidth=1.8, label=f"this run ({summary['mode']})")
     style_panels(reward_ax, resets_ax, falls_ax)
     fig.suptitle(f"{summary['run']}  (mode {summary['mode']}, env {summary['env']})")
+    save(fig, path)
+
+
+def plot_paper_axes(run, path):
+    """paper_axes.png: the deployed return against cumulative hard resets (the paper's figure), env steps
+    and forward steps, with the task's idle return."""
+    summary = run["summary"]
+    returns, xs = deployed_points(run["progress"])
+    idle = idle_return(summary)
+    fig, axes = plt.subplots(1, 3, sharey=True, figsize=(15, 4.8), layout="constrained")
+    for ax, (column, xlabel, title) in zip(axes, PAPER_AXES):
+        ax.plot(xs[column], returns, "-o", color="C3", markersize=5, linewidth=1.4,
+                label=f"deployed evaluation ({len(returns)})")
+        draw_idle(ax, idle)
+        ax.set_title(title, loc="left", fontsize="medium")
+        ax.set_xlabel(xlabel)
+        ax.set_xlim(left=0)
+        ax.grid(True, alpha=0.3)
+    axes[0].set_ylabel("deployed return per episode")
+    axes[0].legend(fontsize="small", frameon=False)
+    fig.suptitle(f"{summary['run']}: deployed return  (mode {summary['mode']}, env {summary['env']})")
+    save(fig, path)
+
+
+def calibrated(phases):
+    """The reset phases of calibration.png's scatter: with a step, the critics' value and the return."""
+    return (phases["steps"] > 0) & np.isfinite(phases["q_first_mean"]) & np.isfinite(phases["discounted_reset_return"])
+
+
+def draw_calibration(ax, phases):
+    """The reset critics' value against the discounted reset return, a colour per outcome, the y = x line
+    and the mean bias (all phases; those that reached) in the title."""
+    keep = calibrated(phases)
+    q, ret, outcome = phases["q_first_mean"][keep], phases["discounted_reset_return"][keep], phases["outcome"][keep]
+    names, counts = np.unique(outcome, return_counts=True)
+    size, alpha = (24, 0.7) if len(q) < 2000 else (9, 0.45)  # fewer phases, bigger dots
+    for i in np.argsort(-counts, kind="stable"):  # the most common first: the rare ones stay visible on top
+        mine = outcome == names[i]
+        ax.scatter(q[mine], ret[mine], s=size, alpha=alpha, linewidths=0, color=OUTCOME_COLOURS.get(names[i], "grey"),
+                   label=f"{names[i]} ({counts[i]})", rasterized=True)
+    low, high = min(q.min(), ret.min()), max(q.max(), ret.max())
+    ax.plot([low, high], [low, high], "--", color="black", linewidth=1.1, label="y = x (no bias)")
+    bias = q - ret
+    reached = outcome == "reached"
+    parts = [f"{bias.mean():+.3g} over all {len(bias)}"]
+    if reached.any():
+        parts.append(f"{bias[reached].mean():+.3g} over the {int(reached.sum())} that reached")
+    ax.set_title("(a) reset critics' value at a reset phase's first step against its discounted return\n"
+                 f"mean bias (predicted - earned): {'; '.join(parts)}", loc="left", fontsize="medium")
+    ax.set_xlabel("predicted: q_first_mean (mean of the reset critics)")
+    ax.set_ylabel("earned: discounted_reset_return")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False, markerscale=2.5,
+              title="outcome (phases)", title_fontsize="small")
+    ax.grid(True, alpha=0.3)
+
+
+def draw_reach_share(ax, phases):
+    """The share of reset phases (with a step) that reached the reset set, per bin of env steps, one line
+    for those that began upright and one for those that began fallen; marker area and text: phases per bin."""
+    stepped = phases["steps"] > 0
+    starts = phases["start_step"][stepped]
+    reached = (phases["outcome"][stepped] == "reached").astype(float)
+    fallen = phases["began_fallen"][stepped]
+    edges = np.linspace(0.0, starts.max() + 1.0, REACH_BINS + 1)
+    which = np.clip(np.searchsorted(edges, starts, side="right") - 1, 0, REACH_BINS - 1)
+    centres = (edges[:-1] + edges[1:]) / 2
+    lines = ((0, "began_fallen = 0 (began upright)", "C0", 7), (1, "began_fallen = 1 (began fallen)", "C3", -13))
+    counts = {flag: np.bincount(which[fallen == flag], minlength=REACH_BINS) for flag, _, _, _ in lines}
+    biggest = max(max(c.max() for c in counts.values()), 1)
+    for flag, label, colour, offset in lines:
+        n = counts[flag]
+        if not n.sum():
+            continue
+        hits = np.bincount(which[fallen == flag], weights=reached[fallen == flag], minlength=REACH_BINS)
+        has = n > 0
+        share = hits[has] / n[has]
+        ax.plot(centres[has], share, "-", color=colour, linewidth=1.4,
+                label=f"{label}: {n.sum()} phases, {hits.sum() / n.sum():.0%} reached")
+        ax.scatter(centres[has], share, s=12 + 160 * n[has] / biggest, color=colour, alpha=0.8, zorder=3)
+        for x, y, k in zip(centres[has], share, n[has]):
+            ax.annotate(f"{k}", (x, y), textcoords="offset points", xytext=(0, offset), ha="center", fontsize=7,
+                        color=colour)
+    ax.set_title(f"(b) share of reset phases that reached the reset set, in {REACH_BINS} bins of env steps\n"
+                 "(marker area and the number by it: reset phases in the bin)", loc="left", fontsize="medium")
+    ax.set_xlabel("environment steps at the phase's start")
+    ax.set_ylabel("share that reached the reset set")
+    ax.set_ylim(-0.12, 1.12)
+    ax.set_xlim(0, edges[-1])
+    ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.16), fontsize="small", frameon=False)
+    ax.grid(True, alpha=0.3)
+
+
+def plot_calibration(run, phases, path):
+    """calibration.png: are the reset critics calibrated (their value against the return the phase
+    earned), and how often do the reset phases reach the reset set over training?"""
+    fig, (value_ax, share_ax) = plt.subplots(1, 2, figsize=(15, 6), layout="constrained",
+                                             gridspec_kw={"width_ratios": (1.15, 1)})
+    draw_calibration(value_ax, phases)
+    draw_reach_share(share_ax, phases)
+    fig.supxlabel("(a): the return is exact for a phase that reached the reset set; a phase that failed or fell was "
+                  "cut at T steps, one handed back when the forward agent took over: its return is truncated",
+                  fontsize="small", color="dimgrey")
+    s = run["summary"]
+    fig.suptitle(f"{s['run']}: reset phases (phases.csv; mode {s['mode']}, env {s['env']})")
     save(fig, path)
 
 
@@ -448,11 +664,20 @@ def write_run_plots(run, plots=None):
     """All single-run plots of one run into `plots` (default: RUN_DIR/plots/)."""
     plots = plots or run["dir"] / "plots"
     plot_training(run, plots / "training.png")
+    if has_evaluations(run):
+        plot_paper_axes(run, plots / "paper_axes.png")
     grid = run["summary"].get("grid")
     if grid and sum(grid["aborts_by_cell"]) > 0:
         plot_aborts_heatmap(run, plots / "aborts_heatmap.png")
     if has_abort_falls(run):
         plot_abort_falls(run, plots / "abort_falls.png")
+    if (run["dir"] / "phases.csv").is_file():
+        phases = read_phases(run["dir"] / "phases.csv")
+        if calibrated(phases).any():
+            plot_calibration(run, phases, plots / "calibration.png")
+        else:
+            print(f"  {run['dir'] / 'phases.csv'}: no reset phase with a step, a critics' value and a return; "
+                  "no calibration.png")
 
 
 # ----------------------------------------------------------------------------- comparison plots
@@ -502,6 +727,59 @@ def plot_compare_training(groups, colours, path):
     reward_ax.legend(handles=handles + key, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
     fig.suptitle(f"comparison over seeds: mean (line) and 95% bootstrap CI of the mean (band), first {steps[-1]:g} env steps")
     save(fig, path)
+
+
+def draw_return_vs_resets(ax, members, colour, label):
+    """Deployed return against cumulative hard resets: each seed thin, and the group's mean (hard resets
+    and return) at each evaluation thick, up to the fewest evaluations of a seed. False if none evaluated."""
+    curves = [(xs["hard_resets"], returns) for returns, xs in (deployed_points(r["progress"]) for r in members)
+              if len(returns)]
+    if not curves:
+        return False
+    for x, y in curves:
+        ax.plot(x, y, "-", color=colour, linewidth=0.8, alpha=0.35)
+    count = min(len(y) for _, y in curves)
+    mean_x = np.mean([x[:count] for x, _ in curves], axis=0)
+    mean_y = np.mean([y[:count] for _, y in curves], axis=0)
+    ax.plot(mean_x, mean_y, "-o", color=colour, linewidth=1.8, markersize=4, label=label)
+    return True
+
+
+def plot_paper_panels(panels, path, title):
+    """A panel per task of deployed return against cumulative hard resets: panels are
+    (task or None, [(label, runs, colour)]); the idle line where the task is known. The title's lines are
+    wrapped to the figure's width."""
+    cols = min(3, len(panels))
+    rows = (len(panels) + cols - 1) // cols
+    width = max(10.0, 5.2 * cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(width, 4.2 * rows + 1.4), layout="constrained", squeeze=False)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    for ax, (task, curves) in zip(axes.flat, panels):
+        drawn = [draw_return_vs_resets(ax, members, colour, label) for label, members, colour in curves]
+        if task is not None:
+            draw_idle(ax, shared_idle([r for (_, members, _), ok in zip(curves, drawn) if ok for r in members]))
+        ax.set_title(task if task is not None else "runs on several tasks", fontsize="medium")
+        ax.set_xlabel("cumulative hard resets")
+        ax.set_ylabel("deployed return per episode")
+        ax.set_xlim(left=0)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="small", frameon=False)
+    fig.suptitle("\n".join(part for line in title.split("\n") for part in wrap(line, int(width * 10.5))))
+    save(fig, path)
+
+
+def plot_compare_paper_axes(groups, colours, path):
+    """compare_paper_axes.png: deployed return against cumulative hard resets per config group (the
+    paper's figure), a panel per task, with the task's idle return."""
+    evaluated = {name: members for name, members in groups.items() if any(has_evaluations(r) for r in members)}
+    if not evaluated:
+        return
+    tasks = {}
+    for name, members in evaluated.items():
+        tasks.setdefault(task_of(members), []).append((group_label(name, members), members, colours[name]))
+    plot_paper_panels(list(tasks.items()), path, f"deployed return against cumulative hard resets per config group\n"
+                      f"{SEED_CURVES}")
 
 
 def draw_group_bars(ax, groups, colours, value):
@@ -600,6 +878,7 @@ def write_comparison(runs, out_dir):
     colours = group_colours(groups)
     plot_compare_training(groups, colours, out_dir / "compare_training.png")
     plot_compare_final(groups, colours, out_dir / "compare_final.png")
+    plot_compare_paper_axes(groups, colours, out_dir / "compare_paper_axes.png")
     plot_compare_episodes(groups, colours, out_dir / "compare_episodes.png")
     if any(has_abort_falls(r) for r in runs):
         plot_compare_abort_falls(groups, colours, out_dir / "compare_abort_falls.png")
@@ -843,6 +1122,31 @@ def plot_curves_by_task(report, runs_by_cell, tasks, path):
     save(fig, path)
 
 
+def plot_experiment_paper_axes(report, runs_by_cell, colours, path):
+    """paper_axes.png: deployed return against cumulative hard resets per cell, a panel per task (coloured
+    by mode when the experiment has several tasks, as curves.png), with each task's idle return."""
+    e = report["experiment"]
+    tasks = tasks_of(report)
+    env_of = {c["cell"]: c["env"] for c in report["cells"]}
+    modes, key_of = mode_colours(report), panel_key(report)
+    panels = []
+    for task in tasks:
+        curves = []
+        for cell, members in runs_by_cell.items():
+            if env_of[cell] != task:
+                continue
+            if len(tasks) > 1:
+                curves.append((key_of[cell], members, modes[key_of[cell]]))
+            else:
+                curves.append((group_label(cell, members), members, colours[cell]))
+        if any(has_evaluations(r) for _, members, _ in curves for r in members):
+            panels.append((task, curves))
+    if not panels:
+        return
+    plot_paper_panels(panels, path, f"{e['title']}\ndeployed return against cumulative hard resets per cell; "
+                      f"{experiment_subtitle(e)}\n{SEED_CURVES}")
+
+
 def draw_trade_off(ax, groups, names, first, colours, colour_of=None):
     """Each group's cells as points, mean and CI both ways, joined in grid order."""
     for label, points in groups:
@@ -919,6 +1223,7 @@ def write_experiment(json_path, out_dir):
             runs_by_cell[cell["cell"]] = members
     if runs_by_cell:
         plot_experiment_curves(report, runs_by_cell, cell_colours, out_dir / "curves.png")
+        plot_experiment_paper_axes(report, runs_by_cell, cell_colours, out_dir / "paper_axes.png")
     if report["experiment"].get("trade_off"):
         plot_experiment_trade_off(report, colours, out_dir / "trade_off.png")
 

@@ -311,7 +311,7 @@ int archive_sweep(const fs::path& folder, const fs::path& dest) {
     const fs::path from = folder / run.name;
     std::error_code ec;
     if (!fs::exists(from / "summary.json", ec)) continue;
-    for (const char* file : {"summary.json", "config.toml", "progress.csv"})
+    for (const char* file : {"summary.json", "config.toml", "progress.csv", "phases.csv"})
       if (fs::exists(from / file, ec)) copy_into(from / file, dest / run.name / file);
     ++copied;
   }

@@ -41,6 +41,7 @@ ActorCriticAgent::ActorCriticAgent(const ActorCriticConfig& config, const Space&
   q_pass_.emplace(*critics_);
   q_row_.assign(static_cast<size_t>(observation_size_ + action_size_), 0.0f);
   target_pass_.emplace(*target_critics_);
+  target_q_pass_.emplace(*target_critics_);
   member_losses_.assign(static_cast<size_t>(config.replay.ensemble_size), 0.0);
   input_ = torch::zeros({1, observation_size_});
   unit_action_.values.assign(static_cast<size_t>(action_size_), 0.0f);
@@ -94,15 +95,32 @@ void ActorCriticAgent::observe(const Transition& t) {
   ++observed_;
 }
 
+namespace {
+
+// The values of `pass`'s members at the one row x = (s, a), into `values`.
+void values_at_row(EnsemblePass& pass, const float* x, std::span<float> values) {
+  pass.prepare(1);
+  pass.forward(x, 0, 0, pass.members());
+  for (size_t m = 0; m < values.size(); ++m) values[m] = pass.output(static_cast<int64_t>(m))[0];
+}
+
+}  // namespace
+
 void ActorCriticAgent::q_values(std::span<const float> observation, const Action& action, std::span<float> values) {
   to_unit(action.values, unit_action_.values.data());
   float* x = q_row_.data();
   std::copy(observation.begin(), observation.end(), x);
   std::copy_n(unit_action_.values.data(), action_size_, x + observation_size_);
-  EnsemblePass& critics = *q_pass_;
-  critics.prepare(1);
-  critics.forward(x, 0, 0, critics.members());
-  for (size_t m = 0; m < values.size(); ++m) values[m] = critics.output(static_cast<int64_t>(m))[0];
+  values_at_row(*q_pass_, x, values);
+}
+
+void ActorCriticAgent::target_q_values(std::span<const float> observation, const Action& action,
+                                       std::span<float> values) {
+  to_unit(action.values, unit_action_.values.data());
+  float* x = q_row_.data();
+  std::copy(observation.begin(), observation.end(), x);
+  std::copy_n(unit_action_.values.data(), action_size_, x + observation_size_);
+  values_at_row(*target_q_pass_, x, values);
 }
 
 int64_t ActorCriticAgent::actor_batches() const {

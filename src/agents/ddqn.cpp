@@ -39,6 +39,7 @@ DdqnAgent::DdqnAgent(const DdqnConfig& config, const Space& observation_space,
   online_pass_.emplace(*online_);
   target_pass_.emplace(*target_);
   act_pass_.emplace(*online_);
+  target_act_pass_.emplace(*target_);
   member_losses_.assign(static_cast<size_t>(config.replay.ensemble_size), 0.0);
   wanted_.assign(static_cast<size_t>(config.replay.ensemble_size * config.replay.batch_size), 0.0f);
 }
@@ -105,6 +106,14 @@ bool DdqnAgent::act_batch(std::span<const float> observations, std::span<float> 
 void DdqnAgent::q_values(std::span<const float> observation, const Action& action,
                          std::span<float> values) {
   const EnsemblePass& q = values_at(observation);
+  for (size_t m = 0; m < values.size(); ++m) values[m] = q.output(static_cast<int64_t>(m))[action.index];
+}
+
+void DdqnAgent::target_q_values(std::span<const float> observation, const Action& action,
+                                std::span<float> values) {
+  EnsemblePass& q = *target_act_pass_;
+  q.prepare(1);
+  q.forward(observation.data(), 0, 0, q.members());
   for (size_t m = 0; m < values.size(); ++m) values[m] = q.output(static_cast<int64_t>(m))[action.index];
 }
 

@@ -1,6 +1,8 @@
 // Derived values of the experiment config, resolved once.
 #include "lnt/config/config.hpp"
 
+#include <cmath>
+
 #include "lnt/core/error.hpp"
 
 namespace lnt {
@@ -9,8 +11,15 @@ TrainerConfig ExperimentConfig::trainer_config() const {
   TrainerConfig t;
   static_cast<LntConfig&>(t) = lnt;
   t.horizon = env.horizon;
+  t.reset_discount = discount(reset);
   t.failure = failure.abort;
   return t;
+}
+
+double discounted_q_min(double safety, int64_t horizon, double gamma, double lowest_reset_reward) {
+  // Q of a state k = (1 - p) T steps from the reset set, each at the lowest reset reward
+  const double steps = (1.0 - safety) * static_cast<double>(horizon);
+  return lowest_reset_reward * (1.0 - std::pow(gamma, steps)) / (1.0 - gamma);
 }
 
 void resolve_config(ExperimentConfig& c) {
@@ -22,7 +31,12 @@ void resolve_config(ExperimentConfig& c) {
   if (c.resolved) return;
   if (c.env.horizon == 0) c.env.horizon = spec.default_horizon;
   if (c.env.reset_reward.empty() && !spec.reset_rewards.empty()) c.env.reset_reward = spec.reset_rewards.front().name;
-  if (!is_set(c.lnt.q_min)) c.lnt.q_min = -(1.0 - c.lnt.safety) * static_cast<double>(c.env.horizon);
+  if (c.lnt.protocol == Protocol::paper) c.lnt.reset_attempts = 1;  // the public code's only choice
+  if (!is_set(c.lnt.q_min))
+    c.lnt.q_min = c.lnt.protocol == Protocol::paper
+                      ? discounted_q_min(c.lnt.safety, c.env.horizon, discount(c.reset),
+                                         spec.lowest_reset_reward(c.env.reset_reward))
+                      : -(1.0 - c.lnt.safety) * static_cast<double>(c.env.horizon);
   if (!is_set(c.lnt.terminal_reset_value)) {
     const double gamma = discount(c.reset);
     c.lnt.terminal_reset_value = gamma * spec.lowest_reset_reward(c.env.reset_reward) / (1.0 - gamma);

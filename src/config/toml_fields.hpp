@@ -73,6 +73,11 @@ class Reader : public FieldVisitor {
   void optional_number(const char* key, double& out, const char*) override {
     const toml::node* n = get(key);
     if (!n) return;
+    if (const auto text = n->value_exact<std::string>()) {  // "auto": derived, as if the key were absent
+      if (*text != "auto") fail(key, "must be a number or \"auto\", got \"" + *text + "\"");
+      out = kUnset;
+      return;
+    }
     out = read_number(key, *n, RealRange{});
   }
 
@@ -250,7 +255,7 @@ class KeyLister : public FieldVisitor {
     add(key, "number", format_number(v), describe(r), doc);
   }
   void optional_number(const char* key, double& v, const char* doc) override {
-    add(key, "number", is_set(v) ? format_number(v) : "unset", "any finite number, or unset", doc);
+    add(key, "number", is_set(v) ? format_number(v) : "unset", "any finite number, or \"auto\" (unset)", doc);
   }
   void boolean(const char* key, bool& v, const char* doc) override {
     add(key, "boolean", v ? "true" : "false", "true or false", doc);

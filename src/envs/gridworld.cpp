@@ -189,4 +189,14 @@ EnvSpec gridworld_absorbing_goal_spec() {
                         absorbing_goal_4x4);
 }
 
+const std::vector<std::string>& GridWorld::state_variable_names() const {
+  static const std::vector<std::string> names{"row", "col"};
+  return names;
+}
+
+void GridWorld::state_variables(std::span<double> v) const {
+  v[0] = static_cast<double>(cell_ / layout_.cols);
+  v[1] = static_cast<double>(cell_ % layout_.cols);
+}
+
 }  // namespace lnt

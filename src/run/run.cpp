@@ -16,6 +16,8 @@
 #include "lnt/core/error.hpp"
 #include "lnt/core/plugins.hpp"
 #include "lnt/run/baseline.hpp"
+#include "lnt/run/build_info.hpp"
+#include "lnt/run/phase_csv.hpp"
 #include "lnt/run/folder_lock.hpp"
 #include "lnt/run/run_folder.hpp"
 #include "lnt/run/runtime.hpp"
@@ -82,6 +84,15 @@ int run_plot_script(const std::vector<std::string>& arguments, std::ostream& log
 
 namespace {
 
+// The environment's state variables (the StateVariables facet), for phases.csv's end_<name> columns.
+std::vector<std::string> state_variable_names(const Environment& env) {
+  const auto* facet = dynamic_cast<const StateVariables*>(&env);
+  if (!facet) return {};
+  std::vector<std::string> names = facet->state_variable_names();
+  if (names.size() > kMaxStateVariables) names.resize(kMaxStateVariables);
+  return names;
+}
+
 // The smallest multiple of `period` above `steps` (0 when periodic work is off).
 int64_t next_multiple(int64_t steps, int64_t period) { return period > 0 ? (steps / period + 1) * period : 0; }
 
@@ -118,6 +129,7 @@ class RunLoop {
         log_(options.log ? *options.log : std::cerr),
         clock_{wall_offset},
         csv_(folder / "progress.csv", /*append=*/resumed),
+        phases_(folder / "phases.csv", state_variable_names(*session.env), /*append=*/resumed),
         eval_seed_(evaluation_seed(config_.run.seed)) {
     const TrainerCounters& c = session_.trainer->counters();
     next_eval_ = next_multiple(c.env_steps, config_.run.eval_every_steps);
@@ -134,6 +146,7 @@ class RunLoop {
         log_episode_events(record);
         const std::optional<EvalResult> eval = evaluate_if_due();
         csv_.write(record, counters(), eval, clock_.seconds());
+        phases_.write(record);
         checkpoint_if_due();
         if (stopped_early()) break;
         print_progress_if_due();
@@ -283,6 +296,13 @@ class RunLoop {
     s.wall_seconds = clock_.seconds();
     s.env_steps_per_second = c.env_steps / std::max(s.wall_seconds, 1e-9);
     s.grid = session_.abort_map->summary();
+    s.protocol = t.protocol;
+    try {
+      s.phases = summarise_phases(folder_ / "phases.csv", config_.run.total_steps);
+    } catch (const UserError& e) {
+      log_ << "warning: " << e.what() << "; the summary has no phase figures\n";
+    }
+    s.build = build_info();
     return s;
   }
 
@@ -293,6 +313,7 @@ class RunLoop {
   std::ostream& log_;
   RunClock clock_;
   ProgressCsv csv_;
+  PhaseCsv phases_;
   uint64_t eval_seed_;
   int64_t next_eval_ = 0, next_checkpoint_ = 0;
   int64_t checkpoint_steps_ = -1;  // Env steps of the last checkpoint written or resumed from; -1: none.
@@ -371,6 +392,7 @@ RunResult resume_run(const std::filesystem::path& folder, const std::vector<std:
         << "); the damaged latest one is kept in " << (folder / "checkpoints.damaged").string() << "\n";
   }
   truncate_progress(folder / "progress.csv", session.trainer->counters().episodes);
+  truncate_phases(folder / "phases.csv", session.trainer->counters().episodes);
   write_file_atomically(config_path, to_toml(config));
   return train(session, folder, /*resumed=*/true, wall, options);
 }

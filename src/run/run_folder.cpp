@@ -80,6 +80,7 @@ void prepare_run_folder(const std::filesystem::path& folder, bool overwrite) {
       throw UserError("run folder '" + folder.string() +
                       "' already holds a run; choose another run.name or output_dir, or pass --overwrite");
     fs::remove(folder / "progress.csv", ec);
+    fs::remove(folder / "phases.csv", ec);
     fs::remove(folder / "summary.json", ec);
     fs::remove_all(folder / "plots", ec);
     for (const char* dir : {"checkpoints", "checkpoints.previous", "checkpoints.tmp", "checkpoints.damaged"})

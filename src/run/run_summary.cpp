@@ -55,9 +55,15 @@ void to_json(nlohmann::json& j, const RunSummary& s) {
           j[key] = value;
       },
       s);
+  // a counter an older lnt did not write stays unwritten (-1 in memory: not measured)
+  for (const char* key : {"empty_episodes", "stepped_reset_phases", "stepped_reset_successes"})
+    if (j["counters"].value(key, int64_t{0}) < 0) j["counters"].erase(key);
   if (s.grid) j["grid"] = *s.grid;
   if (s.eval_trend) j["eval_trend"] = *s.eval_trend;
   if (s.idle_eval) j["idle_eval"] = *s.idle_eval;
+  if (s.protocol) j["protocol"] = to_string(*s.protocol);
+  if (s.phases) j["phases"] = *s.phases;
+  if (s.build) j["build"] = *s.build;
 }
 
 void from_json(const nlohmann::json& j, RunSummary& s) {
@@ -82,6 +88,16 @@ void from_json(const nlohmann::json& j, RunSummary& s) {
   if (j.contains("eval_trend")) s.eval_trend = j.at("eval_trend").get<EvalTrend>();
   s.idle_eval.reset();
   if (j.contains("idle_eval")) s.idle_eval = j.at("idle_eval").get<EvalResult>();
+  s.protocol.reset();
+  if (j.contains("protocol")) {
+    const std::string name = j.at("protocol").get<std::string>();
+    s.protocol = value_of(kProtocols, name);
+    if (!s.protocol) throw std::invalid_argument("protocol \"" + name + "\" is not one lnt writes");
+  }
+  s.phases.reset();
+  if (j.contains("phases")) s.phases = j.at("phases").get<PhaseSummary>();
+  s.build.reset();
+  if (j.contains("build")) s.build = j.at("build");
 }
 
 namespace {

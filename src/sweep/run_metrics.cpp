@@ -17,7 +17,8 @@ std::vector<RunMetric> protocol_metrics() {
   return {
       {"hard_resets", "hard resets", "hard resets over the run", 1, 18, B::lower,
        [](S s) -> Value { return count(s.counters.hard_resets); }},
-      {"hard_resets_per_episode", "per episode", "hard resets per forward episode (status quo: 1)", 2, 14, B::lower,
+      {"hard_resets_per_episode", "per episode",
+       "hard resets per forward episode, episodes without an env step not counted (status quo: 1)", 2, 14, B::lower,
        [](S s) -> Value { return s.hard_resets_per_episode(); }},
       {"early_aborts", "early aborts", "forward episodes ended by a veto (of the reset critics or the failure critic)", 1,
        18, B::neither,
@@ -63,10 +64,14 @@ std::vector<RunMetric> diagnostic_metrics() {
        }},
       {"eval_falls", "eval falls", "deployed forward policy: fraction of episodes ending irreversibly", 2, 14, B::lower,
        [](S s) -> Value { return s.final_eval.irreversible_rate; }},
-      {"reset_success_rate", "reset success", "reset attempts that brought the system back", 2, 15, B::higher,
+      {"reset_success_rate", "reset success", "reset phases that took a step and brought the system back", 2, 15,
+       B::higher,
        [](S s) -> Value {
-         if (s.counters.reset_attempts == 0) return std::nullopt;
-         return count(s.counters.reset_successes) / count(s.counters.reset_attempts);
+         const auto& c = s.counters;
+         if (c.stepped_reset_phases < 0)  // an older summary: every reset phase, empty ones too
+           return c.reset_attempts == 0 ? Value() : Value(count(c.reset_successes) / count(c.reset_attempts));
+         if (c.stepped_reset_phases == 0) return std::nullopt;
+         return count(c.stepped_reset_successes) / count(c.stepped_reset_phases);
        }},
       {"aborts_by_failure_critic", "by failure critic", "with [failure]: early aborts the failure critic voted for", 1, 18, B::neither,
        [](S s) -> Value { return count(s.counters.aborts_by_failure_critic); }},
@@ -89,6 +94,36 @@ std::vector<RunMetric> diagnostic_metrics() {
        [](S s) -> Value { return count(s.counters.full_episodes); }},
       {"stall_hard_resets", "stall resets", "hard resets after lnt.stall_limit vetoed episodes in a row", 1, 14, B::lower,
        [](S s) -> Value { return count(s.counters.stall_hard_resets); }},
+      {"empty_episodes", "empty episodes", "episodes without an env step (a veto inside the reset set)", 0, 16,
+       B::neither,
+       [](S s) -> Value { return s.counters.empty_episodes < 0 ? Value() : Value(count(s.counters.empty_episodes)); }},
+  };
+}
+
+// What the phase records say (phases.csv; absent before them): resets by where they began, the critics' bias.
+Value share(int64_t part, int64_t whole) { return whole > 0 ? Value(count(part) / count(whole)) : std::nullopt; }
+
+std::vector<RunMetric> phase_metrics() {
+  return {
+      {"reversible_reset_success", "reset ok (rev.)",
+       "second half of training: reset phases that took a step from a reversible state and reached the reset set", 2,
+       17, B::higher,
+       [](S s) -> Value {
+         return s.phases ? share(s.phases->second_half_reversible_reached, s.phases->second_half_reversible)
+                         : std::nullopt;
+       }},
+      {"reset_began_fallen", "began fallen",
+       "second half of training: the share of reset phases (with a step) that began in an irreversible state", 2, 14,
+       B::lower,
+       [](S s) -> Value {
+         return s.phases ? share(s.phases->second_half_began_fallen, s.phases->second_half_reset_phases)
+                         : std::nullopt;
+       }},
+      {"calibration_bias", "Q bias", "reset critics: mean Q at a reset phase's start minus the return it earned", 1,
+       10, B::neither,
+       [](S s) -> Value { return s.phases ? s.phases->calibration_bias : std::nullopt; }},
+      {"falls_per_forward_step", "falls/fwd step", "forward phases that fell, per forward step", 5, 16, B::lower,
+       [](S s) -> Value { return s.phases ? s.phases->falls_per_forward_step : std::nullopt; }},
   };
 }
 
@@ -97,7 +132,7 @@ std::vector<RunMetric> diagnostic_metrics() {
 const std::vector<RunMetric>& run_metrics() {
   static const std::vector<RunMetric> list = [] {
     std::vector<RunMetric> all;
-    for (auto group : {protocol_metrics, evaluation_metrics, diagnostic_metrics}) {
+    for (auto group : {protocol_metrics, evaluation_metrics, diagnostic_metrics, phase_metrics}) {
       const std::vector<RunMetric> metrics = group();
       all.insert(all.end(), metrics.begin(), metrics.end());
     }

@@ -1,6 +1,8 @@
 // The Leave No Trace training loop (Algorithm 1 of the spec).
 #include "lnt/trainer/trainer.hpp"
 
+#include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace lnt {
@@ -26,7 +28,16 @@ Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_a
   next_observation_.assign(obs_size, 0.0f);
   forward_action_ = Action::for_space(env_.action_space());
   reset_action_ = Action::for_space(env_.action_space());
+  vetoed_action_ = Action::for_space(env_.action_space());
+  abort_observation_.assign(obs_size, 0.0f);
   if (reset_) q_values_.assign(static_cast<size_t>(reset_->ensemble_size()), 0.0f);
+  state_variables_ = dynamic_cast<const StateVariables*>(&env_);
+  if (config_.mode == Mode::lnt && config_.protocol == Protocol::paper) {
+    reset_targets_ = dynamic_cast<TargetCritics*>(reset_);
+    if (!reset_targets_)
+      throw std::invalid_argument("Trainer: lnt.protocol = \"paper\" reads the reset agent's target critics, "
+                                  "and this reset agent has none (TargetCritics)");
+  }
   if (failure) failure_.emplace(config_.failure, *failure, env_.action_space());
 }
 
@@ -54,6 +65,7 @@ bool Trainer::note_visit(const StepResult& result) {
   ++counters_.env_steps;
   fresh_start_ = false;
   counters_.lifetime_forward_reward += result.reward;
+  last_step_reward_ = result.reward;
   const bool entered = result.irreversible && !in_irreversible_;
   if (entered) ++counters_.irreversible_visits;
   in_irreversible_ = result.irreversible;
@@ -69,21 +81,6 @@ void Trainer::note_failure(EpisodeRecord& record, const StepResult& result) {
   record.simulation_failure = result.failure;
 }
 
-bool Trainer::vetoed(const Action& action) {
-  {
-    Stopwatch time(timing(&TrainerProfile::query));
-    reset_->q_values(observation_, action, q_values_);
-  }
-  return should_abort(config_.abort_rule, q_values_, config_.q_min);
-}
-
-Trainer::Veto Trainer::veto(const Action& action) {
-  Veto veto;
-  veto.by_reset = vetoed(action);
-  if (failure_) veto.by_failure = failure_->vetoes(observation_, action, at_reset_state_, counters_.env_steps);
-  return veto;
-}
-
 UpdateStats Trainer::learn_from_step(Agent& mine, const Action& action, const StepResult& result) {
   // with shared experience, the agent not in control learns from the step too, relabelled for its task
   Agent* other = config_.share_experience ? (&mine == &forward_ ? reset_ : &forward_) : nullptr;
@@ -95,24 +92,6 @@ UpdateStats Trainer::learn_from_step(Agent& mine, const Action& action, const St
   }
   if (failure_) failure_->observe(observation_, action, result, next_observation_);
   return updates_.update(mine, other, /*failure_too=*/true);
-}
-
-bool Trainer::recoverable() {
-  if (!config_.abort_only_if_recoverable) return true;
-  {
-    Stopwatch time(timing(&TrainerProfile::act));
-    reset_->act(observation_, /*explore=*/false, reset_action_);
-  }
-  return !vetoed(reset_action_);
-}
-
-bool Trainer::forward_may_go_on() {
-  {
-    Stopwatch time(timing(&TrainerProfile::act));
-    forward_.act(observation_, /*explore=*/true, forward_action_);
-  }
-  forward_action_pending_ = !veto(forward_action_).any();
-  return forward_action_pending_;
 }
 
 Transition Trainer::reset_transition(const Action& action, const StepResult& result) const {
@@ -138,7 +117,10 @@ EpisodeRecord Trainer::run_episode() {
     ++counters_.hard_resets;
     hard_reset();
   }
-  note_stall(record, counters_.env_steps > steps_before);
+  store_teleport_transition(record);
+  const bool took_a_step = counters_.env_steps > steps_before;
+  if (!took_a_step) count_if_measured(counters_.empty_episodes);
+  note_stall(record, took_a_step);
   return record;
 }
 
@@ -175,32 +157,13 @@ void Trainer::note_stall(EpisodeRecord& record, bool took_a_step) {
   }
 }
 
-bool Trainer::forward_action_vetoed(EpisodeRecord& record) {
-  if (forward_action_pending_) {  // after a hand-back, the action that passed the abort rule is taken as it is
-    forward_action_pending_ = false;
-    return false;
-  }
-  {
-    Stopwatch time(timing(&TrainerProfile::act));
-    forward_.act(observation_, /*explore=*/true, forward_action_);
-  }
-  if (!reset_) return false;
-  const Veto veto = this->veto(forward_action_);
-  if (!veto.any() || !recoverable()) return false;
-  record.early_abort = true;
-  record.aborted_by_reset_critic = veto.by_reset;
-  record.aborted_by_failure_critic = veto.by_failure;
-  ++counters_.early_aborts;
-  counters_.aborts_by_reset_critic += veto.by_reset;
-  counters_.aborts_by_failure_critic += veto.by_failure;
-  if (on_early_abort_) on_early_abort_(env_);
-  return true;
-}
-
 void Trainer::step_forward_phase(EpisodeRecord& record) {
   LossMean loss;
+  PhaseRecord& phase = record.forward_phase;
+  begin_phase(phase);
   for (int64_t t = 0; t < config_.horizon; ++t) {
-    // early abort: the vetoed action is never executed; a truncation for the forward agent, nothing stored
+    // early abort: the vetoed action is never executed; a truncation for the forward agent (lnt protocol)
+    // or, after the reset phase, the teleport transition (paper protocol)
     if (forward_action_vetoed(record)) break;
 
     const StepResult result = step_environment(forward_action_);
@@ -208,7 +171,7 @@ void Trainer::step_forward_phase(EpisodeRecord& record) {
       note_failure(record, result);
       break;
     }
-    note_visit(result);
+    if (note_visit(result)) phase.fell = true;
     ++counters_.forward_steps;
     ++record.forward_steps;
     record.forward_return += result.reward;
@@ -222,14 +185,26 @@ void Trainer::step_forward_phase(EpisodeRecord& record) {
     }
   }
   record.forward_loss = loss.value();
+  phase.steps = record.forward_steps;
+  phase.outcome = record.simulation_failure ? PhaseOutcome::simulation_failure
+                  : record.terminated       ? PhaseOutcome::terminated
+                  : record.early_abort      ? PhaseOutcome::aborted
+                                            : PhaseOutcome::horizon;
+  note_end_state(phase);
 }
 
 void Trainer::step_reset_phase(EpisodeRecord& record) {
   LossMean loss;
   record.reset_attempted = true;
   ++counters_.reset_attempts;
-  // already in the reset set (e.g. aborted at the start state): nothing to undo
-  bool done = at_reset_state_;
+  PhaseRecord& phase = record.reset_phase;
+  begin_phase(phase);
+  phase.attempt = attempts_.failed_in_a_row() + 1;
+  phase.discounted_reset_return = 0.0;
+  reset_discount_weight_ = 1.0;
+  // lnt protocol: already in the reset set (e.g. aborted at the start state), nothing to undo;
+  // the paper's code always takes a step first
+  bool done = config_.protocol == Protocol::lnt && at_reset_state_;
   const bool may_hand_back = config_.hand_back && record.early_abort;
   // after the failure critic's veto: first steer away from the failure, until the risk is below epsilon / 2
   bool steering = record.aborted_by_failure_critic && failure_ && failure_->steers();
@@ -246,6 +221,7 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
   record.reset_succeeded = done && !record.terminated && !record.simulation_failure;
   if (record.reset_succeeded) ++counters_.reset_successes;
   record.reset_loss = loss.value();
+  end_reset_phase(record);
 }
 
 bool Trainer::take_reset_step(EpisodeRecord& record, bool& steering, LossMean& loss) {
@@ -258,12 +234,17 @@ bool Trainer::take_reset_step(EpisodeRecord& record, bool& steering, LossMean& l
     reset_->act(observation_, config_.explore_in_reset || reset_->warming_up(), reset_action_);
   }
   const Action& action = steering ? failure_->steering_action() : reset_action_;
+  if (record.reset_steps == 0) {  // what the reset critics expect of the phase, against what it earns
+    query_reset_critics(action);
+    record.reset_phase.q_first = QSpread::of(q_values_);
+  }
   const StepResult result = step_environment(action);
   if (result.failure) {
     note_failure(record, result);
     return false;
   }
   const bool fell = note_visit(result);
+  if (fell) record.reset_phase.fell = true;
   ++counters_.reset_steps;
   ++record.reset_steps;
   if (fell) {
@@ -273,6 +254,9 @@ bool Trainer::take_reset_step(EpisodeRecord& record, bool& steering, LossMean& l
       ++counters_.post_abort_falls;
     }
   }
+  const Transition transition = reset_transition(action, result);
+  record.reset_phase.discounted_reset_return += reset_discount_weight_ * transition.reward;
+  reset_discount_weight_ *= config_.reset_discount;
   loss.add(learn_from_step(*reset_, action, result));
   observation_.swap(next_observation_);
   if (result.terminated) record.terminated = true;

@@ -16,6 +16,9 @@ TrainerCounters counters_from_json(const nlohmann::json& written) {
        {"hand_backs", "aborts_by_failure_critic", "post_abort_falls", "reset_phase_falls", "stabilise_steps",
         "first_step_vetoes", "full_episodes"})
     if (!counters.contains(key)) counters[key] = 0;
+  // before the phase records: not counted (-1, "not measured"), never taken as 0
+  for (const char* key : {"empty_episodes", "stepped_reset_phases", "stepped_reset_successes"})
+    if (!counters.contains(key)) counters[key] = -1;
   return counters.get<TrainerCounters>();
 }
 

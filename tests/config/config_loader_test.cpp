@@ -8,6 +8,7 @@
 #include "lnt/agents/sac.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -44,6 +45,25 @@ TEST(ConfigLoader, DerivedValuesFollowTheFinalValues) {
   const ExperimentConfig d = parse_config("[lnt]\nq_min = -7\n", {"env.horizon=12"});
   EXPECT_EQ(d.trainer_config().horizon, 12);
   EXPECT_DOUBLE_EQ(d.trainer_config().q_min, -7.0);
+}
+
+TEST(ConfigLoader, ThePaperProtocolsQMinIsTheDiscountedValueOfSafetyTimesTSteps) {
+  // r_low (1 - gamma^((1 - p) T)) / (1 - gamma): inside [r_low / (1 - gamma), 0] whatever T is
+  EXPECT_NEAR(discounted_q_min(0.3, 500, 0.99, -1.0), -(1.0 - std::pow(0.99, 350.0)) / 0.01, 1e-9);
+  EXPECT_NEAR(discounted_q_min(0.3, 500, 0.99, -1.0), -97.03, 0.01);
+  EXPECT_NEAR(discounted_q_min(0.5, 30, 0.99, -1.0), -(1.0 - std::pow(0.99, 15.0)) / 0.01, 1e-9);
+  EXPECT_GT(discounted_q_min(0.0, 1000000, 0.99, -1.0), -100.0 - 1e-9);
+  const std::string cheetah = "[env]\nname = \"cliff-cheetah\"\n[reset]\nalgo = \"sac\"\n";
+  const ExperimentConfig paper = parse_config(cheetah, {"lnt.protocol=paper", "lnt.reset_attempts=2"});
+  EXPECT_EQ(paper.lnt.protocol, Protocol::paper);
+  EXPECT_NEAR(paper.q_min(), discounted_q_min(0.3, 500, 0.99, -1.0), 1e-9);
+  EXPECT_EQ(paper.trainer_config().reset_attempts, 1);  // the public code's only choice
+  EXPECT_DOUBLE_EQ(paper.trainer_config().reset_discount, 0.99);
+  // an explicit q_min is kept; "auto" derives it
+  EXPECT_DOUBLE_EQ(parse_config(cheetah, {"lnt.protocol=paper", "lnt.q_min=-60"}).q_min(), -60.0);
+  EXPECT_NEAR(parse_config("[lnt]\nq_min = -60\n", {"lnt.q_min=auto"}).q_min(), -0.7 * 30, 1e-9);
+  EXPECT_NE(error_of("", {"lnt.q_min=often"}).find("\"auto\""), std::string::npos);
+  EXPECT_NE(error_of("", {"lnt.protocol=mine"}).find("lnt.protocol"), std::string::npos);
 }
 
 TEST(ConfigLoader, TerminalResetValueIsStayingAtTheLowestResetRewardForever) {

@@ -131,7 +131,8 @@ TEST(Trainer, EarlyAbortVetoesTheActionWhichIsNeverExecuted) {
   // the vetoed action is not stored: the forward agent saw only executed steps, none terminal
   ASSERT_EQ(forward.observed.size(), 6u);
   for (const auto& t : forward.observed) EXPECT_FALSE(t.terminal);
-  EXPECT_EQ(reset.q_queries, 3 * 3);
+  // per episode three forward proposals, and the reset phase's first action once (the phase record's Q)
+  EXPECT_EQ(reset.q_queries, 3 * (3 + 1));
 }
 
 TEST(Trainer, AbortAtTheResetStateNeedsNoResetStepsAndStallsAfterTheLimit) {
@@ -280,7 +281,7 @@ TEST(Trainer, AHandBackEndsTheResetPhaseOnceTheForwardActionPassesAgain) {
     EXPECT_EQ(trainer.counters().hand_backs, 1);
     EXPECT_EQ(trainer.counters().reset_successes, 1);
     EXPECT_EQ(forward.explored, 4);   // three forward steps proposed, one at the hand-back
-    EXPECT_EQ(reset.q_queries, 4);
+    EXPECT_EQ(reset.q_queries, 4 + 1);  // and the reset phase's first action (the phase record's Q)
 
     // a checkpoint between the hand-back and the next episode keeps the action that passed
     const nlohmann::json state = trainer.state();
@@ -296,7 +297,7 @@ TEST(Trainer, AHandBackEndsTheResetPhaseOnceTheForwardActionPassesAgain) {
     EXPECT_EQ(second.forward_steps, 10);
     EXPECT_FALSE(second.early_abort);
     EXPECT_EQ(forward.explored, 4 + 9);
-    EXPECT_EQ(reset.q_queries, 4 + 9);
+    EXPECT_EQ(reset.q_queries, 4 + 1 + 9 + 1);
     EXPECT_EQ(second.reset_steps, 10);
     EXPECT_FALSE(second.handed_back);
     EXPECT_TRUE(second.hard_reset);

@@ -19,6 +19,7 @@
 #include "lnt/agents/replay_buffer.hpp"
 #include "lnt/agents/replay_config.hpp"
 #include "lnt/core/agent.hpp"
+#include "lnt/core/target_critics.hpp"
 
 namespace lnt {
 
@@ -42,7 +43,7 @@ struct ActorCriticConfig {
 // target <- tau * online + (1 - tau) * target, parameter by parameter.
 void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double tau);
 
-class ActorCriticAgent : public Agent {
+class ActorCriticAgent : public Agent, public TargetCritics {
  public:
   void act(std::span<const float> observation, bool explore, Action& action) final;
   bool act_batch(std::span<const float> observations, std::span<float> actions) final;  // One policy pass.
@@ -51,6 +52,7 @@ class ActorCriticAgent : public Agent {
   UpdateStats update() final;
   int64_t ensemble_size() const final { return config_.replay.ensemble_size; }
   void q_values(std::span<const float> observation, const Action& action, std::span<float> values) final;
+  void target_q_values(std::span<const float> observation, const Action& action, std::span<float> values) final;
   // The critics' passes of an update are shared with `work` member range by member range.
   void share_work(WorkShare* work) final { work_ = work; }
   void save(const std::string& path) const final;
@@ -124,6 +126,7 @@ class ActorCriticAgent : public Agent {
 
   std::optional<EnsemblePass> critic_pass_, target_pass_;  // Hand-written passes of critics_ and target_critics_.
   std::optional<EnsemblePass> q_pass_;                     // critics_ at one (s, a), for q_values().
+  std::optional<EnsemblePass> target_q_pass_;              // target_critics_ at one (s, a), for target_q_values().
   std::vector<float> q_row_;                               // Scratch: q_values()' row (s, a).
   std::vector<float> critic_input_;                       // Scratch: critics' input rows.
   std::vector<double> member_losses_;                     // Scratch: each critic's loss.

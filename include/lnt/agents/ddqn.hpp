@@ -16,6 +16,7 @@
 #include "lnt/agents/replay_config.hpp"
 #include "lnt/core/agent.hpp"
 #include "lnt/core/error.hpp"
+#include "lnt/core/target_critics.hpp"
 
 namespace lnt {
 
@@ -45,7 +46,7 @@ struct DdqnConfig {
   double discount() const { return replay.gamma; }
 };
 
-class DdqnAgent : public Agent {
+class DdqnAgent : public Agent, public TargetCritics {
  public:
   // `name` appears in error messages ("forward", "reset").
   DdqnAgent(const DdqnConfig& config, const Space& observation_space, const Space& action_space,
@@ -58,6 +59,8 @@ class DdqnAgent : public Agent {
   int64_t ensemble_size() const override { return config_.replay.ensemble_size; }
   void q_values(std::span<const float> observation, const Action& action,
                 std::span<float> values) override;
+  void target_q_values(std::span<const float> observation, const Action& action,
+                       std::span<float> values) final;
   // Online and target network on s', online forward and backward on s: five passes of K members.
   double update_flops() const override;
   void save(const std::string& path) const override;
@@ -98,6 +101,7 @@ class DdqnAgent : public Agent {
   WorkShare* work_ = nullptr;
   std::optional<EnsemblePass> online_pass_, target_pass_;  // The update's passes, written by hand.
   std::optional<EnsemblePass> act_pass_;                   // The online members on one observation.
+  std::optional<EnsemblePass> target_act_pass_;            // The target members on one observation.
   std::vector<double> member_losses_;                      // Scratch: each member's loss.
   std::vector<float> wanted_;                              // Scratch: the target of each member's rows, [K, B].
   int64_t explore_steps_ = 0;

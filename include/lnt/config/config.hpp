@@ -80,8 +80,15 @@ struct ExperimentConfig {
   const std::string& run_name() const { return run.name; }
 };
 
+// The paper protocol's Q_min: the reset critics' discounted value of a state
+// (1 - safety) T steps from the reset set, each step at `lowest_reset_reward`:
+// r_low (1 - gamma^((1 - p) T)) / (1 - gamma), inside the Q range
+// [r_low / (1 - gamma), 0] whatever T is (-97.0 at p 0.3, T 500, gamma 0.99, r_low -1).
+double discounted_q_min(double safety, int64_t horizon, double gamma, double lowest_reset_reward);
+
 // Fill in every derived value: env.horizon (0: the environment's default),
-// env.reset_reward (empty: its first), lnt.q_min (unset: -(1 - safety) T),
+// env.reset_reward (empty: its first), lnt.q_min (unset: -(1 - safety) T, or
+// discounted_q_min under lnt.protocol = "paper", which also sets reset_attempts to 1),
 // lnt.terminal_reset_value (unset: gamma r_low / (1 - gamma) of the reset
 // agent) and run.name (empty: "<env>-<mode>-seed<seed>"). Validates the
 // environment settings against the registry, and that an enabled [failure]

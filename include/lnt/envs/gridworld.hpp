@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "lnt/core/environment.hpp"
+#include "lnt/core/state_variables.hpp"
 #include "lnt/envs/grid_cells.hpp"
 #include "lnt/render/view.hpp"
 #include "lnt/envs/registry.hpp"
@@ -50,7 +51,7 @@ void validate_grid_map(const std::vector<std::string>& rows);
 // 3 up; moving into the border stays. Observation: one-hot of the cell.
 // Forward reward: 0 on a goal cell, -1 elsewhere (gym reward - 1).
 // Reset reward: 0 on the start cell, -1 elsewhere; reset_done on the start cell.
-class GridWorld : public Environment, public GridCells {
+class GridWorld : public Environment, public GridCells, public StateVariables {
  public:
   explicit GridWorld(std::vector<std::string> rows);
 
@@ -62,6 +63,9 @@ class GridWorld : public Environment, public GridCells {
   void load_state(const std::vector<double>& state) override;
   const GridLayout* grid_layout() const override { return &layout_; }
   int64_t grid_cell() const override { return cell_; }
+  // The phase records' state variables: the cell's row and column.
+  const std::vector<std::string>& state_variable_names() const override;
+  void state_variables(std::span<double> values) const override;
 
  private:
   void write_observation(std::span<float> observation) const;

@@ -12,6 +12,7 @@
 
 #include "lnt/core/seeds.hpp"
 #include "lnt/run/eval_trend.hpp"
+#include "lnt/run/phase_csv.hpp"
 #include "lnt/trainer/evaluation.hpp"
 #include "lnt/trainer/trainer.hpp"
 
@@ -74,10 +75,20 @@ struct RunSummary {
   double wall_seconds = 0.0;
   double env_steps_per_second = 0.0;
   std::optional<AbortMapSummary> grid;
+  // Which protocol ran (lnt.protocol); absent in summaries from before it existed (lnt's own).
+  std::optional<Protocol> protocol;
+  // What phases.csv says: reset success by where phases began, the reset critics' calibration, forward falls.
+  std::optional<PhaseSummary> phases;
+  // The build that wrote it: commit, build type, compiler (absent in older summaries).
+  std::optional<nlohmann::json> build;
 
   // Hard resets per forward episode (status quo: 1).
+  // Episodes that took at least one env step (an older summary, which did not count the empty ones: all).
+  int64_t forward_episodes() const {
+    return counters.episodes - std::max<int64_t>(counters.empty_episodes, 0);
+  }
   double hard_resets_per_episode() const {
-    return static_cast<double>(counters.hard_resets) / std::max<double>(1.0, static_cast<double>(counters.episodes));
+    return static_cast<double>(counters.hard_resets) / std::max<double>(1.0, static_cast<double>(forward_episodes()));
   }
 };
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "lnt/core/agent.hpp"
+#include "lnt/trainer/phase_record.hpp"
 
 namespace lnt {
 
@@ -32,6 +33,8 @@ struct EpisodeRecord {
   double reset_loss = 0.0;      // Mean reset critic loss over the reset phase (NaN if no update).
   const char* simulation_failure = nullptr;  // What went wrong, if a step could not be simulated.
   bool stall_hard_reset = false;  // The hard reset answered stall_limit episodes in a row without a step.
+  PhaseRecord forward_phase;      // The phases' records (phases.csv); reset_phase.ran: a reset phase ran.
+  PhaseRecord reset_phase;
 };
 
 // Running mean of update losses over one phase (EpisodeRecord::forward_loss,
@@ -54,6 +57,8 @@ struct TrainerCounters {
   int64_t forward_steps = 0;
   int64_t reset_steps = 0;
   int64_t episodes = 0;
+  int64_t empty_episodes = 0;     // Episodes that took no env step (a veto in the reset set, lnt protocol): no
+                                  // forward episode in any per-episode figure.
   int64_t first_step_vetoes = 0;  // Forward episodes vetoed before their first step (no forward practice).
   int64_t full_episodes = 0;      // Forward episodes that ran all T steps.
   int64_t early_aborts = 0;             // Forward episodes ended by a veto, of the reset critics or the failure critic.
@@ -63,6 +68,8 @@ struct TrainerCounters {
   int64_t reset_phase_falls = 0;         // Entries into an irreversible state during reset phases.
   int64_t reset_attempts = 0;
   int64_t reset_successes = 0;
+  int64_t stepped_reset_phases = 0;     // Reset phases that took at least one env step.
+  int64_t stepped_reset_successes = 0;  // Of those, the ones that reached the reset set (or handed back).
   int64_t hard_resets = 0;
   int64_t irreversible_visits = 0;     // Entries into an irreversible state.
   int64_t terminations = 0;            // Terminal states reached.
@@ -74,12 +81,19 @@ struct TrainerCounters {
   double lifetime_forward_reward = 0;  // Sum of r_f over every env step of either phase.
 };
 
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrainerCounters, env_steps, forward_steps, reset_steps, episodes, first_step_vetoes,
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrainerCounters, env_steps, forward_steps, reset_steps, episodes, empty_episodes,
+                                   first_step_vetoes,
                                    full_episodes, early_aborts,
                                    aborts_by_reset_critic, aborts_by_failure_critic, post_abort_falls,
-                                   reset_phase_falls, reset_attempts, reset_successes, hard_resets, irreversible_visits, terminations,
+                                   reset_phase_falls, reset_attempts, reset_successes, stepped_reset_phases,
+                                   stepped_reset_successes, hard_resets, irreversible_visits, terminations,
                                    simulation_failures, stall_hard_resets, hand_backs, stabilise_steps, stalled_episodes_in_a_row,
                                    lifetime_forward_reward)
+
+// Count one more, unless the counter is -1, "not measured": an older checkpoint did not have it.
+inline void count_if_measured(int64_t& counter) {
+  if (counter >= 0) ++counter;
+}
 
 // Counters as a checkpoint or a summary.json holds them; those an older lnt
 // did not write yet are 0 (aborts_by_reset_critic: every early abort).

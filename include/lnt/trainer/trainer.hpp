@@ -16,6 +16,8 @@
 #include "lnt/core/agent.hpp"
 #include "lnt/core/environment.hpp"
 #include "lnt/core/failure_estimator.hpp"
+#include "lnt/core/state_variables.hpp"
+#include "lnt/core/target_critics.hpp"
 #include "lnt/trainer/episode_record.hpp"
 #include "lnt/trainer/failure_veto.hpp"
 #include "lnt/trainer/reset_attempts.hpp"
@@ -87,8 +89,19 @@ class Trainer {
   bool note_visit(const StepResult& result);
   void note_failure(EpisodeRecord& record, const StepResult& result);
   // Whether the reset critics' values of `action` at the current state fail
-  // the abort rule (Q_reset below Q_min, as the ensemble votes).
+  // the abort rule (Q_reset below Q_min, as the ensemble votes); the values stay in q_values_.
   bool vetoed(const Action& action);
+  // The reset critics' values of `action` at the current state into q_values_: the target
+  // critics under the paper's protocol, the online ones otherwise.
+  void query_reset_critics(const Action& action);
+  // A phase's first record fields, at the current state.
+  void begin_phase(PhaseRecord& phase) const;
+  // The task's state variables at the current state into `phase` (environments with the facet).
+  void note_end_state(PhaseRecord& phase) const;
+  // The reset phase's outcome and the counters of reset phases that took a step.
+  void end_reset_phase(EpisodeRecord& record);
+  // Paper protocol: the forward agent stores (s, a_vetoed, r, s_after_reset, not terminal).
+  void store_teleport_transition(const EpisodeRecord& record);
   // Who vetoes `action` at the current state: the reset critics, and the
   // failure critic once it may, outside the reset set.
   struct Veto {
@@ -121,6 +134,8 @@ class Trainer {
   TrainerCounters counters_;
   std::optional<FailureVeto> failure_;  // Set when the trainer is given a failure estimator.
   UpdateScheduler updates_;
+  TargetCritics* reset_targets_ = nullptr;          // The reset agent's target critics (paper protocol).
+  const StateVariables* state_variables_ = nullptr;  // The environment's facet, if it has one.
 
   bool started_ = false;
   bool at_reset_state_ = true;     // The current state is in S_reset.
@@ -132,6 +147,10 @@ class Trainer {
   std::vector<float> q_values_;
   Action forward_action_;
   Action reset_action_;
+  Action vetoed_action_;                    // Paper protocol: the vetoed action, for the teleport transition.
+  std::vector<float> abort_observation_;    // Paper protocol: where it was vetoed.
+  double last_step_reward_ = 0.0;           // Forward reward of the latest env step (the teleport's r).
+  double reset_discount_weight_ = 1.0;      // gamma^t of the reset phase's step t.
   std::function<void(const Environment&)> on_early_abort_;
   TrainerProfile* profile_ = nullptr;
 };

@@ -21,9 +21,24 @@ inline const Choices<Mode> kModes{
     {"lnt", Mode::lnt}, {"status_quo", Mode::status_quo}, {"forward_only", Mode::forward_only}};
 inline std::string to_string(Mode mode) { return name_of(kModes, mode); }
 
+// Which rules of Algorithm 1 run in lnt mode: lnt's own, or the paper's public
+// code's (brain-research/LeaveNoTrace, lnt.py SafetyWrapper), point by point
+// in docs/configuration.md.
+enum class Protocol {
+  lnt,    // The online critics veto; a vetoed forward episode is a truncation; a reset phase that
+          // begins in the reset set takes no step; N = reset_attempts; stalls end in hard resets.
+  paper,  // The target critics veto; the forward agent stores the "teleport" transition (s, a_vetoed,
+          // r, s_after_reset, not terminal); every reset phase takes at least one step; N = 1;
+          // q_min, unset, is the discounted value of (1 - safety) T steps at the lowest reset reward.
+};
+
+inline const Choices<Protocol> kProtocols{{"lnt", Protocol::lnt}, {"paper", Protocol::paper}};
+inline std::string to_string(Protocol protocol) { return name_of(kProtocols, protocol); }
+
 // The [lnt] section: the training protocol.
 struct LntConfig {
   Mode mode = Mode::lnt;
+  Protocol protocol = Protocol::lnt;
   double safety = 0.3;
   double q_min = kUnset;
   int64_t reset_attempts = 1;
@@ -40,11 +55,16 @@ struct LntConfig {
   void fields(FieldVisitor& v) {
     v.choice("mode", mode, kModes,
              "lnt: forward and reset agents; status_quo: a hard reset after every episode; forward_only: no resets.");
-    v.number("safety", safety, {0.0, 1.0, true, true}, "p in (0, 1): Q_min = -(1 - p) T unless q_min is set.");
+    v.choice("protocol", protocol, kProtocols,
+             "lnt: lnt's own rules; paper: the paper's public code's (target-critic veto, teleport transition, "
+             "reset phases of at least one step, N = 1, q_min from safety in discounted units).");
+    v.number("safety", safety, {0.0, 1.0, true, true},
+             "p in (0, 1), when q_min is unset: Q_min = -(1 - p) T (protocol lnt), or the reset critics' "
+             "discounted value of (1 - p) T steps at the lowest reset reward (protocol paper).");
     v.optional_number("q_min", q_min,
                       "Abort when the abort rule's value of Q_reset(s, a) is below this; unset: from safety.");
     v.integer("reset_attempts", reset_attempts, {1, 1000000},
-              "N: failed reset phases in a row before a hard reset.");
+              "N: failed reset phases in a row before a hard reset. Protocol paper: 1.");
     v.choice("abort_rule", abort_rule, kAbortRules,
              "How the K reset critics vote: optimistic (all below Q_min), realistic (mean), pessimistic (any).");
     v.boolean("share_experience", share_experience, "Each agent also learns from the other's steps, relabelled.");
@@ -105,6 +125,7 @@ struct FailureAbortConfig {
 // terminal_reset_value adds nothing), T, and the failure critic's veto.
 struct TrainerConfig : LntConfig {
   int64_t horizon = 30;  // T: most steps of one forward and of one reset phase ([env] horizon).
+  double reset_discount = 0.99;  // The reset agent's gamma: the phase records' discounted reset return.
   FailureAbortConfig failure;  // Read when the trainer is given a failure estimator.
 };
 

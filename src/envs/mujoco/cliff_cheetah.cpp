@@ -68,4 +68,17 @@ EnvSpec cliff_cheetah_spec() {
   return spec;
 }
 
+const std::vector<std::string>& CliffCheetah::state_variable_names() const {
+  static const std::vector<std::string> names{"x", "x_velocity", "torso_z", "pitch"};
+  return names;
+}
+
+void CliffCheetah::state_variables(std::span<double> v) const {
+  const mjData* d = physics().data();
+  v[0] = d->qpos[0];
+  v[1] = d->qvel[0];
+  v[2] = d->xpos[3 * torso_ + 2];
+  v[3] = d->qpos[2];
+}
+
 }  // namespace lnt

@@ -80,4 +80,17 @@ EnvSpec cliff_walker_spec() {
   return spec;
 }
 
+const std::vector<std::string>& CliffWalker::state_variable_names() const {
+  static const std::vector<std::string> names{"x", "x_velocity", "torso_height", "pitch"};
+  return names;
+}
+
+void CliffWalker::state_variables(std::span<double> v) const {
+  const mjData* d = physics().data();
+  v[0] = d->qpos[0];
+  v[1] = d->qvel[0];
+  v[2] = d->xpos[3 * torso_ + 2];
+  v[3] = d->qpos[2];
+}
+
 }  // namespace lnt

@@ -83,4 +83,17 @@ EnvSpec hopper_spec() {
   return spec;
 }
 
+const std::vector<std::string>& Hopper::state_variable_names() const {
+  static const std::vector<std::string> names{"x", "x_velocity", "height", "pitch"};
+  return names;
+}
+
+void Hopper::state_variables(std::span<double> v) const {
+  const mjData* d = physics().data();
+  v[0] = d->qpos[0];
+  v[1] = d->qvel[0];
+  v[2] = d->qpos[1];
+  v[3] = d->qpos[2];
+}
+
 }  // namespace lnt

@@ -149,4 +149,15 @@ EnvSpec peg_removal_spec() {
                   PegInsertion::Direction::remove);
 }
 
+const std::vector<std::string>& PegInsertion::state_variable_names() const {
+  static const std::vector<std::string> names{"peg_to_start", "peg_to_goal", "tip_in_hole"};
+  return names;
+}
+
+void PegInsertion::state_variables(std::span<double> v) const {
+  v[0] = distance_to_start();
+  v[1] = distance_to_goal();
+  v[2] = tip_in_hole() ? 1.0 : 0.0;
+}
+
 }  // namespace lnt

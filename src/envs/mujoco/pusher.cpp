@@ -72,4 +72,18 @@ EnvSpec pusher_spec() {
   return spec;
 }
 
+const std::vector<std::string>& Pusher::state_variable_names() const {
+  static const std::vector<std::string> names{"puck_to_start", "puck_to_goal", "puck_to_fingertip", "puck_to_base"};
+  return names;
+}
+
+void Pusher::state_variables(std::span<double> v) const {
+  const mjData* d = physics().data();
+  const double px = d->qpos[3], py = d->qpos[4];
+  v[0] = norm2(px - kPuckStart[0], py - kPuckStart[1]);
+  v[1] = norm2(px - kGoal[0], py - kGoal[1]);
+  v[2] = norm2(px - d->site_xpos[3 * fingertip_], py - d->site_xpos[3 * fingertip_ + 1]);
+  v[3] = norm2(px, py);
+}
+
 }  // namespace lnt

@@ -5,6 +5,7 @@
 // start line x = 0. Falling into the ditch is irreversible: nothing climbs back up.
 #pragma once
 
+#include "lnt/core/state_variables.hpp"
 #include "lnt/envs/mujoco/mujoco_task.hpp"
 
 namespace lnt {
@@ -18,7 +19,7 @@ namespace lnt {
 // the cheetah moves slower than 1 m/s (the reward alone passes 0.7 upside down,
 // or running backwards through the start line, from where no forward step is safe). Irreversible: the torso below z = -0.5.
 // env.reset_reward = "paper" gives the paper's sparse reset reward instead (paper_reset_score).
-class CliffCheetah : public MujocoTask {
+class CliffCheetah : public MujocoTask, public StateVariables {
  public:
   static constexpr double kCliffX = 14.0;      // The platform's far edge.
   static constexpr double kPlatformBack = -2.0;  // The platform's near edge, with a wall on it.
@@ -39,6 +40,10 @@ class CliffCheetah : public MujocoTask {
   // The forward reward, in [0, 1].
   static double forward_reward(double x_velocity);
 
+
+  // The phase records' state variables: x, x_velocity, torso_z, pitch.
+  const std::vector<std::string>& state_variable_names() const override;
+  void state_variables(std::span<double> values) const override;
  protected:
   void place_initial_state(std::mt19937_64& rng) override;
   void write_observation(std::span<float> observation) const override;

@@ -4,6 +4,7 @@
 // walks back, standing, to the start line x = 0. The pit is irreversible.
 #pragma once
 
+#include "lnt/core/state_variables.hpp"
 #include "lnt/envs/mujoco/mujoco_task.hpp"
 
 namespace lnt {
@@ -22,7 +23,7 @@ namespace lnt {
 // ground, or walking through the start line).
 // Irreversible: the torso below z = -0.5 (in the pit).
 // env.reset_reward = "paper" gives the paper's sparse reset reward instead (paper_reset_score).
-class CliffWalker : public MujocoTask {
+class CliffWalker : public MujocoTask, public StateVariables {
  public:
   static constexpr double kCliffX = 6.0;
   static constexpr double kPlatformBack = -2.0;  // The platform's near edge, with a wall on it.
@@ -44,6 +45,10 @@ class CliffWalker : public MujocoTask {
   // - 1, its reset set the score with the zero action above 0.7 (|x| < 0.5).
   static double paper_reset_score(double x, double torso_height, double control);
 
+
+  // The phase records' state variables: x, x_velocity, torso_height, pitch.
+  const std::vector<std::string>& state_variable_names() const override;
+  void state_variables(std::span<double> values) const override;
  protected:
   void place_initial_state(std::mt19937_64& rng) override;
   void write_observation(std::span<float> observation) const override;

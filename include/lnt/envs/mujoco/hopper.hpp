@@ -7,6 +7,7 @@
 
 #include <span>
 
+#include "lnt/core/state_variables.hpp"
 #include "lnt/envs/mujoco/mujoco_task.hpp"
 
 namespace lnt {
@@ -22,7 +23,7 @@ namespace lnt {
 // -1 into [-1, 0]; reset_done: healthy and slower than 0.5 m/s (standing, not
 // hopping away: a hopping hopper is the forward goal, not the reset set).
 // Initial state: qpos and qvel + U(-0.005, 0.005).
-class Hopper : public MujocoTask {
+class Hopper : public MujocoTask, public StateVariables {
  public:
   static constexpr double kHealthyHeight = 0.7;  // Height of the torso's frame above which it is healthy.
   static constexpr double kHealthyPitch = 0.2;   // |pitch| below which it is healthy.
@@ -39,6 +40,10 @@ class Hopper : public MujocoTask {
   // The reset score before the shift, in [0, 1].
   static double reset_score(bool healthy, double x_velocity);
 
+
+  // The phase records' state variables: x, x_velocity, height, pitch.
+  const std::vector<std::string>& state_variable_names() const override;
+  void state_variables(std::span<double> values) const override;
  protected:
   void place_initial_state(std::mt19937_64& rng) override;
   void write_observation(std::span<float> observation) const override;

@@ -7,6 +7,7 @@
 
 #include <array>
 
+#include "lnt/core/state_variables.hpp"
 #include "lnt/envs/mujoco/mujoco_task.hpp"
 
 namespace lnt {
@@ -22,7 +23,7 @@ namespace lnt {
 // the other score shifted by -1 into [-1, 0]; reset_done when that score with
 // the zero action is above 0.7 (the paper's test): for removal, d_start < 0.375.
 // The two postures are 0.5 apart (d6), so the inserted peg is not in the removal's reset set.
-class PegInsertion : public MujocoTask {
+class PegInsertion : public MujocoTask, public StateVariables {
  public:
   enum class Direction { insert, remove };
 
@@ -44,6 +45,10 @@ class PegInsertion : public MujocoTask {
   double distance_to_goal() const;
   double distance_to_start() const;
 
+
+  // The phase records' state variables: peg_to_start, peg_to_goal, tip_in_hole.
+  const std::vector<std::string>& state_variable_names() const override;
+  void state_variables(std::span<double> values) const override;
  protected:
   void place_initial_state(std::mt19937_64& rng) override;
   void write_observation(std::span<float> observation) const override;

@@ -5,6 +5,7 @@
 
 #include <array>
 
+#include "lnt/core/state_variables.hpp"
 #include "lnt/envs/mujoco/mujoco_task.hpp"
 
 namespace lnt {
@@ -21,7 +22,7 @@ namespace lnt {
 // above 0.7 and the puck is within 0.1 m of its start (the reward alone can
 // pass 0.7 with the puck lost out of reach, the fingertip near it). Irreversible: the puck more than 0.6 m from the arm's base.
 // Success: the puck within 0.05 m of the goal.
-class Pusher : public MujocoTask {
+class Pusher : public MujocoTask, public StateVariables {
  public:
   // The paper's layout around the arm's base: puck and goal mirror images,
   // 0.43 m from the base and 0.7 m apart; the arm starts stretched along x.
@@ -40,6 +41,10 @@ class Pusher : public MujocoTask {
   // from the fingertip, with action norm `effort`; in [0, 1].
   static double push_reward(double to_target, double to_fingertip, double effort);
 
+
+  // The phase records' state variables: puck_to_start, puck_to_goal, puck_to_fingertip, puck_to_base.
+  const std::vector<std::string>& state_variable_names() const override;
+  void state_variables(std::span<double> values) const override;
  protected:
   void place_initial_state(std::mt19937_64& rng) override;
   void write_observation(std::span<float> observation) const override;
