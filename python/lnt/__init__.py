@@ -17,13 +17,13 @@ from typing import Any, Callable, Optional, Sequence
 import numpy as np
 
 from . import _lnt
-from ._lnt import AbortMonitor, Policy, UserError
+from ._lnt import AbortMonitor, EnvironmentError, Policy, UserError
 
 # the package's own copy of the plot script, for plots=True
 _lnt.set_share_dir(str(pathlib.Path(__file__).resolve().parent / "share"))
 
-__all__ = ["AbortMonitor", "Box", "Discrete", "Env", "Policy", "RunResult", "UserError", "check_environment",
-           "envs", "make", "register_env", "resume", "train"]
+__all__ = ["AbortMonitor", "Box", "Discrete", "Env", "EnvironmentError", "Policy", "RunResult", "UserError",
+           "check_environment", "envs", "make", "register_env", "resume", "train"]
 
 try:  # a gymnasium.Env when Gymnasium is there; the same API without it
     import gymnasium as _gym
@@ -173,7 +173,10 @@ def train(config, overrides: Sequence[str] = (), env: Optional[str] = None,
     C++ with the GIL released; Ctrl-C stops it with its checkpoint and summary written,
     then raises KeyboardInterrupt (lnt.resume continues it); with a Python environment,
     at once from inside its call, the run keeping its last periodic checkpoint. Bad input raises
-    lnt.UserError with the message `lnt train` prints. `overwrite`: reuse a run folder
+    lnt.UserError with the message `lnt train` prints. A Python environment's exception is
+    raised as it was, a value it returned that is not finite as lnt.EnvironmentError (naming
+    the field, its index and the env step), each after the run folder and its summary
+    (status "failed") are written. `overwrite`: reuse a run folder
     that already holds a run (`lnt train --overwrite`)."""
     extra = list(overrides)
     if env is not None:

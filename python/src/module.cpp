@@ -16,6 +16,7 @@ PYBIND11_MODULE(_lnt, m) {
   using namespace lnt::python;
   m.doc() = "lnt's C++ core: Leave No Trace training, environments and trained policies";
   py::register_exception<lnt::UserError>(m, "UserError", PyExc_ValueError);
+  py::register_exception<lnt::EnvironmentError>(m, "EnvironmentError", PyExc_RuntimeError);
   // a Python environment's exception comes out as it was raised, traceback included
   py::register_exception_translator([](std::exception_ptr p) {
     try {

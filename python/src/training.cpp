@@ -1,6 +1,7 @@
 // lnt.train and lnt.resume: a run in C++ with the GIL released, stopped cleanly
 // (checkpoint and summary written) when Python has a signal to handle (Ctrl-C),
-// which is then raised. A Python environment's exception is raised as it was; a
+// which is then raised. A Python environment's exception is raised as it was (after the
+// run folder's summary is written), a value it returned that is not finite as lnt.EnvironmentError; a
 // Ctrl-C that arrives inside a Python environment's call is raised from there,
 // the run keeping its last periodic checkpoint.
 #include "module.hpp"
@@ -31,10 +32,19 @@ py::tuple run(const std::string& config, const std::vector<std::string>& overrid
   RunResult result;
   {
     py::gil_scoped_release release;  // a PythonError from the environment is raised as it was (module.cpp)
-    result = resume_dir.empty() ? train_run(load_config(config, overrides), options)
-                                : resume_run(resume_dir, overrides, options);
+    try {
+      result = resume_dir.empty() ? train_run(load_config(config, overrides), options)
+                                  : resume_run(resume_dir, overrides, options);
+    } catch (const UserError&) {
+      // a Python environment that raised in the check before training: its own exception, traceback and all
+      py::gil_scoped_acquire gil;
+      if (kept_python_error()) throw PythonError("the environment raised");
+      throw;
+    }
   }
   if (signal_error) throw std::move(*signal_error);
+  // the environment failed; the run folder and its summary are written: its exception is raised on
+  if (result.environment_failure) std::rethrow_exception(result.environment_failure);
   return py::make_tuple(result.folder.string(), nlohmann::json(result.summary).dump(), result.ok);
 }
 

@@ -12,6 +12,7 @@ TrainerConfig ExperimentConfig::trainer_config() const {
   static_cast<LntConfig&>(t) = lnt;
   t.horizon = env.horizon;
   t.reset_discount = discount(reset);
+  t.non_finite = run.non_finite;
   t.failure = failure.abort;
   return t;
 }

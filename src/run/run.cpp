@@ -15,6 +15,7 @@
 #include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/core/plugins.hpp"
+#include "lnt/envs/check_environment.hpp"
 #include "lnt/run/baseline.hpp"
 #include "lnt/run/build_info.hpp"
 #include "lnt/run/phase_csv.hpp"
@@ -83,6 +84,18 @@ int run_plot_script(const std::vector<std::string>& arguments, std::ostream& log
 }
 
 namespace {
+
+// run.check_env: a short conformance check of the environment before training; UserError listing what fails.
+void check_before_training(const EnvConfig& env) {
+  CheckOptions options;
+  options.steps = 1000;
+  const std::vector<std::string> failures = check_environment(check_env_config(env), options);
+  if (failures.empty()) return;
+  std::string message = "environment '" + env.name + "' fails its conformance check (lnt check-env " + env.name +
+                        " says more):";
+  for (const std::string& f : failures) message += "\n  - " + f;
+  throw UserError(message + "\nrun.check_env=false trains without the check");
+}
 
 // The environment's state variables (the StateVariables facet), for phases.csv's end_<name> columns.
 std::vector<std::string> state_variable_names(const Environment& env) {
@@ -155,14 +168,24 @@ class RunLoop {
       status_ = RunStatus::failed;
       message_ = e.what();
       log_ << "error: " << message_ << "\n";
+    } catch (const EnvironmentError& e) {
+      stop_on_environment_failure(e);
     } catch (const IoError& e) {
       stop_on_write_failure(e);
     }
-    // final deployed evaluation, checkpoint and summary: written whatever happened above
-    last_eval_ = evaluate_policy();
-    idle_eval_ = idle_evaluation(*session_.eval_env, session_.trainer_config.horizon,
-                                 std::max<int64_t>(config_.run.eval_episodes, 1), eval_seed_);
-    if (status_ != RunStatus::failed && !write_failed_) {
+    // final deployed evaluation, checkpoint and summary: written whatever happened above (after the
+    // environment failed, no more of its steps are taken: the summary keeps the last evaluation)
+    if (!environment_failed_) {
+      try {
+        last_eval_ = evaluate_policy();
+        idle_eval_ = idle_evaluation(*session_.eval_env, session_.trainer_config.horizon,
+                                     std::max<int64_t>(config_.run.eval_episodes, 1), eval_seed_);
+      } catch (const EnvironmentError& e) {
+        stop_on_environment_failure(e);
+      }
+    }
+    if (!last_eval_) last_eval_ = EvalResult{};
+    if (status_ != RunStatus::failed && !write_failed_ && !environment_failed_) {
       try {
         session_.save_checkpoint(folder_, clock_.seconds());
       } catch (const IoError& e) {
@@ -175,6 +198,8 @@ class RunLoop {
 
   // True when a file could not be written and the run stopped on it.
   bool write_failed() const { return write_failed_; }
+  // The environment's failure (its own exception where it threw one), or null.
+  std::exception_ptr environment_failure() const { return environment_failure_; }
 
  private:
   const TrainerCounters& counters() const { return session_.trainer->counters(); }
@@ -190,6 +215,26 @@ class RunLoop {
                                       : "; the checkpoint of step " + std::to_string(checkpoint_steps_) +
                                             " and the rows before it are kept: make room, then lnt train --resume " +
                                             folder_.string() + " continues the run");
+    log_ << "error: " << message_ << "\n";
+  }
+
+  // The environment threw or returned a value that is not finite: the run stops, failed, with no checkpoint
+  // of a state nobody can trust; the last periodic one is where it resumes.
+  void stop_on_environment_failure(const EnvironmentError& e) {
+    environment_failed_ = true;
+    environment_failure_ = std::make_exception_ptr(e);
+    try {
+      std::rethrow_if_nested(e);
+    } catch (...) {
+      environment_failure_ = std::current_exception();  // the environment's own exception, as it was
+    }
+    status_ = RunStatus::failed;
+    message_ = "environment '" + config_.env.name + "': " + e.what() + "; " +
+               (checkpoint_steps_ < 0 ? std::string("no checkpoint was written yet: fix the environment, then start "
+                                                    "the run again")
+                                      : "the checkpoint of step " + std::to_string(checkpoint_steps_) +
+                                            " is kept: fix the environment, then lnt train --resume " +
+                                            folder_.string() + " continues from it");
     log_ << "error: " << message_ << "\n";
   }
 
@@ -318,6 +363,8 @@ class RunLoop {
   int64_t next_eval_ = 0, next_checkpoint_ = 0;
   int64_t checkpoint_steps_ = -1;  // Env steps of the last checkpoint written or resumed from; -1: none.
   bool write_failed_ = false;
+  bool environment_failed_ = false;
+  std::exception_ptr environment_failure_;
   std::optional<EvalResult> last_eval_;
   std::optional<EvalResult> idle_eval_;  // The zero action on the final evaluation's episodes.
   Clock::time_point last_progress_ = Clock::now();
@@ -334,6 +381,7 @@ RunResult train(Session& session, const std::filesystem::path& folder, bool resu
   RunLoop loop(session, folder, resumed, wall_offset, options);
   result.summary = loop.run(resumed);
   result.ok = result.summary.status != RunStatus::failed && !loop.write_failed();
+  result.environment_failure = loop.environment_failure();
   try {
     write_file_atomically(folder / "summary.json", nlohmann::json(result.summary).dump(2) + "\n");
   } catch (const IoError& e) {
@@ -355,6 +403,7 @@ RunResult train_run(const ExperimentConfig& config, const RunOptions& options) {
   std::ostream& log = options.log ? *options.log : std::cerr;
   if (const std::string warning = configure_runtime(); !warning.empty()) log << warning << "\n";
   Session session(config);
+  if (session.config.run.check_env) check_before_training(session.config.env);
   const std::filesystem::path folder = std::filesystem::path(session.config.run.output_dir) / session.config.run.name;
   const FolderLock lock(folder, "lnt train");  // before anything in the folder is looked at
   prepare_run_folder(folder, options.overwrite);
@@ -386,6 +435,15 @@ RunResult resume_run(const std::filesystem::path& folder, const std::vector<std:
   if (const std::string warning = configure_runtime(); !warning.empty()) log << warning << "\n";
   Session session(config);
   const double wall = session.load_checkpoint(folder, from);
+  const TrainerCounters& done = session.trainer->counters();
+  if (config.run.total_steps < done.env_steps)
+    throw ConfigError("run.total_steps=" + std::to_string(config.run.total_steps) + " is fewer steps than the " +
+                      std::to_string(done.env_steps) + " the checkpoint of '" + folder.string() +
+                      "' has taken already: a resumed run can only go on");
+  if (config.run.max_episodes > 0 && config.run.max_episodes < done.episodes)
+    throw ConfigError("run.max_episodes=" + std::to_string(config.run.max_episodes) + " is fewer episodes than the " +
+                      std::to_string(done.episodes) + " the checkpoint of '" + folder.string() +
+                      "' has run already: a resumed run can only go on");
   if (from == CheckpointGeneration::previous) {
     promote_previous_checkpoint(folder);
     log << "resuming from the previous checkpoint (step " << session.trainer->counters().env_steps

@@ -1,9 +1,23 @@
 // Deployed evaluation of the forward policy, or of any fixed policy.
 #include "lnt/trainer/evaluation.hpp"
 
+#include <exception>
+#include <string>
 #include <vector>
 
+#include "lnt/core/error.hpp"
+#include "lnt/core/step_guard.hpp"
+
 namespace lnt {
+
+namespace {
+
+// "deployed evaluation, episode 2, step 14"
+std::string evaluation_step_context(int64_t episode, int64_t step) {
+  return "deployed evaluation, episode " + std::to_string(episode + 1) + ", step " + std::to_string(step + 1);
+}
+
+}  // namespace
 
 EvalResult evaluate(Environment& env, const PolicyFunction& policy, int64_t horizon, int64_t episodes, uint64_t seed,
                     std::vector<double>* returns) {
@@ -19,8 +33,15 @@ EvalResult evaluate(Environment& env, const PolicyFunction& policy, int64_t hori
     bool success = false, irreversible = false;
     for (int64_t t = 0; t < horizon; ++t) {
       policy(obs, action);
-      const StepResult r = env.step(action, obs);
+      StepResult r;
+      try {
+        r = env.step(action, obs);
+      } catch (const std::exception& ex) {
+        std::throw_with_nested(EnvironmentError(evaluation_step_context(e, t) + ": step() threw: " + ex.what()));
+      }
       if (r.failure) break;  // the episode ends where the simulation did
+      if (const std::optional<NonFiniteValue> bad = non_finite_value(r, obs))
+        throw EnvironmentError(evaluation_step_context(e, t) + ": step() returned " + bad->describe());
       ret += r.reward;
       success = success || r.success;
       irreversible = irreversible || r.irreversible;

@@ -3,7 +3,11 @@
 
 #include <algorithm>
 #include <limits>
+#include <exception>
 #include <stdexcept>
+#include <string>
+
+#include "lnt/core/error.hpp"
 
 namespace lnt {
 
@@ -52,8 +56,16 @@ void Trainer::profile(TrainerProfile* profile) {
 void Trainer::hard_reset() {
   {
     Stopwatch time(timing(&TrainerProfile::env));
-    env_.reset(rng_(), observation_);
+    try {
+      env_.reset(rng_(), observation_);
+    } catch (const std::exception& e) {
+      std::throw_with_nested(EnvironmentError("hard reset after env step " + std::to_string(counters_.env_steps) +
+                                              ": reset() threw: " + e.what()));
+    }
   }
+  if (const std::optional<NonFiniteValue> bad = non_finite_value(StepResult{}, observation_))
+    throw EnvironmentError("hard reset after env step " + std::to_string(counters_.env_steps) + ": reset() returned " +
+                           bad->describe());
   at_reset_state_ = true;
   in_irreversible_ = false;
   fresh_start_ = true;
@@ -161,6 +173,7 @@ void Trainer::step_forward_phase(EpisodeRecord& record) {
   LossMean loss;
   PhaseRecord& phase = record.forward_phase;
   begin_phase(phase);
+  phase_ = "forward";
   for (int64_t t = 0; t < config_.horizon; ++t) {
     // early abort: the vetoed action is never executed; a truncation for the forward agent (lnt protocol)
     // or, after the reset phase, the teleport transition (paper protocol)
@@ -199,6 +212,7 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
   ++counters_.reset_attempts;
   PhaseRecord& phase = record.reset_phase;
   begin_phase(phase);
+  phase_ = "reset";
   phase.attempt = attempts_.failed_in_a_row() + 1;
   phase.discounted_reset_return = 0.0;
   reset_discount_weight_ = 1.0;
@@ -263,9 +277,29 @@ bool Trainer::take_reset_step(EpisodeRecord& record, bool& steering, LossMean& l
   return !result.terminated;
 }
 
+std::string Trainer::step_context() const {
+  return "env step " + std::to_string(counters_.env_steps + 1) + " (" + phase_ + " phase of episode " +
+         std::to_string(counters_.episodes) + ")";
+}
+
 StepResult Trainer::step_environment(const Action& action) {
   Stopwatch time(timing(&TrainerProfile::env));
-  return env_.step(action, next_observation_);
+  StepResult result;
+  try {
+    result = env_.step(action, next_observation_);
+  } catch (const std::exception& e) {  // the environment's own exception goes on nested in it
+    std::throw_with_nested(EnvironmentError(step_context() + ": step() threw: " + e.what()));
+  }
+  if (result.failure) return result;
+  if (const std::optional<NonFiniteValue> bad = non_finite_value(result, next_observation_)) {
+    if (config_.non_finite == NonFinitePolicy::simulation_failure) {
+      result.failure = bad->failure();
+      return result;
+    }
+    throw EnvironmentError(step_context() + ": step() returned " + bad->describe() +
+                           " (run.non_finite = \"simulation_failure\" counts such steps and goes on)");
+  }
+  return result;
 }
 
 }  // namespace lnt

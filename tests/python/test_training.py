@@ -98,6 +98,32 @@ def test_a_python_environments_exception_surfaces_with_its_traceback(tmp_path):
                   env="py-no-reset-reward", run_dir=tmp_path / "no_reset_reward")
 
 
+class NanAt352(Exploding):
+    """A corridor whose 352nd step returns a NaN observation."""
+
+    def step(self, action):
+        self.steps += 1
+        obs, reward, terminated, truncated, info = self.inner.step(action)
+        if self.steps == 352:
+            obs = np.full_like(obs, np.nan)
+        return obs, reward, terminated, truncated, info
+
+
+def test_a_nan_observation_stops_the_run_at_its_step_or_is_counted(tmp_path):
+    lnt.register_env("py-nan-at-352", NanAt352, horizon=20, starts_in_reset_set=False)
+    config = SOURCE_DIR / "examples" / "custom_env" / "corridor.toml"
+    common = ["run.total_steps=600", "run.check_env=false"]
+    with pytest.raises(lnt.EnvironmentError, match=r"env step 352 \(.*observation\[0\] is nan") as caught:
+        lnt.train(config, common, env="py-nan-at-352", run_dir=tmp_path / "stopped")
+    assert "learning rate" not in str(caught.value)
+    summary = json.loads((tmp_path / "stopped" / "summary.json").read_text())
+    assert summary["status"] == "failed" and "observation[0] is nan" in summary["message"]
+    assert summary["counters"]["env_steps"] == 351
+    counted = lnt.train(config, common + ["run.non_finite=simulation_failure"], env="py-nan-at-352",
+                        run_dir=tmp_path / "counted")
+    assert counted.status == "completed" and counted.summary["counters"]["simulation_failures"] == 1
+
+
 def test_the_gil_is_released_while_training(tmp_path):
     ticks = []
     stop = threading.Event()

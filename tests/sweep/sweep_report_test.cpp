@@ -39,9 +39,9 @@ TEST(SweepReport, AProgramMakesTheTableOfAResultsFolder) {
   sweep.out = out;
   sweep.runs = plan_runs(sweep.spec, &*sweep.tier, {}, out);
   ASSERT_EQ(sweep.runs.size(), 6u);
-  testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStdout();
   const std::vector<std::string> missing = report_sweep(sweep, nullptr, std::nullopt, /*figures=*/false);
-  const std::string printed = testing::internal::GetCapturedStdout();
+  const std::string printed = ::testing::internal::GetCapturedStdout();
   EXPECT_TRUE(missing.empty());
   EXPECT_EQ(contents(out / "table.txt"), contents(results / "table.txt"));
   EXPECT_NE(printed.find(contents(results / "table.txt")), std::string::npos) << printed;

@@ -10,6 +10,7 @@
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/agents/failure_critic.hpp"
 #include "lnt/core/fields.hpp"
+#include "lnt/core/step_guard.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/trainer/trainer.hpp"
 
@@ -27,6 +28,8 @@ struct RunConfig {
   int64_t eval_last_k = 5;
   int64_t checkpoint_every_steps = 0;
   double progress_every_seconds = 2.0;
+  NonFinitePolicy non_finite = NonFinitePolicy::stop;
+  bool check_env = true;
 
   void fields(FieldVisitor& v) {
     v.string("name", name, true, "Run folder name under output_dir; empty: \"<env>-<mode>-seed<seed>\".");
@@ -42,6 +45,11 @@ struct RunConfig {
               "Summaries and tables also give the mean of the last K deployed evaluations, the final one included.");
     v.integer("checkpoint_every_steps", checkpoint_every_steps, {0}, "Checkpoint period in env steps; 0: only at the end.");
     v.number("progress_every_seconds", progress_every_seconds, {0.0, 1e6, true}, "Terminal progress line period.");
+    v.choice("non_finite", non_finite, kNonFinitePolicies,
+             "A step whose observation, reward or reset reward is not finite: stop (the run ends, failed, naming "
+             "the field, its index and the env step) or simulation_failure (counted, logged, a hard reset).");
+    v.boolean("check_env", check_env,
+              "Before training, a short conformance check of the environment (lnt check-env's, 1,000 steps).");
   }
 };
 

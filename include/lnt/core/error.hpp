@@ -1,6 +1,7 @@
 // Error types: a user mistake (bad config, unknown name, missing file) is a
 // lnt::UserError with one message naming the problem; the CLI turns it into exit 2.
-// A diverging learner is a NumericalError: the run stops, its files kept.
+// A diverging learner is a NumericalError, a failing environment an
+// EnvironmentError: the run stops, its files kept.
 // A file that cannot be written (a full disk) is an IoError naming the file:
 // the run stops, its last complete checkpoint and the rows before it kept.
 #pragma once
@@ -24,6 +25,14 @@ class ConfigError : public UserError {
 
 // A loss or value that stopped being finite; the message names the agent and update.
 class NumericalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// An environment that failed a step: it threw, or returned a value that is not
+// finite (under run.non_finite = "stop"). The message names the environment's
+// field and index, or its own exception's; the trainer adds the env step and phase.
+class EnvironmentError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

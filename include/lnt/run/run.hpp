@@ -2,6 +2,7 @@
 // trainer to its budget with deployed evaluations, and writes the run folder.
 #pragma once
 
+#include <exception>
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
@@ -32,6 +33,9 @@ struct RunResult {
   std::filesystem::path folder;  // The run folder.
   RunSummary summary;            // What summary.json holds.
   bool ok = true;                // False when the run stopped on an error (summary says which).
+  // When the environment failed (summary.status "failed"): the EnvironmentError, its own exception nested
+  // in it, for a caller that raises it on (Python does) after the run folder is written.
+  std::exception_ptr environment_failure;
 };
 
 // Train as the config says and write the run folder.

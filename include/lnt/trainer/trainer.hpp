@@ -118,8 +118,12 @@ class Trainer {
   // Whether the forward agent's proposed action at the current state passes
   // the abort rule; if so it is kept in forward_action_ for the next episode.
   bool forward_may_go_on();
-  // env_.step into next_observation_, timed.
+  // env_.step into next_observation_, timed and guarded: an exception from the environment, or (under
+  // non_finite = stop) a value that is not finite, becomes an EnvironmentError naming the env step and
+  // phase; under simulation_failure a value that is not finite is a simulation failure.
   StepResult step_environment(const Action& action);
+  // "env step N (forward phase of episode E)".
+  std::string step_context() const;
   // The reset agent's transition for a step, whoever took it.
   Transition reset_transition(const Action& action, const StepResult& result) const;
   // The slot of `field` in the attached profile, or nullptr.
@@ -138,6 +142,7 @@ class Trainer {
   const StateVariables* state_variables_ = nullptr;  // The environment's facet, if it has one.
 
   bool started_ = false;
+  const char* phase_ = "forward";  // The phase now running, for messages.
   bool at_reset_state_ = true;     // The current state is in S_reset.
   bool in_irreversible_ = false;   // The current state is irreversible.
   bool fresh_start_ = true;        // No env step since the last hard reset (or the initial placement).

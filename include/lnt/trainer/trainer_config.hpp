@@ -6,6 +6,7 @@
 #include <string>
 
 #include "lnt/core/fields.hpp"
+#include "lnt/core/step_guard.hpp"
 #include "lnt/trainer/abort_rule.hpp"
 
 namespace lnt {
@@ -126,6 +127,7 @@ struct FailureAbortConfig {
 struct TrainerConfig : LntConfig {
   int64_t horizon = 30;  // T: most steps of one forward and of one reset phase ([env] horizon).
   double reset_discount = 0.99;  // The reset agent's gamma: the phase records' discounted reset return.
+  NonFinitePolicy non_finite = NonFinitePolicy::stop;  // [run] non_finite: a step with a value that is not finite.
   FailureAbortConfig failure;  // Read when the trainer is given a failure estimator.
 };
 

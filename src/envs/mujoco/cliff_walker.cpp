@@ -19,11 +19,13 @@ namespace {
 constexpr double kVelocityClip = 10.0;
 }  // namespace
 
-CliffWalker::CliffWalker(bool paper_reset)
+CliffWalker::CliffWalker(bool paper_reset) : CliffWalker(paper_reset ? ResetReward::paper : ResetReward::shaped) {}
+
+CliffWalker::CliffWalker(ResetReward reset_reward)
     : MujocoTask(Physics::from_xml(models::cliff_walker, "cliff_walker"), 5, velocity_clipped_box(18, 9, kVelocityClip),
                  Space::box(6, -1.0f, 1.0f)),
       torso_(physics().body("torso")),
-      paper_reset_(paper_reset) {}
+      reset_reward_(reset_reward) {}
 
 double CliffWalker::run_reward(double x_velocity) { return clip(1.0 - 0.2 * huber(x_velocity - 2.0, 0.1), 0.0, 1.0); }
 
@@ -44,6 +46,11 @@ double CliffWalker::paper_reset_score(double x, double h, double control) {
   return 0.5 * location + 0.25 * paper_stand_reward(h) + 0.25 * control;
 }
 
+double CliffWalker::standing_reset_score(double x, double h, double control) {
+  const double stand = stand_reward(h);
+  return 0.5 * location_reward(x) * stand + 0.25 * stand + 0.25 * control;
+}
+
 void CliffWalker::place_initial_state(std::mt19937_64& rng) { perturb_initial_state(rng, 0.005, 0.005); }
 
 void CliffWalker::write_observation(std::span<float> o) const { write_joint_state(o, 9, 9, kVelocityClip); }
@@ -58,7 +65,12 @@ StepResult CliffWalker::evaluate(std::span<const double> control) const {
   const double score = 0.5 * location_reward(x) + 0.25 * stand + 0.25 * effort;
   r.reset_reward = score - 1.0;
   r.reset_done = score > 0.7 && height > kStandingHeight && std::abs(d->qvel[0]) < kRestSpeed;
-  if (paper_reset_) {
+  if (reset_reward_ == ResetReward::standing) {
+    const double standing = standing_reset_score(x, height, effort);
+    r.reset_reward = standing - 1.0;
+    r.reset_done = standing > 0.7 && height > kStandingHeight && std::abs(d->qvel[0]) < kRestSpeed;
+  }
+  if (reset_reward_ == ResetReward::paper) {
     r.reset_reward = paper_reset_score(x, height, effort) > 0.7 ? 0.0 : -1.0;
     r.reset_done = paper_reset_score(x, height, 1.0) > 0.7;  // with the zero action
   }
@@ -73,8 +85,11 @@ EnvSpec cliff_walker_spec() {
       "cliff-walker", "Walker2d walking on a platform that ends in a cliff at x = 6", {"cliff"}, 500);
   spec.scripted_fall = fall_by_displacing(0, CliffWalker::kCliffX + 1.0, 150);
   spec.reset_rewards = cliff_reset_rewards(-1.5);
+  spec.reset_rewards.push_back(ResetRewardSpec{"standing", -1.0, -0.3});
   spec.make = [](const EnvConfig& c) -> std::unique_ptr<Environment> {
-    return std::make_unique<CliffWalker>(paper_reset_reward(c));
+    return std::make_unique<CliffWalker>(c.reset_reward == "standing" ? CliffWalker::ResetReward::standing
+                                         : paper_reset_reward(c)      ? CliffWalker::ResetReward::paper
+                                                                      : CliffWalker::ResetReward::shaped);
   };
   spec.scripted_goal = scripted_state({{0, 3.0}}, {{0, 2.0}});  // walking at 2 m/s, halfway to the cliff
   return spec;

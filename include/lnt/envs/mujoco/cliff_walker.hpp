@@ -22,7 +22,10 @@ namespace lnt {
 // the walker moves slower than 1 m/s (the reward alone passes 0.7 lying on the
 // ground, or walking through the start line).
 // Irreversible: the torso below z = -0.5 (in the pit).
-// env.reset_reward = "paper" gives the paper's sparse reset reward instead (paper_reset_score).
+// env.reset_reward = "paper" gives the paper's sparse reset reward instead (paper_reset_score);
+// "standing" counts the location only while the walker stands (standing_reset_score), so that
+// its best reset reward is where its reset set is: with "shaped", lying at the start line
+// (-0.24 a step) pays more than standing still 1 m from it (-0.44), which the reset set refuses.
 class CliffWalker : public MujocoTask, public StateVariables {
  public:
   static constexpr double kCliffX = 6.0;
@@ -32,8 +35,12 @@ class CliffWalker : public MujocoTask, public StateVariables {
   static constexpr double kStandingHeight = 1.0;  // Torso height above which the walker stands.
   static constexpr double kRestSpeed = 1.0;        // |x velocity| below which it counts as at rest.
 
+  // Which reset reward (env.reset_reward).
+  enum class ResetReward { shaped, paper, standing };
+
   // `paper_reset`: the paper's sparse reset reward (env.reset_reward = "paper").
   explicit CliffWalker(bool paper_reset = false);
+  explicit CliffWalker(ResetReward reset_reward);
 
   static double run_reward(double x_velocity);
   static double stand_reward(double torso_height);
@@ -44,6 +51,8 @@ class CliffWalker : public MujocoTask, public StateVariables {
   // paper stand + 0.25 control, not clipped; its reset reward is [score > 0.7]
   // - 1, its reset set the score with the zero action above 0.7 (|x| < 0.5).
   static double paper_reset_score(double x, double torso_height, double control);
+  // The "standing" reset score: 0.5 location * stand + 0.25 stand + 0.25 control, in [0, 1].
+  static double standing_reset_score(double x, double torso_height, double control);
 
 
   // The phase records' state variables: x, x_velocity, torso_height, pitch.
@@ -56,7 +65,7 @@ class CliffWalker : public MujocoTask, public StateVariables {
 
  private:
   int torso_;
-  bool paper_reset_;
+  ResetReward reset_reward_;
 };
 
 // The registered task "cliff-walker".
