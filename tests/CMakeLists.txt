@@ -52,6 +52,10 @@ set_tests_properties(SlurmCluster.Start PROPERTIES FIXTURES_SETUP slurm LABELS s
                      ENVIRONMENT LNT_SLURM_PORT=${LNT_SLURM_PORT})
 set_tests_properties(SlurmCluster.Stop PROPERTIES FIXTURES_CLEANUP slurm LABELS slurm)
 
+# A plugin that marks its loading, for the tests of what loads a folder's recorded plugins.
+add_library(lnt_test_marker_plugin MODULE ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/plugins/marker_plugin.cpp)
+target_include_directories(lnt_test_marker_plugin PRIVATE ${PROJECT_SOURCE_DIR}/include)
+
 foreach(label unit learning cli slurm)
   string(TOUPPER ${label} upper)
   set(target lnt_${label}_tests)
@@ -62,7 +66,8 @@ foreach(label unit learning cli slurm)
     LNT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LNT_BINARY="$<TARGET_FILE:lnt_cli>")
   if(NOT label STREQUAL unit)
-    add_dependencies(${target} lnt_cli)  # they run the binary
+    add_dependencies(${target} lnt_cli lnt_test_marker_plugin)  # they run the binary
+    target_compile_definitions(${target} PRIVATE LNT_MARKER_PLUGIN="$<TARGET_FILE:lnt_test_marker_plugin>")
   endif()
   if(label STREQUAL unit)
     foreach(file ${LNT_UNIT_TESTS})

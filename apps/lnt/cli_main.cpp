@@ -203,12 +203,13 @@ struct Commands {
   }
 
   // The run or sweep folder the command given reads, whose recorded plugins it needs (empty: none).
+  // The folder whose recorded plugins the command needs: runs it resumes, evaluates, exports or renders,
+  // a sweep's Slurm task; reading tables and status (--collect, --status, --archive) needs no code.
   std::string run_folder() const {
     if (*train_cmd) return train.resume;
     if (*eval_cmd || *export_cmd) return run_dir;
     if (*render_cmd) return render.run_dir;
-    if (*sweep_cmd) return !sweep.status.empty() ? sweep.status : !sweep.collect.empty() ? sweep.collect
-                           : !sweep.archive.empty() ? sweep.archive : sweep.task >= 0 ? sweep.out : "";
+    if (*sweep_cmd) return sweep.task >= 0 ? sweep.out : "";
     return "";
   }
 
@@ -285,10 +286,16 @@ std::optional<std::string> unknown_command(const CLI::App& app, const std::strin
 
 // LNT_PLUGINS, then --plugin, then those a run folder recorded; LNT_PLUGINS is then set to
 // them all, so that the processes this one starts (sweep runs, Slurm tasks) load them too.
-void load_plugins(const std::vector<std::string>& given, const std::string& run_folder) {
+void load_plugins(const std::vector<std::string>& given, const std::string& run_folder, bool trust) {
   lnt::load_plugins_from_environment();
   for (const std::string& path : given) lnt::load_plugin(path);
-  if (!run_folder.empty()) lnt::load_recorded_plugins(run_folder);
+  if (trust) lnt::trust_recorded_plugins(true);
+  // only a folder that holds a run (or a sweep) says which code it needs; the command names any other
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!run_folder.empty() && (fs::exists(fs::path(run_folder) / "config.toml", ec) ||
+                              fs::exists(fs::path(run_folder) / "sweep-plan.json", ec)))
+    lnt::load_recorded_plugins(run_folder);
   std::string list;
   for (const std::string& path : lnt::loaded_plugins()) list += (list.empty() ? "" : ":") + path;
   if (!list.empty()) setenv("LNT_PLUGINS", list.c_str(), 1);
@@ -304,6 +311,9 @@ int lnt::cli_main(int argc, char** argv) {
   app.add_option("--plugin", plugins,
                  "load this plugin first, a shared library defining LNT_PLUGIN (repeat; also LNT_PLUGINS=A.so:B.so)")
       ->allow_extra_args(false);
+  bool trust_plugins = false;
+  app.add_flag("--trust-plugins", trust_plugins,
+               "load the plugins the run folder records (plugins.txt) without naming them: its code runs");
   Commands commands(app);
   if (argc > 1 && argv[1][0] != '-')
     if (const std::optional<std::string> message = unknown_command(app, argv[1])) {
@@ -317,7 +327,7 @@ int lnt::cli_main(int argc, char** argv) {
   }
 
   try {
-    load_plugins(plugins, commands.run_folder());
+    load_plugins(plugins, commands.run_folder(), trust_plugins);
     return commands.run();
   } catch (const lnt::UserError& e) {
     std::cerr << "error: " << e.what() << "\n";

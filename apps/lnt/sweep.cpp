@@ -218,7 +218,7 @@ int show_status(const fs::path& dir) {
     const RunState state = run_state(folder, summary_in(folder), slurm_state);
     ++counts[static_cast<size_t>(state)];
     const int64_t done = steps_done(folder);
-    const int64_t total = load_config(run.config, run.overrides).run.total_steps;
+    const int64_t total = load_run_settings(run.config, run.overrides).total_steps;
     std::string slurm;
     if (queued) slurm = task->second.id + " " + slurm_state + (task->second.reason.empty() ? "" : " (" + task->second.reason + ")");
     std::cout << std::setw(static_cast<int>(width)) << run.name << std::setw(13) << to_string(state) << std::setw(20)

@@ -88,9 +88,9 @@ std::vector<std::string> names_of(const std::vector<PlannedRun>& runs) {
 
 }  // namespace
 
-void plan_sweep(Sweep& sweep, const std::vector<std::string>& overrides) {
+void plan_sweep(Sweep& sweep, const std::vector<std::string>& overrides, bool check_configs) {
   sweep.overrides = overrides;
-  sweep.runs = plan_runs(sweep.spec, sweep.tier ? &*sweep.tier : nullptr, overrides, sweep.out);
+  sweep.runs = plan_runs(sweep.spec, sweep.tier ? &*sweep.tier : nullptr, overrides, sweep.out, check_configs);
   std::stable_sort(sweep.runs.begin(), sweep.runs.end(),
                    [](const PlannedRun& a, const PlannedRun& b) { return a.seed < b.seed; });
 }
@@ -182,7 +182,7 @@ Sweep read_plan(const fs::path& folder, std::string* backend, nlohmann::json* wr
   }
   options.out = folder.string();
   Sweep sweep = describe_sweep(options);
-  plan_sweep(sweep, overrides);
+  plan_sweep(sweep, overrides, /*check_configs=*/false);  // checked when it was planned
   if (names_of(sweep.runs) != names)
     throw UserError("the sweep in '" + folder.string() + "' was planned from files that have changed since (" +
                     std::to_string(names.size()) + " runs then, " + std::to_string(sweep.runs.size()) +

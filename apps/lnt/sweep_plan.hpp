@@ -22,7 +22,7 @@ using lnt::Sweep;  // lnt/sweep/sweep.hpp
 Sweep describe_sweep(const SweepOptions& options);
 // Expand it into its runs; `overrides` are every run's. Every run's exact
 // config is loaded, so that a bad key fails before any run starts.
-void plan_sweep(Sweep& sweep, const std::vector<std::string>& overrides);
+void plan_sweep(Sweep& sweep, const std::vector<std::string>& overrides, bool check_configs = true);
 
 // Two threads per run pay only while a core is free for each. Returns the
 // overrides every run gets: the user's, and one thread per run when `cores`

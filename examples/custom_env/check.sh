@@ -7,8 +7,10 @@
 # corridor-lnt again, eval, export), and acts with the export
 # (corridor-deploy); then the installed lnt with the corridor as a plugin:
 # check-env, train, train --resume (rows equal to an unbroken run's), eval,
-# export and a 2-seed sweep, the last ones finding the plugin in the run folder
-# or in LNT_PLUGINS. Used by the test suite.
+# export and a 2-seed sweep, the last ones loading the plugin the run folder
+# records once trusted (--trust-plugins), or in LNT_PLUGINS; untrusted, the
+# folder's plugin is named and not loaded (exit 2), and --status and --collect
+# load none. Used by the test suite.
 # Usage: check.sh LNT_BUILD_DIR WORK_DIR
 set -euo pipefail
 build=$1
@@ -17,14 +19,14 @@ here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$work"
 
 # Train the corridor to 1500 steps, and to 700 then resumed to 1500 (the resume without the
-# arguments after the program: a plugin is found in the run folder): the same progress.csv
+# arguments after the program: a plugin the run folder records is trusted): the same progress.csv
 # rows but for the last column (wall_seconds). Usage: expect_resume_equals_unbroken DIR PROGRAM [ARGS]
 expect_resume_equals_unbroken() {
   local dir=$1
   shift
   "$@" train "$here/corridor.toml" run.total_steps=1500 run.output_dir="$dir" run.name=whole --no-plots --no-progress
   "$@" train "$here/corridor.toml" run.total_steps=700 run.output_dir="$dir" run.name=resumed --no-plots --no-progress
-  "$1" train --resume "$dir/resumed" run.total_steps=1500 --no-plots --no-progress
+  "$1" --trust-plugins train --resume "$dir/resumed" run.total_steps=1500 --no-plots --no-progress
   cmp <(cut -d, -f1-21 "$dir/whole/progress.csv") <(cut -d, -f1-21 "$dir/resumed/progress.csv")
   echo "resumed run: $(wc -l < "$dir/resumed/progress.csv") lines of progress.csv equal to the unbroken run's"
 }
@@ -67,8 +69,16 @@ plugin="$work/build/libcorridor_plugin.so"
 "$lnt_bin" --plugin "$plugin" check-env corridor --steps 500
 expect_resume_equals_unbroken "$work/plugin" "$lnt_bin" --plugin "$plugin"
 grep -qx "$plugin" "$work/plugin/resumed/plugins.txt"
-"$lnt_bin" eval "$work/plugin/whole" --episodes 2
-"$lnt_bin" export "$work/plugin/whole" --out "$work/plugin-export"
+# a run folder is data: its plugin loads only when named or trusted
+set +e
+"$lnt_bin" eval "$work/plugin/whole" --episodes 2 > "$work/untrusted.txt" 2>&1
+untrusted=$?
+set -e
+cat "$work/untrusted.txt"
+[ "$untrusted" -eq 2 ] && grep -q "records the plugin '$plugin'" "$work/untrusted.txt" &&
+  grep -q -- "--trust-plugins" "$work/untrusted.txt"
+"$lnt_bin" --trust-plugins eval "$work/plugin/whole" --episodes 2
+"$lnt_bin" --plugin "$plugin" export "$work/plugin/whole" --out "$work/plugin-export"
 "$work/build/corridor-deploy" "$work/plugin-export"
 LNT_PLUGINS="$plugin" "$lnt_bin" sweep "$here/corridor.toml" --seeds 2 --jobs 2 --set run.total_steps=600 \
   --out "$work/plugin-sweep" > "$work/plugin-sweep.log" 2>&1 || { cat "$work/plugin-sweep.log"; exit 1; }

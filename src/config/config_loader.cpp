@@ -91,6 +91,39 @@ ExperimentConfig from_table(const toml::table& root) {
   return c;
 }
 
+// Whether section.key holds text (a string or a choice) in the sections whose keys are fixed:
+// an override of it takes its value as written ("run.name=2024" names a run "2024").
+class TextKeys : public FieldVisitor {
+ public:
+  explicit TextKeys(std::string key) : key_(std::move(key)) {}
+  bool found = false;
+  void integer(const char*, int64_t&, IntRange, const char*) override {}
+  void number(const char*, double&, RealRange, const char*) override {}
+  void optional_number(const char*, double&, const char*) override {}
+  void boolean(const char*, bool&, const char*) override {}
+  void string(const char* key, std::string&, bool, const char*) override { found = found || key_ == key; }
+  void integer_list(const char*, std::vector<int64_t>&, IntRange, const char*) override {}
+  void string_list(const char*, std::vector<std::string>&, const char*) override {}
+  void choice_index(const char* key, size_t&, const std::vector<std::string>&, const char*) override {
+    found = found || key_ == key;
+  }
+  void require(bool, const char*, const std::string&) override {}
+
+ private:
+  std::string key_;
+};
+
+bool is_text_key(const std::string& section, const std::string& key) {
+  TextKeys keys(key);
+  ExperimentConfig c;
+  if (section == "run") c.run.fields(keys);
+  if (section == "env") c.env.fields(keys);
+  if (section == "lnt") c.lnt.fields(keys);
+  if (section == "failure") c.failure.fields(keys);
+  if ((section == "forward" || section == "reset") && key == "algo") return true;
+  return keys.found;
+}
+
 void apply_override(toml::table& root, const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -105,7 +138,8 @@ void apply_override(toml::table& root, const std::string& text) {
     throw ConfigError("override '" + text + "': unknown section '" + section + "'; allowed sections: " +
                       join(kSections));
 
-  // a TOML value if it parses as one, otherwise the bare text as a string
+  // a TOML value if it parses as one, otherwise the bare text as a string; a text key's value is
+  // its text as written unless it is a quoted TOML string
   toml::table parsed;
   bool is_toml = true;
   try {
@@ -113,6 +147,7 @@ void apply_override(toml::table& root, const std::string& text) {
   } catch (const toml::parse_error&) {
     is_toml = false;
   }
+  if (is_toml && !parsed.get("v")->is_string() && is_text_key(section, key)) is_toml = false;
   toml::node* existing = root.get(section);
   if (existing && !existing->is_table())
     throw ConfigError(section + ": must be a section [" + section + "], not a value");
@@ -142,6 +177,19 @@ ExperimentConfig parse_config(const std::string& text, const std::vector<std::st
                       ": malformed TOML: " + std::string(e.description()));
   }
   return parse_root(std::move(root), overrides);
+}
+
+RunConfig load_run_settings(const std::string& path, const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(path + ": malformed TOML: " + std::string(e.description()));
+  }
+  for (const auto& o : overrides) apply_override(root, o);
+  RunConfig run;
+  read_section(root, "run", run);
+  return run;
 }
 
 ExperimentConfig load_config(const std::string& path, const std::vector<std::string>& overrides) {

@@ -173,8 +173,10 @@ class Reader : public FieldVisitor {
     return *where.path + ":" + std::to_string(where.begin.line) + ": ";
   }
 
+  // The message starts with FILE:LINE of the key when it comes from a file, as the unknown key's does.
   [[noreturn]] void fail(const char* key, const std::string& what) const {
-    throw ConfigError(name_ + "." + key + " " + what);
+    const toml::node* n = table_ ? table_->get(key) : nullptr;
+    throw ConfigError((n ? location(*n) : std::string()) + name_ + "." + key + " " + what);
   }
 
  private:

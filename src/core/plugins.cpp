@@ -3,6 +3,7 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -16,6 +17,11 @@ namespace {
 std::vector<std::string>& plugins() {
   static std::vector<std::string> loaded;
   return loaded;
+}
+
+bool& trusted() {
+  static bool trust = false;
+  return trust;
 }
 
 }  // namespace
@@ -64,10 +70,34 @@ void record_plugins(const std::filesystem::path& run_folder) {
   if (!out) throw IoError("cannot write '" + (run_folder / kPluginsFile).string() + "'");
 }
 
-void load_recorded_plugins(const std::filesystem::path& run_folder) {
-  std::ifstream in(run_folder / kPluginsFile);
+std::vector<std::string> recorded_plugins(const std::filesystem::path& folder) {
+  std::vector<std::string> paths;
+  std::ifstream in(folder / kPluginsFile);
   for (std::string path; std::getline(in, path);)
-    if (!path.empty()) load_plugin(path);
+    if (!path.empty()) paths.push_back(path);
+  return paths;
+}
+
+void trust_recorded_plugins(bool trust) { trusted() = trust; }
+
+bool recorded_plugins_trusted() {
+  const char* env = std::getenv("LNT_TRUST_PLUGINS");
+  return trusted() || (env && std::string(env) == "1");
+}
+
+void load_recorded_plugins(const std::filesystem::path& run_folder) {
+  for (const std::string& path : recorded_plugins(run_folder)) {
+    std::error_code error;
+    const std::string file = std::filesystem::weakly_canonical(path, error).string();
+    const bool named = std::find(plugins().begin(), plugins().end(), file) != plugins().end();
+    if (named) continue;
+    if (!recorded_plugins_trusted())
+      throw UntrustedPluginError("'" + run_folder.string() + "' records the plugin '" + path +
+                                 "', and lnt runs a folder's code only when asked: name it with --plugin " + path +
+                                 " (or LNT_PLUGINS), or trust this folder's plugins with --trust-plugins "
+                                 "(or LNT_TRUST_PLUGINS=1)");
+    load_plugin(path);
+  }
 }
 
 }  // namespace lnt

@@ -365,8 +365,10 @@ std::vector<std::vector<size_t>> grid_cells(const std::vector<GridAxis>& grid) {
 // The runs of one config in one cell, a run per seed, each config loaded to check it.
 class RunPlanner {
  public:
-  RunPlanner(const ExperimentSpec& spec, std::vector<std::string> common, int seeds, const fs::path& out)
-      : spec_(spec), common_(std::move(common)), seeds_(seeds), out_(out), short_keys_(short_grid_keys(spec.grid)) {
+  RunPlanner(const ExperimentSpec& spec, std::vector<std::string> common, int seeds, const fs::path& out,
+             bool check_configs)
+      : spec_(spec), common_(std::move(common)), seeds_(seeds), out_(out), short_keys_(short_grid_keys(spec.grid)),
+        check_configs_(check_configs) {
     std::set<std::string> stems;
     for (const auto* list : {&spec.configs, &spec.baselines})
       for (const auto& config : *list)
@@ -397,7 +399,7 @@ class RunPlanner {
                                                  "run.output_dir=" + toml_string(out_.string()),
                                                  "run.name=" + toml_string(run.name)});
       try {
-        load_config(config, run.overrides);
+        if (check_configs_) load_config(config, run.overrides);
       } catch (const ConfigError& error) {
         const std::string where = spec_.file.empty() ? "" : spec_.file.string() + ": ";
         throw ConfigError(where + "run " + run.name + ": " + error.what());
@@ -416,16 +418,17 @@ class RunPlanner {
   const std::vector<std::string> short_keys_;
   std::vector<PlannedRun> runs_;
   std::set<std::string> names_;
+  bool check_configs_;
 };
 
 }  // namespace
 
 std::vector<PlannedRun> plan_runs(const ExperimentSpec& spec, const ExperimentTier* tier,
-                                  const std::vector<std::string>& extra, const fs::path& out) {
+                                  const std::vector<std::string>& extra, const fs::path& out, bool check_configs) {
   std::vector<std::string> common = spec.overrides;
   if (tier) common.insert(common.end(), tier->overrides.begin(), tier->overrides.end());
   common.insert(common.end(), extra.begin(), extra.end());
-  RunPlanner planner(spec, std::move(common), tier && tier->seeds > 0 ? tier->seeds : spec.seeds, out);
+  RunPlanner planner(spec, std::move(common), tier && tier->seeds > 0 ? tier->seeds : spec.seeds, out, check_configs);
   for (const auto& config : spec.configs)
     for (const auto& cell : grid_cells(spec.grid)) planner.add(config, false, cell);
   for (const auto& config : spec.baselines) planner.add(config, true, {});

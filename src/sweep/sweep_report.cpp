@@ -330,7 +330,7 @@ nlohmann::json describe_json(const Sweep& sweep) {
   int seeds = 0;
   for (const PlannedRun& run : sweep.runs) seeds = std::max(seeds, run.seed + 1);
   int64_t steps = 0;
-  if (!sweep.runs.empty()) steps = load_config(sweep.runs.front().config, sweep.runs.front().overrides).run.total_steps;
+  if (!sweep.runs.empty()) steps = load_run_settings(sweep.runs.front().config, sweep.runs.front().overrides).total_steps;
   return {{"name", s.name},
           {"title", s.title},
           {"paper", s.paper},

@@ -28,6 +28,16 @@ std::string error_of(const std::string& text, const std::vector<std::string>& ov
   return "no error";
 }
 
+// The message of parse_config on `text` read from a file called FILE.
+std::string error_of_file(const std::string& text) {
+  try {
+    parse_config(text, {}, "FILE");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 TEST(ConfigLoader, EmptyConfigGivesTheDefaults) {
   const ExperimentConfig c = parse_config("");
   EXPECT_EQ(c.env.name, "gridworld-4x4");
@@ -100,6 +110,23 @@ TEST(ConfigLoader, OverridesTakeTomlValuesOrBareStrings) {
   EXPECT_DOUBLE_EQ(c.reset.settings_as<DdqnConfig>().learning_rate, 1e-3);
   EXPECT_TRUE(c.lnt.share_experience);
   EXPECT_EQ(c.run.seed, 4);
+}
+
+// A string key takes an override's text as written, whatever TOML would make of it.
+TEST(ConfigLoader, AStringKeyTakesTheOverridesTextAsWritten) {
+  EXPECT_EQ(parse_config("", {"run.name=2024"}).run.name, "2024");
+  EXPECT_EQ(parse_config("", {"run.name=nan"}).run.name, "nan");
+  EXPECT_EQ(parse_config("", {"run.name=true"}).run.name, "true");
+  EXPECT_EQ(parse_config("", {"run.output_dir=1e3"}).run.output_dir, "1e3");
+  EXPECT_EQ(parse_config("", {"run.name=\"quoted\""}).run.name, "quoted");  // a TOML string stays one
+  EXPECT_EQ(parse_config("", {"run.seed=7"}).run.seed, 7);                    // other keys: TOML values
+}
+
+// A value of the wrong type in a file is named with its FILE:LINE, as an unknown key is.
+TEST(ConfigLoader, AWrongTypeNamesItsFileAndLine) {
+  EXPECT_EQ(error_of_file("[run]\ntotal_steps = \"many\"\n"),
+            "FILE:2: run.total_steps must be an integer, got a string");
+  EXPECT_EQ(error_of("", {"run.total_steps=many"}), "run.total_steps must be an integer, got a string");
 }
 
 TEST(ConfigLoader, TheResetAgentExploresInResetPhasesUnlessToldNotTo) {

@@ -18,6 +18,10 @@ ExperimentConfig load_config(const std::string& path, const std::vector<std::str
 ExperimentConfig parse_config(const std::string& toml_text, const std::vector<std::string>& overrides = {},
                               const std::string& source = "config");
 
+// The [run] section of `path` with overrides, read alone: no environment is looked up, so that a
+// sweep's status and tables need none a plugin registers. Throws ConfigError.
+RunConfig load_run_settings(const std::string& path, const std::vector<std::string>& overrides = {});
+
 // The resolved config as TOML (every field, derived values included), loadable again.
 std::string to_toml(const ExperimentConfig& config);
 

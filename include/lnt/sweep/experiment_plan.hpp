@@ -85,9 +85,12 @@ struct PlannedRun {
 
 // Expand an experiment at a tier into its runs: configs x grid x seeds, then
 // baselines x seeds; `extra` overrides apply to every run, after the tier's.
-// Loads every run's exact config once, so a bad key or value fails here.
+// Loads every run's exact config once, so a bad key or value fails here; with `check_configs` off
+// (a plan read back, checked when it was made) it loads none, so that reading a sweep needs no
+// environment a plugin registers.
 std::vector<PlannedRun> plan_runs(const ExperimentSpec& spec, const ExperimentTier* tier,
-                                  const std::vector<std::string>& extra, const std::filesystem::path& out);
+                                  const std::vector<std::string>& extra, const std::filesystem::path& out,
+                                  bool check_configs = true);
 
 // Write a value as override text that keeps it a string whatever it looks like.
 std::string toml_string(const std::string& value);

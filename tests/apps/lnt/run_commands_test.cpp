@@ -169,3 +169,48 @@ TEST(Cli, ParallelUpdatesEqualSequentialOnes) {
 
 }  // namespace
 }  // namespace lnt
+
+namespace lnt {
+namespace {
+
+// A results folder is data: a plugin its plugins.txt names runs only when the user names or trusts it,
+// and reading tables, summaries and status loads none.
+TEST(Cli, AFoldersRecordedPluginRunsOnlyWhenNamedOrTrusted) {
+  const fs::path dir = temp_dir("recorded_plugins");
+  fs::copy(LNT_SOURCE_DIR "/results/pendulum", dir / "pendulum", fs::copy_options::recursive);
+  const fs::path run = dir / "pendulum" / "pendulum-sac-seed0";
+  for (const fs::path& folder : {dir / "pendulum", run}) std::ofstream(folder / "plugins.txt") << LNT_MARKER_PLUGIN << "\n";
+  const fs::path marker = dir / "marker";
+  const std::string env = "LNT_TEST_MARKER='" + marker.string() + "' ";
+  auto lnt_with_marker = [&](const std::string& args) { return shell(env + LNT_BINARY + " " + args); };
+
+  const Output collect = lnt_with_marker("sweep --collect '" + (dir / "pendulum").string() + "'");
+  EXPECT_EQ(collect.code, 0) << collect.text;
+  const Output status = lnt_with_marker("sweep --status '" + (dir / "pendulum").string() + "'");
+  EXPECT_EQ(status.code, 0) << status.text;
+  EXPECT_FALSE(fs::exists(marker)) << "reading a table or a status ran a folder's plugin";
+
+  const Output eval = lnt_with_marker("eval '" + run.string() + "' --episodes 1");
+  EXPECT_EQ(eval.code, 2) << eval.text;
+  EXPECT_NE(eval.text.find("records the plugin '" LNT_MARKER_PLUGIN "'"), std::string::npos) << eval.text;
+  EXPECT_NE(eval.text.find("--trust-plugins"), std::string::npos) << eval.text;
+  EXPECT_FALSE(fs::exists(marker)) << "an untrusted plugin ran";
+
+  fs::create_directories(dir / "no-run");  // a folder that holds no run says so, and loads nothing
+  std::ofstream(dir / "no-run" / "plugins.txt") << LNT_MARKER_PLUGIN << "\n";
+  const Output no_run = lnt_with_marker("eval '" + (dir / "no-run").string() + "'");
+  EXPECT_EQ(no_run.code, 2) << no_run.text;
+  EXPECT_FALSE(fs::exists(marker)) << no_run.text;
+
+  // named or trusted, it is loaded (a results folder keeps no checkpoint, which eval then says)
+  const Output named = lnt_with_marker("--plugin '" LNT_MARKER_PLUGIN "' eval '" + run.string() + "' --episodes 1");
+  EXPECT_NE(named.text.find("has no checkpoint"), std::string::npos) << named.text;
+  EXPECT_TRUE(fs::exists(marker));
+  fs::remove(marker);
+  const Output trusted = lnt_with_marker("--trust-plugins eval '" + run.string() + "' --episodes 1");
+  EXPECT_NE(trusted.text.find("has no checkpoint"), std::string::npos) << trusted.text;
+  EXPECT_TRUE(fs::exists(marker));
+}
+
+}  // namespace
+}  // namespace lnt
