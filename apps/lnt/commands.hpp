@@ -12,6 +12,10 @@
 
 #include "lnt/sweep/slurm_job.hpp"
 
+namespace lnt {
+struct RunSummary;
+}  // namespace lnt
+
 namespace lnt::cli {
 
 // Settings of `lnt train`.
@@ -28,6 +32,9 @@ struct TrainOptions {
 
 // run_commands.cpp: one run folder.
 int run_train(TrainOptions options);
+// The line `lnt train` ends with: status, counts, the deployed return beside idle's, success where the
+// task defines it, numbers rounded to what they mean.
+std::string end_of_run_line(const RunSummary& summary);
 // Deployed evaluation of a run's forward policy over `episodes` episodes.
 int run_eval(const std::string& run_dir, int64_t episodes);
 // The ONNX export of a run folder (lnt/deploy/export.hpp) into `out` (empty: RUN/export).

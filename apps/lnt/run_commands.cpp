@@ -1,7 +1,9 @@
 // `lnt train`, `lnt eval`, `lnt export` and `lnt plot`: making, reading and drawing one run folder.
 #include <algorithm>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include "commands.hpp"
 #include "lnt/agents/agent_registry.hpp"
@@ -17,6 +19,32 @@
 namespace lnt::cli {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+std::string fixed(double v, int decimals) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(decimals) << v;
+  return out.str();
+}
+
+}  // namespace
+
+std::string end_of_run_line(const RunSummary& s) {
+  std::ostringstream line;
+  line << "status: " << to_string(s.status) << " | env steps " << s.counters.env_steps << " | episodes "
+       << s.counters.episodes << " | hard resets " << s.counters.hard_resets << " | early aborts "
+       << s.counters.early_aborts << " | deployed return " << fixed(s.final_eval.mean_return, 1);
+  if (s.idle_eval) line << " (idle " << fixed(s.idle_eval->mean_return, 1) << ")";
+  const int64_t last_k = s.eval_trend ? std::min(s.eval_trend->last_k, s.eval_trend->evaluations) : 0;
+  if (last_k > 1) line << ", last " << last_k << " evaluations " << fixed(s.eval_trend->last_k_return, 1);
+  const EnvSpec* spec = EnvRegistry::global().find(s.env);
+  if (!spec || spec->defines_success) {
+    line << " | success " << fixed(s.final_eval.success_rate, 2);
+    if (last_k > 1) line << ", last " << last_k << " " << fixed(s.eval_trend->last_k_success, 2);
+  }
+  return line.str();
+}
 
 int run_train(TrainOptions o) {
   install_stop_handlers();
@@ -38,14 +66,7 @@ int run_train(TrainOptions o) {
     result = train_run(load_config(o.config, o.overrides), options);
   }
   const RunSummary& s = result.summary;
-  std::cout << "run folder: " << result.folder.string() << "\n"
-            << "status: " << to_string(s.status) << " | env steps " << s.counters.env_steps << " | episodes "
-            << s.counters.episodes << " | hard resets " << s.counters.hard_resets << " | early aborts "
-            << s.counters.early_aborts << " | final eval success " << nlohmann::json(s.final_eval.success_rate);
-  if (s.eval_trend)
-    std::cout << " (mean of the last " << std::min(s.eval_trend->last_k, s.eval_trend->evaluations) << " evaluations "
-              << nlohmann::json(s.eval_trend->last_k_success) << ")";
-  std::cout << "\n";
+  std::cout << "run folder: " << result.folder.string() << "\n" << end_of_run_line(s) << "\n";
   // exit codes: 0 done, 1 a file could not be written, 2 bad input, 3 the run failed, 128+N signal N
   if (s.status == RunStatus::interrupted && stop_signal()) return 128 + stop_signal();
   if (s.status == RunStatus::failed) return 3;

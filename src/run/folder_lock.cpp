@@ -33,22 +33,8 @@ FolderLock::FolderLock(const std::filesystem::path& folder, const std::string& p
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
   if (ec) throw UserError("cannot create folder '" + folder.string() + "': " + ec.message());
-  const std::filesystem::path path = folder / kFileName;
-  // close-on-exec: a plot script or run started from here does not inherit the lock
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw UserError("cannot open the lock file '" + path.string() + "': " + std::strerror(errno));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int error = errno;
-    std::ifstream in(path);
-    std::string holder((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
-    ::close(fd_);
-    fd_ = -1;
-    if (error != EWOULDBLOCK)
-      throw UserError("cannot lock '" + path.string() + "': " + std::strerror(error));
-    throw FolderBusy("'" + folder.string() + "' is in use by another process (" +
-                     (holder.empty() ? std::string("it has not said which yet") : holder) +
-                     "); wait for it to end, or stop it first");
+  path_ = folder / kFileName;
+  while (!try_lock(folder)) {
   }
   std::ostringstream who;
   who << "process " << ::getpid() << ", " << purpose << ": " << own_command_line() << "\n";
@@ -57,6 +43,33 @@ FolderLock::FolderLock(const std::filesystem::path& folder, const std::string& p
   if (::ftruncate(fd_, 0) == 0) {
     [[maybe_unused]] const ssize_t written = ::pwrite(fd_, text.data(), text.size(), 0);
   }
+}
+
+bool FolderLock::try_lock(const std::filesystem::path& folder) {
+  // close-on-exec: a plot script or run started from here does not inherit the lock
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw UserError("cannot open the lock file '" + path_.string() + "': " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    std::ifstream in(path_);
+    std::string holder((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+    ::close(fd_);
+    fd_ = -1;
+    if (error != EWOULDBLOCK)
+      throw UserError("cannot lock '" + path_.string() + "': " + std::strerror(error));
+    throw FolderBusy("'" + folder.string() + "' is in use by another process (" +
+                     (holder.empty() ? std::string("it has not said which yet") : holder) +
+                     "); wait for it to end, or stop it first");
+  }
+  // the holder before us removes the file as it lets go: a lock on a file no longer at the path is no lock
+  struct stat held {}, named {};
+  if (::fstat(fd_, &held) == 0 && ::stat(path_.c_str(), &named) == 0 && held.st_ino == named.st_ino &&
+      held.st_dev == named.st_dev)
+    return true;
+  ::close(fd_);
+  fd_ = -1;
+  return false;
 }
 
 bool FolderLock::is_held(const std::filesystem::path& folder) {
@@ -80,7 +93,9 @@ bool FolderLock::is_held(const std::filesystem::path& folder) {
 }
 
 FolderLock::~FolderLock() {
-  if (fd_ >= 0) ::close(fd_);  // releases the lock; the file stays, unlocked
+  if (fd_ < 0) return;
+  ::unlink(path_.c_str());  // while still held: a finished run leaves no lock file behind
+  ::close(fd_);             // releases the lock
 }
 
 }  // namespace lnt

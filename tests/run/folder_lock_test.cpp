@@ -48,8 +48,8 @@ TEST(FolderLock, WhetherItIsHeldIsAskedWithoutTakingIt) {
     EXPECT_TRUE(FolderLock::is_held(dir));
     EXPECT_TRUE(FolderLock::is_held(dir));  // asking twice took nothing
   }
-  EXPECT_FALSE(FolderLock::is_held(dir));  // the file stays, unlocked
-  EXPECT_TRUE(fs::exists(dir / FolderLock::kFileName));
+  EXPECT_FALSE(FolderLock::is_held(dir));
+  EXPECT_FALSE(fs::exists(dir / FolderLock::kFileName));  // let go, it leaves no lock file behind
   // held by another process
   const pid_t child = fork();
   if (child == 0) {

@@ -56,6 +56,9 @@ struct EnvSpec {
   // Whether a first step of the idle action (zeros; index 0 for discrete
   // actions) from reset() stays in the reset set at its best reset reward.
   bool starts_in_reset_set = true;
+  // Whether StepResult::success means something on this task (the hopper's has no goal to reach): an
+  // end-of-run line gives the success rate only where it does.
+  bool defines_success = true;
   // The reset rewards it offers, the default first: one unnamed one unless it has several.
   std::vector<ResetRewardSpec> reset_rewards{ResetRewardSpec{}};
   // Drives a fresh instance into its irreversible state (a fall off the cliff,

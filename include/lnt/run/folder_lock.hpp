@@ -36,7 +36,11 @@ class FolderLock {
   static constexpr const char* kFileName = "lnt.lock";
 
  private:
+  // Open and lock the file; false when it was removed in between (take it again); throws FolderBusy.
+  bool try_lock(const std::filesystem::path& folder);
+
   int fd_ = -1;
+  std::filesystem::path path_;  // The lock file, removed as the lock is let go.
 };
 
 }  // namespace lnt

@@ -50,6 +50,7 @@ EnvSpec half_cheetah_spec() {
       {"locomotion"}, 1000);
   spec.reward_low = -1e300;  // unbounded, as Gymnasium's
   spec.reward_high = 1e300;
+  spec.defines_success = false;
   spec.scripted_goal = scripted_state({{0, 5.0}}, {{0, 10.0}});  // running at 10 m/s
   return spec;
 }

@@ -75,6 +75,7 @@ EnvSpec hopper_spec() {
   spec.make = [](const EnvConfig& c) -> std::unique_ptr<Environment> {
     return std::make_unique<Hopper>(c.terminate_on_fall);
   };
+  spec.defines_success = false;
   spec.reward_low = -1e300;  // unbounded, as Gymnasium's
   spec.reward_high = 1e300;
   spec.reset_rewards = {ResetRewardSpec{"", -1.0, -0.3}};

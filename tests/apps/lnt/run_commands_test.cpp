@@ -214,3 +214,31 @@ TEST(Cli, AFoldersRecordedPluginRunsOnlyWhenNamedOrTrusted) {
 
 }  // namespace
 }  // namespace lnt
+
+namespace lnt {
+namespace {
+
+// The line a run ends with: the deployed return beside idle's, success where the task defines it, numbers
+// rounded to what they mean; and the finished run folder keeps no lock file.
+TEST(Cli, ARunEndsWithItsDeployedReturnBesideIdlesAndLeavesNoLock) {
+  const fs::path dir = temp_dir("end_of_run");
+  const Output grid = lnt("train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=900 "
+                          "run.eval_every_steps=300 --no-plots --no-progress run.name=grid run.output_dir=" +
+                          dir.string());
+  ASSERT_EQ(grid.code, 0) << grid.text;
+  EXPECT_NE(grid.text.find("| deployed return "), std::string::npos) << grid.text;
+  EXPECT_NE(grid.text.find(" (idle -30.0), last 3 evaluations "), std::string::npos) << grid.text;
+  EXPECT_NE(grid.text.find("| success "), std::string::npos) << grid.text;
+  EXPECT_EQ(grid.text.find("333333"), std::string::npos) << grid.text;
+  EXPECT_FALSE(fs::exists(dir / "grid" / "lnt.lock"));
+  // the hopper has no success to speak of
+  const Output hopper = lnt("train " LNT_SOURCE_DIR "/configs/hopper-status_quo.toml run.total_steps=10 "
+                            "forward.learning_starts=5 run.eval_episodes=1 --no-plots --no-progress run.name=hopper "
+                            "run.output_dir=" + dir.string());
+  ASSERT_EQ(hopper.code, 0) << hopper.text;
+  EXPECT_NE(hopper.text.find("| deployed return "), std::string::npos) << hopper.text;
+  EXPECT_EQ(hopper.text.find("success"), std::string::npos) << hopper.text;
+}
+
+}  // namespace
+}  // namespace lnt
