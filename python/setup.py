@@ -31,6 +31,10 @@ class BuildWithCMake(build_py):
         shutil.copy2(modules[0], target / modules[0].name)
         (target / "share").mkdir(exist_ok=True)  # the plot script, for lnt.train(..., plots=True)
         shutil.copy2(pathlib.Path(build) / "python" / "lnt" / "share" / "lnt_plot.py", target / "share" / "lnt_plot.py")
+        shutil.copy2(pathlib.Path(build) / "python" / "lnt" / "_build.py", target / "_build.py")
+        for bundled in ("configs", "experiments"):  # lnt.configs(): the bundled configs and experiment files
+            shutil.copytree(pathlib.Path(build) / "python" / "lnt" / "share" / bundled, target / "share" / bundled,
+                            dirs_exist_ok=True)
 
 
 class BinaryDistribution(Distribution):

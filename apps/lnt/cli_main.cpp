@@ -149,7 +149,7 @@ struct Commands {
 
     plot_cmd = app.add_subcommand("plot", "plot one run folder, or compare several");
     plot_cmd->add_option("run_dirs", run_dirs, "run folders")->required();
-    plot_cmd->add_option("--out", out, "where the plots go instead of each RUN/plots: one run's into OUT, several runs' into OUT/RUN with their comparison");
+    plot_cmd->add_option("--out", out, "where the plots go instead of each RUN/plots: one run's into OUT, several runs' into OUT/RUN with their comparison (needed with several runs)");
 
     bench_cmd = app.add_subcommand("bench", "learner throughput: SAC and TD3 updates/s, both agents at once, GEMM");
     bench_cmd->add_option("--obs", bench.observations, "observation size")->check(CLI::Range(int64_t{1}, int64_t{4096}));
@@ -200,9 +200,9 @@ struct Commands {
     demo.out = "runs/demo";
     demo_cmd = app.add_subcommand("demo", "LNT, status quo and forward-only on the 4x4 gridworld, 3 seeds each");
     add_sweep_options(demo_cmd, demo);
+    demo_cmd->get_option("--out")->description("output folder (default: runs/demo)");
   }
 
-  // The run or sweep folder the command given reads, whose recorded plugins it needs (empty: none).
   // The folder whose recorded plugins the command needs: runs it resumes, evaluates, exports or renders,
   // a sweep's Slurm task; reading tables and status (--collect, --status, --archive) needs no code.
   std::string run_folder() const {

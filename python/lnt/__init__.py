@@ -14,16 +14,35 @@ import pathlib
 from dataclasses import dataclass, field
 from typing import Any, Callable, Optional, Sequence
 
-import numpy as np
+import sys
 
-from . import _lnt
-from ._lnt import AbortMonitor, EnvironmentError, Policy, UserError
+from . import _build
+
+__version__ = _build.VERSION
+
+try:
+    import numpy as np
+
+    from . import _lnt
+    from ._lnt import AbortMonitor, EnvironmentError, Policy, UserError
+except ImportError as _error:
+    _running = f"{sys.version_info.major}.{sys.version_info.minor}"
+    raise ImportError(
+        f"lnt's module was built for {_build.PYTHON} (Python {_build.PYTHON_VERSION}), with its numpy; this is "
+        f"{sys.executable} (Python {_running}), where importing it failed ({_error}): run lnt with "
+        f"{_build.PYTHON}, or build it for this interpreter (cmake -DPython_EXECUTABLE={sys.executable})") from _error
 
 # the package's own copy of the plot script, for plots=True
 _lnt.set_share_dir(str(pathlib.Path(__file__).resolve().parent / "share"))
 
 __all__ = ["AbortMonitor", "Box", "Discrete", "Env", "EnvironmentError", "Policy", "RunResult", "UserError",
-           "check_environment", "envs", "make", "register_env", "resume", "train"]
+           "check_environment", "configs", "envs", "make", "register_env", "resume", "train"]
+
+
+def configs() -> pathlib.Path:
+    """The folder of the configs bundled with lnt (configs/*.toml; its sibling experiments/ holds the
+    experiment files): lnt.train(lnt.configs() / "gridworld4x4-lnt.toml")."""
+    return pathlib.Path(__file__).resolve().parent / "share" / "configs"
 
 try:  # a gymnasium.Env when Gymnasium is there; the same API without it
     import gymnasium as _gym
@@ -128,7 +147,9 @@ def register_env(name: str, factory: Callable[[], Any], horizon: int,
     API whose step() info holds 'reset_reward' (and optionally 'reset_done',
     'irreversible', 'cost', 'success'); get_state()/set_state(list) make runs resumable.
     `reset_rewards`: (name, lowest per step, value reset_done implies it is above) for each
-    reset reward; empty: one, in [-1, 0], reset_done above -0.3."""
+    reset reward; empty: one, in [-1, 0], reset_done above -0.3. `starts_in_reset_set`: a first
+    idle step from reset() is in the reset set, at a reset reward no lower than any state outside
+    it earns (lnt.check_environment tests it; a randomised start in the reset set passes)."""
     _lnt.register_env(name, factory, int(horizon), [tuple(r) for r in reset_rewards], description,
                       starts_in_reset_set)
 
@@ -167,8 +188,10 @@ def _result(folder: str, summary_text: str) -> RunResult:
 
 
 def train(config, overrides: Sequence[str] = (), env: Optional[str] = None,
-          run_dir=None, progress: bool = False, plots: bool = False, overwrite: bool = False) -> RunResult:
-    """Train from a TOML config file with key=value overrides, as `lnt train`. `env` sets
+          run_dir=None, progress: bool = True, plots: bool = True, overwrite: bool = False) -> RunResult:
+    """Train from a TOML config file with key=value overrides, as `lnt train`, which it
+    follows in its defaults too: progress lines on stderr (`progress`) and the run's plots
+    (`plots`); lnt.configs() is the folder of the bundled configs. `env` sets
     env.name; `run_dir` the run folder (run.output_dir and run.name). The run goes on in
     C++ with the GIL released; Ctrl-C stops it with its checkpoint and summary written,
     then raises KeyboardInterrupt (lnt.resume continues it); with a Python environment,
@@ -188,7 +211,7 @@ def train(config, overrides: Sequence[str] = (), env: Optional[str] = None,
     return _result(folder, summary)
 
 
-def resume(run_dir, overrides: Sequence[str] = (), progress: bool = False, plots: bool = False) -> RunResult:
+def resume(run_dir, overrides: Sequence[str] = (), progress: bool = True, plots: bool = True) -> RunResult:
     """Continue the run in `run_dir` from its last checkpoint (overrides: a larger
     run.total_steps, say), as `lnt train --resume`."""
     folder, summary, _ = _lnt.resume(str(run_dir), list(overrides), progress, plots)

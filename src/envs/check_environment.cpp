@@ -124,7 +124,7 @@ void check_rollout(const EnvSpec& spec, const ResetRewardSpec& reward, const Che
     if (ra.reset_done && !(ra.reset_reward > reward.done_above))
       failures.add("done " + which, at + "reset_done with " + which + " " + number(ra.reset_reward) +
                                         ", not above " + number(reward.done_above));
-    best = std::max(best, ra.reset_reward);
+    if (!ra.reset_done) best = std::max(best, ra.reset_reward);  // the best seen outside the reset set
     if (ra.terminated || t % 100 == 99) {
       a->reset(static_cast<uint64_t>(t), oa.prepare());
       b->reset(static_cast<uint64_t>(t), ob.prepare());
@@ -132,7 +132,8 @@ void check_rollout(const EnvSpec& spec, const ResetRewardSpec& reward, const Che
   }
   if (spec.starts_in_reset_set && first.reset_reward < best - 0.01)
     failures.add("start " + which, which + ": " + number(first.reset_reward) + " at the start, below the " +
-                                       number(best) + " seen later (the spec says the start is in the reset set)");
+                                       number(best) + " seen outside the reset set (the reset task would pay more "
+                                       "for leaving its goal than for staying)");
 }
 
 // Save at some step, go on; a second instance restored from the save must go on alike.

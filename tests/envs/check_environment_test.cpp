@@ -149,6 +149,32 @@ CheckOptions quick() {
   return o;
 }
 
+// Cells 0 and 1 are the reset set, the start drawn from them by the seed; the reset reward is
+// 0 at cell 0, -0.2 at cell 1 and -1 beyond: a randomised start in the reset set.
+class RandomStartInTheResetSet : public Corridor {
+ public:
+  void reset(uint64_t seed, std::span<float> o) override {
+    cell_ = static_cast<int64_t>(seed % 2);
+    write(o);
+  }
+  StepResult step(const Action& a, std::span<float> o) override {
+    StepResult r = Corridor::step(a, o);
+    r.reset_done = cell_ <= 1;
+    r.reset_reward = reset_reward();
+    return r;
+  }
+
+ protected:
+  double reset_reward() const override { return cell_ == 0 ? 0.0 : cell_ == 1 ? -0.2 : -1.0; }
+};
+
+// The reset reward pays most at cell 3, outside the reset set (cell 0): the reset task's best is
+// away from its goal.
+class PaysMoreAwayFromTheStart : public Corridor {
+ protected:
+  double reset_reward() const override { return cell_ == 0 ? -0.2 : cell_ == 3 ? 0.0 : -1.0; }
+};
+
 // The one failure of `failures` that contains `words`; fails when none does.
 ::testing::AssertionResult names(const std::vector<std::string>& failures, const std::string& words) {
   std::string all;
@@ -157,6 +183,16 @@ CheckOptions quick() {
     all += "\n  " + f;
   }
   return ::testing::AssertionFailure() << "no failure says \"" << words << "\"; got:" << all;
+}
+
+TEST(CheckEnvironment, ARandomisedStartInTheResetSetPasses) {
+  const auto failures = check_environment(spec_of<RandomStartInTheResetSet>("random-start"), quick());
+  EXPECT_TRUE(failures.empty()) << failures.front();
+}
+
+TEST(CheckEnvironment, AResetRewardThatPaysMoreAwayFromTheResetSetIsNamed) {
+  EXPECT_TRUE(names(check_environment(spec_of<PaysMoreAwayFromTheStart>("away"), quick()),
+                    "-0.2 at the start, below the 0 seen outside the reset set"));
 }
 
 TEST(CheckEnvironment, AConformingEnvironmentHasNoFailures) {

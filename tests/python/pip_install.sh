@@ -17,6 +17,7 @@ cd "$work"
 import lnt, pathlib
 assert lnt.__file__.startswith('$work/venv'), lnt.__file__
 assert (pathlib.Path(lnt.__file__).parent / 'share' / 'lnt_plot.py').exists()
+assert (lnt.configs() / 'gridworld4x4-lnt.toml').exists() and lnt.__version__, lnt.configs()
 obs, info = lnt.make('cliff-cheetah').reset(seed=0)
 print('pip-installed', lnt.__file__, obs.shape)
 "

@@ -2,6 +2,7 @@
 trained with Leave No Trace, its exceptions, the GIL, Ctrl-C, policies, and torch."""
 import json
 import os
+import pathlib
 import signal
 import subprocess
 import sys
@@ -179,3 +180,31 @@ def test_torch_and_lnt_in_one_process(order):
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=dict(os.environ))
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == "3.0 (3,)"
+
+
+def test_the_package_tells_its_version_and_bundles_its_configs():
+    cli = subprocess.run([LNT_BINARY, "--version"], capture_output=True, text=True)
+    assert cli.stdout.strip() == f"lnt {lnt.__version__}"
+    assert (lnt.configs() / "gridworld4x4-lnt.toml").exists()
+    assert (lnt.configs().parent / "experiments" / "lnt-claim.toml").exists()
+    import inspect
+    defaults = inspect.signature(lnt.train).parameters
+    assert defaults["plots"].default is True and defaults["progress"].default is True  # as the CLI
+
+
+def test_another_interpreter_is_told_which_one_lnt_was_built_for():
+    import shutil
+    from lnt import _build
+    others = [p for p in (shutil.which("python3"), "/usr/local/bin/python3")
+              if p and os.path.realpath(p) != os.path.realpath(_build.PYTHON) and os.path.exists(p)]
+    probe = None
+    for python in others:  # one without the numpy of the interpreter lnt was built for
+        if subprocess.run([python, "-c", "import numpy"], capture_output=True).returncode != 0:
+            probe = python
+            break
+    if probe is None:
+        pytest.skip("no other python3 without numpy on this machine")
+    env = dict(os.environ, PYTHONPATH=str(pathlib.Path(lnt.__file__).resolve().parent.parent))
+    out = subprocess.run([probe, "-c", "import lnt"], capture_output=True, text=True, env=env)
+    assert out.returncode != 0
+    assert f"built for {_build.PYTHON}" in out.stderr and "-DPython_EXECUTABLE=" in out.stderr, out.stderr

@@ -27,7 +27,9 @@ struct CheckOptions {
 // - for every reset reward the spec declares: it stays within [its lowest, 0],
 //   reset_done comes only with a reset reward above its done_above, and (when
 //   the spec says it starts in the reset set) a first idle step is in the
-//   reset set at (near) the best reset reward seen;
+//   reset set, at a reset reward no lower (by 0.01) than any seen outside the
+//   reset set (a randomised start in the set passes; a reward that pays more
+//   away from the goal does not);
 // - no step of the random rollout is a simulation failure;
 // - save_state/load_state round-trip: a restored instance continues exactly
 //   as the saved one did (skipped when save_state is empty);

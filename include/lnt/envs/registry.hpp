@@ -54,7 +54,8 @@ struct EnvSpec {
   double reward_low = -1e300;        // Documented range of the forward reward per step.
   double reward_high = 1e300;
   // Whether a first step of the idle action (zeros; index 0 for discrete
-  // actions) from reset() stays in the reset set at its best reset reward.
+  // actions) from reset() stays in the reset set, at a reset reward no lower
+  // than any state outside the reset set earns (check_environment tests both).
   bool starts_in_reset_set = true;
   // Whether StepResult::success means something on this task (the hopper's has no goal to reach): an
   // end-of-run line gives the success rate only where it does.

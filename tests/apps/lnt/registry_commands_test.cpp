@@ -124,3 +124,41 @@ TEST(Cli, BaselinePrintsIdleAndRandomWithIntervalsAndJson) {
 
 }  // namespace
 }  // namespace lnt
+
+namespace lnt {
+namespace {
+
+// The README's list of subcommands is the binary's, and help texts say what the commands do.
+TEST(Cli, TheReadmeListsEverySubcommandAndHelpTellsTheDefaults) {
+  const Output help = lnt("--help");
+  ASSERT_EQ(help.code, 0) << help.text;
+  const std::string readme = read_file(LNT_SOURCE_DIR "/README.md");
+  std::istringstream lines(help.text.substr(help.text.find("Subcommands:")));
+  std::string line;
+  std::getline(lines, line);
+  int listed = 0;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string name;
+    if (!(words >> name)) continue;
+    ++listed;
+    EXPECT_NE(readme.find("`" + name + "`"), std::string::npos) << "the README does not list `lnt " << name << "`";
+  }
+  EXPECT_GE(listed, 14);
+  // the demo's folder, as the demo uses it
+  EXPECT_NE(lnt("demo --help").text.find("(default: runs/demo)"), std::string::npos);
+  // plot: --out is needed with several run folders, as the help says
+  const Output plot_help = lnt("plot --help");
+  EXPECT_NE(plot_help.text.find("(needed with several runs)"), std::string::npos) << plot_help.text;
+  const fs::path dir = temp_dir("plot_two");
+  for (const char* run : {"a", "b"}) {
+    fs::create_directories(dir / run);
+    std::ofstream(dir / run / "progress.csv") << "episode\n";
+  }
+  const Output two = lnt("plot " + (dir / "a").string() + " " + (dir / "b").string());
+  EXPECT_EQ(two.code, 2) << two.text;
+  EXPECT_NE(two.text.find("several run folders need --out"), std::string::npos) << two.text;
+}
+
+}  // namespace
+}  // namespace lnt
