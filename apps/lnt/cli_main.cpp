@@ -98,6 +98,7 @@ struct Commands {
   std::string baseline_json;
   std::string compare_a, compare_b, compare_json;
   int64_t episodes = 10, check_steps = 10000;
+  bool eval_json = false;
   bool markdown = false, keys_experiment = false;
   lnt::cli::SweepOptions sweep, demo;
   std::optional<FieldFlags> slurm;  // --slurm-*, from SlurmOptions::fields, bound to sweep.slurm.
@@ -120,6 +121,7 @@ struct Commands {
     eval_cmd = app.add_subcommand("eval", "deployed evaluation of a run's forward policy");
     eval_cmd->add_option("run_dir", run_dir, "run folder")->required();
     eval_cmd->add_option("--episodes", episodes, "evaluation episodes")->check(CLI::Range(int64_t{1}, int64_t{1000000}));
+    eval_cmd->add_flag("--json", eval_json, "print the deployed and the idle evaluation as JSON");
 
     export_cmd = app.add_subcommand("export", "a run's policies and abort test as ONNX models, for use outside lnt");
     export_cmd->add_option("run_dir", run_dir, "run folder")->required();
@@ -220,7 +222,7 @@ struct Commands {
       train.plots = !no_plots;
       return lnt::cli::run_train(train);
     }
-    if (*eval_cmd) return lnt::cli::run_eval(run_dir, episodes);
+    if (*eval_cmd) return lnt::cli::run_eval(run_dir, episodes, eval_json);
     if (*export_cmd) return lnt::cli::run_export(run_dir, out);
     if (*envs_cmd) return lnt::cli::run_envs();
     if (*keys_cmd) return lnt::cli::run_keys(keys_section, markdown, keys_experiment);

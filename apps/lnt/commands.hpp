@@ -36,7 +36,8 @@ int run_train(TrainOptions options);
 // task defines it, numbers rounded to what they mean.
 std::string end_of_run_line(const RunSummary& summary);
 // Deployed evaluation of a run's forward policy over `episodes` episodes.
-int run_eval(const std::string& run_dir, int64_t episodes);
+// The run's forward policy and the idle one on the run's own evaluation episodes; `json`: as JSON.
+int run_eval(const std::string& run_dir, int64_t episodes, bool json = false);
 // The ONNX export of a run folder (lnt/deploy/export.hpp) into `out` (empty: RUN/export).
 int run_export(const std::string& run_dir, const std::string& out);
 // Plots of one run folder, or a comparison of several into `out`.

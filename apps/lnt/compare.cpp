@@ -17,6 +17,7 @@
 #include "lnt/sweep/run_metrics.hpp"
 #include "lnt/run/run_summary.hpp"
 #include "lnt/sweep/seed_aggregate.hpp"
+#include "lnt/sweep/sweep_table.hpp"
 
 namespace lnt::cli {
 namespace fs = std::filesystem;
@@ -142,15 +143,19 @@ int run_compare(const std::string& a_path, const std::string& b_path, const std:
   nlohmann::json report{{"a", {{"path", a.path}, {"runs", a.names}}},
                         {"b", {{"path", b.path}, {"runs", b.names}}},
                         {"metrics", nlohmann::json::object()}};
+  bool few_seeds = false;
   for (const RunMetric* m : metrics) {
     const std::vector<double> x = values_of(a, *m), y = values_of(b, *m);
     const std::string key = std::string("compare|") + m->name;
     const auto ax = aggregate_seeds(x, key + "|a"), by = aggregate_seeds(y, key + "|b");
     if (!ax && !by) continue;
     const auto p = improvement(x, y, m->better, key + "|a vs b");
+    // an interval of fewer than kFewSeeds seeds says little: marked "!", as the sweep's table marks it
     const auto text = [&](const std::optional<SeedAggregate>& s, bool iqm) {
-      return s ? format_estimate(iqm ? s->iqm : s->mean_ci, m->precision) : std::string("-");
+      if (!s) return std::string("-");
+      return format_estimate(iqm ? s->iqm : s->mean_ci, m->precision) + (s->runs < kFewSeeds ? " !" : "");
     };
+    few_seeds = few_seeds || (ax && ax->runs < kFewSeeds) || (by && by->runs < kFewSeeds);
     out << std::setw(name_width) << m->name << std::setw(kEstimate) << text(ax, false) << std::setw(kEstimate)
         << text(by, false) << std::setw(kEstimate) << text(ax, true) << std::setw(kEstimate) << text(by, true)
         << (p ? format_estimate(*p, 2) : "-") << "\n";
@@ -159,6 +164,8 @@ int run_compare(const std::string& a_path, const std::string& b_path, const std:
                                   {"b", by ? aggregate_json(*by) : nlohmann::json()},
                                   {"p_a_better", p ? estimate_json(*p) : nlohmann::json()}};
   }
+  if (few_seeds) out << "! fewer than " << kFewSeeds << " seeds: the interval says little\n";
+  report["few_seeds"] = few_seeds;
   // doing nothing beside each side's deployed return
   out << "\n";
   for (const auto& [side, set] : {std::pair<const char*, const RunSet*>{"a", &a}, {"b", &b}}) {

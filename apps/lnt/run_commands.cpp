@@ -13,6 +13,8 @@
 #include "lnt/envs/registry.hpp"
 #include "lnt/run/checkpoint_store.hpp"
 #include "lnt/run/run.hpp"
+#include "lnt/run/baseline.hpp"
+#include "lnt/run/run_summary.hpp"
 #include "lnt/run/runtime.hpp"
 #include "lnt/trainer/evaluation.hpp"
 
@@ -73,7 +75,7 @@ int run_train(TrainOptions o) {
   return result.ok ? 0 : 1;
 }
 
-int run_eval(const std::string& run_dir, int64_t episodes) {
+int run_eval(const std::string& run_dir, int64_t episodes, bool json) {
   const fs::path folder(run_dir);
   const fs::path checkpoint = folder / "checkpoints" / "forward.pt";
   if (!fs::exists(folder / "config.toml")) throw UserError("'" + run_dir + "' is not a run folder (no config.toml)");
@@ -84,10 +86,32 @@ int run_eval(const std::string& run_dir, int64_t episodes) {
   auto env = make_environment(config.env);
   auto agent = make_agent(config.forward, env->observation_space(), env->action_space(), 0, "forward");
   agent->load(checkpoint.string());
-  const EvalResult r = evaluate(*env, *agent, config.env.horizon, episodes, 12345);
-  std::cout << "deployed evaluation of " << run_dir << " over " << r.episodes << " episodes: mean return "
-            << r.mean_return << ", success rate " << r.success_rate << ", irreversible rate " << r.irreversible_rate
-            << "\n";
+  // the episodes of the run's own deployed evaluations: the summary's final_eval again, for as many episodes
+  const uint64_t seed = evaluation_seed(config.run.seed);
+  const EvalResult r = evaluate(*env, *agent, config.env.horizon, episodes, seed);
+  const EvalResult idle = idle_evaluation(*env, config.env.horizon, episodes, seed);
+  if (json) {
+    auto of = [](const EvalResult& e) {
+      return nlohmann::json{{"episodes", e.episodes}, {"mean_return", e.mean_return},
+                            {"success_rate", e.success_rate}, {"irreversible_rate", e.irreversible_rate}};
+    };
+    std::cout << nlohmann::json{{"run", run_dir}, {"env", config.env.name}, {"deployed", of(r)}, {"idle", of(idle)}}
+                     .dump(2)
+              << "\n";
+    return 0;
+  }
+  const EnvSpec* spec = EnvRegistry::global().find(config.env.name);
+  const bool success = !spec || spec->defines_success;
+  auto line = [success](const char* who, const EvalResult& e) {
+    std::ostringstream out;
+    out << who << ": mean return " << std::fixed << std::setprecision(1) << e.mean_return;
+    if (success) out << ", success rate " << std::setprecision(2) << e.success_rate;
+    out << ", irreversible rate " << std::setprecision(2) << e.irreversible_rate;
+    return out.str();
+  };
+  std::cout << "deployed evaluation of " << run_dir << " over " << r.episodes << " episodes\n"
+            << line("  deployed policy", r) << "\n"
+            << line("  idle (zero action)", idle) << "\n";
   return 0;
 }
 

@@ -242,3 +242,26 @@ TEST(Cli, ARunEndsWithItsDeployedReturnBesideIdlesAndLeavesNoLock) {
 
 }  // namespace
 }  // namespace lnt
+
+namespace lnt {
+namespace {
+
+// lnt eval runs the run's own evaluation episodes: with as many of them, its JSON is the summary's final
+// evaluation, and idle's beside it.
+TEST(Cli, EvalGivesTheDeployedAndTheIdleReturnAsTheSummaryHasThem) {
+  const fs::path dir = temp_dir("eval_json");
+  const Output train = lnt("train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=1500 "
+                           "run.eval_episodes=3 --no-plots --no-progress run.name=run run.output_dir=" + dir.string());
+  ASSERT_EQ(train.code, 0) << train.text;
+  const Output eval = lnt("eval " + (dir / "run").string() + " --episodes 3 --json");
+  ASSERT_EQ(eval.code, 0) << eval.text;
+  const nlohmann::json e = nlohmann::json::parse(eval.text);
+  const nlohmann::json s = nlohmann::json::parse(read_file(dir / "run" / "summary.json"));
+  EXPECT_EQ(e["deployed"], s["final_eval"]);
+  EXPECT_EQ(e["idle"], s["idle_eval"]);
+  const Output text = lnt("eval " + (dir / "run").string() + " --episodes 3");
+  EXPECT_NE(text.text.find("idle (zero action): mean return -30.0"), std::string::npos) << text.text;
+}
+
+}  // namespace
+}  // namespace lnt

@@ -124,6 +124,9 @@ TEST(Cli, SweepComparesEachConfigWithTheStatusQuoOfTheSameTask) {
   ASSERT_EQ(one_run.code, 0) << one_run.text;
   EXPECT_NE(one_run.text.find("1 run of"), std::string::npos) << one_run.text;
   EXPECT_NE(one_run.text.find("4 runs of"), std::string::npos) << one_run.text;
+  // one seed on a side: its interval is marked, as the sweep's table marks it
+  EXPECT_NE(one_run.text.find(" !"), std::string::npos) << one_run.text;
+  EXPECT_NE(one_run.text.find("! fewer than 3 seeds: the interval says little"), std::string::npos) << one_run.text;
   const Output missing = lnt("compare " + (out / "nothing").string() + " " + out.string());
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.text.find("nor a sweep's runs"), std::string::npos) << missing.text;
