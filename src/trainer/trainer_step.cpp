@@ -1,0 +1,37 @@
+// The trainer's environment step, timed and guarded: an environment's exception
+// and a value it returns that is not finite become an EnvironmentError that
+// names the env step and the phase (or, as run.non_finite says, a simulation failure).
+#include <exception>
+#include <string>
+
+#include "lnt/core/error.hpp"
+#include "lnt/trainer/trainer.hpp"
+
+namespace lnt {
+
+std::string Trainer::step_context() const {
+  return "env step " + std::to_string(counters_.env_steps + 1) + " (" + phase_ + " phase of episode " +
+         std::to_string(counters_.episodes) + ")";
+}
+
+StepResult Trainer::step_environment(const Action& action) {
+  Stopwatch time(timing(&TrainerProfile::env));
+  StepResult result;
+  try {
+    result = env_.step(action, next_observation_);
+  } catch (const std::exception& e) {  // the environment's own exception goes on nested in it
+    std::throw_with_nested(EnvironmentError(step_context() + ": step() threw: " + e.what()));
+  }
+  if (result.failure) return result;
+  if (const std::optional<NonFiniteValue> bad = non_finite_value(result, next_observation_)) {
+    if (config_.non_finite == NonFinitePolicy::simulation_failure) {
+      result.failure = bad->failure();
+      return result;
+    }
+    throw EnvironmentError(step_context() + ": step() returned " + bad->describe() +
+                           " (run.non_finite = \"simulation_failure\" counts such steps and goes on)");
+  }
+  return result;
+}
+
+}  // namespace lnt
