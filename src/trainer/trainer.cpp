@@ -1,8 +1,6 @@
 // The Leave No Trace training loop (Algorithm 1 of the spec).
 #include "lnt/trainer/trainer.hpp"
 
-#include <algorithm>
-#include <limits>
 #include <exception>
 #include <stdexcept>
 #include <string>
@@ -106,10 +104,15 @@ UpdateStats Trainer::learn_from_step(Agent& mine, const Action& action, const St
   return updates_.update(mine, other, /*failure_too=*/true);
 }
 
+double Trainer::reset_task_reward(const StepResult& result) const {
+  // a terminal state is worth staying in forever at the terminal reset value
+  const double terminal = is_set(config_.terminal_reset_value) ? config_.terminal_reset_value : 0.0;
+  return result.reset_reward + (result.terminated ? terminal : 0.0);
+}
+
 Transition Trainer::reset_transition(const Action& action, const StepResult& result) const {
-  // the reset task ends when the reset set is reached, or at a terminal state that is worth staying in forever
-  const double reward = result.reset_reward + (result.terminated ? (is_set(config_.terminal_reset_value) ? config_.terminal_reset_value : 0.0) : 0.0);
-  return {observation_, action, reward, next_observation_, result.reset_done || result.terminated};
+  // the reset task ends when the reset set is reached, or at a terminal state
+  return {observation_, action, reset_task_reward(result), next_observation_, result.reset_done || result.terminated};
 }
 
 EpisodeRecord Trainer::run_episode() {
@@ -268,8 +271,7 @@ bool Trainer::take_reset_step(EpisodeRecord& record, bool& steering, LossMean& l
       ++counters_.post_abort_falls;
     }
   }
-  const Transition transition = reset_transition(action, result);
-  record.reset_phase.discounted_reset_return += reset_discount_weight_ * transition.reward;
+  record.reset_phase.discounted_reset_return += reset_discount_weight_ * reset_task_reward(result);
   reset_discount_weight_ *= config_.reset_discount;
   loss.add(learn_from_step(*reset_, action, result));
   observation_.swap(next_observation_);

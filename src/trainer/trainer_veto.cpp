@@ -53,10 +53,12 @@ bool Trainer::forward_action_vetoed(EpisodeRecord& record) {
   }
   if (!reset_) return false;
   const Veto veto = this->veto(forward_action_);
-  const QSpread q = QSpread::of(q_values_);
-  if (record.forward_steps == 0) record.forward_phase.q_first = q;
-  if (!veto.any() || !recoverable()) return false;
-  record.forward_phase.q_veto = q;
+  // the phase record's spreads, only where they are kept: at the first proposal and at a veto
+  if (record.forward_steps == 0) record.forward_phase.q_first = QSpread::of(q_values_);
+  if (!veto.any()) return false;
+  const QSpread at_veto = record.forward_steps == 0 ? record.forward_phase.q_first : QSpread::of(q_values_);
+  if (!recoverable()) return false;  // (it queries the critics again, at the reset agent's action)
+  record.forward_phase.q_veto = at_veto;
   if (config_.protocol == Protocol::paper) {
     vetoed_action_ = forward_action_;
     std::copy(observation_.begin(), observation_.end(), abort_observation_.begin());

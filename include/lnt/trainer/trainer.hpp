@@ -124,6 +124,8 @@ class Trainer {
   StepResult step_environment(const Action& action);
   // "env step N (forward phase of episode E)".
   std::string step_context() const;
+  // The reset agent's reward for a step: its reset reward, and the terminal reset value at a terminal state.
+  double reset_task_reward(const StepResult& result) const;
   // The reset agent's transition for a step, whoever took it.
   Transition reset_transition(const Action& action, const StepResult& result) const;
   // The slot of `field` in the attached profile, or nullptr.

@@ -25,7 +25,7 @@ namespace lnt {
 // env.reset_reward = "paper" gives the paper's sparse reset reward instead (paper_reset_score);
 // "standing" counts the location only while the walker stands (standing_reset_score), so that
 // its best reset reward is where its reset set is: with "shaped", lying at the start line
-// (-0.24 a step) pays more than standing still 1 m from it (-0.44), which the reset set refuses.
+// (-0.25 a step) pays more than standing still 1 m from it (-0.42), which the reset set refuses.
 class CliffWalker : public MujocoTask, public StateVariables {
  public:
   static constexpr double kCliffX = 6.0;
