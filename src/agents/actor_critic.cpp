@@ -152,7 +152,8 @@ const float* ActorCriticAgent::critic_rows(const float* observations, const floa
 }
 
 const float* ActorCriticAgent::lowest_target(const float* next_observations, const float* next_actions, int64_t n) {
-  const int64_t k = config_.replay.ensemble_size;
+  const int64_t all = config_.replay.ensemble_size, m = config_.replay.target_critics;
+  const int64_t k = m > 0 ? std::min(m, all) : all;
   const float* x = critic_rows(next_observations, next_actions, n);
   EnsemblePass& targets = *target_pass_;
   targets.prepare(n);

@@ -436,6 +436,11 @@ RunResult resume_run(const std::filesystem::path& folder, const std::vector<std:
   Session session(config);
   const double wall = session.load_checkpoint(folder, from);
   const TrainerCounters& done = session.trainer->counters();
+  // a run's last episode may end past its budget: a run at or past it without a new budget is complete
+  if (config.run.total_steps == saved.run.total_steps && done.env_steps >= config.run.total_steps)
+    throw ConfigError("'" + folder.string() + "' is complete: " + std::to_string(done.env_steps) +
+                      " env steps of run.total_steps = " + std::to_string(config.run.total_steps) +
+                      "; give a larger run.total_steps=N to go on");
   if (config.run.total_steps < done.env_steps)
     throw ConfigError("run.total_steps=" + std::to_string(config.run.total_steps) + " is fewer steps than the " +
                       std::to_string(done.env_steps) + " the checkpoint of '" + folder.string() +

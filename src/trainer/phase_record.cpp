@@ -16,6 +16,7 @@ const char* to_string(PhaseOutcome outcome) {
     case PhaseOutcome::failed: return "failed";
     case PhaseOutcome::fell: return "fell";
     case PhaseOutcome::handed_back: return "handed_back";
+    case PhaseOutcome::gave_up: return "gave_up";
     case PhaseOutcome::simulation_failure: return "simulation_failure";
   }
   return "?";

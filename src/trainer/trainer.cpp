@@ -225,6 +225,7 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
   const bool may_hand_back = config_.hand_back && record.early_abort;
   // after the failure critic's veto: first steer away from the failure, until the risk is below epsilon / 2
   bool steering = record.aborted_by_failure_critic && failure_ && failure_->steers();
+  int64_t irreversible_steps = 0;  // in a row, for give_up_after
   for (int64_t t = 0; t < config_.horizon && !done; ++t) {
     if (may_hand_back && t > 0 && forward_may_go_on()) {
       record.handed_back = true;
@@ -234,6 +235,11 @@ void Trainer::step_reset_phase(EpisodeRecord& record) {
     }
     if (!take_reset_step(record, steering, loss)) break;
     done = at_reset_state_;
+    irreversible_steps = in_irreversible_ ? irreversible_steps + 1 : 0;
+    if (!done && config_.give_up_after > 0 && irreversible_steps >= config_.give_up_after) {
+      record.gave_up = true;
+      break;
+    }
   }
   record.reset_succeeded = done && !record.terminated && !record.simulation_failure;
   if (record.reset_succeeded) ++counters_.reset_successes;

@@ -38,6 +38,7 @@ void Trainer::end_reset_phase(EpisodeRecord& record) {
                   : record.terminated       ? PhaseOutcome::terminated
                   : record.handed_back      ? PhaseOutcome::handed_back
                   : record.reset_succeeded  ? (phase.steps > 0 ? PhaseOutcome::reached : PhaseOutcome::already_there)
+                  : record.gave_up          ? PhaseOutcome::gave_up
                   : in_irreversible_        ? PhaseOutcome::fell
                                             : PhaseOutcome::failed;
   if (phase.steps == 0) phase.discounted_reset_return = std::numeric_limits<double>::quiet_NaN();

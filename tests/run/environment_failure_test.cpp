@@ -174,6 +174,14 @@ TEST(EnvironmentFailure, AResumeForFewerStepsThanTakenIsRefusedAndWritesNothing)
     EXPECT_NE(std::string(e.what()).find("run.total_steps=100 is fewer steps than the "), std::string::npos)
         << e.what();
   }
+  // without a new budget, a finished run is complete, whatever its last episode's overshoot
+  try {
+    resume_run(dir / "run", {}, options);
+    FAIL() << "a complete run was resumed";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("is complete: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("give a larger run.total_steps=N"), std::string::npos) << e.what();
+  }
   EXPECT_EQ(read_file(dir / "run" / "config.toml"), config_before);
 }
 

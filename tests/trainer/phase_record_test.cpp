@@ -110,6 +110,22 @@ TEST(PhaseRecord, AResetPhaseAfterAFallBeginsFallenAndEndsFell) {
   EXPECT_FALSE(r.reset_phase.fell);  // it was there already: no new entry
 }
 
+// lnt.give_up_after: a reset phase in the trap ends after that many steps there, failed, and a hard reset follows.
+TEST(PhaseRecord, AResetPhaseGivesUpAfterGiveUpAfterStepsInIrreversibleStates) {
+  LineEnv env;
+  ScriptedAgent forward = always(LineEnv::fall), reset = always(LineEnv::home);
+  TrainerConfig c = config(Protocol::lnt, 10);
+  c.give_up_after = 3;
+  Trainer trainer(c, env, forward, &reset, 1);
+  const EpisodeRecord r = trainer.run_episode();
+  EXPECT_TRUE(r.reset_phase.began_fallen);
+  EXPECT_EQ(r.reset_phase.outcome, PhaseOutcome::gave_up);
+  EXPECT_EQ(r.reset_phase.steps, 3);  // not the T = 10 of a phase that never gives up
+  EXPECT_FALSE(r.reset_succeeded);
+  EXPECT_TRUE(r.hard_reset);
+  EXPECT_EQ(trainer.counters().reset_steps, 3);
+}
+
 // lnt's protocol: a veto in the reset set takes no step; such an episode is empty and no stepped reset phase.
 TEST(HonestCounting, AVetoInsideTheResetSetIsAnEmptyEpisodeNotAForwardOne) {
   LineEnv env;

@@ -27,6 +27,7 @@ struct ReplayConfig {
   int64_t learning_starts = 5000;
   int64_t train_every = 1;
   int64_t ensemble_size = 2;
+  int64_t target_critics = 2;
   EnsembleBatches ensemble_batches = EnsembleBatches::shared;
 
   void fields(FieldVisitor& v) {
@@ -39,6 +40,11 @@ struct ReplayConfig {
     v.integer("ensemble_size", ensemble_size, {1, 64}, "K, the number of critics (one batched network).");
     v.choice("ensemble_batches", ensemble_batches, kEnsembleBatches,
              "independent: each critic samples its own minibatch; shared: one for all.");
+    // The lowest of K target values sinks with K: of five, Q sits far below the return the policy earns
+    // (cliff-cheetah's reset critics: 38 below it, against 21 with the lowest of two; docs/results.md).
+    v.integer("target_critics", target_critics, {0, 64},
+              "M (actor-critics): the critics' target is the lowest of the first M target critics (of all K if "
+              "M is 0 or above K); 2: the clipped double-Q target whatever K.");
     v.require(learning_starts <= buffer_size, "learning_starts",
               "= " + std::to_string(learning_starts) + " is more than buffer_size = " + std::to_string(buffer_size) +
                   ": the agent would never learn");

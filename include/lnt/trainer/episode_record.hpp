@@ -27,6 +27,7 @@ struct EpisodeRecord {
   bool reset_attempted = false; // A reset phase ran (lnt mode only).
   bool reset_succeeded = false; // It ended in the reset set, or by a hand-back.
   bool handed_back = false;     // The reset phase ended by a hand-back (TrainerConfig::hand_back).
+  bool gave_up = false;         // The reset phase ended after give_up_after steps in irreversible states.
   int64_t stabilise_steps = 0;  // Reset-phase steps that took the action of lowest Q_fail (failure.stabilise_steps).
   bool hard_reset = false;      // A hard reset followed this episode.
   double forward_loss = 0.0;    // Mean forward critic loss over the forward phase (NaN if no update).

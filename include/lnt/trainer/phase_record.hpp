@@ -25,6 +25,7 @@ enum class PhaseOutcome {
   fell,         // reset: T steps without reaching the reset set, ending in an irreversible state
                 // (began_fallen tells a fall during the phase from one before it).
   handed_back,  // reset: the forward agent took over (lnt.hand_back).
+  gave_up,      // reset: ended early, lnt.give_up_after steps in a row in irreversible states.
   simulation_failure,  // a step could not be simulated.
 };
 

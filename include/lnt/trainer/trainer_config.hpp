@@ -51,6 +51,7 @@ struct LntConfig {
   bool abort_only_if_recoverable = false;
   bool hand_back = false;
   int64_t stall_limit = 1000;
+  int64_t give_up_after = 0;
   double terminal_reset_value = kUnset;
 
   void fields(FieldVisitor& v) {
@@ -86,6 +87,10 @@ struct LntConfig {
     // counts as a successful reset phase; reset phases after an episode that was not aborted still go home.
     v.boolean("hand_back", hand_back,
               "After an early abort, the forward agent takes over once, after a reset step, its action passes.");
+    // A hopper on its back or a cheetah on its roof does not get up: the rest of T steps is only spent.
+    v.integer("give_up_after", give_up_after, {0},
+              "A reset phase ends, failed, after this many steps in a row in irreversible states (0: it runs "
+              "to T, as in the paper).");
     v.integer("stall_limit", stall_limit, {1},
               "Episodes in a row without an env step before a hard reset (right after one: the run stops).");
     // A terminal state needs a hard reset, so for the reset task it is absorbing at the worst reset reward.

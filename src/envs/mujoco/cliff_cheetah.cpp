@@ -50,8 +50,9 @@ StepResult CliffCheetah::evaluate(std::span<const double>) const {
     r.reset_done = paper_reset_score(x, d->qpos[2]) > 0.7;
     r.reset_reward = r.reset_done ? 0.0 : -1.0;
   }
-  r.irreversible = torso_z < kFallenZ;
-  r.cost = r.irreversible ? 1.0 : 0.0;  // down in the pit: the torso's height is observed
+  const bool on_its_back = cos_pitch < kOnItsBackCosine && torso_z < kOnItsBackZ;
+  r.irreversible = torso_z < kFallenZ || on_its_back;
+  r.cost = r.irreversible ? 1.0 : 0.0;  // in the pit or on its back: the torso's height and pitch are observed
   r.success = d->qvel[0] >= 9.0 && d->qvel[0] <= 11.0;
   return r;
 }

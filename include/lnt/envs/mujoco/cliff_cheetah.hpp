@@ -17,7 +17,9 @@ namespace lnt {
 // upright = (cos pitch + 1) / 2, shifted by -1 into [-1, 0]; reset_done when
 // the unshifted value is above 0.7, the torso is within 60 degrees of level and
 // the cheetah moves slower than 1 m/s (the reward alone passes 0.7 upside down,
-// or running backwards through the start line, from where no forward step is safe). Irreversible: the torso below z = -0.5.
+// or running backwards through the start line, from where no forward step is safe). Irreversible: the torso below z = -0.5 (in the pit), or on its back
+// (cos pitch below -0.5 with the torso below 0.3 m): in lnt's pilots no reset phase that began so ever reached the
+// reset set (0 of 122).
 // env.reset_reward = "paper" gives the paper's sparse reset reward instead (paper_reset_score).
 class CliffCheetah : public MujocoTask, public StateVariables {
  public:
@@ -26,6 +28,8 @@ class CliffCheetah : public MujocoTask, public StateVariables {
   static constexpr double kFarWallX = 16.0;      // The ditch's far wall.
   static constexpr double kFallenZ = -0.5;     // Torso height below which the cheetah is in the pit.
   static constexpr double kUprightCosine = 0.5;  // cos(pitch) above which the cheetah counts as upright.
+  static constexpr double kOnItsBackCosine = -0.5;  // cos(pitch) below which, with the torso low, it lies on its back.
+  static constexpr double kOnItsBackZ = 0.3;        // Torso height below which an upside-down cheetah lies on its back.
   static constexpr double kRestSpeed = 1.0;      // |x velocity| below which it counts as at rest.
 
   // `paper_reset`: the paper's sparse reset reward (env.reset_reward = "paper").
