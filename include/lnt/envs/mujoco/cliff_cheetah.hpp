@@ -17,9 +17,10 @@ namespace lnt {
 // upright = (cos pitch + 1) / 2, shifted by -1 into [-1, 0]; reset_done when
 // the unshifted value is above 0.7, the torso is within 60 degrees of level and
 // the cheetah moves slower than 1 m/s (the reward alone passes 0.7 upside down,
-// or running backwards through the start line, from where no forward step is safe). Irreversible: the torso below z = -0.5 (in the pit), or on its back
-// (cos pitch below -0.5 with the torso below 0.3 m): in lnt's pilots no reset phase that began so ever reached the
-// reset set (0 of 122).
+// or running backwards through the start line, from where no forward step is safe).
+// Irreversible: the torso below z = -0.5 (in the pit), or the cheetah on its back
+// (cos pitch below -0.5, the torso below 0.3 m), which no reset phase undid in
+// lnt's pilots (0 of 122).
 // env.reset_reward = "paper" gives the paper's sparse reset reward instead (paper_reset_score).
 class CliffCheetah : public MujocoTask, public StateVariables {
  public:
