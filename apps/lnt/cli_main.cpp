@@ -18,6 +18,7 @@
 #include "lnt/core/error.hpp"
 #include "lnt/core/fields.hpp"
 #include "lnt/core/plugins.hpp"
+#include "lnt/run/folders.hpp"
 
 namespace {
 
@@ -295,8 +296,8 @@ void load_plugins(const std::vector<std::string>& given, const std::string& run_
   // only a folder that holds a run (or a sweep) says which code it needs; the command names any other
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!run_folder.empty() && (fs::exists(fs::path(run_folder) / "config.toml", ec) ||
-                              fs::exists(fs::path(run_folder) / "sweep-plan.json", ec)))
+  if (!run_folder.empty() && (fs::exists(lnt::RunFolder(run_folder).config(), ec) ||
+                              lnt::SweepFolder(run_folder).holds_sweep()))
     lnt::load_recorded_plugins(run_folder);
   std::string list;
   for (const std::string& path : lnt::loaded_plugins()) list += (list.empty() ? "" : ":") + path;

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "lnt/core/error.hpp"
+#include "lnt/run/folders.hpp"
 #include "lnt/run/run_folder.hpp"
 #include "lnt/run/baseline.hpp"
 #include "lnt/sweep/run_metrics.hpp"
@@ -33,7 +34,7 @@ struct RunSet {
 
 bool is_run_folder(const fs::path& p) {
   std::error_code ec;
-  return fs::exists(p / "summary.json", ec);
+  return fs::exists(RunFolder(p).summary(), ec);
 }
 
 // The run folders `path` names: itself; the run folders in it; or, in its

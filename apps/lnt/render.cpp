@@ -16,6 +16,7 @@
 #include "lnt/core/error.hpp"
 #include "lnt/run/checkpoint_store.hpp"
 #include "lnt/run/folder_lock.hpp"
+#include "lnt/run/folders.hpp"
 #include "lnt/run/runtime.hpp"
 #include "lnt/render/canvas.hpp"
 #include "lnt/render/offscreen_renderer.hpp"
@@ -56,11 +57,11 @@ Scene load_scene(const RenderOptions& o) {
     return scene;
   }
   const fs::path folder(o.run_dir);
-  if (!fs::exists(folder / "config.toml")) throw UserError("'" + o.run_dir + "' is not a run folder (no config.toml)");
-  const ExperimentConfig config = load_config((folder / "config.toml").string());
+  if (!fs::exists(RunFolder(folder).config())) throw UserError("'" + o.run_dir + "' is not a run folder (no config.toml)");
+  const ExperimentConfig config = load_config(RunFolder(folder).config().string());
   scene.env_config = config.env;
   scene.horizon = o.steps > 0 ? o.steps : config.env.horizon;
-  const fs::path checkpoints = o.checkpoint.empty() ? folder / "checkpoints" : fs::path(o.checkpoint);
+  const fs::path checkpoints = o.checkpoint.empty() ? RunFolder(folder).checkpoints() : fs::path(o.checkpoint);
   if (!fs::exists(checkpoints / "forward.pt"))
     throw UserError("render: no checkpoint " + (checkpoints / "forward.pt").string());
   verify_checkpoint(checkpoints);
@@ -129,7 +130,7 @@ int run_render(const RenderOptions& o) {
   if (!o.run_dir.empty()) {
     const fs::path folder = fs::weakly_canonical(o.run_dir), out_dir = fs::weakly_canonical(fs::absolute(o.out)).parent_path();
     const auto [end, rest] = std::mismatch(folder.begin(), folder.end(), out_dir.begin(), out_dir.end());
-    if (end == folder.end() && fs::exists(folder / "config.toml")) lock.emplace(folder, "lnt render");
+    if (end == folder.end() && fs::exists(RunFolder(folder).config())) lock.emplace(folder, "lnt render");
   }
   Scene scene = load_scene(o);
   const EnvSpec& spec = check_env_config(scene.env_config);

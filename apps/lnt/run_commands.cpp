@@ -12,6 +12,7 @@
 #include "lnt/deploy/export.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/run/checkpoint_store.hpp"
+#include "lnt/run/folders.hpp"
 #include "lnt/run/run.hpp"
 #include "lnt/run/baseline.hpp"
 #include "lnt/run/run_summary.hpp"
@@ -77,12 +78,12 @@ int run_train(TrainOptions o) {
 
 int run_eval(const std::string& run_dir, int64_t episodes, bool json) {
   const fs::path folder(run_dir);
-  const fs::path checkpoint = folder / "checkpoints" / "forward.pt";
-  if (!fs::exists(folder / "config.toml")) throw UserError("'" + run_dir + "' is not a run folder (no config.toml)");
+  const fs::path checkpoint = RunFolder(folder).checkpoints() / "forward.pt";
+  if (!fs::exists(RunFolder(folder).config())) throw UserError("'" + run_dir + "' is not a run folder (no config.toml)");
   if (!fs::exists(checkpoint)) throw UserError("run folder '" + run_dir + "' has no checkpoint " + checkpoint.string());
   verify_checkpoint(checkpoint.parent_path());
   configure_runtime();
-  const ExperimentConfig config = load_config((folder / "config.toml").string());
+  const ExperimentConfig config = load_config(RunFolder(folder).config().string());
   auto env = make_environment(config.env);
   auto agent = make_agent(config.forward, env->observation_space(), env->action_space(), 0, "forward");
   agent->load(checkpoint.string());
@@ -117,7 +118,7 @@ int run_eval(const std::string& run_dir, int64_t episodes, bool json) {
 
 int run_export(const std::string& run_dir, const std::string& out) {
   configure_runtime();
-  const fs::path folder = out.empty() ? fs::path(run_dir) / "export" : fs::path(out);
+  const fs::path folder = out.empty() ? RunFolder(run_dir).exported() : fs::path(out);
   const auto files = export_run(run_dir, folder);
   std::cout << "exported " << run_dir << " into " << folder.string() << ":";
   for (const auto& f : files) std::cout << " " << f.filename().string();
@@ -127,7 +128,7 @@ int run_export(const std::string& run_dir, const std::string& out) {
 
 int run_plot(const std::vector<std::string>& run_dirs, const std::string& out) {
   for (const auto& d : run_dirs)
-    if (!fs::exists(fs::path(d) / "progress.csv")) throw UserError("'" + d + "' is not a run folder (no progress.csv)");
+    if (!fs::exists(RunFolder(fs::path(d)).progress())) throw UserError("'" + d + "' is not a run folder (no progress.csv)");
   if (run_dirs.size() > 1 && out.empty())
     throw UserError("plot: several run folders need --out OUT, where their comparison goes");
   std::vector<std::string> args = run_dirs;

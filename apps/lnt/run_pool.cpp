@@ -19,6 +19,7 @@
 #include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/config/config_loader.hpp"
+#include "lnt/run/folders.hpp"
 #include "lnt/run/runtime.hpp"
 
 extern char** environ;
@@ -110,7 +111,7 @@ class Pool {
   }
 
  private:
-  fs::path log_of(size_t i) const { return logs_ / (jobs_[i].run.name + ".log"); }
+  fs::path log_of(size_t i) const { return SweepFolder::log_in(logs_, jobs_[i].run.name); }
 
   // Each running run stops after its episode, with its checkpoint and summary; none starts.
   // Returns whether runs are left to wait for.

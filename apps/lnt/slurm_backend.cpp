@@ -14,6 +14,7 @@
 
 #include "lnt/core/error.hpp"
 #include "lnt/run/folder_lock.hpp"
+#include "lnt/run/folders.hpp"
 #include "lnt/run/run_folder.hpp"
 #include "lnt/run/runtime.hpp"
 #include "lnt/sweep/sweep_report.hpp"
@@ -176,7 +177,7 @@ int submit_to_slurm(const Sweep& sweep, const SlurmOptions& slurm, const std::ve
   const fs::path self = own_executable();
   const fs::path dir = sweep.out / "slurm";
   fs::create_directories(dir, ec);
-  fs::create_directories(sweep.out / "logs", ec);
+  fs::create_directories(SweepFolder(sweep.out).logs(), ec);
   if (ec) throw UserError("cannot create '" + dir.string() + "': " + ec.message());
   SlurmJob job;
   job.name = "lnt-" + sweep.spec.name;

@@ -23,6 +23,7 @@
 #include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/run/folder_lock.hpp"
+#include "lnt/run/folders.hpp"
 #include "lnt/run/run_summary.hpp"
 #include "lnt/run/runtime.hpp"
 #include "run_pool.hpp"
@@ -70,7 +71,7 @@ size_t finished_count(const std::vector<Job>& jobs) {
 int report_missing(const Sweep& sweep, const std::vector<std::string>& missing) {
   if (missing.empty()) return 0;
   std::cerr << "error: " << missing.size() << " runs did not finish (first: " << missing.front() << "); see their logs in "
-            << (sweep.out / "logs").string() << "\n";
+            << SweepFolder(sweep.out).logs().string() << "\n";
   return 1;
 }
 
@@ -89,19 +90,19 @@ int run_local(Sweep& sweep, const SweepOptions& options) {
   check_plan_folder(sweep, options.overwrite);
   std::vector<Job> jobs = plan_jobs(sweep, options.overwrite);
   std::error_code ec;
-  fs::create_directories(sweep.out / "logs", ec);
+  fs::create_directories(SweepFolder(sweep.out).logs(), ec);
   if (ec) throw UserError("cannot create '" + sweep.out.string() + "': " + ec.message());
   write_plan(sweep, options, "local");
   size_t started_now = 0;  // the runs this sitting made (a stop starts no more)
   std::cout << describe_start(sweep, jobs) << ", " << options.jobs << " at a time, in " << sweep.out.string()
-            << " (logs in " << (sweep.out / "logs").string() << ")\n"
+            << " (logs in " << SweepFolder(sweep.out).logs().string() << ")\n"
             << std::flush;
-  const std::vector<int> exit_codes = run_pool(jobs, options.jobs, sweep.out / "logs", &started_now);
+  const std::vector<int> exit_codes = run_pool(jobs, options.jobs, SweepFolder(sweep.out).logs(), &started_now);
   const double total = record_sitting(sweep.out, seconds_since(started), started_now, jobs.size());
   const std::vector<std::string> missing = report_sweep(sweep, &exit_codes, total);
   if (sweep.from_file)
     std::cout << "wall time of this tier over all sittings: " << std::fixed << std::setprecision(0) << total
-              << " s (" << (sweep.out / "sittings.csv").string() << ")\n";
+              << " s (" << SweepFolder(sweep.out).sittings().string() << ")\n";
   if (stop_signal()) return 128 + stop_signal();
   return report_missing(sweep, missing);
 }
@@ -143,7 +144,7 @@ int run_task(const SweepOptions& options) {
     throw UserError("--task " + std::to_string(options.task) + ": the sweep in '" + options.out + "' has " +
                     std::to_string(sweep.runs.size()) + " runs (0 to " + std::to_string(sweep.runs.size() - 1) + ")");
   const Job job = plan_job(sweep.runs[options.task], sweep.out, false);
-  const fs::path log = sweep.out / "logs" / (job.run.name + ".log");
+  const fs::path log = SweepFolder(sweep.out).log_of(job.run.name);
   static const char* starts[] = {"starts", "resumes from its last checkpoint", "starts again", "finished before"};
   std::cout << "lnt: task " << options.task << " is run " << job.run.name << ", which "
             << starts[static_cast<int>(job.start)] << "; its log: " << log.string() << "\n"
@@ -173,7 +174,7 @@ const char* to_string(RunState s) { return kRunStateNames[static_cast<size_t>(s)
 RunState run_state(const fs::path& folder, const std::optional<RunSummary>& summary, const std::string& slurm_state) {
   std::error_code ec;
   // a summary that cannot be read (cut short, edited) is told as such, not as a run to resume
-  if (!summary && fs::exists(folder / "summary.json", ec) && !FolderLock::is_held(folder) && slurm_state.empty())
+  if (!summary && fs::exists(RunFolder(folder).summary(), ec) && !FolderLock::is_held(folder) && slurm_state.empty())
     return RunState::damaged;
   if (summary && summary->status == RunStatus::failed) return RunState::failed;
   if (summary && summary->status != RunStatus::interrupted) return RunState::finished;
@@ -181,7 +182,7 @@ RunState run_state(const fs::path& folder, const std::optional<RunSummary>& summ
   if (slurm_state == "PENDING" || slurm_state == "REQUEUED" || slurm_state == "CONFIGURING" ||
       slurm_state == "REQUEUE_HOLD" || slurm_state == "SUSPENDED")
     return RunState::pending;
-  if (summary || fs::exists(folder / "checkpoints" / "trainer.json", ec)) return RunState::interrupted;
+  if (summary || fs::exists(RunFolder::trainer_state(RunFolder(folder).checkpoints()), ec)) return RunState::interrupted;
   if (!slurm_state.empty() && slurm_state != "COMPLETED") return RunState::failed;  // ended (sacct) without a checkpoint
   return fs::exists(folder, ec) ? RunState::interrupted : RunState::not_started;
 }
@@ -189,7 +190,7 @@ RunState run_state(const fs::path& folder, const std::optional<RunSummary>& summ
 // The run's summary if its folder has a readable one.
 std::optional<RunSummary> summary_in(const fs::path& folder) {
   std::error_code ec;
-  if (!fs::exists(folder / "summary.json", ec)) return std::nullopt;
+  if (!fs::exists(RunFolder(folder).summary(), ec)) return std::nullopt;
   try {
     return read_run_summary(folder);
   } catch (const UserError&) {
@@ -238,7 +239,7 @@ int show_status(const fs::path& dir) {
 
 // Whether the sweep's folder holds a report (NAME.json) of every one of its runs.
 bool holds_every_run(const Sweep& sweep) {
-  std::ifstream in(sweep.out / (sweep.report_name() + ".json"));
+  std::ifstream in(SweepFolder(sweep.out).report_json(sweep.report_name()));
   if (!in) return false;
   const nlohmann::json report = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
   return report.is_object() && report.contains("runs") && report["runs"].size() == sweep.runs.size();

@@ -11,6 +11,7 @@
 #include "lnt/core/plugins.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
+#include "lnt/run/folders.hpp"
 #include "lnt/run/run_folder.hpp"
 #include "lnt/sweep/run_metrics.hpp"
 #include "lnt/run/run_summary.hpp"
@@ -20,7 +21,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kPlanFile = "sweep-plan.json";
 
 }  // namespace
 
@@ -114,12 +114,12 @@ void write_plan(const Sweep& sweep, const SweepOptions& options, const std::stri
                             {"grid", options.grid},
                             {"overrides", sweep.overrides},
                             {"runs", names_of(sweep.runs)}};
-  write_file_atomically(sweep.out / kPlanFile, plan.dump(2) + "\n");
+  write_file_atomically(SweepFolder(sweep.out).plan(), plan.dump(2) + "\n");
   record_plugins(sweep.out);  // --status, --collect and Slurm tasks load them again
 }
 
 int64_t steps_done(const fs::path& folder) {
-  std::ifstream in(folder / "progress.csv", std::ios::binary);
+  std::ifstream in(RunFolder(folder).progress(), std::ios::binary);
   if (!in) return -1;
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
@@ -138,7 +138,7 @@ int64_t steps_done(const fs::path& folder) {
 }
 
 void check_plan_folder(const Sweep& sweep, bool overwrite) {
-  const fs::path path = sweep.out / kPlanFile;
+  const fs::path path = SweepFolder(sweep.out).plan();
   std::error_code ec;
   if (overwrite || !fs::exists(path, ec)) return;
   std::vector<std::string> held;
@@ -157,10 +157,10 @@ void check_plan_folder(const Sweep& sweep, bool overwrite) {
 }
 
 Sweep read_plan(const fs::path& folder, std::string* backend, nlohmann::json* written) {
-  const fs::path path = folder / kPlanFile;
+  const fs::path path = SweepFolder(folder).plan();
   std::ifstream in(path);
   if (!in)
-    throw UserError("'" + folder.string() + "' holds no sweep (no " + kPlanFile +
+    throw UserError("'" + folder.string() + "' holds no sweep (no " + path.filename().string() +
                     "): give the --out folder of an `lnt sweep`");
   SweepOptions options;
   std::vector<std::string> overrides, names;
@@ -203,7 +203,7 @@ Job plan_job(PlannedRun run, const fs::path& out, bool overwrite) {
   if (overwrite || !fs::exists(folder, ec)) {
     job.start = Job::Start::fresh;
     job.attempts = {overwrite ? again : fresh};
-  } else if (!fs::exists(folder / "config.toml", ec)) {
+  } else if (!fs::exists(RunFolder(folder).config(), ec)) {
     job.start = Job::Start::restart;  // stopped before it wrote anything worth keeping
     job.attempts = {again};
   } else {
@@ -215,7 +215,7 @@ Job plan_job(PlannedRun run, const fs::path& out, bool overwrite) {
     const std::string planned = resolved(load_config(run.config, run.overrides));
     std::string saved;
     try {
-      saved = resolved(load_config((folder / "config.toml").string()));
+      saved = resolved(load_config(RunFolder(folder).config().string()));
     } catch (const ConfigError& e) {
       throw UserError("run folder '" + folder.string() + "' holds a config lnt cannot read (" + e.what() +
                       "); give --overwrite to start its runs again, or another --out");
@@ -224,7 +224,7 @@ Job plan_job(PlannedRun run, const fs::path& out, bool overwrite) {
       throw UserError("run folder '" + folder.string() + "' holds a run of another config: " +
                       first_difference(saved, planned) + "; give --overwrite to start its runs again, or another --out");
     std::optional<RunSummary> summary;
-    if (fs::exists(folder / "summary.json", ec)) {
+    if (fs::exists(RunFolder(folder).summary(), ec)) {
       try {
         summary = read_run_summary(folder);
       } catch (const UserError&) {  // unreadable: the run is made again, from its checkpoint if it has one
@@ -232,7 +232,7 @@ Job plan_job(PlannedRun run, const fs::path& out, bool overwrite) {
     }
     if (summary && summary->status != RunStatus::interrupted) {
       job.start = Job::Start::finished;
-    } else if (fs::exists(folder / "checkpoints" / "trainer.json", ec)) {
+    } else if (fs::exists(RunFolder::trainer_state(RunFolder(folder).checkpoints()), ec)) {
       job.start = Job::Start::resume;
       TrainOptions resume;
       resume.resume = folder.string();
@@ -304,29 +304,32 @@ int archive_sweep(const fs::path& folder, const fs::path& dest) {
   }
   plan["configs"] = configs;
   fs::create_directories(dest);
-  write_file_atomically(dest / kPlanFile, plan.dump(2) + "\n");
+  write_file_atomically(SweepFolder(dest).plan(), plan.dump(2) + "\n");
 
   int copied = 0;
   for (const PlannedRun& run : sweep.runs) {
     const fs::path from = folder / run.name;
     std::error_code ec;
-    if (!fs::exists(from / "summary.json", ec)) continue;
-    for (const char* file : {"summary.json", "config.toml", "progress.csv", "phases.csv"})
-      if (fs::exists(from / file, ec)) copy_into(from / file, dest / run.name / file);
+    if (!fs::exists(RunFolder(from).summary(), ec)) continue;
+    const RunFolder source(from), copy(dest / run.name);
+    for (const auto& [file, into] : {std::pair{source.summary(), copy.summary()}, {source.config(), copy.config()},
+                                     {source.progress(), copy.progress()}, {source.phases(), copy.phases()}})
+      if (fs::exists(file, ec)) copy_into(file, into);
     ++copied;
   }
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
     const fs::path& p = entry.path();
     const std::string ext = p.extension().string();
-    if (entry.is_regular_file() && p.filename() != kPlanFile && p.filename() != "lnt.lock" &&
+    const SweepFolder sweep_folder(folder);
+    if (entry.is_regular_file() && p != sweep_folder.plan() && p != sweep_folder.lock() &&
         (ext == ".txt" || ext == ".csv" || ext == ".json" || ext == ".md"))
       copy_into(p, dest / p.filename());
   }
-  if (fs::is_directory(folder / "plots", ec))
-    for (const auto& entry : fs::directory_iterator(folder / "plots", ec))
+  if (fs::is_directory(SweepFolder(folder).plots(), ec))
+    for (const auto& entry : fs::directory_iterator(SweepFolder(folder).plots(), ec))
       if (entry.is_regular_file() && entry.path().extension() == ".png")
-        copy_into(entry.path(), dest / "plots" / entry.path().filename());
+        copy_into(entry.path(), SweepFolder(dest).plots() / entry.path().filename());
   return copied;
 }
 

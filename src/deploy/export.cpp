@@ -10,6 +10,7 @@
 #include "lnt/deploy/onnx_model.hpp"
 #include "lnt/deploy/space_json.hpp"
 #include "lnt/deploy/trained_run.hpp"
+#include "lnt/run/folders.hpp"
 #include "lnt/run/run_folder.hpp"
 
 namespace lnt {
@@ -72,7 +73,7 @@ std::vector<fs::path> export_run(const fs::path& run_folder, const fs::path& out
   std::vector<fs::path> files;
   nlohmann::json models;
   const AgentNetworks forward = *run.forward->networks();
-  files.push_back(out / "forward_policy.onnx");
+  files.push_back(ExportFolder(out).forward_policy());
   write_policy_model(forward, files.back().string(), "the forward agent's deterministic policy" + from);
   models["forward_policy"] = files.back().filename().string();
   nlohmann::json description{{"format", "lnt export 1"},
@@ -85,10 +86,10 @@ std::vector<fs::path> export_run(const fs::path& run_folder, const fs::path& out
                              {"onnx_opset", kOnnxOpset}};
   if (run.reset) {
     const AgentNetworks reset = *run.reset->networks();
-    files.push_back(out / "reset_policy.onnx");
+    files.push_back(ExportFolder(out).reset_policy());
     write_policy_model(reset, files.back().string(), "the reset agent's deterministic policy" + from);
     models["reset_policy"] = files.back().filename().string();
-    files.push_back(out / "abort_test.onnx");
+    files.push_back(ExportFolder(out).abort_test());
     write_abort_model(reset, run.config.lnt.abort_rule, run.config.lnt.q_min, files.back().string(),
                       "the early-abort test of the reset critics" + from);
     models["abort_test"] = files.back().filename().string();
@@ -100,10 +101,10 @@ std::vector<fs::path> export_run(const fs::path& run_folder, const fs::path& out
   if (run.config.failure.enabled)  // in training it vetoes too; the exported test is the reset critics' alone
     description["failure_critic"] = "not exported: in training this run's failure critic vetoed forward actions too";
   description["models"] = models;
-  description["check"] = "check.json";
-  files.push_back(out / "check.json");
+  files.push_back(ExportFolder(out).check());
+  description["check"] = files.back().filename().string();
   write_file_atomically(files.back(), check_rows(run, options).dump(1) + "\n");
-  files.push_back(out / "export.json");
+  files.push_back(ExportFolder(out).manifest());
   write_file_atomically(files.back(), description.dump(1) + "\n");
   return files;
 }

@@ -11,6 +11,7 @@
 #include "lnt/deploy/space_json.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/run/checkpoint_store.hpp"
+#include "lnt/run/folders.hpp"
 
 namespace lnt {
 
@@ -50,7 +51,7 @@ std::unique_ptr<Agent> trained_agent(const AgentConfig& config, const Environmen
 }  // namespace
 
 TrainedRun load_trained_run(const fs::path& folder) {
-  const fs::path config_file = folder / "config.toml";
+  const fs::path config_file = RunFolder(folder).config();
   if (!fs::exists(config_file)) throw UserError("'" + folder.string() + "' is not a run folder (no config.toml)");
   const fs::path checkpoints = checkpoint_dir(folder, CheckpointGeneration::latest);
   if (!fs::exists(checkpoints)) throw UserError("run folder '" + folder.string() + "' has no checkpoint (checkpoints/)");
@@ -65,19 +66,19 @@ TrainedRun load_trained_run(const fs::path& folder) {
   return run;
 }
 
-bool is_export_folder(const fs::path& path) { return fs::exists(path / "export.json"); }
+bool is_export_folder(const fs::path& path) { return ExportFolder(path).holds_export(); }
 
 nlohmann::json read_export_description(const fs::path& folder) {
-  std::ifstream in(folder / "export.json");
+  std::ifstream in(ExportFolder(folder).manifest());
   const nlohmann::json json = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
   const nlohmann::json* format = json.is_object() && json.contains("format") ? &json["format"] : nullptr;
   if (!format || *format != "lnt export 1")
-    throw UserError("'" + (folder / "export.json").string() + "' is not an export lnt wrote");
+    throw UserError("'" + ExportFolder(folder).manifest().string() + "' is not an export lnt wrote");
   return json;
 }
 
 AgentNetworks exported_networks(const fs::path& folder, const nlohmann::json& description, const std::string& model) {
-  const std::string file = (folder / "export.json").string();
+  const std::string file = ExportFolder(folder).manifest().string();
   try {
     if (!description.contains("models") || !description["models"].contains(model))
       throw UserError("the export '" + folder.string() + "' has no " + model + " model" +

@@ -1,5 +1,6 @@
 // Checkpoint generations, their manifests and the swap that makes one the latest.
 #include "lnt/run/checkpoint_store.hpp"
+#include "lnt/run/folders.hpp"
 
 #include <fcntl.h>
 #include <stdio.h>
@@ -21,7 +22,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path staging_dir(const fs::path& run_folder) { return run_folder / "checkpoints.tmp"; }
+fs::path staging_dir(const fs::path& run_folder) { return RunFolder(run_folder).staging_checkpoints(); }
 
 std::string hex(uint32_t v) {
   std::ostringstream o;
@@ -50,7 +51,8 @@ void rename_or_throw(const fs::path& from, const fs::path& to) {
 }  // namespace
 
 fs::path checkpoint_dir(const fs::path& run_folder, CheckpointGeneration generation) {
-  return run_folder / (generation == CheckpointGeneration::latest ? "checkpoints" : "checkpoints.previous");
+  const RunFolder run(run_folder);
+  return generation == CheckpointGeneration::latest ? run.checkpoints() : run.previous_checkpoints();
 }
 
 uint32_t file_crc32(const fs::path& path) {
@@ -121,7 +123,7 @@ bool verify_checkpoint(const fs::path& dir) {
   if (!fs::is_directory(dir, ec)) throw CheckpointError("there is no checkpoint '" + dir.string() + "'");
   const fs::path manifest_path = dir / kCheckpointManifest;
   if (!fs::exists(manifest_path, ec)) {
-    if (fs::exists(dir / "trainer.json", ec)) return false;  // written before manifests existed
+    if (fs::exists(RunFolder::trainer_state(dir), ec)) return false;  // written before manifests existed
     throw CheckpointError("checkpoint '" + dir.string() + "' is incomplete: it has no " + kCheckpointManifest);
   }
   std::ifstream in(manifest_path);
@@ -149,7 +151,7 @@ bool verify_checkpoint(const fs::path& dir) {
 void promote_previous_checkpoint(const fs::path& run_folder) {
   const fs::path latest = checkpoint_dir(run_folder, CheckpointGeneration::latest),
                  previous = checkpoint_dir(run_folder, CheckpointGeneration::previous),
-                 damaged = run_folder / "checkpoints.damaged";
+                 damaged = RunFolder(run_folder).damaged_checkpoints();
   std::error_code ec;
   fs::remove_all(damaged, ec);
   if (fs::exists(latest, ec)) rename_or_throw(latest, damaged);

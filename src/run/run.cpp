@@ -20,6 +20,7 @@
 #include "lnt/run/build_info.hpp"
 #include "lnt/run/phase_csv.hpp"
 #include "lnt/run/folder_lock.hpp"
+#include "lnt/run/folders.hpp"
 #include "lnt/run/run_folder.hpp"
 #include "lnt/run/runtime.hpp"
 #include "lnt/run/session.hpp"
@@ -141,8 +142,8 @@ class RunLoop {
         options_(options),
         log_(options.log ? *options.log : std::cerr),
         clock_{wall_offset},
-        csv_(folder / "progress.csv", /*append=*/resumed),
-        phases_(folder / "phases.csv", state_variable_names(*session.env), /*append=*/resumed),
+        csv_(RunFolder(folder).progress(), /*append=*/resumed),
+        phases_(RunFolder(folder).phases(), state_variable_names(*session.env), /*append=*/resumed),
         eval_seed_(evaluation_seed(config_.run.seed)) {
     const TrainerCounters& c = session_.trainer->counters();
     next_eval_ = next_multiple(c.env_steps, config_.run.eval_every_steps);
@@ -336,14 +337,14 @@ class RunLoop {
     s.final_eval = *last_eval_;
     s.idle_eval = idle_eval_;
     s.eval_trend =
-        eval_trend(run_evaluations(folder_ / "progress.csv", s.final_eval, c.env_steps), config_.run.eval_last_k);
+        eval_trend(run_evaluations(RunFolder(folder_).progress(), s.final_eval, c.env_steps), config_.run.eval_last_k);
     s.resumed = resumed;
     s.wall_seconds = clock_.seconds();
     s.env_steps_per_second = c.env_steps / std::max(s.wall_seconds, 1e-9);
     s.grid = session_.abort_map->summary();
     s.protocol = t.protocol;
     try {
-      s.phases = summarise_phases(folder_ / "phases.csv", config_.run.total_steps);
+      s.phases = summarise_phases(RunFolder(folder_).phases(), config_.run.total_steps);
     } catch (const UserError& e) {
       log_ << "warning: " << e.what() << "; the summary has no phase figures\n";
     }
@@ -383,7 +384,7 @@ RunResult train(Session& session, const std::filesystem::path& folder, bool resu
   result.ok = result.summary.status != RunStatus::failed && !loop.write_failed();
   result.environment_failure = loop.environment_failure();
   try {
-    write_file_atomically(folder / "summary.json", nlohmann::json(result.summary).dump(2) + "\n");
+    write_file_atomically(RunFolder(folder).summary(), nlohmann::json(result.summary).dump(2) + "\n");
   } catch (const IoError& e) {
     log << "error: " << e.what() << "\n";
     result.ok = false;
@@ -407,15 +408,29 @@ RunResult train_run(const ExperimentConfig& config, const RunOptions& options) {
   const std::filesystem::path folder = std::filesystem::path(session.config.run.output_dir) / session.config.run.name;
   const FolderLock lock(folder, "lnt train");  // before anything in the folder is looked at
   prepare_run_folder(folder, options.overwrite);
-  write_file_atomically(folder / "config.toml", to_toml(session.config));
+  write_file_atomically(RunFolder(folder).config(), to_toml(session.config));
   record_plugins(folder);  // so that --resume, eval, export and render load them again
   return train(session, folder, /*resumed=*/false, 0.0, options);
 }
 
+namespace {
+
+// Whether the folder's summary.json says its run completed.
+bool completed_before(const std::filesystem::path& folder) {
+  if (!std::filesystem::exists(RunFolder(folder).summary())) return false;
+  try {
+    return read_run_summary(folder).status == RunStatus::completed;
+  } catch (const std::exception&) {
+    return false;  // a summary this lnt cannot read does not make the run complete
+  }
+}
+
+}  // namespace
+
 RunResult resume_run(const std::filesystem::path& folder, const std::vector<std::string>& overrides,
                             const RunOptions& options, CheckpointGeneration from) {
   std::ostream& log = options.log ? *options.log : std::cerr;
-  const auto config_path = folder / "config.toml";
+  const auto config_path = RunFolder(folder).config();
   if (!std::filesystem::exists(config_path))
     throw UserError("'" + folder.string() + "' is not a run folder (no config.toml)");
   const FolderLock lock(folder, "lnt train --resume");
@@ -436,8 +451,10 @@ RunResult resume_run(const std::filesystem::path& folder, const std::vector<std:
   Session session(config);
   const double wall = session.load_checkpoint(folder, from);
   const TrainerCounters& done = session.trainer->counters();
-  // a run's last episode may end past its budget: a run at or past it without a new budget is complete
-  if (config.run.total_steps == saved.run.total_steps && done.env_steps >= config.run.total_steps)
+  // a run whose summary says completed has nothing left to do without a new budget (its last episode may
+  // have ended past it); a checkpoint at its budget without that summary still ends the run properly
+  if (config.run.total_steps == saved.run.total_steps && done.env_steps >= config.run.total_steps &&
+      completed_before(folder))
     throw ConfigError("'" + folder.string() + "' is complete: " + std::to_string(done.env_steps) +
                       " env steps of run.total_steps = " + std::to_string(config.run.total_steps) +
                       "; give a larger run.total_steps=N to go on");
@@ -452,10 +469,10 @@ RunResult resume_run(const std::filesystem::path& folder, const std::vector<std:
   if (from == CheckpointGeneration::previous) {
     promote_previous_checkpoint(folder);
     log << "resuming from the previous checkpoint (step " << session.trainer->counters().env_steps
-        << "); the damaged latest one is kept in " << (folder / "checkpoints.damaged").string() << "\n";
+        << "); the damaged latest one is kept in " << RunFolder(folder).damaged_checkpoints().string() << "\n";
   }
-  truncate_progress(folder / "progress.csv", session.trainer->counters().episodes);
-  truncate_phases(folder / "phases.csv", session.trainer->counters().episodes);
+  truncate_progress(RunFolder(folder).progress(), session.trainer->counters().episodes);
+  truncate_phases(RunFolder(folder).phases(), session.trainer->counters().episodes);
   write_file_atomically(config_path, to_toml(config));
   return train(session, folder, /*resumed=*/true, wall, options);
 }

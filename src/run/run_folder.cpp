@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "lnt/core/error.hpp"
+#include "lnt/run/folders.hpp"
 
 namespace lnt {
 
@@ -75,16 +76,18 @@ const std::vector<ProgressColumn>& progress_columns() {
 void prepare_run_folder(const std::filesystem::path& folder, bool overwrite) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (fs::exists(folder / "progress.csv", ec) || fs::exists(folder / "summary.json", ec)) {
+  if (fs::exists(RunFolder(folder).progress(), ec) || fs::exists(RunFolder(folder).summary(), ec)) {
     if (!overwrite)
       throw UserError("run folder '" + folder.string() +
                       "' already holds a run; choose another run.name or output_dir, or pass --overwrite");
-    fs::remove(folder / "progress.csv", ec);
-    fs::remove(folder / "phases.csv", ec);
-    fs::remove(folder / "summary.json", ec);
-    fs::remove_all(folder / "plots", ec);
-    for (const char* dir : {"checkpoints", "checkpoints.previous", "checkpoints.tmp", "checkpoints.damaged"})
-      fs::remove_all(folder / dir, ec);
+    fs::remove(RunFolder(folder).progress(), ec);
+    fs::remove(RunFolder(folder).phases(), ec);
+    fs::remove(RunFolder(folder).summary(), ec);
+    fs::remove_all(RunFolder(folder).plots(), ec);
+    const RunFolder run(folder);
+    for (const fs::path& dir :
+         {run.checkpoints(), run.previous_checkpoints(), run.staging_checkpoints(), run.damaged_checkpoints()})
+      fs::remove_all(dir, ec);
   }
   fs::create_directories(folder, ec);
   if (ec) throw UserError("cannot create run folder '" + folder.string() + "': " + ec.message());

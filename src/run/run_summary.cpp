@@ -10,6 +10,7 @@
 #include "lnt/core/error.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/run/baseline.hpp"
+#include "lnt/run/folders.hpp"
 
 namespace lnt {
 
@@ -106,7 +107,7 @@ namespace {
 int64_t eval_last_k_of(const std::filesystem::path& folder) {
   const int64_t fallback = RunConfig{}.eval_last_k;
   try {
-    const toml::table config = toml::parse_file((folder / "config.toml").string());
+    const toml::table config = toml::parse_file(RunFolder(folder).config().string());
     return config["run"]["eval_last_k"].value_or(fallback);
   } catch (const toml::parse_error&) {
     return fallback;
@@ -118,7 +119,7 @@ int64_t eval_last_k_of(const std::filesystem::path& folder) {
 // before idle_eval existed lacks. nullopt when the config cannot say the task.
 std::optional<EvalResult> idle_eval_of(const std::filesystem::path& folder, const RunSummary& s) {
   try {
-    const toml::table config = toml::parse_file((folder / "config.toml").string());
+    const toml::table config = toml::parse_file(RunFolder(folder).config().string());
     EnvConfig env;
     env.name = s.env;
     env.horizon = s.horizon;
@@ -136,7 +137,7 @@ std::optional<EvalResult> idle_eval_of(const std::filesystem::path& folder, cons
 }  // namespace
 
 RunSummary read_run_summary(const std::filesystem::path& folder) {
-  const auto path = folder / "summary.json";
+  const auto path = RunFolder(folder).summary();
   std::ifstream in(path);
   if (!in) throw UserError("run folder '" + folder.string() + "' has no summary.json");
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
@@ -144,7 +145,7 @@ RunSummary read_run_summary(const std::filesystem::path& folder) {
     if (j.is_discarded()) throw std::invalid_argument("not JSON");
     RunSummary s = j.get<RunSummary>();
     if (!s.eval_trend)
-      s.eval_trend = eval_trend(run_evaluations(folder / "progress.csv", s.final_eval, s.counters.env_steps),
+      s.eval_trend = eval_trend(run_evaluations(RunFolder(folder).progress(), s.final_eval, s.counters.env_steps),
                                 eval_last_k_of(folder));
     if (!s.idle_eval) s.idle_eval = idle_eval_of(folder, s);
     return s;

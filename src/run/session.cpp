@@ -10,6 +10,7 @@
 #include "lnt/core/error.hpp"
 #include "lnt/core/seeds.hpp"
 #include "lnt/envs/registry.hpp"
+#include "lnt/run/folders.hpp"
 #include "lnt/run/run_folder.hpp"
 
 namespace lnt {
@@ -64,7 +65,7 @@ void load_agent(Learner& agent, const std::filesystem::path& path) {
 
 // The env steps a checkpoint folder's trainer.json records, or -1.
 int64_t checkpoint_steps(const std::filesystem::path& dir) {
-  std::ifstream in(dir / "trainer.json");
+  std::ifstream in(RunFolder::trainer_state(dir));
   const nlohmann::json state = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
   if (state.is_discarded()) return -1;
   const nlohmann::json* steps = &state;
@@ -88,7 +89,7 @@ void Session::save_checkpoint(const std::filesystem::path& folder, double wall_s
                          {"env_state", env_state.empty() ? nlohmann::json() : nlohmann::json(env_state)},
                          {"wall_seconds", wall_seconds}};
     if (abort_map->active()) state["aborts_by_cell"] = abort_map->state();
-    write_file_atomically(staging / "trainer.json", state.dump(1) + "\n");
+    write_file_atomically(RunFolder::trainer_state(staging), state.dump(1) + "\n");
     commit_checkpoint(folder);
   } catch (const IoError&) {
     abandon_checkpoint(folder);  // frees the space it took; the generations before are whole
@@ -118,10 +119,10 @@ double Session::load_checkpoint(const std::filesystem::path& folder, CheckpointG
     }
     throw CheckpointError(std::string(e.what()) + fallback);
   }
-  std::ifstream in(dir / "trainer.json");
+  std::ifstream in(RunFolder::trainer_state(dir));
   const nlohmann::json state = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
   if (state.is_discarded() || !state.contains("trainer"))
-    throw CheckpointError("'" + (dir / "trainer.json").string() + "' is not a checkpoint lnt wrote");
+    throw CheckpointError("'" + RunFolder::trainer_state(dir).string() + "' is not a checkpoint lnt wrote");
   if (state["env_state"].is_null())
     throw UserError("environment '" + config.env.name +
                     "' does not save its state (Environment::save_state), so this run cannot be resumed");

@@ -17,6 +17,7 @@
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/run/baseline.hpp"
+#include "lnt/run/folders.hpp"
 #include "lnt/run/run.hpp"
 #include "lnt/run/run_folder.hpp"
 #include "lnt/sweep/run_metrics.hpp"
@@ -72,7 +73,7 @@ std::array<double, kMetricCsvColumns.size()> metric_csv_values(const SeedAggrega
 class TableWriter {
  public:
   TableWriter(const Sweep& sweep, const SweepTable& t, nlohmann::json& report, const fs::path& into)
-      : sweep_(sweep), t_(t), report_(report), into_(into), csv_(into / (sweep.report_name() + ".csv")),
+      : sweep_(sweep), t_(t), report_(report), into_(into), csv_(SweepFolder(into).report_csv(sweep.report_name())),
         metrics_(t.columns), all_metrics_(t.metrics.begin(), t.metrics.begin() + t.reported_metrics) {
     for (const SweepRow& row : t.rows) width_ = std::max(width_, static_cast<int>(row.cell().size()) + 2);
     for (const RunMetric* m : all_metrics_)
@@ -94,8 +95,8 @@ class TableWriter {
                 "not early aborts\n";
     table_ << intervals_.str();
     if (any_few_seeds_) table_ << "! fewer than " << kFewSeeds << " seeds: the interval says little\n";
-    write_file_atomically(into_ / (sweep_.report_name() + ".json"), report_.dump(2) + "\n");
-    std::ofstream(into_ / "table.txt") << table_.str();
+    write_file_atomically(SweepFolder(into_).report_json(sweep_.report_name()), report_.dump(2) + "\n");
+    write_file_atomically(SweepFolder(into_).table(), table_.str());
     return table_.str();
   }
 
@@ -347,7 +348,7 @@ nlohmann::json describe_json(const Sweep& sweep) {
 }  // namespace
 
 double sittings_total(const fs::path& out) {
-  std::ifstream in(out / "sittings.csv");
+  std::ifstream in(SweepFolder(out).sittings());
   std::string line;
   std::getline(in, line);
   double total = 0;
@@ -372,7 +373,7 @@ void append_stamped_row(const fs::path& file, const std::string& header, const s
 double record_sitting(const fs::path& out, double seconds, size_t ran, size_t planned) {
   std::ostringstream row;
   row << std::fixed << std::setprecision(1) << seconds << ',' << ran << ',' << planned;
-  append_stamped_row(out / "sittings.csv", "ended_utc,wall_seconds,runs_made,runs_planned", row.str());
+  append_stamped_row(SweepFolder(out).sittings(), "ended_utc,wall_seconds,runs_made,runs_planned", row.str());
   return sittings_total(out);
 }
 
@@ -383,14 +384,14 @@ void write_figures(const Sweep& sweep, const SweepTable& t) {
   if (t.run_folders.empty()) return;
   std::vector<std::string> args;
   if (sweep.from_file || !sweep.spec.grid.empty()) {
-    args = {"--experiment", (sweep.out / (name + ".json")).string(), "--out", (sweep.out / "plots").string()};
+    args = {"--experiment", SweepFolder(sweep.out).report_json(name).string(), "--out", SweepFolder(sweep.out).plots().string()};
   } else {
     args = t.run_folders;
-    args.insert(args.end(), {"--out", (sweep.out / "plots").string(), "--compare-only"});
+    args.insert(args.end(), {"--out", SweepFolder(sweep.out).plots().string(), "--compare-only"});
   }
   if (run_plot_script(args, std::cerr) == 0)
-    std::cout << "\n" << (sweep.from_file ? "figures" : "comparison plots") << " in " << (sweep.out / "plots").string()
-              << ", table in " << (sweep.out / "table.txt").string() << "\n";
+    std::cout << "\n" << (sweep.from_file ? "figures" : "comparison plots") << " in " << SweepFolder(sweep.out).plots().string()
+              << ", table in " << SweepFolder(sweep.out).table().string() << "\n";
 }
 
 }  // namespace
@@ -409,9 +410,9 @@ std::vector<std::string> report_sweep(const Sweep& sweep, const std::vector<int>
   const std::string headline = headline_markdown(sweep, table);
   std::error_code ec;
   if (headline.empty())
-    fs::remove(into / "headline.md", ec);
+    fs::remove(SweepFolder(into).headline(), ec);
   else
-    write_file_atomically(into / "headline.md", headline + headline_notes());
+    write_file_atomically(SweepFolder(into).headline(), headline + headline_notes());
   if (!sweep.spec.paper.empty()) std::cout << "paper: " << sweep.spec.paper << "\n";
   if (figures) write_figures(sweep, table);
   return table.missing;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "lnt/core/error.hpp"
+#include "lnt/run/folders.hpp"
 
 namespace lnt {
 namespace fs = std::filesystem;
@@ -30,7 +31,7 @@ void gather(const Sweep& sweep, const std::vector<int>* exit_codes, SweepTable& 
     const fs::path folder = sweep.out / run.name;
     std::optional<RunSummary> s;
     std::error_code ec;
-    if ((!exit_codes || (*exit_codes)[i] == 0) && fs::exists(folder / "summary.json", ec)) {
+    if ((!exit_codes || (*exit_codes)[i] == 0) && fs::exists(RunFolder(folder).summary(), ec)) {
       try {
         s = read_run_summary(folder);
       } catch (const UserError&) {  // unreadable: missing, as a run that did not finish
