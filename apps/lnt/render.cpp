@@ -14,6 +14,7 @@
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
+#include "lnt/deploy/trained_run.hpp"
 #include "lnt/run/checkpoint_store.hpp"
 #include "lnt/run/folder_lock.hpp"
 #include "lnt/run/folders.hpp"
@@ -56,22 +57,11 @@ Scene load_scene(const RenderOptions& o) {
     scene.env_config.name = o.env;
     return scene;
   }
-  const fs::path folder(o.run_dir);
-  if (!fs::exists(RunFolder(folder).config())) throw UserError("'" + o.run_dir + "' is not a run folder (no config.toml)");
-  const ExperimentConfig config = load_config(RunFolder(folder).config().string());
-  scene.env_config = config.env;
-  scene.horizon = o.steps > 0 ? o.steps : config.env.horizon;
-  const fs::path checkpoints = o.checkpoint.empty() ? RunFolder(folder).checkpoints() : fs::path(o.checkpoint);
-  if (!fs::exists(checkpoints / "forward.pt"))
-    throw UserError("render: no checkpoint " + (checkpoints / "forward.pt").string());
-  verify_checkpoint(checkpoints);
-  auto probe = make_environment(scene.env_config);
-  scene.forward = make_agent(config.forward, probe->observation_space(), probe->action_space(), 0, "forward");
-  scene.forward->load((checkpoints / "forward.pt").string());
-  if (config.lnt.mode == Mode::lnt && fs::exists(checkpoints / "reset.pt")) {
-    scene.reset = make_agent(config.reset, probe->observation_space(), probe->action_space(), 0, "reset");
-    scene.reset->load((checkpoints / "reset.pt").string());
-  }
+  TrainedRun run = load_trained_run(o.run_dir, o.checkpoint);
+  scene.env_config = run.config.env;
+  scene.horizon = o.steps > 0 ? o.steps : run.config.env.horizon;
+  scene.forward = std::move(run.forward);
+  scene.reset = std::move(run.reset);
   return scene;
 }
 

@@ -10,6 +10,7 @@
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/deploy/export.hpp"
+#include "lnt/deploy/trained_run.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/run/checkpoint_store.hpp"
 #include "lnt/run/folders.hpp"
@@ -77,16 +78,11 @@ int run_train(TrainOptions o) {
 }
 
 int run_eval(const std::string& run_dir, int64_t episodes, bool json) {
-  const fs::path folder(run_dir);
-  const fs::path checkpoint = RunFolder(folder).checkpoints() / "forward.pt";
-  if (!fs::exists(RunFolder(folder).config())) throw UserError("'" + run_dir + "' is not a run folder (no config.toml)");
-  if (!fs::exists(checkpoint)) throw UserError("run folder '" + run_dir + "' has no checkpoint " + checkpoint.string());
-  verify_checkpoint(checkpoint.parent_path());
   configure_runtime();
-  const ExperimentConfig config = load_config(RunFolder(folder).config().string());
-  auto env = make_environment(config.env);
-  auto agent = make_agent(config.forward, env->observation_space(), env->action_space(), 0, "forward");
-  agent->load(checkpoint.string());
+  TrainedRun run = load_trained_run(run_dir);
+  const ExperimentConfig& config = run.config;
+  Environment* env = run.env.get();
+  Agent* agent = run.forward.get();
   // the episodes of the run's own deployed evaluations: the summary's final_eval again, for as many episodes
   const uint64_t seed = evaluation_seed(config.run.seed);
   const EvalResult r = evaluate(*env, *agent, config.env.horizon, episodes, seed);

@@ -50,11 +50,12 @@ std::unique_ptr<Agent> trained_agent(const AgentConfig& config, const Environmen
 
 }  // namespace
 
-TrainedRun load_trained_run(const fs::path& folder) {
+TrainedRun load_trained_run(const fs::path& folder, const fs::path& checkpoint) {
   const fs::path config_file = RunFolder(folder).config();
   if (!fs::exists(config_file)) throw UserError("'" + folder.string() + "' is not a run folder (no config.toml)");
-  const fs::path checkpoints = checkpoint_dir(folder, CheckpointGeneration::latest);
-  if (!fs::exists(checkpoints)) throw UserError("run folder '" + folder.string() + "' has no checkpoint (checkpoints/)");
+  const fs::path checkpoints = checkpoint.empty() ? checkpoint_dir(folder, CheckpointGeneration::latest) : checkpoint;
+  if (!fs::exists(checkpoints))
+    throw UserError("run folder '" + folder.string() + "' has no checkpoint " + checkpoints.string());
   verify_checkpoint(checkpoints);
   load_recorded_plugins(folder);  // the run's environment may come from a plugin
   TrainedRun run;

@@ -23,10 +23,14 @@ struct TrainedRun {
   std::unique_ptr<Agent> forward, reset;  // reset: Leave No Trace runs only
 };
 
-// Loads the plugins the folder records first (plugins.txt). Throws UserError naming
-// the folder or file that is missing or damaged, or the algorithm that cannot give
-// its networks (Agent::networks, Agent::load_networks).
-TrainedRun load_trained_run(const std::filesystem::path& run_folder);
+// The one loader of a trained run for what only acts and evaluates (lnt eval, render,
+// export, lnt::Policy, lnt::AbortMonitor); a resume loads the whole training state
+// instead (Session::load_checkpoint). `checkpoint`: a checkpoint folder of the run
+// other than its latest (empty: the latest). Loads the plugins the folder records
+// first (plugins.txt). Throws UserError naming the folder or file that is missing or
+// damaged, or the algorithm that cannot give its networks (Agent::networks,
+// Agent::load_networks).
+TrainedRun load_trained_run(const std::filesystem::path& run_folder, const std::filesystem::path& checkpoint = {});
 
 // True when `path` is a folder `lnt export` wrote (it holds export.json).
 bool is_export_folder(const std::filesystem::path& path);
