@@ -56,9 +56,6 @@ void to_json(nlohmann::json& j, const RunSummary& s) {
           j[key] = value;
       },
       s);
-  // a counter an older lnt did not write stays unwritten (-1 in memory: not measured)
-  for (const char* key : {"empty_episodes", "stepped_reset_phases", "stepped_reset_successes"})
-    if (j["counters"].value(key, int64_t{0}) < 0) j["counters"].erase(key);
   if (s.grid) j["grid"] = *s.grid;
   if (s.eval_trend) j["eval_trend"] = *s.eval_trend;
   if (s.idle_eval) j["idle_eval"] = *s.idle_eval;

@@ -3,24 +3,32 @@
 #include <sstream>
 #include <string>
 #include <stdexcept>
+#include <type_traits>
 
 #include "lnt/trainer/trainer.hpp"
 
 namespace lnt {
 
-TrainerCounters counters_from_json(const nlohmann::json& written) {
-  nlohmann::json counters = written;
-  // before the failure critic, every early abort was the reset critics'
-  if (!counters.contains("aborts_by_reset_critic")) counters["aborts_by_reset_critic"] = counters.at("early_aborts");
-  for (const char* key :
-       {"hand_backs", "aborts_by_failure_critic", "post_abort_falls", "reset_phase_falls", "stabilise_steps",
-        "first_step_vetoes", "full_episodes"})
-    if (!counters.contains(key)) counters[key] = 0;
-  // before the phase records: not counted (-1, "not measured"), never taken as 0
-  for (const char* key : {"empty_episodes", "stepped_reset_phases", "stepped_reset_successes"})
-    if (!counters.contains(key)) counters[key] = -1;
-  return counters.get<TrainerCounters>();
+void to_json(nlohmann::json& j, const TrainerCounters& c) {
+  j = nlohmann::json::object();
+  visit_counters(c, [&](const char* key, const auto& value, MissingCounter missing) {
+    if (!(missing == MissingCounter::not_measured && value < 0)) j[key] = value;
+  });
 }
+
+void from_json(const nlohmann::json& j, TrainerCounters& c) {
+  visit_counters(c, [&](const char* key, auto& value, MissingCounter missing) {
+    using Value = std::decay_t<decltype(value)>;
+    if (j.contains(key) || missing == MissingCounter::required)
+      value = j.at(key).template get<Value>();  // throws, naming the key, when a required one is missing
+    else
+      value = missing == MissingCounter::not_measured ? Value{-1} : Value{0};
+  });
+  // before the failure critic, every early abort was the reset critics'
+  if (!j.contains("aborts_by_reset_critic")) c.aborts_by_reset_critic = c.early_aborts;
+}
+
+TrainerCounters counters_from_json(const nlohmann::json& written) { return written.get<TrainerCounters>(); }
 
 template <class Self, class Visit>
 void Trainer::visit_state(Self& self, Visit&& visit) {

@@ -126,6 +126,28 @@ TEST(PhaseRecord, AResetPhaseGivesUpAfterGiveUpAfterStepsInIrreversibleStates) {
   EXPECT_EQ(trainer.counters().reset_steps, 3);
 }
 
+// The counters' one declaration: what a file of an older lnt lacks reads as 0, as -1 (not measured, and
+// not written back), or as the early aborts; a counter every lnt wrote is required.
+TEST(HonestCounting, CountersAnOlderFileLacksReadAsTheirDeclarationSays) {
+  nlohmann::json old = TrainerCounters{};
+  for (const char* key : {"empty_episodes", "stepped_reset_phases", "stepped_reset_successes", "first_step_vetoes",
+                          "hand_backs", "aborts_by_reset_critic"})
+    old.erase(key);
+  old["early_aborts"] = 7;
+  const TrainerCounters c = counters_from_json(old);
+  EXPECT_EQ(c.empty_episodes, -1);
+  EXPECT_EQ(c.stepped_reset_phases, -1);
+  EXPECT_EQ(c.first_step_vetoes, 0);
+  EXPECT_EQ(c.hand_backs, 0);
+  EXPECT_EQ(c.aborts_by_reset_critic, 7);
+  const nlohmann::json back = c;
+  EXPECT_FALSE(back.contains("stepped_reset_phases"));  // not measured stays unwritten
+  EXPECT_EQ(back.at("first_step_vetoes"), 0);
+  nlohmann::json broken = old;
+  broken.erase("hard_resets");
+  EXPECT_THROW(counters_from_json(broken), nlohmann::json::exception);
+}
+
 // lnt's protocol: a veto in the reset set takes no step; such an episode is empty and no stepped reset phase.
 TEST(HonestCounting, AVetoInsideTheResetSetIsAnEmptyEpisodeNotAForwardOne) {
   LineEnv env;

@@ -82,22 +82,57 @@ struct TrainerCounters {
   double lifetime_forward_reward = 0;  // Sum of r_f over every env step of either phase.
 };
 
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrainerCounters, env_steps, forward_steps, reset_steps, episodes, empty_episodes,
-                                   first_step_vetoes,
-                                   full_episodes, early_aborts,
-                                   aborts_by_reset_critic, aborts_by_failure_critic, post_abort_falls,
-                                   reset_phase_falls, reset_attempts, reset_successes, stepped_reset_phases,
-                                   stepped_reset_successes, hard_resets, irreversible_visits, terminations,
-                                   simulation_failures, stall_hard_resets, hand_backs, stabilise_steps, stalled_episodes_in_a_row,
-                                   lifetime_forward_reward)
+// What a counter an older checkpoint or summary.json lacks is read as.
+enum class MissingCounter {
+  required,      // Every lnt wrote it: its absence is an error.
+  zero,          // It counts something an older lnt never did (or never counted apart): 0.
+  not_measured,  // An older lnt did it without counting it: -1, "not measured", and not written back.
+};
+
+// Every counter, once: its key, its member and how an older file that lacks it reads.
+// A new counter is one member above and one line here.
+template <class Counters, class Visit>
+void visit_counters(Counters& c, Visit&& visit) {
+  using M = MissingCounter;
+  visit("env_steps", c.env_steps, M::required);
+  visit("forward_steps", c.forward_steps, M::required);
+  visit("reset_steps", c.reset_steps, M::required);
+  visit("episodes", c.episodes, M::required);
+  visit("empty_episodes", c.empty_episodes, M::not_measured);
+  visit("first_step_vetoes", c.first_step_vetoes, M::zero);
+  visit("full_episodes", c.full_episodes, M::zero);
+  visit("early_aborts", c.early_aborts, M::required);
+  visit("aborts_by_reset_critic", c.aborts_by_reset_critic, M::zero);  // read as early_aborts (counters_from_json)
+  visit("aborts_by_failure_critic", c.aborts_by_failure_critic, M::zero);
+  visit("post_abort_falls", c.post_abort_falls, M::zero);
+  visit("reset_phase_falls", c.reset_phase_falls, M::zero);
+  visit("reset_attempts", c.reset_attempts, M::required);
+  visit("reset_successes", c.reset_successes, M::required);
+  visit("stepped_reset_phases", c.stepped_reset_phases, M::not_measured);
+  visit("stepped_reset_successes", c.stepped_reset_successes, M::not_measured);
+  visit("hard_resets", c.hard_resets, M::required);
+  visit("irreversible_visits", c.irreversible_visits, M::required);
+  visit("terminations", c.terminations, M::required);
+  visit("simulation_failures", c.simulation_failures, M::required);
+  visit("stall_hard_resets", c.stall_hard_resets, M::required);
+  visit("hand_backs", c.hand_backs, M::zero);
+  visit("stabilise_steps", c.stabilise_steps, M::zero);
+  visit("stalled_episodes_in_a_row", c.stalled_episodes_in_a_row, M::required);
+  visit("lifetime_forward_reward", c.lifetime_forward_reward, M::required);
+}
+
+// Every counter by its key; a not-measured one (-1) is left out, as an older lnt left it.
+void to_json(nlohmann::json& j, const TrainerCounters& c);
+// Counters as a checkpoint or a summary.json holds them, an older one's included (visit_counters
+// says how each missing key reads). Throws nlohmann::json::exception when a required key is missing.
+void from_json(const nlohmann::json& j, TrainerCounters& c);
 
 // Count one more, unless the counter is -1, "not measured": an older checkpoint did not have it.
 inline void count_if_measured(int64_t& counter) {
   if (counter >= 0) ++counter;
 }
 
-// Counters as a checkpoint or a summary.json holds them; those an older lnt
-// did not write yet are 0 (aborts_by_reset_critic: every early abort).
+// The same as a value: from_json.
 TrainerCounters counters_from_json(const nlohmann::json& counters);
 
 }  // namespace lnt
