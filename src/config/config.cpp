@@ -23,6 +23,12 @@ double discounted_q_min(double safety, int64_t horizon, double gamma, double low
   return lowest_reset_reward * (1.0 - std::pow(gamma, steps)) / (1.0 - gamma);
 }
 
+double value_fraction_q_min(double safety, int64_t horizon, double gamma, double lowest_reset_reward) {
+  const double lowest_phase_value =
+      lowest_reset_reward * (1.0 - std::pow(gamma, static_cast<double>(horizon))) / (1.0 - gamma);
+  return (1.0 - safety) * lowest_phase_value;
+}
+
 void resolve_config(ExperimentConfig& c) {
   // the rules across keys hold for a resolved config too: code may have edited it since
   const EnvSpec& spec = check_env_config(c.env);
@@ -32,7 +38,6 @@ void resolve_config(ExperimentConfig& c) {
   if (c.resolved) return;
   if (c.env.horizon == 0) c.env.horizon = spec.default_horizon;
   if (c.env.reset_reward.empty() && !spec.reset_rewards.empty()) c.env.reset_reward = spec.reset_rewards.front().name;
-  if (c.lnt.protocol == Protocol::paper) c.lnt.reset_attempts = 1;  // the public code's only choice
   if (!is_set(c.lnt.q_min))
     c.lnt.q_min = c.lnt.protocol == Protocol::paper
                       ? discounted_q_min(c.lnt.safety, c.env.horizon, discount(c.reset),

@@ -13,6 +13,7 @@
 #include <fstream>
 
 #include "lnt/core/error.hpp"
+#include "lnt/envs/registry.hpp"
 
 namespace lnt {
 namespace {
@@ -67,7 +68,8 @@ TEST(ConfigLoader, ThePaperProtocolsQMinIsTheDiscountedValueOfSafetyTimesTSteps)
   const ExperimentConfig paper = parse_config(cheetah, {"lnt.protocol=paper", "lnt.reset_attempts=2"});
   EXPECT_EQ(paper.lnt.protocol, Protocol::paper);
   EXPECT_NEAR(paper.q_min(), discounted_q_min(0.3, 500, 0.99, -1.0), 1e-9);
-  EXPECT_EQ(paper.trainer_config().reset_attempts, 1);  // the public code's only choice
+  EXPECT_EQ(paper.trainer_config().reset_attempts, 2);  // N is the user's, as in the paper's own sweep
+  EXPECT_EQ(parse_config(cheetah, {"lnt.protocol=paper"}).trainer_config().reset_attempts, 1);  // the code's
   EXPECT_DOUBLE_EQ(paper.trainer_config().reset_discount, 0.99);
   // an explicit q_min is kept; "auto" derives it
   EXPECT_DOUBLE_EQ(parse_config(cheetah, {"lnt.protocol=paper", "lnt.q_min=-60"}).q_min(), -60.0);
@@ -218,6 +220,25 @@ TEST(ConfigLoader, BundledConfigsLoad) {
     ++n;
   }
   EXPECT_GE(n, 3);
+}
+
+// The documented rule for Q_min (docs/results.md): every bundled LNT config of a continuous task on
+// the paper's protocol sets the fraction 0.7 of the lowest value of a T-step reset phase.
+TEST(ConfigLoader, TheLocomotionAndArmConfigsFollowLntsRuleForQMin) {
+  EXPECT_NEAR(value_fraction_q_min(0.3, 500, 0.99, -1.0), -0.7 * (1.0 - std::pow(0.99, 500.0)) / 0.01, 1e-9);
+  EXPECT_NEAR(value_fraction_q_min(0.3, 500, 0.99, -1.0), -69.54, 0.01);
+  int checked = 0;
+  for (const char* task : {"cliff-cheetah", "cliff-walker", "hopper", "pusher", "peg-insertion"}) {
+    const ExperimentConfig c = load_config(std::string(LNT_SOURCE_DIR) + "/configs/" + task + "-lnt.toml");
+    ASSERT_EQ(c.lnt.protocol, Protocol::paper) << task;
+    const EnvSpec& spec = check_env_config(c.env);
+    const double rule =
+        value_fraction_q_min(0.3, c.env.horizon, discount(c.reset), spec.lowest_reset_reward(c.env.reset_reward));
+    EXPECT_NEAR(c.q_min(), rule, 0.05) << task << ": q_min " << c.q_min() << ", the rule says " << rule;
+    EXPECT_EQ(c.lnt.give_up_after, 100) << task;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 5);
 }
 
 // The expected message of a fixture: its first line, "# expect: ...".

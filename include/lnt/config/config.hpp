@@ -94,9 +94,15 @@ struct ExperimentConfig {
 // [r_low / (1 - gamma), 0] whatever T is (-97.0 at p 0.3, T 500, gamma 0.99, r_low -1).
 double discounted_q_min(double safety, int64_t horizon, double gamma, double lowest_reset_reward);
 
+// lnt's rule for Q_min, which the bundled LNT configs follow (a test holds them to it): the fraction
+// 1 - safety of the lowest value a reset phase of T steps can have, r_low (1 - gamma^T) / (1 - gamma):
+// the paper's -(1 - p) T read in the critic's units (-69.5 at p 0.3, T 500, gamma 0.99, r_low -1;
+// docs/results.md, "The safety threshold on the locomotion tasks").
+double value_fraction_q_min(double safety, int64_t horizon, double gamma, double lowest_reset_reward);
+
 // Fill in every derived value: env.horizon (0: the environment's default),
 // env.reset_reward (empty: its first), lnt.q_min (unset: -(1 - safety) T, or
-// discounted_q_min under lnt.protocol = "paper", which also sets reset_attempts to 1),
+// discounted_q_min under lnt.protocol = "paper"),
 // lnt.terminal_reset_value (unset: gamma r_low / (1 - gamma) of the reset
 // agent) and run.name (empty: "<env>-<mode>-seed<seed>"). Validates the
 // environment settings against the registry, and that an enabled [failure]

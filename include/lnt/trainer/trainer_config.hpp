@@ -29,7 +29,7 @@ enum class Protocol {
   lnt,    // The online critics veto; a vetoed forward episode is a truncation; a reset phase that
           // begins in the reset set takes no step; N = reset_attempts; stalls end in hard resets.
   paper,  // The target critics veto; the forward agent stores the "teleport" transition (s, a_vetoed,
-          // r, s_after_reset, not terminal); every reset phase takes at least one step; N = 1;
+          // r, s_after_reset, not terminal); every reset phase takes at least one step;
           // q_min, unset, is the discounted value of (1 - safety) T steps at the lowest reset reward.
 };
 
@@ -59,14 +59,14 @@ struct LntConfig {
              "lnt: forward and reset agents; status_quo: a hard reset after every episode; forward_only: no resets.");
     v.choice("protocol", protocol, kProtocols,
              "lnt: lnt's own rules; paper: the paper's public code's (target-critic veto, teleport transition, "
-             "reset phases of at least one step, N = 1, q_min from safety in discounted units).");
+             "reset phases of at least one step, q_min from safety in discounted units; its N = 1 is lnt's default).");
     v.number("safety", safety, {0.0, 1.0, true, true},
              "p in (0, 1), when q_min is unset: Q_min = -(1 - p) T (protocol lnt), or the reset critics' "
              "discounted value of (1 - p) T steps at the lowest reset reward (protocol paper).");
     v.optional_number("q_min", q_min,
                       "Abort when the abort rule's value of Q_reset(s, a) is below this; unset: from safety.");
     v.integer("reset_attempts", reset_attempts, {1, 1000000},
-              "N: failed reset phases in a row before a hard reset. Protocol paper: 1.");
+              "N: failed reset phases in a row before a hard reset (the public code's: 1).");
     v.choice("abort_rule", abort_rule, kAbortRules,
              "How the K reset critics vote: optimistic (all below Q_min), realistic (mean), pessimistic (any).");
     v.boolean("share_experience", share_experience, "Each agent also learns from the other's steps, relabelled.");
