@@ -45,7 +45,7 @@ def cpp_loop():
 def trainer_loop(env, folder):
     idle = ["lnt.mode=status_quo", "run.total_steps=50000", "run.eval_every_steps=0", "run.eval_episodes=1",
             "forward.learning_starts=100000", "forward.buffer_size=100000", "run.checkpoint_every_steps=0"]
-    r = lnt.train(ROOT / "examples" / "custom_env" / "corridor.toml", idle, env=env, run_dir=folder, overwrite=True)
+    r = lnt.train(ROOT / "examples" / "custom_env" / "corridor-lnt.toml", idle, env=env, run_dir=folder, overwrite=True)
     return r.summary["env_steps_per_second"]
 
 

@@ -24,8 +24,8 @@ rm -rf "$work"
 expect_resume_equals_unbroken() {
   local dir=$1
   shift
-  "$@" train "$here/corridor.toml" run.total_steps=1500 run.output_dir="$dir" run.name=whole --no-plots --no-progress
-  "$@" train "$here/corridor.toml" run.total_steps=700 run.output_dir="$dir" run.name=resumed --no-plots --no-progress
+  "$@" train "$here/corridor-lnt.toml" run.total_steps=1500 run.output_dir="$dir" run.name=whole --no-plots --no-progress
+  "$@" train "$here/corridor-lnt.toml" run.total_steps=700 run.output_dir="$dir" run.name=resumed --no-plots --no-progress
   "$1" --trust-plugins train --resume "$dir/resumed" run.total_steps=1500 --no-plots --no-progress
   cmp <(cut -d, -f1-21 "$dir/whole/progress.csv") <(cut -d, -f1-21 "$dir/resumed/progress.csv")
   echo "resumed run: $(wc -l < "$dir/resumed/progress.csv") lines of progress.csv equal to the unbroken run's"
@@ -38,7 +38,7 @@ cmake -S "$here" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUI
 cmake --build "$work/build" > "$work.build.log" 2>&1 || { cat "$work.build.log"; exit 1; }
 cd "$work"
 env -u LNT_PLOT_SCRIPT \
-  "$work/build/corridor" "$here/corridor.toml" run.output_dir="$work/runs" run.progress_every_seconds=100
+  "$work/build/corridor" "$here/corridor-lnt.toml" run.output_dir="$work/runs" run.progress_every_seconds=100
 test -f "$work/runs/corridor-lnt-seed0/summary.json"
 test -f "$work/runs/corridor-lnt-seed0/plots/training.png"
 # the whole command line, with the corridor registered
@@ -47,10 +47,10 @@ cli="$work/build/corridor-lnt"
 "$cli" check-env corridor --steps 500
 expect_resume_equals_unbroken "$work/cli" "$cli"
 env -u LNT_PLOT_SCRIPT \
-  "$cli" sweep "$here/corridor.toml" --seeds 2 --jobs 2 --set run.total_steps=600 --out "$work/sweep" > "$work/sweep.log" 2>&1 \
+  "$cli" sweep "$here/corridor-lnt.toml" --seeds 2 --jobs 2 --set run.total_steps=600 --out "$work/sweep" > "$work/sweep.log" 2>&1 \
   || { cat "$work/sweep.log"; exit 1; }
-grep -q "^corridor  *2 " "$work/sweep/table.txt" || { cat "$work/sweep/table.txt"; exit 1; }
-"$cli" eval "$work/sweep/corridor-seed1" --episodes 2
+grep -q "^corridor-lnt  *2 " "$work/sweep/table.txt" || { cat "$work/sweep/table.txt"; exit 1; }
+"$cli" eval "$work/sweep/corridor-lnt-seed1" --episodes 2
 "$cli" sweep --status "$work/sweep" | grep -q "2 runs: 2 finished"
 # the trained policy and its abort test, exported and used outside training
 "$cli" export "$work/runs/corridor-lnt-seed0" --out "$work/export"
@@ -80,9 +80,9 @@ cat "$work/untrusted.txt"
 "$lnt_bin" --trust-plugins eval "$work/plugin/whole" --episodes 2
 "$lnt_bin" --plugin "$plugin" export "$work/plugin/whole" --out "$work/plugin-export"
 "$work/build/corridor-deploy" "$work/plugin-export"
-LNT_PLUGINS="$plugin" "$lnt_bin" sweep "$here/corridor.toml" --seeds 2 --jobs 2 --set run.total_steps=600 \
+LNT_PLUGINS="$plugin" "$lnt_bin" sweep "$here/corridor-lnt.toml" --seeds 2 --jobs 2 --set run.total_steps=600 \
   --out "$work/plugin-sweep" > "$work/plugin-sweep.log" 2>&1 || { cat "$work/plugin-sweep.log"; exit 1; }
-grep -q "^corridor  *2 " "$work/plugin-sweep/table.txt" || { cat "$work/plugin-sweep/table.txt"; exit 1; }
+grep -q "^corridor-lnt  *2 " "$work/plugin-sweep/table.txt" || { cat "$work/plugin-sweep/table.txt"; exit 1; }
 # the sweep's folder names the plugin too
 "$lnt_bin" sweep --status "$work/plugin-sweep" | grep -q "2 runs: 2 finished"
 "$lnt_bin" sweep --collect "$work/plugin-sweep" > /dev/null

@@ -1,6 +1,6 @@
 // The whole lnt command line with the corridor registered: `corridor-lnt
-// check-env corridor`, `corridor-lnt train corridor.toml`, `corridor-lnt sweep
-// corridor.toml --seeds 3`, `corridor-lnt eval RUN`, ... Sweep runs start this
+// check-env corridor`, `corridor-lnt train corridor-lnt.toml`, `corridor-lnt sweep
+// corridor-lnt.toml --seeds 3`, `corridor-lnt eval RUN`, ... Sweep runs start this
 // program again, so they know the corridor too.
 #include <lnt/cli.hpp>
 

@@ -10,7 +10,7 @@ import lnt
 from corridor import register
 
 HERE = pathlib.Path(__file__).resolve().parent
-CONFIG = HERE.parent / "custom_env" / "corridor.toml"
+CONFIG = HERE.parent / "custom_env" / "corridor-lnt.toml"
 
 
 def main(out, steps):

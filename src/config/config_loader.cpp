@@ -1,6 +1,7 @@
 // TOML loading, overrides and validation of the experiment config.
 #include "lnt/config/config_loader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -200,7 +201,13 @@ ExperimentConfig load_config(const std::string& path, const std::vector<std::str
   if (!in) throw ConfigError("config file '" + path + "' cannot be read");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  return parse_config(buffer.str(), overrides, path);
+  ExperimentConfig config = parse_config(buffer.str(), overrides, path);
+  // a run of a config file is named after the file, as `lnt sweep` names it: STEM-seedN
+  const bool named = std::any_of(overrides.begin(), overrides.end(),
+                                 [](const std::string& o) { return o.rfind("run.name=", 0) == 0; }) ||
+                     toml::parse(buffer.str(), path)["run"]["name"].is_string();
+  if (!named) config.run.name = std::filesystem::path(path).stem().string() + "-seed" + std::to_string(config.run.seed);
+  return config;
 }
 
 std::string to_toml(const ExperimentConfig& config) {

@@ -89,13 +89,13 @@ class NoResetReward(Exploding):
 def test_a_python_environments_exception_surfaces_with_its_traceback(tmp_path):
     lnt.register_env("py-exploding", Exploding, horizon=20, starts_in_reset_set=False)
     with pytest.raises(RuntimeError, match="the corridor collapsed") as caught:
-        lnt.train(SOURCE_DIR / "examples" / "custom_env" / "corridor.toml", ["run.total_steps=500"],
+        lnt.train(SOURCE_DIR / "examples" / "custom_env" / "corridor-lnt.toml", ["run.total_steps=500"],
                   env="py-exploding", run_dir=tmp_path / "exploding")
     frames = traceback.extract_tb(caught.value.__traceback__)
     assert any(f.name == "step" and f.filename == __file__ for f in frames), frames
     lnt.register_env("py-no-reset-reward", NoResetReward, horizon=20, starts_in_reset_set=False)
     with pytest.raises(lnt.UserError, match="'py-no-reset-reward': the info of step\\(\\) has no 'reset_reward'"):
-        lnt.train(SOURCE_DIR / "examples" / "custom_env" / "corridor.toml", ["run.total_steps=500"],
+        lnt.train(SOURCE_DIR / "examples" / "custom_env" / "corridor-lnt.toml", ["run.total_steps=500"],
                   env="py-no-reset-reward", run_dir=tmp_path / "no_reset_reward")
 
 
@@ -112,7 +112,7 @@ class NanAt352(Exploding):
 
 def test_a_nan_observation_stops_the_run_at_its_step_or_is_counted(tmp_path):
     lnt.register_env("py-nan-at-352", NanAt352, horizon=20, starts_in_reset_set=False)
-    config = SOURCE_DIR / "examples" / "custom_env" / "corridor.toml"
+    config = SOURCE_DIR / "examples" / "custom_env" / "corridor-lnt.toml"
     common = ["run.total_steps=600", "run.check_env=false"]
     with pytest.raises(lnt.EnvironmentError, match=r"env step 352 \(.*observation\[0\] is nan") as caught:
         lnt.train(config, common, env="py-nan-at-352", run_dir=tmp_path / "stopped")

@@ -32,7 +32,9 @@ struct RunConfig {
   bool check_env = true;
 
   void fields(FieldVisitor& v) {
-    v.string("name", name, true, "Run folder name under output_dir; empty: \"<env>-<mode>-seed<seed>\".");
+    v.string("name", name, true,
+             "Run folder name under output_dir; empty: \"<config file stem>-seed<seed>\", as lnt sweep names "
+             "it (\"<env>-<mode>-seed<seed>\" for a config not read from a file).");
     v.require(name.find('/') == std::string::npos, "name", "must not contain '/'");
     v.require(name != "." && name != "..", "name", "must name a folder, not '" + name + "'");
     v.string("output_dir", output_dir, false, "Parent folder of run folders.");
