@@ -87,6 +87,11 @@ add_test(NAME InstalledPackage.CustomEnvironmentBuildsAndTrains
   COMMAND ${PROJECT_SOURCE_DIR}/examples/custom_env/check.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/example_check)
 set_tests_properties(InstalledPackage.CustomEnvironmentBuildsAndTrains PROPERTIES LABELS cli)
 
+# The library's folders include each other one way only (docs/architecture.md, "Layers").
+add_test(NAME Layers.FoldersIncludeEachOtherOneWayOnly
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers/one_way_includes.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(Layers.FoldersIncludeEachOtherOneWayOnly PROPERTIES LABELS unit)
+
 # lnt export: the models pass onnx.checker and ONNX Runtime gives lnt's own answers.
 add_test(NAME Export.OnnxModelsRunInOnnxRuntimeAsLntAnswers
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_export.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/export_check)
