@@ -124,7 +124,7 @@ int run_export(const std::string& run_dir, const std::string& out) {
 
 int run_plot(const std::vector<std::string>& run_dirs, const std::string& out) {
   for (const auto& d : run_dirs)
-    if (!fs::exists(RunFolder(fs::path(d)).progress())) throw UserError("'" + d + "' is not a run folder (no progress.csv)");
+    if (!fs::exists(RunFolder(d).progress())) throw UserError("'" + d + "' is not a run folder (no progress.csv)");
   if (run_dirs.size() > 1 && out.empty())
     throw UserError("plot: several run folders need --out OUT, where their comparison goes");
   std::vector<std::string> args = run_dirs;

@@ -182,7 +182,7 @@ RunState run_state(const fs::path& folder, const std::optional<RunSummary>& summ
   if (slurm_state == "PENDING" || slurm_state == "REQUEUED" || slurm_state == "CONFIGURING" ||
       slurm_state == "REQUEUE_HOLD" || slurm_state == "SUSPENDED")
     return RunState::pending;
-  if (summary || fs::exists(RunFolder::trainer_state(RunFolder(folder).checkpoints()), ec)) return RunState::interrupted;
+  if (summary || RunFolder(folder).has_checkpoint()) return RunState::interrupted;
   if (!slurm_state.empty() && slurm_state != "COMPLETED") return RunState::failed;  // ended (sacct) without a checkpoint
   return fs::exists(folder, ec) ? RunState::interrupted : RunState::not_started;
 }

@@ -232,7 +232,7 @@ Job plan_job(PlannedRun run, const fs::path& out, bool overwrite) {
     }
     if (summary && summary->status != RunStatus::interrupted) {
       job.start = Job::Start::finished;
-    } else if (fs::exists(RunFolder::trainer_state(RunFolder(folder).checkpoints()), ec)) {
+    } else if (RunFolder(folder).has_checkpoint()) {
       job.start = Job::Start::resume;
       TrainOptions resume;
       resume.resume = folder.string();

@@ -382,16 +382,17 @@ namespace {
 void write_figures(const Sweep& sweep, const SweepTable& t) {
   const std::string name = sweep.report_name();
   if (t.run_folders.empty()) return;
+  const SweepFolder folder(sweep.out);
   std::vector<std::string> args;
   if (sweep.from_file || !sweep.spec.grid.empty()) {
-    args = {"--experiment", SweepFolder(sweep.out).report_json(name).string(), "--out", SweepFolder(sweep.out).plots().string()};
+    args = {"--experiment", folder.report_json(name).string(), "--out", folder.plots().string()};
   } else {
     args = t.run_folders;
-    args.insert(args.end(), {"--out", SweepFolder(sweep.out).plots().string(), "--compare-only"});
+    args.insert(args.end(), {"--out", folder.plots().string(), "--compare-only"});
   }
   if (run_plot_script(args, std::cerr) == 0)
-    std::cout << "\n" << (sweep.from_file ? "figures" : "comparison plots") << " in " << SweepFolder(sweep.out).plots().string()
-              << ", table in " << SweepFolder(sweep.out).table().string() << "\n";
+    std::cout << "\n" << (sweep.from_file ? "figures" : "comparison plots") << " in " << folder.plots().string()
+              << ", table in " << folder.table().string() << "\n";
 }
 
 }  // namespace

@@ -11,6 +11,14 @@
 
 namespace lnt {
 
+namespace folder_detail {
+// Whether `path` exists; an error (a folder that cannot be read) counts as no.
+inline bool exists(const std::filesystem::path& path) {
+  std::error_code ec;
+  return std::filesystem::exists(path, ec);
+}
+}  // namespace folder_detail
+
 // A run folder: what `lnt train` writes and `--resume`, `eval`, `export`,
 // `render` and `plot` read.
 class RunFolder {
@@ -30,14 +38,14 @@ class RunFolder {
   static std::filesystem::path trainer_state(const std::filesystem::path& checkpoint) {
     return checkpoint / "trainer.json";
   }
-  bool has_checkpoint() const { return std::filesystem::exists(trainer_state(checkpoints())); }
+  bool has_checkpoint() const { return folder_detail::exists(trainer_state(checkpoints())); }
   std::filesystem::path plugins() const { return root_ / kPluginsFile; }  // The run's plugins, a path a line.
   std::filesystem::path plots() const { return root_ / "plots"; }           // PNG figures.
   std::filesystem::path exported() const { return root_ / "export"; }       // `lnt export`'s default folder.
   std::filesystem::path lock() const { return root_ / FolderLock::kFileName; }  // Held while a process writes.
 
   // Whether the folder holds a run (its config.toml).
-  bool holds_run() const { return std::filesystem::exists(config()); }
+  bool holds_run() const { return folder_detail::exists(config()); }
 
  private:
   std::filesystem::path root_;
@@ -67,7 +75,7 @@ class SweepFolder {
   }
 
   // Whether the folder holds a sweep (its plan).
-  bool holds_sweep() const { return std::filesystem::exists(plan()); }
+  bool holds_sweep() const { return folder_detail::exists(plan()); }
 
  private:
   std::filesystem::path root_;
@@ -87,7 +95,7 @@ class ExportFolder {
   std::filesystem::path abort_test() const { return root_ / "abort_test.onnx"; }  // The reset critics' veto.
 
   // Whether the folder holds an export (its manifest).
-  bool holds_export() const { return std::filesystem::exists(manifest()); }
+  bool holds_export() const { return folder_detail::exists(manifest()); }
 
  private:
   std::filesystem::path root_;

@@ -65,7 +65,8 @@ TEST(Cli, KeysListsASectionWithDefaultsRangesAndDocs) {
   ASSERT_EQ(lnt_keys.code, 0) << lnt_keys.text;
   EXPECT_NE(lnt_keys.text.find("reset_attempts"), std::string::npos) << lnt_keys.text;
   EXPECT_NE(lnt_keys.text.find("between 1 and 1000000"), std::string::npos) << lnt_keys.text;
-  EXPECT_NE(lnt_keys.text.find("N: failed reset phases in a row before a hard reset (the public code"), std::string::npos);
+  EXPECT_NE(lnt_keys.text.find("N: failed reset phases in a row before a hard reset (the public code"),
+            std::string::npos);
   EXPECT_EQ(lnt_keys.text.find("[run]"), std::string::npos);
   const Output reset = lnt("keys reset");
   EXPECT_NE(reset.text.find("with algo = \"sac\""), std::string::npos) << reset.text;
