@@ -104,21 +104,26 @@ TEST(Slurm, ASweepSurvivesRequeueTimeLimitAndKillAndCollectsTheLocalTable) {
   std::this_thread::sleep_for(std::chrono::seconds(2));
   const Output killed = shell("pkill -KILL -f " + task0);
   EXPECT_EQ(killed.code, 0) << killed.text;
-  // ended, not ending: a task still COMPLETING cannot be requeued yet
-  ASSERT_TRUE(wait_until([&] { return ended(task_state(task(0))); }, 60)) << task_state(task(0));
-  ASSERT_TRUE(wait_until([&] { return shell("scontrol requeue " + task(0)).code == 0; }, 30));
-  start_now(task(0));
-  // Slurm has dropped this requeue in busy full ctest runs: the task left the queue without its
-  // batch script running again (no line in its log). Then it is requeued once more, and said so.
-  const auto running_again = [&] {
-    const std::string state = task_state(task(0));
-    return state == "RUNNING" || state == "COMPLETING" || state == "COMPLETED";
+  // Requeued by hand until its log says it resumed a second time. Slurm has let a requeued task
+  // fail at once in busy full ctest runs: "Killing non-startable batch job: Job credential revoked"
+  // when the new launch fell in the second its last one was revoked (so a pause first), and once it
+  // left the queue without its batch script running again (no line in its log).
+  const fs::path log0_path = out / "logs" / "gridworld4x4-lnt-seed0.log";
+  const auto resumed_twice = [&] {
+    const std::string log = read_file(log0_path);
+    const size_t at = log.find("resuming from the last checkpoint");
+    return at != std::string::npos && log.find("resuming from the last checkpoint", at + 1) != std::string::npos;
   };
-  if (!wait_until(running_again, 30)) {
+  for (int attempt = 1;; ++attempt) {
+    // ended, not ending: a task still COMPLETING cannot be requeued yet
+    ASSERT_TRUE(wait_until([&] { return ended(task_state(task(0))); }, 60)) << task_state(task(0));
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+    ASSERT_TRUE(wait_until([&] { return shell("scontrol requeue " + task(0)).code == 0; }, 30));
+    start_now(task(0));
+    if (wait_until(resumed_twice, 60)) break;
+    ASSERT_LT(attempt, 3) << "task 0 did not run again after " << attempt << " requeues: " << read_file(log0_path);
     std::cerr << "task 0 did not run again after its requeue (state \"" << task_state(task(0))
               << "\"): requeued once more\n";
-    ASSERT_TRUE(wait_until([&] { return shell("scontrol requeue " + task(0)).code == 0; }, 20));
-    start_now(task(0));
   }
 
   ASSERT_TRUE(wait_until([&] {
