@@ -11,12 +11,14 @@
 #   RUN_DIR/plots/calibration.png     from phases.csv: the reset critics' value against the discounted
 #                                     reset return each reset phase earned, and the share of reset
 #                                     phases that reached the reset set over env steps
-# and, given several run folders, comparison plots in OUT_DIR:
-#   compare_training.png, compare_final.png (one curve / bar per config group),
-#   compare_paper_axes.png (deployed return against cumulative hard resets per config group, a
-#   panel per task),
-#   compare_episodes.png (steps and reward per episode and per life),
-#   compare_abort_falls.png (abort_falls.png per config group, if any run aborted);
+# and, given several run folders, comparison plots in OUT_DIR (a plain `lnt sweep` writes these; the
+# names are those of an experiment's figures where the figure is the same kind):
+#   curves.png       the training panels, one mean curve and band per config group
+#   metrics.png      final hard resets and deployed success rate, a bar per config group
+#   paper_axes.png   deployed return against cumulative hard resets per config group, a panel per task
+#   episodes.png     steps and reward per episode and per life
+#   abort_falls.png  steps from an early abort to the fall, and the share that fell, per config
+#                    group (if any run aborted);
 # and, given an experiment's results (`lnt sweep`'s experiment.json), its figures in OUT_DIR:
 #   metrics.png     each metric against the grid value: mean, 95% CI error bars and every seed
 #   curves.png      learning curves per cell (config x grid value) against env steps
@@ -709,7 +711,7 @@ def draw_group_training(reward_ax, resets_ax, falls_ax, steps, members, colour, 
 
 
 def plot_compare_training(groups, colours, path):
-    """compare_training.png: the training panels with one mean curve and band per group."""
+    """curves.png (a comparison's): the training panels with one mean curve and band per group."""
     runs = [r for members in groups.values() for r in members]
     steps = np.linspace(0, min(r["progress"]["env_steps"][-1] for r in runs), COMPARE_POINTS)  # common grid
     fig, reward_ax, resets_ax, falls_ax = training_figure()
@@ -770,7 +772,7 @@ def plot_paper_panels(panels, path, title):
 
 
 def plot_compare_paper_axes(groups, colours, path):
-    """compare_paper_axes.png: deployed return against cumulative hard resets per config group (the
+    """paper_axes.png (a comparison's): deployed return against cumulative hard resets per config group (the
     paper's figure), a panel per task, with the task's idle return."""
     evaluated = {name: members for name, members in groups.items() if any(has_evaluations(r) for r in members)}
     if not evaluated:
@@ -797,7 +799,7 @@ def draw_group_bars(ax, groups, colours, value):
 
 
 def plot_compare_final(groups, colours, path):
-    """compare_final.png: final hard resets and deployed success rate per group."""
+    """metrics.png (a comparison's): final hard resets and deployed success rate per group."""
     fig, (resets_ax, success_ax) = plt.subplots(1, 2, figsize=(max(9, 2.4 * len(groups) + 3), 5), layout="constrained")
     draw_group_bars(resets_ax, groups, colours, lambda s: s["counters"]["hard_resets"])
     resets_ax.set_title("final hard resets", fontsize="medium")
@@ -828,7 +830,7 @@ def lives(progress):
 
 
 def plot_compare_episodes(groups, colours, path):
-    """compare_episodes.png: steps and reward per episode against the episode
+    """episodes.png (a comparison's): steps and reward per episode against the episode
     index (the report's figures 7 and 8), a mean and band per group. Left: the
     forward episodes with a step. Right: lives, from one hard reset to the
     next, over both agents' steps (a status-quo run has one life per episode)."""
@@ -876,16 +878,16 @@ def write_comparison(runs, out_dir):
         return
     groups = group_runs(runs)
     colours = group_colours(groups)
-    plot_compare_training(groups, colours, out_dir / "compare_training.png")
-    plot_compare_final(groups, colours, out_dir / "compare_final.png")
-    plot_compare_paper_axes(groups, colours, out_dir / "compare_paper_axes.png")
-    plot_compare_episodes(groups, colours, out_dir / "compare_episodes.png")
+    plot_compare_training(groups, colours, out_dir / "curves.png")
+    plot_compare_final(groups, colours, out_dir / "metrics.png")
+    plot_compare_paper_axes(groups, colours, out_dir / "paper_axes.png")
+    plot_compare_episodes(groups, colours, out_dir / "episodes.png")
     if any(has_abort_falls(r) for r in runs):
-        plot_compare_abort_falls(groups, colours, out_dir / "compare_abort_falls.png")
+        plot_compare_abort_falls(groups, colours, out_dir / "abort_falls.png")
 
 
 def plot_compare_abort_falls(groups, colours, path):
-    """compare_abort_falls.png: abort-to-fall steps (all seeds pooled) and the share that fell, per group."""
+    """abort_falls.png (a comparison's): abort-to-fall steps (all seeds pooled) and the share that fell, per group."""
     fig, delay_ax, share_ax = abort_falls_figure()
     pooled = {name: [post_abort_phases(r["progress"]) for r in members if has_abort_falls(r)]
               for name, members in groups.items()}

@@ -58,7 +58,7 @@ grep -q "^corridor-lnt  *2 " "$work/sweep/table.txt" || { cat "$work/sweep/table
 grep -q "^deployed corridor episode: " "$work/deploy.log"
 # the run folder itself gives the same episode
 "$work/build/corridor-deploy" "$work/runs/corridor-lnt-seed0" | cmp - "$work/deploy.log"
-test -f "$work/sweep/plots/compare_training.png"
+test -f "$work/sweep/plots/curves.png"
 # the moved install's own binary finds its plot script too
 env -u LNT_PLOT_SCRIPT "$work/prefix/bin/lnt" plot "$work/runs/corridor-lnt-seed0" --out "$work/replot"
 test -f "$work/replot/training.png"

@@ -1,6 +1,6 @@
 """scripts/lnt_plot.py on small synthetic run folders: paper_axes.png (deployed return against hard
 resets, env steps and forward steps, with the idle line), calibration.png from phases.csv, the
-comparison's compare_paper_axes.png, an experiment's paper_axes.png, and its one-line errors."""
+comparison's paper_axes.png (the name every sweep's figure has), an experiment's paper_axes.png, and its one-line errors."""
 import csv
 import importlib.util
 import json
@@ -137,12 +137,12 @@ def test_paper_axes_x_values_and_the_idle_return(tmp_path):
     assert lnt_plot.idle_return(run["summary"]) == 4.0 and lnt_plot.idle_return({"run": "old"}) is None
 
 
-def test_a_comparison_gets_compare_paper_axes(tmp_path):
+def test_a_comparison_gets_paper_axes(tmp_path):
     runs = [make_run(tmp_path / f"syn-lnt-seed{s}") for s in range(2)]
     runs += [make_run(tmp_path / "syn-hop-seed0", env="hopper", idle=False, phases=False)]
     result = plot(*runs, "--out", tmp_path / "out")
     assert result.returncode == 0, result.stderr
-    assert (tmp_path / "out" / "compare_paper_axes.png").exists()
+    assert (tmp_path / "out" / "paper_axes.png").exists()
     assert (tmp_path / "out" / "syn-lnt-seed1" / "calibration.png").exists()
 
 

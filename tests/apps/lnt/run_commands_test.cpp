@@ -101,7 +101,7 @@ TEST(Cli, ARunWithTheFailureCriticResumesExactly) {
   }
   EXPECT_FALSE(fs::exists(dir / "compare" / "sq" / "abort_falls.png")) << plot.text;
   EXPECT_TRUE(fs::exists(dir / "compare" / "sq" / "training.png")) << plot.text;
-  EXPECT_TRUE(fs::exists(dir / "compare" / "compare_abort_falls.png")) << plot.text;
+  EXPECT_TRUE(fs::exists(dir / "compare" / "abort_falls.png")) << plot.text;
   // one run with --out: its plots into OUT itself
   const Output one = lnt("plot " + (dir / "sq").string() + " --out " + (dir / "one").string());
   ASSERT_EQ(one.code, 0) << one.text;

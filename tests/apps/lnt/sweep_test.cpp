@@ -185,7 +185,10 @@ TEST(Cli, TheTablesOfASweepAndOfTheDemoStayWholeInAFile) {
                            "--out " + (dir / "sweep").string() + " > " + (dir / "sweep.log").string() + " 2>&1");
   ASSERT_EQ(sweep.code, 0) << read_file(dir / "sweep.log");
   expect_rows_whole(read_file(dir / "sweep.log"), read_file(dir / "sweep" / "table.txt"));
-  EXPECT_TRUE(fs::exists(dir / "sweep" / "plots" / "compare_training.png"));
+  // the figure names of every sweep, a grid's (experiment_test.cpp) as a plain one's (paper_axes.png
+  // needs deployed evaluations, which 600 steps do not reach)
+  for (const char* figure : {"metrics.png", "curves.png"})
+    EXPECT_TRUE(fs::exists(dir / "sweep" / "plots" / figure)) << figure;
   const Output demo = lnt("demo --seeds 1 --set run.total_steps=600 --out " + (dir / "demo").string() + " > " +
                           (dir / "demo.log").string() + " 2>&1");
   ASSERT_EQ(demo.code, 0) << read_file(dir / "demo.log");
