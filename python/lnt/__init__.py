@@ -24,7 +24,7 @@ try:
     import numpy as np
 
     from . import _lnt
-    from ._lnt import AbortMonitor, EnvironmentError, Policy, UserError
+    from ._lnt import AbortMonitor, EnvironmentError, Policy, RunContext, UserError
 except ImportError as _error:
     _running = f"{sys.version_info.major}.{sys.version_info.minor}"
     raise ImportError(
@@ -35,8 +35,9 @@ except ImportError as _error:
 # the package's own copy of the plot script, for plots=True
 _lnt.set_share_dir(str(pathlib.Path(__file__).resolve().parent / "share"))
 
-__all__ = ["AbortMonitor", "Box", "Discrete", "Env", "EnvironmentError", "Policy", "RunResult", "UserError",
-           "check_environment", "configs", "envs", "make", "register_env", "resume", "train"]
+__all__ = ["AbortMonitor", "Box", "Callback", "Discrete", "Env", "EnvironmentError", "Policy", "RunContext",
+           "RunResult", "StopOnReturn", "UserError", "check_environment", "configs", "envs", "make", "register_env", "resume",
+           "train"]
 
 
 def configs() -> pathlib.Path:
@@ -187,8 +188,56 @@ def _result(folder: str, summary_text: str) -> RunResult:
                      idle_return=idle["mean_return"] if idle else None, summary=s)
 
 
+class Callback:
+    """A run's callback, for lnt.train(..., callbacks=[...]) and lnt.resume: define any of these
+    methods (a method a callback lacks is never called; on_step, called at every env step, costs
+    the run a Python call per step only when it is there). Each gets `run`, an lnt.RunContext
+    (folder, resumed, env_steps, episodes, hard_resets, counters, evaluation, request_checkpoint()),
+    valid during the call. A method that returns False stops the run after the episode (status
+    "stopped", checkpointed); None or True goes on. An exception it raises ends the run (status
+    "failed", with its summary) and is raised as it was. Within an episode the calls come as
+    on_step..., on_evaluation (if one ran), on_episode, on_checkpoint (if one was written).
+    state() returns what the callback must remember across a resume (JSON-able), kept in each
+    checkpoint and given back to load_state() when the run is resumed with the same callbacks.
+
+        on_run_start(run)              once per process (a resumed run's too)
+        on_step(run, step)             step: env_step, episode, phase, observation, action, reward,
+                                       terminated, info (as Env.step's: reset_reward, reset_done,
+                                       irreversible, cost, success, simulation_failure), and
+                                       next_observation (not after a failed step)
+        on_evaluation(run, evaluation) evaluation: episodes, mean_return, success_rate, irreversible_rate
+        on_episode(run, record)        record: episode, forward_steps, reset_steps, forward_return,
+                                       early_abort, terminated, reset_attempted, reset_succeeded,
+                                       hard_reset, simulation_failure
+        on_checkpoint(run)             after each checkpoint is written
+        on_run_end(run, summary)       once per process, with summary.json's content
+
+    The class has none of them itself: an object of any class with some of them will do."""
+
+
+class StopOnReturn(Callback):
+    """Stop the run once the mean deployed return of the last `last_k` periodic evaluations is at
+    least `threshold` (lnt::StopOnReturn in C++)."""
+
+    def __init__(self, threshold: float, last_k: int = 5):
+        if last_k < 1:
+            raise ValueError(f"StopOnReturn: last_k must be at least 1, got {last_k}")
+        self.threshold, self.last_k, self.returns = threshold, last_k, []
+
+    def on_evaluation(self, run, evaluation):
+        self.returns = (self.returns + [evaluation["mean_return"]])[-self.last_k:]
+        return not (len(self.returns) == self.last_k and sum(self.returns) / self.last_k >= self.threshold)
+
+    def state(self):
+        return {"returns": self.returns}
+
+    def load_state(self, state):
+        self.returns = list(state["returns"])
+
+
 def train(config, overrides: Sequence[str] = (), env: Optional[str] = None,
-          run_dir=None, progress: bool = True, plots: bool = True, overwrite: bool = False) -> RunResult:
+          run_dir=None, progress: bool = True, plots: bool = True, overwrite: bool = False,
+          callbacks: Sequence[Any] = ()) -> RunResult:
     """Train from a TOML config file with key=value overrides, as `lnt train`, which it
     follows in its defaults too: progress lines on stderr (`progress`) and the run's plots
     (`plots`); lnt.configs() is the folder of the bundled configs. `env` sets
@@ -200,19 +249,23 @@ def train(config, overrides: Sequence[str] = (), env: Optional[str] = None,
     raised as it was, a value it returned that is not finite as lnt.EnvironmentError (naming
     the field, its index and the env step), each after the run folder and its summary
     (status "failed") are written. `overwrite`: reuse a run folder
-    that already holds a run (`lnt train --overwrite`)."""
+    that already holds a run (`lnt train --overwrite`). `callbacks`: objects called on each step,
+    evaluation, episode and checkpoint (see lnt.Callback); with none, the run never takes the GIL
+    for them."""
     extra = list(overrides)
     if env is not None:
         extra.append(f"env.name={env}")
     if run_dir is not None:
         run_dir = pathlib.Path(run_dir).absolute()
         extra += [f"run.output_dir={run_dir.parent}", f"run.name={run_dir.name}"]
-    folder, summary, _ = _lnt.train(str(config), extra, progress, plots, overwrite)
+    folder, summary, _ = _lnt.train(str(config), extra, progress, plots, overwrite, list(callbacks))
     return _result(folder, summary)
 
 
-def resume(run_dir, overrides: Sequence[str] = (), progress: bool = True, plots: bool = True) -> RunResult:
+def resume(run_dir, overrides: Sequence[str] = (), progress: bool = True, plots: bool = True,
+           callbacks: Sequence[Any] = ()) -> RunResult:
     """Continue the run in `run_dir` from its last checkpoint (overrides: a larger
-    run.total_steps, say), as `lnt train --resume`."""
-    folder, summary, _ = _lnt.resume(str(run_dir), list(overrides), progress, plots)
+    run.total_steps, say), as `lnt train --resume`; `callbacks` given as to lnt.train get back the
+    state their checkpoint kept."""
+    folder, summary, _ = _lnt.resume(str(run_dir), list(overrides), progress, plots, list(callbacks))
     return _result(folder, summary)

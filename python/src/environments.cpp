@@ -22,16 +22,6 @@ py::dict space_dict(const Space& s) {
   return d;
 }
 
-py::dict info_dict(const StepResult& r) {
-  py::dict info;
-  info["reset_reward"] = r.reset_reward;
-  info["reset_done"] = r.reset_done;
-  info["irreversible"] = r.irreversible;
-  info["cost"] = r.cost;
-  info["success"] = r.success;
-  if (r.failure) info["simulation_failure"] = r.failure;
-  return info;
-}
 
 // One of lnt's registered environments, stepped from Python.
 class LntEnv {
@@ -170,6 +160,17 @@ class PythonEnv : public Environment {
 };
 
 }  // namespace
+
+py::dict info_dict(const StepResult& r) {
+  py::dict info;
+  info["reset_reward"] = r.reset_reward;
+  info["reset_done"] = r.reset_done;
+  info["irreversible"] = r.irreversible;
+  info["cost"] = r.cost;
+  info["success"] = r.success;
+  if (r.failure) info["simulation_failure"] = r.failure;
+  return info;
+}
 
 Space space_from_python(const py::handle& space, const std::string& what) {
   if (py::hasattr(space, "n")) return Space::discrete(space.attr("n").cast<int64_t>());

@@ -32,6 +32,7 @@ PYBIND11_MODULE(_lnt, m) {
     }
   });
   bind_environments(m);
+  bind_callbacks(m);
   bind_training(m);
   bind_policies(m);
 }

@@ -37,6 +37,9 @@ void guarded(Call&& call) {
   }
 }
 
+// A step's info dict, as Env.step gives it: reset_reward, reset_done, irreversible, cost, success
+// (and simulation_failure, when the step failed).
+py::dict info_dict(const StepResult& r);
 // A Gymnasium space (Discrete: n; Box: low and high) as an lnt::Space.
 Space space_from_python(const py::handle& space, const std::string& what);
 // A Python action (an integer, or an array of the box's size) into `action`; ValueError otherwise.
@@ -47,6 +50,7 @@ void register_env(const std::string& name, py::object factory, int64_t horizon, 
 
 void bind_environments(py::module_& m);
 void bind_training(py::module_& m);
+void bind_callbacks(py::module_& m);
 void bind_policies(py::module_& m);
 
 }  // namespace lnt::python

@@ -3,7 +3,9 @@
 // which is then raised. A Python environment's exception is raised as it was (after the
 // run folder's summary is written), a value it returned that is not finite as lnt.EnvironmentError; a
 // Ctrl-C that arrives inside a Python environment's call is raised from there,
-// the run keeping its last periodic checkpoint.
+// the run keeping its last periodic checkpoint. Python callbacks (callbacks.hpp) are called as C++
+// ones; one that raises ends the run, failed, and its exception is raised as it was.
+#include "callbacks.hpp"
 #include "module.hpp"
 
 #include <nlohmann/json.hpp>
@@ -15,9 +17,10 @@ namespace {
 // (run folder, summary.json's text) of a new run of `config` with `overrides`, or of the
 // run in `resume_dir` continued.
 py::tuple run(const std::string& config, const std::vector<std::string>& overrides, const std::string& resume_dir,
-              bool progress, bool plots, bool overwrite) {
+              bool progress, bool plots, bool overwrite, const py::list& callbacks) {
   std::optional<py::error_already_set> signal_error;
   RunOptions options;
+  options.callbacks = python_callbacks(callbacks);
   options.progress = progress;
   options.plots = plots;
   options.plots_when_stopped = plots;
@@ -45,6 +48,7 @@ py::tuple run(const std::string& config, const std::vector<std::string>& overrid
   if (signal_error) throw std::move(*signal_error);
   // the environment failed; the run folder and its summary are written: its exception is raised on
   if (result.environment_failure) std::rethrow_exception(result.environment_failure);
+  if (result.callback_failure) std::rethrow_exception(result.callback_failure);  // a callback's, as it was
   return py::make_tuple(result.folder.string(), nlohmann::json(result.summary).dump(), result.ok);
 }
 
@@ -52,11 +56,17 @@ py::tuple run(const std::string& config, const std::vector<std::string>& overrid
 
 void bind_training(py::module_& m) {
   m.def("train", [](const std::string& config, const std::vector<std::string>& overrides, bool progress,
-                    bool plots, bool overwrite) { return run(config, overrides, "", progress, plots, overwrite); },
-        py::arg("config"), py::arg("overrides"), py::arg("progress"), py::arg("plots"), py::arg("overwrite"));
+                    bool plots, bool overwrite, const py::list& callbacks) {
+          return run(config, overrides, "", progress, plots, overwrite, callbacks);
+        },
+        py::arg("config"), py::arg("overrides"), py::arg("progress"), py::arg("plots"), py::arg("overwrite"),
+        py::arg("callbacks") = py::list());
   m.def("resume", [](const std::string& run_dir, const std::vector<std::string>& overrides, bool progress,
-                     bool plots) { return run("", overrides, run_dir, progress, plots, false); },
-        py::arg("run_dir"), py::arg("overrides"), py::arg("progress"), py::arg("plots"));
+                     bool plots, const py::list& callbacks) {
+          return run("", overrides, run_dir, progress, plots, false, callbacks);
+        },
+        py::arg("run_dir"), py::arg("overrides"), py::arg("progress"), py::arg("plots"),
+        py::arg("callbacks") = py::list());
   m.def("set_share_dir", [](const std::string& dir) { set_package_share_dir(dir); }, py::arg("dir"),
         "Where the plot script lnt_plot.py is (the package's own copy).");
   m.def("check_environment", [](const std::string& name, int64_t steps) {

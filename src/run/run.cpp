@@ -18,6 +18,7 @@
 #include "lnt/envs/check_environment.hpp"
 #include "lnt/run/baseline.hpp"
 #include "lnt/run/build_info.hpp"
+#include "lnt/run/callbacks.hpp"
 #include "lnt/run/phase_csv.hpp"
 #include "lnt/run/folder_lock.hpp"
 #include "lnt/run/folders.hpp"
@@ -130,8 +131,93 @@ struct RunClock {
   double seconds() const { return offset + seconds_since(start); }
 };
 
-// The training loop of one run: episodes, periodic evaluations and
-// checkpoints, progress lines, and the reasons a run stops early.
+// The run's own periodic work, as callbacks (run/callbacks.hpp): its deployed evaluations, its records,
+// its checkpoints and its progress lines. The loop calls them around the user's, in this order.
+
+// A deployed evaluation every run.eval_every_steps: every callback hears of it before the episode's call.
+class PeriodicEvaluation : public Callback {
+ public:
+  PeriodicEvaluation(Session& session, uint64_t seed, std::optional<EvalResult>& last)
+      : session_(session), seed_(seed), last_(last) {
+    next_ = next_multiple(session.trainer->counters().env_steps, session.config.run.eval_every_steps);
+  }
+  void attach(CallbackList& all) { all_ = &all; }
+  std::string name() const override { return "evaluation"; }
+  bool on_episode(RunContext& run, const EpisodeRecord&) override {
+    if (next_ <= 0 || run.counters().env_steps < next_) return true;
+    last_ = evaluate_policy();
+    next_ = next_multiple(run.counters().env_steps, session_.config.run.eval_every_steps);
+    run.publish_evaluation(*last_, *all_);
+    return true;
+  }
+  EvalResult evaluate_policy() const {
+    return evaluate(*session_.eval_env, *session_.forward, session_.trainer_config.horizon,
+                    std::max<int64_t>(session_.config.run.eval_episodes, 1), seed_);
+  }
+
+ private:
+  Session& session_;
+  uint64_t seed_;
+  std::optional<EvalResult>& last_;
+  CallbackList* all_ = nullptr;
+  int64_t next_ = 0;
+};
+
+// progress.csv's row and phases.csv's rows of every episode.
+class EpisodeRecords : public Callback {
+ public:
+  EpisodeRecords(ProgressCsv& progress, PhaseCsv& phases, const RunClock& clock)
+      : progress_(progress), phases_(phases), clock_(clock) {}
+  std::string name() const override { return "records"; }
+  bool on_episode(RunContext& run, const EpisodeRecord& record) override {
+    progress_.write(record, run.counters(), run.evaluation(), clock_.seconds());
+    phases_.write(record);
+    return true;
+  }
+
+ private:
+  ProgressCsv& progress_;
+  PhaseCsv& phases_;
+  const RunClock& clock_;
+};
+
+// A checkpoint every run.checkpoint_every_steps (written by the loop, after every callback's calls).
+class PeriodicCheckpoint : public Callback {
+ public:
+  PeriodicCheckpoint(int64_t env_steps, int64_t period) : period_(period), next_(next_multiple(env_steps, period)) {}
+  std::string name() const override { return "checkpoints"; }
+  bool on_episode(RunContext& run, const EpisodeRecord&) override {
+    if (next_ > 0 && run.counters().env_steps >= next_) {
+      run.request_checkpoint();
+      next_ = next_multiple(run.counters().env_steps, period_);
+    }
+    return true;
+  }
+
+ private:
+  int64_t period_, next_;
+};
+
+// A progress line every run.progress_every_seconds (with RunOptions::progress).
+class ProgressLines : public Callback {
+ public:
+  ProgressLines(std::function<void()> print, double every_seconds) : print_(std::move(print)), every_(every_seconds) {}
+  std::string name() const override { return "progress"; }
+  bool on_episode(RunContext&, const EpisodeRecord&) override {
+    if (seconds_since(last_) < every_) return true;
+    print_();
+    last_ = Clock::now();
+    return true;
+  }
+
+ private:
+  std::function<void()> print_;
+  double every_;
+  Clock::time_point last_ = Clock::now();
+};
+
+// The training loop of one run: episodes and their callbacks (the run's periodic work and the
+// user's), checkpoints, and the reasons a run stops early.
 class RunLoop {
  public:
   RunLoop(Session& session, const std::filesystem::path& folder, bool resumed, double wall_offset,
@@ -144,67 +230,115 @@ class RunLoop {
         clock_{wall_offset},
         csv_(RunFolder(folder).progress(), /*append=*/resumed),
         phases_(RunFolder(folder).phases(), state_variable_names(*session.env), /*append=*/resumed),
-        eval_seed_(evaluation_seed(config_.run.seed)) {
+        eval_seed_(evaluation_seed(config_.run.seed)),
+        context_(session.config, session.trainer->counters(), session.forward.get(), folder, resumed),
+        user_(std::make_shared<CallbackList>(options.callbacks)),
+        evaluation_(std::make_shared<PeriodicEvaluation>(session, eval_seed_, last_eval_)) {
     const TrainerCounters& c = session_.trainer->counters();
-    next_eval_ = next_multiple(c.env_steps, config_.run.eval_every_steps);
-    next_checkpoint_ = next_multiple(c.env_steps, config_.run.checkpoint_every_steps);
     checkpoint_steps_ = resumed ? c.env_steps : -1;
+    evaluation_->attach(all_);
+    all_.add(evaluation_);
+    all_.add(std::make_shared<EpisodeRecords>(csv_, phases_, clock_));
+    all_.add(user_);
+    all_.add(std::make_shared<PeriodicCheckpoint>(c.env_steps, config_.run.checkpoint_every_steps));
+    if (options.progress)
+      all_.add(std::make_shared<ProgressLines>([this] { print_progress(); }, config_.run.progress_every_seconds));
+    if (resumed) restore_callbacks();
+    if (!options.callbacks.empty())  // the trainer's step listener only for callbacks that may want steps
+      session_.trainer->on_step([this](const StepEvent& step) { user_->on_step(context_, step); });
   }
+  ~RunLoop() { session_.trainer->on_step(nullptr); }
 
-  // Train to the budget, or until a signal, a stall or a numerical error;
+  // Train to the budget, or until a signal, a stall, a callback's stop or an error;
   // then evaluate, checkpoint and summarise. `resumed` goes into the summary.
   RunSummary run(bool resumed) {
     try {
+      all_.on_run_start(context_);
       while (within_budget()) {
         const EpisodeRecord record = session_.trainer->run_episode();
         log_episode_events(record);
-        const std::optional<EvalResult> eval = evaluate_if_due();
-        csv_.write(record, counters(), eval, clock_.seconds());
-        phases_.write(record);
-        checkpoint_if_due();
+        context_.begin_episode();
+        all_.on_episode(context_, record);
+        if (context_.checkpoint_requested()) save_checkpoint();
         if (stopped_early()) break;
-        print_progress_if_due();
       }
     } catch (const NumericalError& e) {
       status_ = RunStatus::failed;
       message_ = e.what();
       log_ << "error: " << message_ << "\n";
     } catch (const EnvironmentError& e) {
-      stop_on_environment_failure(e);
+      stop_on_failure("environment '" + config_.env.name + "': ", e, "fix the environment");
+    } catch (const CallbackError& e) {
+      stop_on_failure("", e, "fix the callback");
     } catch (const IoError& e) {
       stop_on_write_failure(e);
     }
-    // final deployed evaluation, checkpoint and summary: written whatever happened above (after the
-    // environment failed, no more of its steps are taken: the summary keeps the last evaluation)
-    if (!environment_failed_) {
-      try {
-        last_eval_ = evaluate_policy();
-        idle_eval_ = idle_evaluation(*session_.eval_env, session_.trainer_config.horizon,
-                                     std::max<int64_t>(config_.run.eval_episodes, 1), eval_seed_);
-      } catch (const EnvironmentError& e) {
-        stop_on_environment_failure(e);
-      }
-    }
-    if (!last_eval_) last_eval_ = EvalResult{};
-    if (status_ != RunStatus::failed && !write_failed_ && !environment_failed_) {
-      try {
-        session_.save_checkpoint(folder_, clock_.seconds());
-      } catch (const IoError& e) {
-        stop_on_write_failure(e);
-      }
-    }
+    finish();
     if (options_.progress) print_progress();
-    return summary(resumed);
+    RunSummary s = summary(resumed);
+    try {
+      all_.on_run_end(context_, s);
+    } catch (const CallbackError& e) {
+      stop_on_failure("", e, "fix the callback");
+      s.status = status_;
+      s.message = message_;
+    }
+    return s;
   }
 
   // True when a file could not be written and the run stopped on it.
   bool write_failed() const { return write_failed_; }
-  // The environment's failure (its own exception where it threw one), or null.
-  std::exception_ptr environment_failure() const { return environment_failure_; }
+  // What failed (the environment's or the callback's own exception where it threw one), or null.
+  std::exception_ptr environment_failure() const { return broken_ && !callback_failed_ ? failure_ : nullptr; }
+  std::exception_ptr callback_failure() const { return callback_failed_ ? failure_ : nullptr; }
 
  private:
   const TrainerCounters& counters() const { return session_.trainer->counters(); }
   std::string tag() const { return "[" + config_.run.name + "]"; }
+
+  // A resumed run's callbacks get the states the checkpoint kept.
+  void restore_callbacks() {
+    const std::vector<std::string> fresh = user_->restore(session_.callback_state);
+    if (session_.callback_state.is_array() && !session_.callback_state.empty() && !fresh.empty()) {
+      std::string names;
+      for (const std::string& n : fresh) names += (names.empty() ? "" : ", ") + n;
+      log_ << "warning: the checkpoint holds no state for the callbacks " << names
+           << " (the run was saved with other callbacks, or in another order): they start afresh\n";
+    }
+  }
+
+  // The checkpoint of the episode just reported, with the callbacks' states, then their on_checkpoint.
+  void save_checkpoint() {
+    session_.callback_state = options_.callbacks.empty() ? nlohmann::json() : user_->state();
+    session_.save_checkpoint(folder_, clock_.seconds());
+    checkpoint_steps_ = counters().env_steps;
+    all_.on_checkpoint(context_);
+  }
+
+  // After the loop: the final deployed evaluation and the last checkpoint, whatever happened in it
+  // (once the environment or a callback failed, no more steps are taken and no checkpoint of a state
+  // nobody can trust is written: the summary keeps the last evaluation).
+  void finish() {
+    if (!broken_) {
+      try {
+        last_eval_ = evaluation_->evaluate_policy();
+        idle_eval_ = idle_evaluation(*session_.eval_env, session_.trainer_config.horizon,
+                                     std::max<int64_t>(config_.run.eval_episodes, 1), eval_seed_);
+      } catch (const EnvironmentError& e) {
+        stop_on_failure("environment '" + config_.env.name + "': ", e, "fix the environment");
+      }
+    }
+    if (!last_eval_) last_eval_ = EvalResult{};
+    if (status_ != RunStatus::failed && !write_failed_ && !broken_) {
+      try {
+        save_checkpoint();
+      } catch (const IoError& e) {
+        stop_on_write_failure(e);
+      } catch (const CallbackError& e) {
+        stop_on_failure("", e, "fix the callback");
+      }
+    }
+  }
 
   // A file could not be written (a full disk): the run stops at once, no
   // checkpoint is attempted, and the last complete one is where it resumes.
@@ -219,23 +353,24 @@ class RunLoop {
     log_ << "error: " << message_ << "\n";
   }
 
-  // The environment threw or returned a value that is not finite: the run stops, failed, with no checkpoint
-  // of a state nobody can trust; the last periodic one is where it resumes.
-  void stop_on_environment_failure(const EnvironmentError& e) {
-    environment_failed_ = true;
-    environment_failure_ = std::make_exception_ptr(e);
+  // The environment or a callback threw (or the environment returned a value that is not finite): the run
+  // stops, failed, with no checkpoint of a state nobody can trust; the last periodic one is where it resumes.
+  // Called in the catch block of `e`.
+  void stop_on_failure(const std::string& who, const std::exception& e, const std::string& fix) {
+    broken_ = true;
+    callback_failed_ = dynamic_cast<const CallbackError*>(&e) != nullptr;
+    failure_ = std::current_exception();  // called in its catch block: the exception as thrown, not sliced
     try {
       std::rethrow_if_nested(e);
     } catch (...) {
-      environment_failure_ = std::current_exception();  // the environment's own exception, as it was
+      failure_ = std::current_exception();  // its own exception, as it was
     }
     status_ = RunStatus::failed;
-    message_ = "environment '" + config_.env.name + "': " + e.what() + "; " +
-               (checkpoint_steps_ < 0 ? std::string("no checkpoint was written yet: fix the environment, then start "
-                                                    "the run again")
-                                      : "the checkpoint of step " + std::to_string(checkpoint_steps_) +
-                                            " is kept: fix the environment, then lnt train --resume " +
-                                            folder_.string() + " continues from it");
+    message_ = who + e.what() + "; " +
+               (checkpoint_steps_ < 0 ? "no checkpoint was written yet: " + fix + ", then start the run again"
+                                      : "the checkpoint of step " + std::to_string(checkpoint_steps_) + " is kept: " +
+                                            fix + ", then lnt train --resume " + folder_.string() +
+                                            " continues from it");
     log_ << "error: " << message_ << "\n";
   }
 
@@ -257,27 +392,16 @@ class RunLoop {
            << record.simulation_failure << "; hard reset (" << c.simulation_failures << " so far)" << std::endl;
   }
 
-  EvalResult evaluate_policy() {
-    return evaluate(*session_.eval_env, *session_.forward, session_.trainer_config.horizon,
-                    std::max<int64_t>(config_.run.eval_episodes, 1), eval_seed_);
-  }
-
-  std::optional<EvalResult> evaluate_if_due() {
-    if (next_eval_ <= 0 || counters().env_steps < next_eval_) return std::nullopt;
-    last_eval_ = evaluate_policy();
-    next_eval_ = next_multiple(counters().env_steps, config_.run.eval_every_steps);
-    return last_eval_;
-  }
-
-  void checkpoint_if_due() {
-    if (next_checkpoint_ <= 0 || counters().env_steps < next_checkpoint_) return;
-    session_.save_checkpoint(folder_, clock_.seconds());
-    checkpoint_steps_ = counters().env_steps;
-    next_checkpoint_ = next_multiple(counters().env_steps, config_.run.checkpoint_every_steps);
-  }
-
-  // A stop signal (checkpointed, resumable) or a stalled trainer ends the run here.
+  // A stop signal (checkpointed, resumable), a callback's stop or a stalled trainer ends the run here.
   bool stopped_early() {
+    if (context_.stop_requested() && within_budget()) {  // at its budget, a run is complete whatever was asked
+      status_ = RunStatus::stopped;
+      message_ = "stopped by " + context_.stopped_by() + " at step " + std::to_string(counters().env_steps) +
+                 " of " + std::to_string(config_.run.total_steps) + "; lnt train --resume " + folder_.string() +
+                 " goes on";
+      log_ << message_ << "\n";
+      return true;
+    }
     if (const int signal = stop_signal()) {
       status_ = RunStatus::interrupted;
       message_ = "stopped by signal " + std::to_string(signal) + " (" + strsignal(signal) + ") at step " +
@@ -295,12 +419,6 @@ class RunLoop {
     }
     log_ << "warning: " << message_ << "\n";
     return true;
-  }
-
-  void print_progress_if_due() {
-    if (!options_.progress || seconds_since(last_progress_) < config_.run.progress_every_seconds) return;
-    print_progress();
-    last_progress_ = Clock::now();
   }
 
   void print_progress() {
@@ -361,14 +479,17 @@ class RunLoop {
   ProgressCsv csv_;
   PhaseCsv phases_;
   uint64_t eval_seed_;
-  int64_t next_eval_ = 0, next_checkpoint_ = 0;
-  int64_t checkpoint_steps_ = -1;  // Env steps of the last checkpoint written or resumed from; -1: none.
-  bool write_failed_ = false;
-  bool environment_failed_ = false;
-  std::exception_ptr environment_failure_;
   std::optional<EvalResult> last_eval_;
   std::optional<EvalResult> idle_eval_;  // The zero action on the final evaluation's episodes.
-  Clock::time_point last_progress_ = Clock::now();
+  RunContext context_;
+  std::shared_ptr<CallbackList> user_;             // RunOptions::callbacks.
+  std::shared_ptr<PeriodicEvaluation> evaluation_;
+  CallbackList all_;                               // The run's own callbacks around the user's.
+  int64_t checkpoint_steps_ = -1;  // Env steps of the last checkpoint written or resumed from; -1: none.
+  bool write_failed_ = false;
+  bool broken_ = false;           // The environment or a callback failed: no more steps, no checkpoint.
+  bool callback_failed_ = false;  // ... and it was a callback.
+  std::exception_ptr failure_;    // Its own exception.
   RunStatus status_ = RunStatus::completed;
   std::string message_;
 };
@@ -383,6 +504,7 @@ RunResult train(Session& session, const std::filesystem::path& folder, bool resu
   result.summary = loop.run(resumed);
   result.ok = result.summary.status != RunStatus::failed && !loop.write_failed();
   result.environment_failure = loop.environment_failure();
+  result.callback_failure = loop.callback_failure();
   try {
     write_file_atomically(RunFolder(folder).summary(), nlohmann::json(result.summary).dump(2) + "\n");
   } catch (const IoError& e) {

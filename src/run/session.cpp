@@ -89,6 +89,7 @@ void Session::save_checkpoint(const std::filesystem::path& folder, double wall_s
                          {"env_state", env_state.empty() ? nlohmann::json() : nlohmann::json(env_state)},
                          {"wall_seconds", wall_seconds}};
     if (abort_map->active()) state["aborts_by_cell"] = abort_map->state();
+    if (!callback_state.is_null()) state["callbacks"] = callback_state;
     write_file_atomically(RunFolder::trainer_state(staging), state.dump(1) + "\n");
     commit_checkpoint(folder);
   } catch (const IoError&) {
@@ -132,6 +133,7 @@ double Session::load_checkpoint(const std::filesystem::path& folder, CheckpointG
   trainer->load_state(state["trainer"]);
   abort_map->load_state(state);
   env->load_state(state["env_state"].get<std::vector<double>>());
+  callback_state = state.contains("callbacks") ? state["callbacks"] : nlohmann::json();
   return state.value("wall_seconds", 0.0);
 }
 

@@ -1,6 +1,7 @@
 // The trainer's environment step, timed and guarded: an environment's exception
 // and a value it returns that is not finite become an EnvironmentError that
-// names the env step and the phase (or, as run.non_finite says, a simulation failure).
+// names the env step and the phase (or, as run.non_finite says, a simulation failure);
+// then the step's listener hears of it.
 #include <exception>
 #include <string>
 
@@ -15,22 +16,26 @@ std::string Trainer::step_context() const {
 }
 
 StepResult Trainer::step_environment(const Action& action) {
-  Stopwatch time(timing(&TrainerProfile::env));
   StepResult result;
-  try {
-    result = env_.step(action, next_observation_);
-  } catch (const std::exception& e) {  // the environment's own exception goes on nested in it
-    std::throw_with_nested(EnvironmentError(step_context() + ": step() threw: " + e.what()));
-  }
-  if (result.failure) return result;
-  if (const std::optional<NonFiniteValue> bad = non_finite_value(result, next_observation_)) {
-    if (config_.non_finite == NonFinitePolicy::simulation_failure) {
-      result.failure = bad->failure();
-      return result;
+  {
+    Stopwatch time(timing(&TrainerProfile::env));
+    try {
+      result = env_.step(action, next_observation_);
+    } catch (const std::exception& e) {  // the environment's own exception goes on nested in it
+      std::throw_with_nested(EnvironmentError(step_context() + ": step() threw: " + e.what()));
     }
-    throw EnvironmentError(step_context() + ": step() returned " + bad->describe() +
-                           " (run.non_finite = \"simulation_failure\" counts such steps and goes on)");
   }
+  if (!result.failure) {
+    if (const std::optional<NonFiniteValue> bad = non_finite_value(result, next_observation_)) {
+      if (config_.non_finite != NonFinitePolicy::simulation_failure)
+        throw EnvironmentError(step_context() + ": step() returned " + bad->describe() +
+                               " (run.non_finite = \"simulation_failure\" counts such steps and goes on)");
+      result.failure = bad->failure();
+    }
+  }
+  if (on_step_)  // outside the env's timing: a listener's time is not the environment's
+    on_step_(StepEvent{counters_.env_steps + 1, counters_.episodes, phase_, observation_, next_observation_, &action,
+                       &result});
   return result;
 }
 

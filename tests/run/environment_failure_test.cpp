@@ -99,6 +99,7 @@ TEST(EnvironmentFailure, ANanObservationStopsTheRunAtItsStepNamingTheField) {
   const RunResult result = train_on("test-nan-observation", dir);
   EXPECT_FALSE(result.ok);
   ASSERT_TRUE(result.environment_failure);
+  EXPECT_THROW(std::rethrow_exception(result.environment_failure), EnvironmentError);  // as thrown, not sliced
   const nlohmann::json s = summary_of(dir / "run");
   EXPECT_EQ(s["status"], "failed");
   const std::string message = s["message"];

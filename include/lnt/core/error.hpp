@@ -37,6 +37,13 @@ class EnvironmentError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A run's callback (run/callbacks.hpp) that threw: the message names the callback, the call and the
+// env step; its own exception is nested in it.
+class CallbackError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // A file that could not be written or renamed; the message names it and says why.
 class IoError : public std::runtime_error {
  public:

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "lnt/config/config.hpp"
+#include "lnt/run/callbacks.hpp"
 #include "lnt/run/checkpoint_store.hpp"
 #include "lnt/run/run_summary.hpp"
 
@@ -26,6 +27,9 @@ struct RunOptions {
   // Asked after every episode: true stops the run as a stop signal does (checkpointed,
   // resumable). The Python module asks whether Ctrl-C was pressed.
   std::function<bool()> should_stop;
+  // Called on every step, evaluation, episode and checkpoint (run/callbacks.hpp), in this order;
+  // any may stop the run. A resume given the same callbacks gives them back their state.
+  std::vector<std::shared_ptr<Callback>> callbacks;
 };
 
 // The outcome of a run.
@@ -36,6 +40,8 @@ struct RunResult {
   // When the environment failed (summary.status "failed"): the EnvironmentError, its own exception nested
   // in it, for a caller that raises it on (Python does) after the run folder is written.
   std::exception_ptr environment_failure;
+  // When a callback threw (summary.status "failed"): its own exception, for a caller that raises it on.
+  std::exception_ptr callback_failure;
 };
 
 // Train as the config says and write the run folder.

@@ -41,12 +41,15 @@ enum class RunStatus {
   completed,    // It took all its steps.
   interrupted,  // By a signal, with a checkpoint: `lnt train --resume` continues it.
   stalled,      // Every forward episode was vetoed before its first step, at the start.
-  failed,       // A numerical error (a NaN loss, say) stopped it.
+  failed,       // A numerical error (a NaN loss, say), the environment or a callback stopped it.
+  stopped,      // A callback ended it before its budget (run/callbacks.hpp), with a checkpoint: a finished
+                // run, which `lnt train --resume` continues as it would an interrupted one.
 };
 inline const Choices<RunStatus> kRunStatuses{{"completed", RunStatus::completed},
                                              {"interrupted", RunStatus::interrupted},
                                              {"stalled", RunStatus::stalled},
-                                             {"failed", RunStatus::failed}};
+                                             {"failed", RunStatus::failed},
+                                             {"stopped", RunStatus::stopped}};
 inline std::string to_string(RunStatus status) { return name_of(kRunStatuses, status); }
 
 struct RunSummary {

@@ -27,6 +27,9 @@ struct Session {
   std::unique_ptr<FailureCritic> failure;  // With [failure] enabled only.
   std::unique_ptr<Trainer> trainer;
   std::unique_ptr<AbortMap> abort_map;
+  // The run's callbacks' states (run/callbacks.hpp), kept in each checkpoint and read back by
+  // load_checkpoint (null: none).
+  nlohmann::json callback_state;
 
   // Build it all; throws ConfigError for a config the environment or agents reject.
   explicit Session(const ExperimentConfig& config);

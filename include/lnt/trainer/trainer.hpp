@@ -21,6 +21,7 @@
 #include "lnt/trainer/episode_record.hpp"
 #include "lnt/trainer/failure_veto.hpp"
 #include "lnt/trainer/reset_attempts.hpp"
+#include "lnt/trainer/step_event.hpp"
 #include "lnt/trainer/trainer_config.hpp"
 #include "lnt/trainer/trainer_profile.hpp"
 #include "lnt/trainer/update_scheduler.hpp"
@@ -58,6 +59,9 @@ class Trainer {
   // Called at every early abort, with the environment in the state where the
   // forward action was vetoed (a heat map of aborts looks at it there).
   void on_early_abort(std::function<void(const Environment&)> listener) { on_early_abort_ = std::move(listener); }
+  // Called after every env step the environment answered (a failed one included), before anything
+  // learns from it (a run's callbacks look at each step through it).
+  void on_step(std::function<void(const StepEvent&)> listener) { on_step_ = std::move(listener); }
 
   // Counters, reset-attempt count and generator state, for checkpoints.
   nlohmann::json state() const;
@@ -159,6 +163,7 @@ class Trainer {
   double last_step_reward_ = 0.0;           // Forward reward of the latest env step (the teleport's r).
   double reset_discount_weight_ = 1.0;      // gamma^t of the reset phase's step t.
   std::function<void(const Environment&)> on_early_abort_;
+  std::function<void(const StepEvent&)> on_step_;
   TrainerProfile* profile_ = nullptr;
 };
 
