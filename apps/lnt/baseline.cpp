@@ -7,7 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <CLI/CLI.hpp>
+
 #include "commands.hpp"
+#include "subcommand.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/run/baseline.hpp"
 
@@ -82,5 +85,31 @@ int run_baseline(const std::vector<std::string>& tasks, int64_t episodes, int64_
   }
   return 0;
 }
+
+namespace {
+
+class BaselineCommand : public Subcommand {
+ public:
+  explicit BaselineCommand(CLI::App& app)
+      : Subcommand(app.add_subcommand("baseline", "deployed return of doing nothing (idle) and of random actions")) {
+    command_->add_option("tasks", tasks_, "registered environments (default: all)");
+    command_->add_option("--episodes", episodes_, "episodes per policy")->check(CLI::Range(int64_t{1}, int64_t{1000000}));
+    command_->add_option("--horizon", horizon_, "steps per episode (default: each task's)")
+        ->check(CLI::Range(int64_t{1}, int64_t{1000000}));
+    command_->add_option("--json", json_, "also write the figures to this JSON file");
+    command_->add_flag("--markdown", markdown_, "as the Markdown table of docs/environments.md");
+  }
+  int run() override { return run_baseline(tasks_, episodes_, horizon_, markdown_, json_); }
+
+ private:
+  std::vector<std::string> tasks_;
+  int64_t episodes_ = 20, horizon_ = 0;
+  std::string json_;
+  bool markdown_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Subcommand> add_baseline(CLI::App& app) { return std::make_unique<BaselineCommand>(app); }
 
 }  // namespace lnt::cli

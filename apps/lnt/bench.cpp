@@ -11,7 +11,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <CLI/CLI.hpp>
+
 #include "commands.hpp"
+#include "subcommand.hpp"
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/agents/sac.hpp"
 #include "lnt/agents/td3.hpp"
@@ -169,5 +172,38 @@ int run_bench(const BenchOptions& o) {
   write_bench_report(report, o.json_out);
   return 0;
 }
+
+namespace {
+
+class BenchCommand : public Subcommand {
+ public:
+  explicit BenchCommand(CLI::App& app)
+      : Subcommand(app.add_subcommand("bench",
+                                      "learner throughput: SAC and TD3 updates/s, both agents at once, GEMM")) {
+    command_->add_option("--obs", o_.observations, "observation size")->check(CLI::Range(int64_t{1}, int64_t{4096}));
+    command_->add_option("--act", o_.actions, "action size")->check(CLI::Range(int64_t{1}, int64_t{256}));
+    command_->add_option("--seconds", o_.seconds, "seconds per figure")->check(CLI::Range(0.1, 600.0));
+    command_->add_flag("--python", o_.python, "also time the PyTorch reference (needs python3-torch)");
+    command_->add_option("--hidden", o_.hidden, "hidden widths of actor and critics (e.g. 64,64)")
+        ->delimiter(',')
+        ->check(CLI::Range(int64_t{1}, int64_t{4096}));
+    command_->add_option("--json", o_.json_out,
+                         "write the figures to this file (-: JSON on stdout, the lines on stderr)");
+    command_->add_flag("--mujoco", o_.mujoco, "instead: MuJoCo tasks' simulation speed vs mujoco-testspeed");
+    command_->add_option("--loop", o_.loop, "instead: time this config's training loop after its warm-up");
+    command_->add_option("overrides", o_.overrides, "section.key=value overrides of the --loop config");
+  }
+  int run() override {
+    if (!o_.loop.empty()) return run_loop_bench(o_);
+    return o_.mujoco ? run_mujoco_bench(o_) : run_bench(o_);
+  }
+
+ private:
+  BenchOptions o_;
+};
+
+}  // namespace
+
+std::unique_ptr<Subcommand> add_bench(CLI::App& app) { return std::make_unique<BenchCommand>(app); }
 
 }  // namespace lnt::cli

@@ -1,6 +1,6 @@
-// The subcommands of the lnt binary; main.cpp parses the command line and
-// calls one of these. Each returns the process exit code and throws
-// lnt::UserError for bad input (exit 2).
+// The subcommands of the lnt binary; each one's registration (subcommand.hpp),
+// in the file of its code, calls one of these once the command line is parsed.
+// Each returns the process exit code and throws lnt::UserError for bad input (exit 2).
 #pragma once
 
 #include <cstdint>

@@ -8,9 +8,11 @@
 #include <iostream>
 #include <sstream>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "subcommand.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/run/folders.hpp"
 #include "lnt/run/run_folder.hpp"
@@ -184,5 +186,27 @@ int run_compare(const std::string& a_path, const std::string& b_path, const std:
   if (!json_out.empty()) write_file_atomically(json_out, report.dump(2) + "\n");
   return 0;
 }
+
+namespace {
+
+class CompareCommand : public Subcommand {
+ public:
+  explicit CompareCommand(CLI::App& app)
+      : Subcommand(app.add_subcommand("compare", "two sets of runs: intervals over seeds and P(A better than B)")) {
+    command_->add_option("a", a_, "runs A: a run folder, a folder of run folders, or a sweep's DIR/CELL")->required();
+    command_->add_option("b", b_, "runs B, the same way")->required();
+    command_->add_option("--metric", metrics_, "compare this metric (repeat; default: the sweep table's)");
+    command_->add_option("--json", json_, "also write the comparison to this JSON file");
+  }
+  int run() override { return run_compare(a_, b_, metrics_, json_); }
+
+ private:
+  std::string a_, b_, json_;
+  std::vector<std::string> metrics_;
+};
+
+}  // namespace
+
+std::unique_ptr<Subcommand> add_compare(CLI::App& app) { return std::make_unique<CompareCommand>(app); }
 
 }  // namespace lnt::cli

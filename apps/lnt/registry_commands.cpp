@@ -4,7 +4,10 @@
 #include <iomanip>
 #include <iostream>
 
+#include <CLI/CLI.hpp>
+
 #include "commands.hpp"
+#include "subcommand.hpp"
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
@@ -169,5 +172,67 @@ int run_check_env(const std::vector<std::string>& names, int64_t steps) {
   }
   return failing ? 1 : 0;
 }
+
+// ----------------------------------------------------------------------------- the subcommands
+
+namespace {
+
+class EnvsCommand : public Subcommand {
+ public:
+  explicit EnvsCommand(CLI::App& app) : Subcommand(app.add_subcommand("envs", "list the registered environments")) {}
+  int run() override { return run_envs(); }
+};
+
+class KeysCommand : public Subcommand {
+ public:
+  explicit KeysCommand(CLI::App& app)
+      : Subcommand(app.add_subcommand("keys", "every config key with its default, range and doc")) {
+    command_->add_option("section", section_,
+                         "only this section: run, env, lnt, forward, reset or failure (with --experiment: "
+                         "experiment, tiers.NAME or slurm)");
+    command_->add_flag("--markdown", markdown_, "as the Markdown reference (docs/configuration.md)");
+    command_->add_flag("--experiment", experiment_,
+                       "the keys of experiment files instead ([experiment], [tiers.NAME], [slurm])");
+  }
+  int run() override { return run_keys(section_, markdown_, experiment_); }
+
+ private:
+  std::string section_;
+  bool markdown_ = false, experiment_ = false;
+};
+
+class MetricsCommand : public Subcommand {
+ public:
+  explicit MetricsCommand(CLI::App& app)
+      : Subcommand(app.add_subcommand("metrics", "every metric an experiment file may name, with what it counts")) {
+    command_->add_flag("--markdown", markdown_, "as the Markdown table of docs/experiments.md");
+  }
+  int run() override { return run_metrics_list(markdown_); }
+
+ private:
+  bool markdown_ = false;
+};
+
+class CheckEnvCommand : public Subcommand {
+ public:
+  explicit CheckEnvCommand(CLI::App& app)
+      : Subcommand(app.add_subcommand("check-env", "run the conformance checks on registered environments")) {
+    command_->add_option("names", names_, "environments (default: all)");
+    command_->add_option("--steps", steps_, "random steps per reset reward")
+        ->check(CLI::Range(int64_t{1}, int64_t{10000000}));
+  }
+  int run() override { return run_check_env(names_, steps_); }
+
+ private:
+  std::vector<std::string> names_;
+  int64_t steps_ = 10000;
+};
+
+}  // namespace
+
+std::unique_ptr<Subcommand> add_envs(CLI::App& app) { return std::make_unique<EnvsCommand>(app); }
+std::unique_ptr<Subcommand> add_keys(CLI::App& app) { return std::make_unique<KeysCommand>(app); }
+std::unique_ptr<Subcommand> add_metrics(CLI::App& app) { return std::make_unique<MetricsCommand>(app); }
+std::unique_ptr<Subcommand> add_check_env(CLI::App& app) { return std::make_unique<CheckEnvCommand>(app); }
 
 }  // namespace lnt::cli

@@ -10,7 +10,10 @@
 #include <optional>
 #include <sstream>
 
+#include <CLI/CLI.hpp>
+
 #include "commands.hpp"
+#include "subcommand.hpp"
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
@@ -161,5 +164,34 @@ int run_render(const RenderOptions& o) {
   std::cout << "\n";
   return 0;
 }
+
+namespace {
+
+class RenderCommand : public Subcommand {
+ public:
+  explicit RenderCommand(CLI::App& app)
+      : Subcommand(app.add_subcommand("render",
+                                      "draw a run's forward and reset policies (MP4 or PNG strip), or a task")) {
+    command_->add_option("run_dir", o_.run_dir, "run folder");
+    command_->add_option("--env", o_.env, "draw this task's initial state instead of a run");
+    command_->add_option("--checkpoint", o_.checkpoint, "checkpoint folder (default RUN_DIR/checkpoints)");
+    command_->add_option("--out", o_.out, "output file: .mp4 video or .png strip")->required();
+    command_->add_option("--frames", o_.frames, "moments in a PNG strip")->check(CLI::Range(1, 64));
+    command_->add_option("--width", o_.width, "frame width")->check(CLI::Range(16, 4096));
+    command_->add_option("--height", o_.height, "frame height")->check(CLI::Range(16, 4096));
+    command_->add_option("--steps", o_.steps, "steps per phase (default: the run's T)")
+        ->check(CLI::Range(int64_t{1}, int64_t{100000}));
+    command_->add_option("--seed", o_.seed, "seed of the initial state");
+  }
+  int run() override { return run_render(o_); }
+  std::string run_folder() const override { return o_.run_dir; }
+
+ private:
+  RenderOptions o_;
+};
+
+}  // namespace
+
+std::unique_ptr<Subcommand> add_render(CLI::App& app) { return std::make_unique<RenderCommand>(app); }
 
 }  // namespace lnt::cli

@@ -5,7 +5,10 @@
 #include <iostream>
 #include <sstream>
 
+#include <CLI/CLI.hpp>
+
 #include "commands.hpp"
+#include "subcommand.hpp"
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
@@ -133,5 +136,88 @@ int run_plot(const std::vector<std::string>& run_dirs, const std::string& out) {
   if (rc < 0) throw UserError("cannot run the plot script: python3 with matplotlib is needed (scripts/setup.sh)");
   return rc;
 }
+
+// ----------------------------------------------------------------------------- the subcommands
+
+namespace {
+
+class TrainCommand : public Subcommand {
+ public:
+  explicit TrainCommand(CLI::App& app)
+      : Subcommand(app.add_subcommand("train", "train from a TOML config, with key=value overrides")) {
+    command_->add_option("config", o_.config, "config file (TOML)");
+    command_->add_option("--resume", o_.resume, "continue the run in this folder from its last checkpoint");
+    command_->add_flag("--resume-previous", o_.resume_previous,
+                       "with --resume: continue from the checkpoint before the last (when the last is damaged)");
+    command_->add_option("overrides", o_.overrides, "section.key=value overrides");
+    command_->add_flag("--overwrite", o_.overwrite, "reuse a run folder that already holds a run");
+    command_->add_flag("--no-progress", no_progress_, "no progress lines");
+    command_->add_flag("--no-plots", no_plots_, "do not write plots at the end");
+  }
+  int run() override {
+    o_.progress = !no_progress_;
+    o_.plots = !no_plots_;
+    return run_train(o_);
+  }
+  std::string run_folder() const override { return o_.resume; }
+
+ private:
+  TrainOptions o_;
+  bool no_progress_ = false, no_plots_ = false;
+};
+
+class EvalCommand : public Subcommand {
+ public:
+  explicit EvalCommand(CLI::App& app)
+      : Subcommand(app.add_subcommand("eval", "deployed evaluation of a run's forward policy")) {
+    command_->add_option("run_dir", run_dir_, "run folder")->required();
+    command_->add_option("--episodes", episodes_, "evaluation episodes")
+        ->check(CLI::Range(int64_t{1}, int64_t{1000000}));
+    command_->add_flag("--json", json_, "print the deployed and the idle evaluation as JSON");
+  }
+  int run() override { return run_eval(run_dir_, episodes_, json_); }
+  std::string run_folder() const override { return run_dir_; }
+
+ private:
+  std::string run_dir_;
+  int64_t episodes_ = 10;
+  bool json_ = false;
+};
+
+class ExportCommand : public Subcommand {
+ public:
+  explicit ExportCommand(CLI::App& app)
+      : Subcommand(app.add_subcommand("export", "a run's policies and abort test as ONNX models, for use outside lnt")) {
+    command_->add_option("run_dir", run_dir_, "run folder")->required();
+    command_->add_option("--out", out_, "folder of the export (default: RUN/export)");
+  }
+  int run() override { return run_export(run_dir_, out_); }
+  std::string run_folder() const override { return run_dir_; }
+
+ private:
+  std::string run_dir_, out_;
+};
+
+class PlotCommand : public Subcommand {
+ public:
+  explicit PlotCommand(CLI::App& app) : Subcommand(app.add_subcommand("plot", "plot one run folder, or compare several")) {
+    command_->add_option("run_dirs", run_dirs_, "run folders")->required();
+    command_->add_option("--out", out_,
+                         "where the plots go instead of each RUN/plots: one run's into OUT, several runs' into "
+                         "OUT/RUN with their comparison (needed with several runs)");
+  }
+  int run() override { return run_plot(run_dirs_, out_); }
+
+ private:
+  std::vector<std::string> run_dirs_;
+  std::string out_;
+};
+
+}  // namespace
+
+std::unique_ptr<Subcommand> add_train(CLI::App& app) { return std::make_unique<TrainCommand>(app); }
+std::unique_ptr<Subcommand> add_eval(CLI::App& app) { return std::make_unique<EvalCommand>(app); }
+std::unique_ptr<Subcommand> add_export(CLI::App& app) { return std::make_unique<ExportCommand>(app); }
+std::unique_ptr<Subcommand> add_plot(CLI::App& app) { return std::make_unique<PlotCommand>(app); }
 
 }  // namespace lnt::cli

@@ -167,17 +167,24 @@ ExperimentConfig parse_root(toml::table root, const std::vector<std::string>& ov
 
 }  // namespace
 
-ExperimentConfig parse_config(const std::string& text, const std::vector<std::string>& overrides,
-                              const std::string& source) {
-  toml::table root;
+namespace {
+
+// The TOML of a config's text; ConfigError at FILE:LINE:COLUMN when it is malformed.
+toml::table parse_toml(const std::string& text, const std::string& source) {
   try {
-    root = toml::parse(text, source);
+    return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
     throw ConfigError(source + ":" + std::to_string(where.line) + ":" + std::to_string(where.column) +
                       ": malformed TOML: " + std::string(e.description()));
   }
-  return parse_root(std::move(root), overrides);
+}
+
+}  // namespace
+
+ExperimentConfig parse_config(const std::string& text, const std::vector<std::string>& overrides,
+                              const std::string& source) {
+  return parse_root(parse_toml(text, source), overrides);
 }
 
 RunConfig load_run_settings(const std::string& path, const std::vector<std::string>& overrides) {
@@ -201,11 +208,12 @@ ExperimentConfig load_config(const std::string& path, const std::vector<std::str
   if (!in) throw ConfigError("config file '" + path + "' cannot be read");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  ExperimentConfig config = parse_config(buffer.str(), overrides, path);
+  toml::table root = parse_toml(buffer.str(), path);
   // a run of a config file is named after the file, as `lnt sweep` names it: STEM-seedN
   const bool named = std::any_of(overrides.begin(), overrides.end(),
                                  [](const std::string& o) { return o.rfind("run.name=", 0) == 0; }) ||
-                     toml::parse(buffer.str(), path)["run"]["name"].is_string();
+                     root["run"]["name"].is_string();
+  ExperimentConfig config = parse_root(std::move(root), overrides);
   if (!named) config.run.name = std::filesystem::path(path).stem().string() + "-seed" + std::to_string(config.run.seed);
   return config;
 }
