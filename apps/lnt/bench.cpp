@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "lnt/core/agent_facets.hpp"
 #include "subcommand.hpp"
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/agents/sac.hpp"
@@ -101,7 +102,7 @@ void bench_algorithm(std::ostream& out, const BenchOptions& o, const std::string
       },
       o.seconds);
   row[name + "_updates_per_second"] = one;
-  row[name + "_update_flops"] = forward->update_flops();
+  row[name + "_update_flops"] = update_flops_of(*forward);
   row["lnt_" + name + "_steps_per_second"] = two;
   out << "batch " << std::setw(3) << batch << "  " << name << ": " << std::setw(7) << one
       << " updates/s (one agent) | LNT, both agents updating every step on two threads: " << std::setw(7) << two

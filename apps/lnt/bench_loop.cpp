@@ -12,6 +12,8 @@
 #include <torch/torch.h>
 
 #include "commands.hpp"
+#include "lnt/agents/failure_critic.hpp"
+#include "lnt/core/agent_facets.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
@@ -31,7 +33,8 @@ std::string describe_learner(const std::string& name, int64_t ensemble_size, dou
 }
 
 std::string describe_agent(const std::string& algo, const Agent& agent) {
-  return describe_learner(algo, agent.ensemble_size(), agent.update_flops());
+  const CriticValues* critics = facet<CriticValues>(agent);
+  return describe_learner(algo, critics ? critics->ensemble_size() : 0, update_flops_of(agent));
 }
 
 // A config's loop as measured: its learners' FLOPs per update and what the measurement saw.
@@ -177,8 +180,8 @@ int run_loop_bench(const BenchOptions& o) {
   run.mode = session.trainer_config.mode;
   run.threads = session.trainer_config.parallel_updates ? 2 : 1;
   run.failure = session.failure != nullptr;
-  run.forward_flops = session.forward->update_flops();
-  run.reset_flops = session.reset ? session.reset->update_flops() : 0.0;
+  run.forward_flops = update_flops_of(*session.forward);
+  run.reset_flops = session.reset ? update_flops_of(*session.reset) : 0.0;
   run.failure_flops = session.failure ? session.failure->update_flops() : 0.0;
   describe_loop(out, o, config, session, run);
   warm_up(out, o.loop, session);

@@ -17,7 +17,7 @@
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
-#include "lnt/deploy/trained_run.hpp"
+#include "lnt/run/trained_run.hpp"
 #include "lnt/run/checkpoint_store.hpp"
 #include "lnt/run/folder_lock.hpp"
 #include "lnt/run/folders.hpp"

@@ -13,7 +13,7 @@
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/deploy/export.hpp"
-#include "lnt/deploy/trained_run.hpp"
+#include "lnt/run/trained_run.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/run/checkpoint_store.hpp"
 #include "lnt/run/folders.hpp"

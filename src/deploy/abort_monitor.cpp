@@ -4,7 +4,8 @@
 #include <stdexcept>
 
 #include "lnt/core/error.hpp"
-#include "lnt/deploy/trained_run.hpp"
+#include "lnt/run/trained_run.hpp"
+#include "lnt/deploy/export_folder.hpp"
 
 namespace lnt {
 
@@ -31,7 +32,7 @@ AbortMonitor AbortMonitor::load(const std::string& path) {
   }
   TrainedRun run = load_trained_run(path);
   if (!run.reset) throw UserError("run folder '" + path + "' has no reset agent (it is not a Leave No Trace run)");
-  return AbortMonitor(*run.reset->networks(), run.config.lnt.abort_rule, run.config.lnt.q_min);
+  return AbortMonitor(networks_of(*run.reset), run.config.lnt.abort_rule, run.config.lnt.q_min);
 }
 
 void AbortMonitor::check_inputs(std::span<const float> observation, const Action& action) const {

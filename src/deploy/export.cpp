@@ -9,7 +9,7 @@
 #include "lnt/core/error.hpp"
 #include "lnt/deploy/onnx_model.hpp"
 #include "lnt/deploy/space_json.hpp"
-#include "lnt/deploy/trained_run.hpp"
+#include "lnt/run/trained_run.hpp"
 #include "lnt/run/folders.hpp"
 #include "lnt/run/run_folder.hpp"
 
@@ -31,7 +31,9 @@ nlohmann::json check_rows(TrainedRun& run, const ExportOptions& options) {
   const Space& actions = env.action_space();
   std::vector<float> obs(static_cast<size_t>(env.observation_space().flat_size()));
   Action forward_action = Action::for_space(actions), reset_action = forward_action, proposed = forward_action;
-  std::vector<float> q(static_cast<size_t>(run.reset ? run.reset->ensemble_size() : 0));
+  CriticValues* critics = run.reset ? facet<CriticValues>(*run.reset) : nullptr;
+  if (run.reset && !critics) throw UserError("the run's reset agent gives no critic values (CriticValues)");
+  std::vector<float> q(static_cast<size_t>(critics ? critics->ensemble_size() : 0));
   std::mt19937_64 rng(options.seed);
   nlohmann::json rows = nlohmann::json::array();
   const int64_t horizon = run.config.env.horizon;
@@ -49,7 +51,7 @@ nlohmann::json check_rows(TrainedRun& run, const ExportOptions& options) {
       if (run.reset) {
         run.reset->act(obs, /*explore=*/false, reset_action);
         row["reset_action"] = action_json(actions, reset_action);
-        run.reset->q_values(obs, proposed, q);
+        critics->q_values(obs, proposed, q);
         row["q_values"] = q;
         row["abort"] = should_abort(run.config.lnt.abort_rule, q, run.config.lnt.q_min);
       }
@@ -72,7 +74,7 @@ std::vector<fs::path> export_run(const fs::path& run_folder, const fs::path& out
                            run.config.env.name + ", lnt export)";
   std::vector<fs::path> files;
   nlohmann::json models;
-  const AgentNetworks forward = *run.forward->networks();
+  const AgentNetworks forward = networks_of(*run.forward);
   files.push_back(ExportFolder(out).forward_policy());
   write_policy_model(forward, files.back().string(), "the forward agent's deterministic policy" + from);
   models["forward_policy"] = files.back().filename().string();
@@ -85,7 +87,7 @@ std::vector<fs::path> export_run(const fs::path& run_folder, const fs::path& out
                              {"action_space", space_json(forward.action_space)},
                              {"onnx_opset", kOnnxOpset}};
   if (run.reset) {
-    const AgentNetworks reset = *run.reset->networks();
+    const AgentNetworks reset = networks_of(*run.reset);
     files.push_back(ExportFolder(out).reset_policy());
     write_policy_model(reset, files.back().string(), "the reset agent's deterministic policy" + from);
     models["reset_policy"] = files.back().filename().string();

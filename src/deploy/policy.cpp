@@ -4,7 +4,8 @@
 #include <stdexcept>
 
 #include "lnt/core/error.hpp"
-#include "lnt/deploy/trained_run.hpp"
+#include "lnt/run/trained_run.hpp"
+#include "lnt/deploy/export_folder.hpp"
 
 namespace lnt {
 
@@ -25,7 +26,7 @@ Policy Policy::load(const std::string& path, const std::string& agent) {
   TrainedRun run = load_trained_run(path);
   Agent* chosen = agent == "forward" ? run.forward.get() : run.reset.get();
   if (!chosen) throw UserError("run folder '" + path + "' has no reset agent (it is not a Leave No Trace run)");
-  return Policy(*chosen->networks());
+  return Policy(networks_of(*chosen));
 }
 
 void Policy::act(std::span<const float> observation, Action& action) const {

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "lnt/config/config_loader.hpp"
+#include "lnt/core/agent_facets.hpp"
 #include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/core/plugins.hpp"
@@ -449,7 +450,8 @@ class RunLoop {
     s.q_min = t.q_min;
     s.reset_attempts_budget = t.reset_attempts;
     s.abort_rule = t.abort_rule;
-    s.reset_ensemble_size = session_.reset ? session_.reset->ensemble_size() : 0;
+    const CriticValues* reset_critics = session_.reset ? facet<CriticValues>(*session_.reset) : nullptr;
+    s.reset_ensemble_size = reset_critics ? reset_critics->ensemble_size() : 0;
     s.counters = c;
     s.lifetime_reward_per_step = c.env_steps ? c.lifetime_forward_reward / c.env_steps : 0.0;
     s.final_eval = *last_eval_;

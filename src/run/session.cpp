@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "lnt/agents/agent_registry.hpp"
+#include "lnt/agents/failure_critic.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/core/seeds.hpp"
 #include "lnt/envs/registry.hpp"
@@ -34,6 +35,8 @@ Session::Session(const ExperimentConfig& c) : config(c) {
   abort_map = std::make_unique<AbortMap>(*env);
   abort_map->attach(*trainer);
 }
+
+Session::~Session() = default;
 
 namespace {
 

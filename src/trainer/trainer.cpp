@@ -32,7 +32,13 @@ Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_a
   reset_action_ = Action::for_space(env_.action_space());
   vetoed_action_ = Action::for_space(env_.action_space());
   abort_observation_.assign(obs_size, 0.0f);
-  if (reset_) q_values_.assign(static_cast<size_t>(reset_->ensemble_size()), 0.0f);
+  if (reset_ && config_.mode == Mode::lnt) {
+    reset_critics_ = facet<CriticValues>(*reset_);
+    if (!reset_critics_)
+      throw std::invalid_argument("Trainer: the reset agent's critics veto forward actions, and this reset agent "
+                                  "gives no critic values (CriticValues)");
+    q_values_.assign(static_cast<size_t>(reset_critics_->ensemble_size()), 0.0f);
+  }
   state_variables_ = dynamic_cast<const StateVariables*>(&env_);
   if (config_.mode == Mode::lnt && config_.protocol == Protocol::paper) {
     reset_targets_ = dynamic_cast<TargetCritics*>(reset_);

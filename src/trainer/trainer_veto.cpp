@@ -9,7 +9,7 @@ void Trainer::query_reset_critics(const Action& action) {
   if (reset_targets_)
     reset_targets_->target_q_values(observation_, action, q_values_);
   else
-    reset_->q_values(observation_, action, q_values_);
+    reset_critics_->q_values(observation_, action, q_values_);
 }
 
 bool Trainer::vetoed(const Action& action) {

@@ -18,16 +18,18 @@ UpdateScheduler::UpdateScheduler(Agent& forward, Agent* reset, FailureEstimator*
     : forward_(forward), reset_(reset), failure_(failure) {
   if (!parallel) return;
   worker_ = std::make_unique<UpdateWorker>();
-  forward_.share_work(worker_.get());  // whichever update ends first helps the other
-  if (reset_) reset_->share_work(worker_.get());
-  if (failure_) failure_->share_work(worker_.get());  // its heads too, after the forward agent's update
+  share(worker_.get());
+}
+
+void UpdateScheduler::share(WorkShare* work) {
+  // whichever update ends first helps the other (agents with the WorkSharing facet)
+  if (WorkSharing* f = facet<WorkSharing>(forward_)) f->share_work(work);
+  if (WorkSharing* r = reset_ ? facet<WorkSharing>(*reset_) : nullptr) r->share_work(work);
+  if (failure_) failure_->share_work(work);  // its heads too, after the forward agent's update
 }
 
 UpdateScheduler::~UpdateScheduler() {
-  if (!worker_) return;
-  forward_.share_work(nullptr);
-  if (reset_) reset_->share_work(nullptr);
-  if (failure_) failure_->share_work(nullptr);
+  if (worker_) share(nullptr);
 }
 
 UpdateStats UpdateScheduler::timed_update(Agent& agent) {

@@ -21,6 +21,16 @@
 namespace lnt {
 namespace {
 
+// An actor-critic agent from the registry, as its own type: its facets' methods are its own.
+std::unique_ptr<ActorCriticAgent> make_actor_critic(const AgentConfig& config, const Space& observations,
+                                                    const Space& actions, uint64_t seed, const std::string& name) {
+  std::unique_ptr<Agent> agent = make_agent(config, observations, actions, seed, name);
+  auto* actor_critic = dynamic_cast<ActorCriticAgent*>(agent.get());
+  if (!actor_critic) throw std::logic_error("algorithm '" + config.algo + "' is no actor-critic");
+  agent.release();
+  return std::unique_ptr<ActorCriticAgent>(actor_critic);
+}
+
 const Space kObs = Space::box(3, -10.0f, 10.0f);
 const Space kAct = Space::box({-2.0f, 0.0f}, {2.0f, 1.0f});
 
@@ -87,7 +97,7 @@ double sac_value_of_nothing(bool backup_entropy) {
   sac.base.replay.gamma = 0.9;
   sac.autotune = false;
   sac.backup_entropy = backup_entropy;
-  auto agent = make_agent(c, kObs, kAct, 3, "test");
+  auto agent = make_actor_critic(c, kObs, kAct, 3, "test");
   std::mt19937_64 rng(1);
   std::vector<float> o(3), next(3), q(2);
   Action a = Action::for_space(kAct);
@@ -123,22 +133,22 @@ TEST(Sac, WithoutEntropyBackupTheCriticsEstimateThePlainReturn) {
 // critic pass of 704 (2 x (5*16 + 16*16 + 16)).
 TEST(ActorCritic, UpdateFlopsCountEveryPass) {
   // SAC: 4 actor passes; 6 of each critic (target 1, critic step 3, actor step 2: back to the actions only)
-  EXPECT_DOUBLE_EQ(make_agent(config_for("sac", 2), kObs, kAct, 1, "f")->update_flops(), 8.0 * (4 * 736 + 6 * 2 * 704));
+  EXPECT_DOUBLE_EQ(update_flops_of(*make_actor_critic(config_for("sac", 2), kObs, kAct, 1, "f")), 8.0 * (4 * 736 + 6 * 2 * 704));
   // TD3: the actor step (3 actor passes, 2 of the first critic alone) every other update
-  EXPECT_DOUBLE_EQ(make_agent(config_for("td3", 2), kObs, kAct, 1, "f")->update_flops(),
+  EXPECT_DOUBLE_EQ(update_flops_of(*make_actor_critic(config_for("td3", 2), kObs, kAct, 1, "f")),
                    8.0 * (2.5 * 672 + (4.0 * 2 + 1.0) * 704));
-  EXPECT_DOUBLE_EQ(make_agent(config_for("ddpg", 2), kObs, kAct, 1, "f")->update_flops(), 8.0 * (4 * 672 + 6 * 2 * 704));
+  EXPECT_DOUBLE_EQ(update_flops_of(*make_actor_critic(config_for("ddpg", 2), kObs, kAct, 1, "f")), 8.0 * (4 * 672 + 6 * 2 * 704));
   // independent batches: the actor sees every member's batch, each critic all K of them
   AgentConfig independent = config_for("sac", 2);
   base_of(independent).replay.ensemble_batches = EnsembleBatches::independent;
-  EXPECT_DOUBLE_EQ(make_agent(independent, kObs, kAct, 1, "f")->update_flops(),
+  EXPECT_DOUBLE_EQ(update_flops_of(*make_actor_critic(independent, kObs, kAct, 1, "f")),
                    8.0 * (4 * 2 * 736 + (3 * 2 + 3) * 2 * 704));
 }
 
 class EveryAlgorithm : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryAlgorithm, ActsInsideTheBoxAndReportsKCriticValues) {
-  auto agent = make_agent(config_for(GetParam(), 3), kObs, kAct, 1, "reset");
+  auto agent = make_actor_critic(config_for(GetParam(), 3), kObs, kAct, 1, "reset");
   EXPECT_EQ(agent->ensemble_size(), 3);
   std::vector<float> obs{0.5f, -1.0f, 2.0f}, q(3);
   Action a = Action::for_space(kAct);
@@ -155,7 +165,7 @@ TEST_P(EveryAlgorithm, ActsInsideTheBoxAndReportsKCriticValues) {
 }
 
 TEST_P(EveryAlgorithm, WarmsUpUntilLearningStartsTransitionsAreStored) {
-  auto agent = make_agent(config_for(GetParam(), 2), kObs, kAct, 1, "reset");
+  auto agent = make_actor_critic(config_for(GetParam(), 2), kObs, kAct, 1, "reset");
   std::vector<float> obs{0.5f, -1.0f, 2.0f};
   Action a = Action::for_space(kAct);
   for (int t = 0; t < 20; ++t) {  // learning_starts = 20
@@ -167,14 +177,14 @@ TEST_P(EveryAlgorithm, WarmsUpUntilLearningStartsTransitionsAreStored) {
 }
 
 TEST_P(EveryAlgorithm, RejectsDiscreteActions) {
-  EXPECT_THROW(make_agent(config_for(GetParam(), 2), kObs, Space::discrete(3), 1, "forward"), ConfigError);
+  EXPECT_THROW(make_actor_critic(config_for(GetParam(), 2), kObs, Space::discrete(3), 1, "forward"), ConfigError);
 }
 
 TEST_P(EveryAlgorithm, RejectsAReplayBufferLargerThanTheMachine) {
   AgentConfig c = config_for(GetParam(), 2);
   base_of(c).replay.buffer_size = int64_t{1} << 40;
   try {
-    make_agent(c, kObs, kAct, 1, "reset");
+    make_actor_critic(c, kObs, kAct, 1, "reset");
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("reset.buffer_size = 1099511627776 needs"), std::string::npos) << e.what();
@@ -182,7 +192,7 @@ TEST_P(EveryAlgorithm, RejectsAReplayBufferLargerThanTheMachine) {
 }
 
 TEST_P(EveryAlgorithm, NonFiniteLossIsReported) {
-  auto agent = make_agent(config_for(GetParam(), 2), kObs, kAct, 1, "forward");
+  auto agent = make_actor_critic(config_for(GetParam(), 2), kObs, kAct, 1, "forward");
   std::vector<float> o{0, 0, 0};
   Action a = Action::for_space(kAct);
   for (int i = 0; i < 20; ++i) agent->observe({o, a, std::nan(""), o, false});
@@ -206,18 +216,18 @@ void feed(Agent& agent, std::mt19937_64& rng, int n) {
 TEST_P(EveryAlgorithm, SaveLoadContinueIsBitIdentical) {
   torch::set_num_threads(1);
   const auto path = (std::filesystem::temp_directory_path() / ("lnt_ac_" + GetParam() + ".pt")).string();
-  auto straight = make_agent(config_for(GetParam(), 2), kObs, kAct, 5, "forward");
+  auto straight = make_actor_critic(config_for(GetParam(), 2), kObs, kAct, 5, "forward");
   std::mt19937_64 data(9);
   feed(*straight, data, 60);
   straight->save(path);
   feed(*straight, data, 60);
 
-  auto resumed = make_agent(config_for(GetParam(), 2), kObs, kAct, 77, "forward");
+  auto resumed = make_actor_critic(config_for(GetParam(), 2), kObs, kAct, 77, "forward");
   resumed->load(path);
   std::filesystem::remove(path);
   std::mt19937_64 replay(9);
   {
-    auto scratch = make_agent(config_for(GetParam(), 2), kObs, kAct, 5, "forward");
+    auto scratch = make_actor_critic(config_for(GetParam(), 2), kObs, kAct, 5, "forward");
     feed(*scratch, replay, 60);  // the same data stream position as at the save
   }
   feed(*resumed, replay, 60);
@@ -242,10 +252,10 @@ TEST_P(EveryAlgorithm, SharedCriticWorkGivesTheNumbersOfOneThread) {
   for (const EnsembleBatches batches : {EnsembleBatches::shared, EnsembleBatches::independent}) {
     AgentConfig config = config_for(GetParam(), 5);
     base_of(config).replay.ensemble_batches = batches;
-    auto whole = make_agent(config, kObs, kAct, 5, "forward");
-    auto cut = make_agent(config, kObs, kAct, 5, "forward");
-    auto concurrent = make_agent(config, kObs, kAct, 5, "forward");
-    auto helped = make_agent(config, kObs, kAct, 5, "forward");
+    auto whole = make_actor_critic(config, kObs, kAct, 5, "forward");
+    auto cut = make_actor_critic(config, kObs, kAct, 5, "forward");
+    auto concurrent = make_actor_critic(config, kObs, kAct, 5, "forward");
+    auto helped = make_actor_critic(config, kObs, kAct, 5, "forward");
     testing::MemberByMember member_by_member;
     testing::OddMembersElsewhere odd_members_elsewhere;
     UpdateWorker worker;
@@ -253,7 +263,7 @@ TEST_P(EveryAlgorithm, SharedCriticWorkGivesTheNumbersOfOneThread) {
     cut->share_work(&member_by_member);
     concurrent->share_work(&odd_members_elsewhere);
     helped->share_work(&worker);
-    const std::vector<Agent*> sharing{cut.get(), concurrent.get(), helped.get()};
+    const std::vector<ActorCriticAgent*> sharing{cut.get(), concurrent.get(), helped.get()};
     std::mt19937_64 rng(9);
     std::vector<float> o(3), next(3);
     Action a = Action::for_space(kAct), other = Action::for_space(kAct);
@@ -262,7 +272,7 @@ TEST_P(EveryAlgorithm, SharedCriticWorkGivesTheNumbersOfOneThread) {
       for (auto& x : o) x = u(rng);
       for (auto& x : next) x = u(rng);
       whole->act(o, true, a);
-      for (Agent* agent : sharing) {
+      for (ActorCriticAgent* agent : sharing) {
         agent->act(o, true, other);
         ASSERT_EQ(a.values, other.values) << "step " << i;
       }
@@ -280,7 +290,7 @@ TEST_P(EveryAlgorithm, SharedCriticWorkGivesTheNumbersOfOneThread) {
     }
     std::vector<float> q_whole(5), q(5);
     whole->q_values(o, a, q_whole);
-    for (Agent* agent : sharing) {
+    for (ActorCriticAgent* agent : sharing) {
       agent->q_values(o, a, q);
       EXPECT_EQ(q, q_whole);
     }
@@ -294,7 +304,7 @@ INSTANTIATE_TEST_SUITE_P(Algorithms, EveryAlgorithm, ::testing::Values("sac", "t
 // The batched policy gives, row by row, the actions act() gives without exploration.
 TEST(ActorCritic, ActBatchIsActWithoutExplorationRowByRow) {
   for (const std::string algo : {"sac", "td3", "ddpg"}) {
-    auto agent = make_agent(config_for(algo, 2), kObs, kAct, 3, "test");
+    auto agent = make_actor_critic(config_for(algo, 2), kObs, kAct, 3, "test");
     const std::vector<float> observations{0.5f, -1.0f, 2.0f, 3.0f, 0.0f, -7.0f, -0.1f, 9.0f, 1.0f};
     std::vector<float> batched(3 * 2);
     ASSERT_TRUE(agent->act_batch(observations, batched)) << algo;

@@ -60,12 +60,13 @@ TEST_P(Deployed, PolicyAndAbortMonitorAnswerAsTheTrainersAgents) {
   session.load_checkpoint(run);
   const Policy forward = Policy::load(run.string()), reset = Policy::load(run.string(), "reset");
   const AbortMonitor monitor = AbortMonitor::load(run.string());
-  EXPECT_EQ(monitor.ensemble_size(), session.reset->ensemble_size());
+  CriticValues& critics = *facet<CriticValues>(*session.reset);
+  EXPECT_EQ(monitor.ensemble_size(), critics.ensemble_size());
   EXPECT_EQ(monitor.q_min(), session.config.q_min());
 
   Environment& env = *session.env;
   std::vector<float> obs(static_cast<size_t>(env.observation_space().flat_size()));
-  std::vector<float> q(static_cast<size_t>(session.reset->ensemble_size()));
+  std::vector<float> q(static_cast<size_t>(critics.ensemble_size()));
   Action agent_action = Action::for_space(env.action_space()), proposed = agent_action;
   std::mt19937_64 rng(7);
   int steps = 0, vetoes = 0;
@@ -81,7 +82,7 @@ TEST_P(Deployed, PolicyAndAbortMonitorAnswerAsTheTrainersAgents) {
         proposed = agent_action;
       else
         random_action(env.action_space(), rng, proposed);
-      session.reset->q_values(obs, proposed, q);
+      critics.q_values(obs, proposed, q);
       const std::vector<float> monitored = monitor.q_values(obs, proposed);
       for (size_t k = 0; k < q.size(); ++k)
         q_gap = std::max(q_gap, std::abs(monitored[k] - q[k]) / std::max(1.0f, std::abs(q[k])));

@@ -16,7 +16,7 @@
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/deploy/keep_best_export.hpp"
-#include "lnt/deploy/trained_run.hpp"
+#include "lnt/deploy/export_folder.hpp"
 #include "lnt/run/callbacks.hpp"
 #include "lnt/run/run.hpp"
 #include "support/files.hpp"

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "lnt/core/agent.hpp"
+#include "lnt/core/agent_facets.hpp"
 #include "lnt/core/environment.hpp"
 #include "lnt/core/failure_estimator.hpp"
 
@@ -56,7 +57,7 @@ class LineEnv : public Environment {
 };
 
 // An agent whose action and critic values are functions of the observation.
-class ScriptedAgent : public Agent {
+class ScriptedAgent : public Agent, public CriticValues {
  public:
   using PolicyFunction = std::function<int64_t(float position)>;
   using Critic = std::function<std::vector<float>(float position, int64_t action)>;

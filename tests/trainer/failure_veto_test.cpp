@@ -316,7 +316,7 @@ class Drift : public Environment {  // position += action; the reset set is |pos
   float position_ = 0.0f;
 };
 
-class Constant : public Agent {  // always the same box action; its critic says 0
+class Constant : public Agent, public CriticValues {  // always the same box action; its critic says 0
  public:
   explicit Constant(float value) : value_(value) {}
   void act(std::span<const float>, bool, Action& a) override { a.values[0] = value_; }

@@ -19,6 +19,7 @@
 #include "lnt/agents/replay_buffer.hpp"
 #include "lnt/agents/replay_config.hpp"
 #include "lnt/core/agent.hpp"
+#include "lnt/core/agent_facets.hpp"
 #include "lnt/core/target_critics.hpp"
 
 namespace lnt {
@@ -43,7 +44,13 @@ struct ActorCriticConfig {
 // target <- tau * online + (1 - tau) * target, parameter by parameter.
 void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double tau);
 
-class ActorCriticAgent : public Agent, public TargetCritics {
+class ActorCriticAgent : public Agent,
+                         public TargetCritics,
+                         public CriticValues,
+                         public BatchedPolicy,
+                         public NetworkAccess,
+                         public WorkSharing,
+                         public UpdateCost {
  public:
   void act(std::span<const float> observation, bool explore, Action& action) final;
   bool act_batch(std::span<const float> observations, std::span<float> actions) final;  // One policy pass.

@@ -15,6 +15,7 @@
 #include "lnt/agents/replay_buffer.hpp"
 #include "lnt/agents/replay_config.hpp"
 #include "lnt/core/agent.hpp"
+#include "lnt/core/agent_facets.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/core/target_critics.hpp"
 
@@ -46,7 +47,13 @@ struct DdqnConfig {
   double discount() const { return replay.gamma; }
 };
 
-class DdqnAgent : public Agent, public TargetCritics {
+class DdqnAgent : public Agent,
+                  public TargetCritics,
+                  public CriticValues,
+                  public BatchedPolicy,
+                  public NetworkAccess,
+                  public WorkSharing,
+                  public UpdateCost {
  public:
   // `name` appears in error messages ("forward", "reset").
   DdqnAgent(const DdqnConfig& config, const Space& observation_space, const Space& action_space,

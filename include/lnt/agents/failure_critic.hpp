@@ -23,30 +23,15 @@
 #include <torch/torch.h>
 
 #include "lnt/agents/ensemble_mlp.hpp"
+#include "lnt/agents/failure_critic_config.hpp"
 #include "lnt/agents/replay_buffer.hpp"
 #include "lnt/core/fields.hpp"
 #include "lnt/core/agent.hpp"
+#include "lnt/core/agent_facets.hpp"
 #include "lnt/core/failure_estimator.hpp"
 #include "lnt/core/space.hpp"
 
 namespace lnt {
-
-// How the failure critic learns (the learning half of the [failure] section).
-struct FailureCriticConfig {
-  double gamma = 0.9;                    // gamma_fail: how far ahead it looks (about 1 / (1 - gamma) steps).
-  int64_t ensemble_size = 3;             // K heads.
-  std::vector<int64_t> hidden{256, 256};
-  double learning_rate = 3e-4;
-  double tau = 0.005;
-  int64_t batch_size = 256;
-  int64_t buffer_size = 1000000;
-  int64_t failure_buffer_size = 100000;  // Failure transitions kept apart, to oversample them.
-  double failure_fraction = 0.3;         // Share of each minibatch drawn from them, while there are any.
-  int64_t learning_starts = 1000;
-  int64_t train_every = 1;
-
-  void fields(FieldVisitor& v);
-};
 
 // The forward policy's actions a' at next observations: [N, obs] -> [N, stored
 // action width] (env-scale values; for discrete actions the index as one float).

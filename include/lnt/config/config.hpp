@@ -8,7 +8,7 @@
 #include <string>
 
 #include "lnt/agents/agent_registry.hpp"
-#include "lnt/agents/failure_critic.hpp"
+#include "lnt/agents/failure_critic_config.hpp"
 #include "lnt/core/fields.hpp"
 #include "lnt/core/step_guard.hpp"
 #include "lnt/envs/registry.hpp"

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "lnt/core/agent_networks.hpp"
-#include "lnt/trainer/abort_rule.hpp"
+#include "lnt/core/abort_rule.hpp"
 
 namespace lnt {
 

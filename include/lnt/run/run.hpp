@@ -58,6 +58,17 @@ RunResult resume_run(const std::filesystem::path& folder, const std::vector<std:
                             const RunOptions& options = {},
                             CheckpointGeneration from = CheckpointGeneration::latest);
 
+// The names train_run and resume_run had before (lnt/experiment/experiment.hpp); kept for a release.
+[[deprecated("lnt::run_experiment is lnt::train_run now")]] inline RunResult run_experiment(
+    const ExperimentConfig& config, const RunOptions& options = {}) {
+  return train_run(config, options);
+}
+[[deprecated("lnt::resume_experiment is lnt::resume_run now")]] inline RunResult resume_experiment(
+    const std::filesystem::path& folder, const std::vector<std::string>& overrides, const RunOptions& options = {},
+    CheckpointGeneration from = CheckpointGeneration::latest) {
+  return resume_run(folder, overrides, options, from);
+}
+
 // Run the plot script with the given arguments (run folders, --out ...).
 // Returns its exit code; -1 when python3 or the script cannot be found.
 int run_plot_script(const std::vector<std::string>& arguments, std::ostream& log);

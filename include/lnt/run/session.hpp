@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <memory>
 
-#include "lnt/agents/failure_critic.hpp"
 #include "lnt/config/config.hpp"
 #include "lnt/core/agent.hpp"
 #include "lnt/core/environment.hpp"
@@ -18,6 +17,8 @@
 #include "lnt/trainer/trainer.hpp"
 
 namespace lnt {
+
+class FailureCritic;  // lnt/agents/failure_critic.hpp (LibTorch): a Session holds one, its users need not
 
 struct Session {
   ExperimentConfig config;  // Resolved.
@@ -33,6 +34,7 @@ struct Session {
 
   // Build it all; throws ConfigError for a config the environment or agents reject.
   explicit Session(const ExperimentConfig& config);
+  ~Session();  // Where FailureCritic is complete.
 
   // Write a new checkpoint generation of `folder` (checkpoint_store.hpp).
   // Throws IoError naming the file that could not be written; the generations

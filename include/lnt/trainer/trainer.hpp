@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "lnt/core/agent.hpp"
+#include "lnt/core/agent_facets.hpp"
 #include "lnt/core/environment.hpp"
 #include "lnt/core/failure_estimator.hpp"
 #include "lnt/core/state_variables.hpp"
@@ -144,6 +145,7 @@ class Trainer {
   TrainerCounters counters_;
   std::optional<FailureVeto> failure_;  // Set when the trainer is given a failure estimator.
   UpdateScheduler updates_;
+  CriticValues* reset_critics_ = nullptr;           // The reset agent's critics (its CriticValues facet).
   TargetCritics* reset_targets_ = nullptr;          // The reset agent's target critics (paper protocol).
   const StateVariables* state_variables_ = nullptr;  // The environment's facet, if it has one.
 

@@ -7,7 +7,7 @@
 
 #include "lnt/core/fields.hpp"
 #include "lnt/core/step_guard.hpp"
-#include "lnt/trainer/abort_rule.hpp"
+#include "lnt/core/abort_rule.hpp"
 
 namespace lnt {
 

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "lnt/core/agent.hpp"
+#include "lnt/core/agent_facets.hpp"
 #include "lnt/core/failure_estimator.hpp"
 #include "lnt/trainer/trainer_profile.hpp"
 #include "lnt/trainer/update_worker.hpp"
@@ -32,6 +33,8 @@ class UpdateScheduler {
   void profile(TrainerProfile* profile) { profile_ = profile; }
 
  private:
+  // Give every agent that can share work (and the failure critic) `work`, or nullptr: none.
+  void share(WorkShare* work);
   // agent.update() on the calling thread, timed.
   UpdateStats timed_update(Agent& agent);
   // The failure estimator's update, timed (on the thread that ran the forward agent's).

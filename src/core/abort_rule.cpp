@@ -1,5 +1,5 @@
 // Early-abort rules.
-#include "lnt/trainer/abort_rule.hpp"
+#include "lnt/core/abort_rule.hpp"
 
 #include <algorithm>
 #include <cassert>

@@ -1,6 +1,6 @@
 // The three ensemble abort rules on hand-made values, ties at Q_min included,
 // and the same rules over failure probabilities, ties at epsilon included.
-#include "lnt/trainer/abort_rule.hpp"
+#include "lnt/core/abort_rule.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
-// Loading a run's trained networks alone, and reading an export folder's description.
-#include "lnt/deploy/trained_run.hpp"
+// Loading a run's trained networks alone: no optimiser, no replay buffer.
+#include "lnt/run/trained_run.hpp"
 
 #include <fstream>
 
@@ -7,8 +7,6 @@
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/core/plugins.hpp"
-#include "lnt/deploy/onnx_model.hpp"
-#include "lnt/deploy/space_json.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/run/checkpoint_store.hpp"
 #include "lnt/run/folders.hpp"
@@ -35,20 +33,28 @@ std::unique_ptr<Agent> trained_agent(const AgentConfig& config, const Environmen
                                      const std::string& role) {
   auto agent = make_agent(config, env.observation_space(), env.action_space(), 0, role);
   if (!fs::exists(file)) throw UserError("the run has no checkpoint file '" + file.string() + "'");
+  NetworkAccess* access = facet<NetworkAccess>(*agent);
   bool loaded = false;
   try {
-    loaded = agent->load_networks(file.string());
+    loaded = access && access->load_networks(file.string());
   } catch (const std::exception& e) {
     const std::string what = e.what();
     throw UserError("cannot read the networks of '" + file.string() + "': " + what.substr(0, what.find('\n')));
   }
-  if (!loaded || !agent->networks())
+  if (!loaded || !access->networks())
     throw UserError("algorithm '" + config.algo + "' of the " + role +
-                    " agent does not give its networks (Agent::networks and Agent::load_networks)");
+                    " agent does not give its networks (the NetworkAccess facet, lnt/core/agent_facets.hpp)");
   return agent;
 }
 
 }  // namespace
+
+AgentNetworks networks_of(const Agent& agent) {
+  const NetworkAccess* access = facet<NetworkAccess>(agent);
+  std::optional<AgentNetworks> networks = access ? access->networks() : std::nullopt;
+  if (!networks) throw UserError("this agent does not give its networks (the NetworkAccess facet)");
+  return *networks;
+}
 
 TrainedRun load_trained_run(const fs::path& folder, const fs::path& checkpoint) {
   const fs::path config_file = RunFolder(folder).config();
@@ -65,37 +71,6 @@ TrainedRun load_trained_run(const fs::path& folder, const fs::path& checkpoint) 
   if (run.config.lnt.mode == Mode::lnt)
     run.reset = trained_agent(run.config.reset, *run.env, checkpoints / "reset.pt", "reset");
   return run;
-}
-
-bool is_export_folder(const fs::path& path) { return ExportFolder(path).holds_export(); }
-
-nlohmann::json read_export_description(const fs::path& folder) {
-  std::ifstream in(ExportFolder(folder).manifest());
-  const nlohmann::json json = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  const nlohmann::json* format = json.is_object() && json.contains("format") ? &json["format"] : nullptr;
-  if (!format || *format != "lnt export 1")
-    throw UserError("'" + ExportFolder(folder).manifest().string() + "' is not an export lnt wrote");
-  return json;
-}
-
-AgentNetworks exported_networks(const fs::path& folder, const nlohmann::json& description, const std::string& model) {
-  const std::string file = ExportFolder(folder).manifest().string();
-  try {
-    if (!description.contains("models") || !description["models"].contains(model))
-      throw UserError("the export '" + folder.string() + "' has no " + model + " model" +
-                      (model == "forward_policy" ? "" : " (only a Leave No Trace run has a reset agent)"));
-    AgentNetworks n;
-    n.observation_space = space_from_json(description.at("observation_space"));
-    n.action_space = space_from_json(description.at("action_space"));
-    DenseEnsemble& slot = model == "abort_test" ? n.critics : n.policy;
-    slot = read_model_network((folder / description["models"][model].get<std::string>()).string());
-    n.check();
-    return n;
-  } catch (const nlohmann::json::exception& e) {
-    throw UserError("'" + file + "' is damaged: " + e.what());
-  } catch (const std::invalid_argument& e) {
-    throw UserError("the export '" + folder.string() + "': " + e.what());
-  }
 }
 
 }  // namespace lnt
