@@ -50,18 +50,13 @@ py::dict step_dict(const StepEvent& s) {
   d["env_step"] = s.env_step;
   d["episode"] = s.episode;
   d["phase"] = s.phase;
-  d["observation"] = py::array_t<float>(static_cast<py::ssize_t>(s.observation.size()), s.observation.data());
-  if (s.action->values.empty())
-    d["action"] = s.action->index;
-  else
-    d["action"] = py::array_t<float>(static_cast<py::ssize_t>(s.action->values.size()), s.action->values.data());
+  d["observation"] = float_array(s.observation);
+  d["action"] = action_object(*s.action);
   const StepResult& r = *s.result;
   d["reward"] = r.reward;
   d["terminated"] = r.terminated;
   d["info"] = info_dict(r);  // as lnt.make(...).step() gives it
-  if (!r.failure)
-    d["next_observation"] =
-        py::array_t<float>(static_cast<py::ssize_t>(s.next_observation.size()), s.next_observation.data());
+  if (!r.failure) d["next_observation"] = float_array(s.next_observation);
   return d;
 }
 

@@ -16,8 +16,8 @@ py::dict space_dict(const Space& s) {
     d["n"] = s.n;
   } else {
     d["kind"] = "box";
-    d["low"] = py::array_t<float>(static_cast<py::ssize_t>(s.low.size()), s.low.data());
-    d["high"] = py::array_t<float>(static_cast<py::ssize_t>(s.high.size()), s.high.data());
+    d["low"] = float_array(s.low);
+    d["high"] = float_array(s.high);
   }
   return d;
 }
@@ -108,12 +108,7 @@ class PythonEnv : public Environment {
     py::gil_scoped_acquire gil;
     StepResult r;
     guarded([&] {
-      py::object a;
-      if (action_space_.is_discrete())
-        a = py::int_(action.index);
-      else
-        a = py::array_t<float>(static_cast<py::ssize_t>(action.values.size()), action.values.data());
-      py::tuple out(env_.attr("step")(a));
+      py::tuple out(env_.attr("step")(action_object(action)));
       if (out.size() != 5)
         throw UserError(name_ + ".step must return (observation, reward, terminated, truncated, info)");
       copy_observation(out[0], observation);

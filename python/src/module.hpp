@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 
@@ -37,6 +38,15 @@ void guarded(Call&& call) {
   }
 }
 
+// Numbers as a new numpy float32 array (a copy).
+inline py::array_t<float> float_array(std::span<const float> values) {
+  return py::array_t<float>(static_cast<py::ssize_t>(values.size()), values.data());
+}
+// An action as Python sees it: an int for a discrete one (it has no values), else an array of its values.
+inline py::object action_object(const Action& action) {
+  if (action.values.empty()) return py::int_(action.index);
+  return float_array(action.values);
+}
 // A step's info dict, as Env.step gives it: reset_reward, reset_done, irreversible, cost, success
 // (and simulation_failure, when the step failed).
 py::dict info_dict(const StepResult& r);

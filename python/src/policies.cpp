@@ -14,17 +14,12 @@ std::vector<float> floats(const py::handle& value) {
   return std::vector<float>(a.data(), a.data() + a.size());
 }
 
-py::object action_object(const Space& space, const Action& action) {
-  if (space.is_discrete()) return py::int_(action.index);
-  return py::array_t<float>(static_cast<py::ssize_t>(action.values.size()), action.values.data());
-}
-
 }  // namespace
 
 void bind_policies(py::module_& m) {
   py::class_<Policy>(m, "Policy")
       .def_static("load", &Policy::load, py::arg("path"), py::arg("agent") = "forward")
-      .def("act", [](const Policy& p, const py::handle& obs) { return action_object(p.action_space(), p.act(floats(obs))); },
+      .def("act", [](const Policy& p, const py::handle& obs) { return action_object(p.act(floats(obs))); },
            py::arg("observation"));
   py::class_<AbortMonitor>(m, "AbortMonitor")
       .def_static("load", &AbortMonitor::load, py::arg("path"))
@@ -40,7 +35,7 @@ void bind_policies(py::module_& m) {
              Action act = Action::for_space(a.networks().action_space);
              read_action(a.networks().action_space, action, act);
              const std::vector<float> q = a.q_values(floats(obs), act);
-             return py::array_t<float>(static_cast<py::ssize_t>(q.size()), q.data());
+             return float_array(q);
            },
            py::arg("observation"), py::arg("action"))
       .def_property_readonly("rule", [](const AbortMonitor& a) { return to_string(a.rule()); })

@@ -25,90 +25,75 @@ void RunContext::request_stop(const std::string& by, const std::string& call) {
 
 namespace {
 
-// Call `call` on one callback; an exception from it becomes a CallbackError naming it, the call and the
-// env step, with the callback's own exception nested. False from it asks the run to stop.
+// Run `call` on `callback`; an exception from it becomes a CallbackError naming the callback and
+// `where` ("on_episode after env step 40"), with the callback's own exception nested in it.
 template <class Call>
-bool call_one(Callback& callback, RunContext& run, const char* what, Call&& call) {
-  bool go_on = true;
+void guarded(const Callback& callback, const std::string& where, Call&& call) {
   try {
-    go_on = call();
+    call();
   } catch (const CallbackError&) {
     throw;  // a list inside the list has named its callback already
   } catch (const std::exception& e) {
-    std::throw_with_nested(CallbackError("callback '" + callback.name() + "' threw in " + what + " after env step " +
-                                         std::to_string(run.counters().env_steps) + ": " + e.what()));
+    std::throw_with_nested(CallbackError("callback '" + callback.name() + "' threw in " + where + ": " + e.what()));
   }
-  if (!go_on) run.request_stop(callback.name(), what);
+}
+
+// `call(callback)` on every callback in order: each gets it whatever the others returned; one that
+// returns false asks the run to stop (the first is named), and then so does the list.
+template <class Call>
+bool call_each(const std::vector<std::shared_ptr<Callback>>& callbacks, RunContext& run, const char* what,
+               Call&& call) {
+  bool go_on = true;
+  for (const auto& c : callbacks) {
+    bool mine = true;
+    guarded(*c, std::string(what) + " after env step " + std::to_string(run.counters().env_steps),
+            [&] { mine = call(*c); });
+    if (!mine) run.request_stop(c->name(), what);
+    go_on = go_on && mine;
+  }
   return go_on;
 }
 
 }  // namespace
 
 void CallbackList::on_run_start(RunContext& run) {
-  for (const auto& c : callbacks_)
-    call_one(*c, run, "on_run_start", [&] {
-      c->on_run_start(run);
-      return true;
-    });
+  call_each(callbacks_, run, "on_run_start", [&](Callback& c) {
+    c.on_run_start(run);
+    return true;
+  });
 }
 
 bool CallbackList::on_step(RunContext& run, const StepEvent& step) {
-  bool go_on = true;
-  for (const auto& c : callbacks_) go_on = call_one(*c, run, "on_step", [&] { return c->on_step(run, step); }) && go_on;
-  return go_on;
+  return call_each(callbacks_, run, "on_step", [&](Callback& c) { return c.on_step(run, step); });
 }
 
 bool CallbackList::on_evaluation(RunContext& run, const EvalResult& result) {
-  bool go_on = true;
-  for (const auto& c : callbacks_)
-    go_on = call_one(*c, run, "on_evaluation", [&] { return c->on_evaluation(run, result); }) && go_on;
-  return go_on;
+  return call_each(callbacks_, run, "on_evaluation", [&](Callback& c) { return c.on_evaluation(run, result); });
 }
 
 bool CallbackList::on_episode(RunContext& run, const EpisodeRecord& record) {
-  bool go_on = true;
-  for (const auto& c : callbacks_)
-    go_on = call_one(*c, run, "on_episode", [&] { return c->on_episode(run, record); }) && go_on;
-  return go_on;
+  return call_each(callbacks_, run, "on_episode", [&](Callback& c) { return c.on_episode(run, record); });
 }
 
 void CallbackList::on_checkpoint(RunContext& run) {
-  for (const auto& c : callbacks_)
-    call_one(*c, run, "on_checkpoint", [&] {
-      c->on_checkpoint(run);
-      return true;
-    });
+  call_each(callbacks_, run, "on_checkpoint", [&](Callback& c) {
+    c.on_checkpoint(run);
+    return true;
+  });
 }
 
 void CallbackList::on_run_end(RunContext& run, const RunSummary& summary) {
-  for (const auto& c : callbacks_)
-    call_one(*c, run, "on_run_end", [&] {
-      c->on_run_end(run, summary);
-      return true;
-    });
+  call_each(callbacks_, run, "on_run_end", [&](Callback& c) {
+    c.on_run_end(run, summary);
+    return true;
+  });
 }
-
-namespace {
-
-// A callback's state() or load_state() that threw: a CallbackError naming it.
-template <class Call>
-void state_call(const Callback& callback, const char* what, Call&& call) {
-  try {
-    call();
-  } catch (const CallbackError&) {
-    throw;
-  } catch (const std::exception& e) {
-    std::throw_with_nested(CallbackError("callback '" + callback.name() + "' threw in " + what + ": " + e.what()));
-  }
-}
-
-}  // namespace
 
 nlohmann::json CallbackList::state() const {
   nlohmann::json states = nlohmann::json::array();
   for (const auto& c : callbacks_) {
     nlohmann::json state;
-    state_call(*c, "state", [&] { state = c->state(); });
+    guarded(*c, "state", [&] { state = c->state(); });
     states.push_back({{"name", c->name()}, {"state", state}});
   }
   return states;
@@ -121,7 +106,7 @@ std::vector<std::string> CallbackList::restore(const nlohmann::json& state) {
   for (size_t i = 0; i < callbacks_.size(); ++i) {
     const nlohmann::json* saved = state.is_array() && i < state.size() && state[i].is_object() ? &state[i] : nullptr;
     if (saved && saved->value("name", std::string()) == callbacks_[i]->name() && saved->contains("state"))
-      state_call(*callbacks_[i], "load_state", [&] { callbacks_[i]->load_state((*saved)["state"]); });
+      guarded(*callbacks_[i], "load_state", [&] { callbacks_[i]->load_state((*saved)["state"]); });
     else
       fresh.push_back(callbacks_[i]->name());
   }
