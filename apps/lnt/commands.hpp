@@ -10,7 +10,9 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "lnt/sweep/run_job.hpp"
 #include "lnt/sweep/slurm_job.hpp"
+#include "lnt/sweep/sweep_request.hpp"
 
 namespace lnt {
 struct RunSummary;
@@ -18,13 +20,8 @@ struct RunSummary;
 
 namespace lnt::cli {
 
-// Settings of `lnt train`.
-struct TrainOptions {
-  std::string config;                  // Config file; empty with resume.
-  std::vector<std::string> overrides;  // section.key=value.
-  std::string resume;                  // Run folder to continue from its last checkpoint.
-  bool resume_previous = false;        // From the checkpoint before the last (a damaged latest).
-  bool overwrite = false;              // Reuse a run folder that already holds a run.
+// Settings of `lnt train`: what to train or resume (a sweep's RunAttempt), and what to show.
+struct TrainOptions : RunAttempt {
   bool progress = true;                // Progress lines.
   bool plots = true;                   // Plots at the end.
   bool plots_when_stopped = true;      // Also when a signal stops the run.
@@ -60,15 +57,10 @@ int run_check_env(const std::vector<std::string>& names, int64_t steps);
 int run_baseline(const std::vector<std::string>& tasks, int64_t episodes, int64_t horizon, bool markdown,
                  const std::string& json_out);
 
-// Settings of `lnt sweep` (and `lnt demo`, a sweep over the bundled 4x4 configs).
-struct SweepOptions {
-  std::vector<std::string> configs;    // Config files, one group of runs each; or one experiment file.
-  std::vector<std::string> overrides;  // key=value applied to every run.
-  std::vector<std::string> grid;       // key=v1,v2,...: one grid axis each.
-  std::string tier;                    // Budget tier of an experiment file; empty: its default.
-  int seeds = 0;                       // Seeds 0 .. seeds-1 per cell; 0: the experiment's (3 for configs).
+// Settings of `lnt sweep` (and `lnt demo`, a sweep over the bundled 4x4 configs): what the sweep
+// is (the library's SweepRequest), how its runs are made, or what to do instead with its folder.
+struct SweepOptions : SweepRequest {
   int jobs = 2;                        // Runs at once (one process each).
-  std::string out;                     // Folder of the runs and results; empty: runs/sweep or runs/NAME/TIER.
   bool overwrite = false;              // Start every run again, even those finished.
   std::string backend = "local";       // local: child processes here; slurm: one job array.
   SlurmOptions slurm;                  // --slurm-* flags, over the experiment file's [slurm].

@@ -18,9 +18,9 @@
 
 #include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
-#include "lnt/config/config_loader.hpp"
 #include "lnt/run/folders.hpp"
 #include "lnt/run/runtime.hpp"
+#include "lnt/sweep/sweep_plan.hpp"
 
 extern char** environ;
 
@@ -57,9 +57,17 @@ void log_line(const fs::path& log_path, const std::string& line) {
   std::ofstream(log_path, std::ios::app) << "lnt sweep: " << line << "\n";
 }
 
-void log_start(const Job& job, const fs::path& log) {
-  if (job.start == Job::Start::resume) log_line(log, "resuming from the last checkpoint");
-  if (job.start == Job::Start::restart) log_line(log, "no checkpoint yet: starting the run again");
+void log_start(const RunJob& job, const fs::path& log) {
+  if (job.start == RunJob::Start::resume) log_line(log, "resuming from the last checkpoint");
+  if (job.start == RunJob::Start::restart) log_line(log, "no checkpoint yet: starting the run again");
+}
+
+// `SELF train ...` of an attempt, for a child process.
+std::vector<std::string> train_argv(const fs::path& self, const RunAttempt& attempt) {
+  std::vector<std::string> argv = {self.string()};
+  const std::vector<std::string> arguments = train_arguments(attempt);
+  argv.insert(argv.end(), arguments.begin(), arguments.end());
+  return argv;
 }
 
 std::string fallback_line(int exit_code, bool fresh) {
@@ -75,12 +83,12 @@ namespace {
 // checkpoint could not be read (exit 2) is tried again with its next attempt.
 class Pool {
  public:
-  Pool(std::vector<Job>& jobs, int parallel, const fs::path& logs, size_t* started)
+  Pool(std::vector<RunJob>& jobs, int parallel, const fs::path& logs, size_t* started)
       : jobs_(jobs), parallel_(parallel), logs_(logs), started_(started), self_(own_executable()),
         exit_codes_(jobs.size(), 0), attempt_(jobs.size(), 0) {
     if (self_.empty()) throw UserError("cannot find the lnt binary itself (/proc/self/exe)");
     for (size_t i = 0; i < jobs.size(); ++i)
-      if (jobs[i].start != Job::Start::finished) queue_.push_back(i);
+      if (jobs[i].start != RunJob::Start::finished) queue_.push_back(i);
     if (started_) *started_ = 0;
   }
 
@@ -204,7 +212,7 @@ class Pool {
       const PlannedRun& run = jobs_[i].run;
       int64_t total = 0;
       try {
-        total = load_config(run.config, run.overrides).run.total_steps;
+        total = total_steps_of(run);
       } catch (const UserError&) {  // told by the run itself
       }
       it = total_steps_.emplace(i, total).first;
@@ -224,7 +232,7 @@ class Pool {
               << std::flush;
   }
 
-  std::vector<Job>& jobs_;
+  std::vector<RunJob>& jobs_;
   const int parallel_;
   const fs::path logs_;
   size_t* started_;
@@ -243,17 +251,18 @@ class Pool {
 
 }  // namespace
 
-std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const fs::path& logs, size_t* started) {
+std::vector<int> run_pool(std::vector<RunJob>& jobs, int parallel, const fs::path& logs, size_t* started) {
   return Pool(jobs, parallel, logs, started).run();
 }
 
-int run_in_process(const Job& job, const fs::path& log) {
-  if (job.start == Job::Start::finished) return 0;
+int run_in_process(const RunJob& job, const fs::path& log) {
+  if (job.start == RunJob::Start::finished) return 0;
   log_start(job, log);
   for (size_t a = 0; a < job.attempts.size(); ++a) {
     try {
       // stopped before a time limit, the time left is the checkpoint's: plots come with the run's end
-      TrainOptions attempt = job.attempts[a];
+      TrainOptions attempt;
+      static_cast<RunAttempt&>(attempt) = job.attempts[a];
       attempt.plots_when_stopped = false;
       return run_train(attempt);
     } catch (const UserError& e) {

@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <vector>
 
-#include "sweep_plan.hpp"
+#include "commands.hpp"
+#include "lnt/sweep/run_job.hpp"
+#include "lnt/sweep/sweep.hpp"
 
 namespace lnt::cli {
 
@@ -16,12 +18,12 @@ namespace lnt::cli {
 // more; should the sweep itself be killed, its runs get a SIGHUP
 // ($LNT_PARENT_PID). Returns each job's exit code (0 for those finished before);
 // `started`, if given, receives how many runs it started (a stop leaves the rest).
-std::vector<int> run_pool(std::vector<Job>& jobs, int parallel, const std::filesystem::path& logs,
+std::vector<int> run_pool(std::vector<RunJob>& jobs, int parallel, const std::filesystem::path& logs,
                           size_t* started = nullptr);
 
 // Make one job in this process, attempt after attempt while resuming is
 // refused for a damaged checkpoint. A process of its own has one stop signal
 // to handle: Slurm signals every process of a task at once. Returns the exit code.
-int run_in_process(const Job& job, const std::filesystem::path& log);
+int run_in_process(const RunJob& job, const std::filesystem::path& log);
 
 }  // namespace lnt::cli

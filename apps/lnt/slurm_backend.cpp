@@ -168,11 +168,11 @@ void check_slurm_submission(const Sweep& sweep, const SlurmOptions& slurm) {
     throw UserError("--backend slurm: the lnt binary's path cannot go into a job script");
 }
 
-int submit_to_slurm(const Sweep& sweep, const SlurmOptions& slurm, const std::vector<Job>& jobs,
+int submit_to_slurm(const Sweep& sweep, const SlurmOptions& slurm, const std::vector<RunJob>& jobs,
                     const std::vector<fs::path>& replaced) {
   std::vector<int> unfinished;
   for (size_t i = 0; i < jobs.size(); ++i)
-    if (jobs[i].start != Job::Start::finished) unfinished.push_back(static_cast<int>(i));
+    if (jobs[i].start != RunJob::Start::finished) unfinished.push_back(static_cast<int>(i));
   std::error_code ec;
   const fs::path self = own_executable();
   const fs::path dir = sweep.out / "slurm";

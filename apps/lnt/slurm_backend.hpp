@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "sweep_plan.hpp"
+#include "commands.hpp"
+#include "lnt/sweep/run_job.hpp"
+#include "lnt/sweep/sweep.hpp"
 
 namespace lnt::cli {
 
@@ -24,7 +26,7 @@ void check_slurm_submission(const Sweep& sweep, const SlurmOptions& slurm);
 // The `replaced` run folders (--overwrite) are removed only once sbatch has
 // taken the job, held until then. Returns the process exit code: 0
 // submitted, 1 when sbatch failed (its stderr shown).
-int submit_to_slurm(const Sweep& sweep, const SlurmOptions& slurm, const std::vector<Job>& jobs,
+int submit_to_slurm(const Sweep& sweep, const SlurmOptions& slurm, const std::vector<RunJob>& jobs,
                     const std::vector<std::filesystem::path>& replaced);
 
 // One array task as the queue knows it.

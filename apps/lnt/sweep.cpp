@@ -19,17 +19,20 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "lnt/config/config_loader.hpp"
 #include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/run/folder_lock.hpp"
 #include "lnt/run/folders.hpp"
 #include "lnt/run/run_summary.hpp"
 #include "lnt/run/runtime.hpp"
+#include "lnt/sweep/run_job.hpp"
+#include "lnt/sweep/run_state.hpp"
+#include "lnt/sweep/sweep_archive.hpp"
+#include "lnt/sweep/sweep_collect.hpp"
+#include "lnt/sweep/sweep_plan.hpp"
+#include "lnt/sweep/sweep_report.hpp"
 #include "run_pool.hpp"
 #include "slurm_backend.hpp"
-#include "sweep_plan.hpp"
-#include "lnt/sweep/sweep_report.hpp"
 
 namespace lnt::cli {
 namespace fs = std::filesystem;
@@ -44,17 +47,12 @@ std::string bundled_config_dir() {
 
 namespace {
 
-std::vector<Job> plan_jobs(const Sweep& sweep, bool overwrite) {
-  std::vector<Job> jobs;
-  for (const PlannedRun& run : sweep.runs) jobs.push_back(plan_job(run, sweep.out, overwrite));
-  return jobs;
-}
 
-std::string describe_start(const Sweep& sweep, const std::vector<Job>& jobs) {
+std::string describe_start(const Sweep& sweep, const std::vector<RunJob>& jobs) {
   size_t done = 0, resumed = 0;
-  for (const Job& job : jobs) {
-    done += job.start == Job::Start::finished;
-    resumed += job.start == Job::Start::resume;
+  for (const RunJob& job : jobs) {
+    done += job.start == RunJob::Start::finished;
+    resumed += job.start == RunJob::Start::resume;
   }
   std::ostringstream s;
   s << "sweep: " << jobs.size() << " runs";
@@ -63,9 +61,9 @@ std::string describe_start(const Sweep& sweep, const std::vector<Job>& jobs) {
   return s.str();
 }
 
-size_t finished_count(const std::vector<Job>& jobs) {
+size_t finished_count(const std::vector<RunJob>& jobs) {
   return static_cast<size_t>(std::count_if(jobs.begin(), jobs.end(),
-                                           [](const Job& j) { return j.start == Job::Start::finished; }));
+                                           [](const RunJob& j) { return j.start == RunJob::Start::finished; }));
 }
 
 int report_missing(const Sweep& sweep, const std::vector<std::string>& missing) {
@@ -88,7 +86,7 @@ int run_local(Sweep& sweep, const SweepOptions& options) {
   // one sweep at a time in an out folder: its runs' folders are read and written from here on
   const FolderLock lock(sweep.out, "lnt sweep");
   check_plan_folder(sweep, options.overwrite);
-  std::vector<Job> jobs = plan_jobs(sweep, options.overwrite);
+  std::vector<RunJob> jobs = plan_jobs(sweep.runs, sweep.out, options.overwrite);
   std::error_code ec;
   fs::create_directories(SweepFolder(sweep.out).logs(), ec);
   if (ec) throw UserError("cannot create '" + sweep.out.string() + "': " + ec.message());
@@ -99,7 +97,7 @@ int run_local(Sweep& sweep, const SweepOptions& options) {
             << std::flush;
   const std::vector<int> exit_codes = run_pool(jobs, options.jobs, SweepFolder(sweep.out).logs(), &started_now);
   const double total = record_sitting(sweep.out, seconds_since(started), started_now, jobs.size());
-  const std::vector<std::string> missing = report_sweep(sweep, &exit_codes, total);
+  const std::vector<std::string> missing = report_sweep(sweep, std::cout, {.exit_codes = &exit_codes, .wall_seconds = total});
   if (sweep.from_file)
     std::cout << "wall time of this tier over all sittings: " << std::fixed << std::setprecision(0) << total
               << " s (" << SweepFolder(sweep.out).sittings().string() << ")\n";
@@ -128,12 +126,12 @@ int run_on_slurm(Sweep& sweep, const SweepOptions& options) {
         throw UserError("run folder '" + folder.string() + "' is in use by a running run: nothing was submitted");
       replaced.push_back(folder);
     }
-  const std::vector<Job> jobs = plan_jobs(sweep, options.overwrite);
+  const std::vector<RunJob> jobs = plan_jobs(sweep.runs, sweep.out, options.overwrite);
   write_plan(sweep, options, "slurm");
   std::cout << describe_start(sweep, jobs) << ", in " << sweep.out.string() << "\n";
   if (finished_count(jobs) < jobs.size()) return submit_to_slurm(sweep, slurm, jobs, replaced);
   std::cout << "sweep: every run is finished: nothing to submit\n";
-  return report_missing(sweep, report_sweep(sweep, nullptr, std::nullopt));
+  return report_missing(sweep, report_sweep(sweep, std::cout));
 }
 
 // One run of the sweep in `out`, in this process: what a Slurm array task runs.
@@ -141,15 +139,15 @@ int run_task(const SweepOptions& options) {
   if (options.out.empty()) throw UserError("--task needs --out, the sweep's folder");
   const Sweep sweep = read_plan(options.out);
   if (options.task >= static_cast<int>(sweep.runs.size()))
-    throw UserError("--task " + std::to_string(options.task) + ": the sweep in '" + options.out + "' has " +
+    throw UserError("--task " + std::to_string(options.task) + ": the sweep in '" + options.out.string() + "' has " +
                     std::to_string(sweep.runs.size()) + " runs (0 to " + std::to_string(sweep.runs.size() - 1) + ")");
-  const Job job = plan_job(sweep.runs[options.task], sweep.out, false);
+  const RunJob job = plan_job(sweep.runs[options.task], sweep.out, false);
   const fs::path log = SweepFolder(sweep.out).log_of(job.run.name);
   static const char* starts[] = {"starts", "resumes from its last checkpoint", "starts again", "finished before"};
   std::cout << "lnt: task " << options.task << " is run " << job.run.name << ", which "
             << starts[static_cast<int>(job.start)] << "; its log: " << log.string() << "\n"
             << std::flush;
-  if (job.start == Job::Start::finished) return 0;
+  if (job.start == RunJob::Start::finished) return 0;
   // the run's log in the same place as a local sweep's
   std::error_code ec;
   fs::create_directories(log.parent_path(), ec);
@@ -163,40 +161,6 @@ int run_task(const SweepOptions& options) {
   return run_in_process(job, log);
 }
 
-
-// Where a planned run stands, as `--status` tells it; the summary line counts them in this order.
-enum class RunState { finished, running, pending, interrupted, failed, not_started, damaged };
-constexpr std::array<const char*, 7> kRunStateNames{"finished", "running",     "pending", "interrupted",
-                                                    "failed",   "not started", "damaged"};
-const char* to_string(RunState s) { return kRunStateNames[static_cast<size_t>(s)]; }
-
-// A run's state from its folder (summary, checkpoint, lock) and, when it was submitted, its Slurm state.
-RunState run_state(const fs::path& folder, const std::optional<RunSummary>& summary, const std::string& slurm_state) {
-  std::error_code ec;
-  // a summary that cannot be read (cut short, edited) is told as such, not as a run to resume
-  if (!summary && fs::exists(RunFolder(folder).summary(), ec) && !FolderLock::is_held(folder) && slurm_state.empty())
-    return RunState::damaged;
-  if (summary && summary->status == RunStatus::failed) return RunState::failed;
-  if (summary && summary->status != RunStatus::interrupted) return RunState::finished;
-  if (slurm_state == "RUNNING" || slurm_state == "COMPLETING" || FolderLock::is_held(folder)) return RunState::running;
-  if (slurm_state == "PENDING" || slurm_state == "REQUEUED" || slurm_state == "CONFIGURING" ||
-      slurm_state == "REQUEUE_HOLD" || slurm_state == "SUSPENDED")
-    return RunState::pending;
-  if (summary || RunFolder(folder).has_checkpoint()) return RunState::interrupted;
-  if (!slurm_state.empty() && slurm_state != "COMPLETED") return RunState::failed;  // ended (sacct) without a checkpoint
-  return fs::exists(folder, ec) ? RunState::interrupted : RunState::not_started;
-}
-
-// The run's summary if its folder has a readable one.
-std::optional<RunSummary> summary_in(const fs::path& folder) {
-  std::error_code ec;
-  if (!fs::exists(RunFolder(folder).summary(), ec)) return std::nullopt;
-  try {
-    return read_run_summary(folder);
-  } catch (const UserError&) {
-    return std::nullopt;  // unreadable: told as a run that did not finish
-  }
-}
 
 // Each run's state, from its folder and from the queue.
 int show_status(const fs::path& dir) {
@@ -219,7 +183,7 @@ int show_status(const fs::path& dir) {
     const RunState state = run_state(folder, summary_in(folder), slurm_state);
     ++counts[static_cast<size_t>(state)];
     const int64_t done = steps_done(folder);
-    const int64_t total = load_run_settings(run.config, run.overrides).total_steps;
+    const int64_t total = total_steps_of(run);
     std::string slurm;
     if (queued) slurm = task->second.id + " " + slurm_state + (task->second.reason.empty() ? "" : " (" + task->second.reason + ")");
     std::cout << std::setw(static_cast<int>(width)) << run.name << std::setw(13) << to_string(state) << std::setw(20)
@@ -237,52 +201,6 @@ int show_status(const fs::path& dir) {
   return 0;
 }
 
-// Whether the sweep's folder holds a report (NAME.json) of every one of its runs.
-bool holds_every_run(const Sweep& sweep) {
-  std::ifstream in(SweepFolder(sweep.out).report_json(sweep.report_name()));
-  if (!in) return false;
-  const nlohmann::json report = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  return report.is_object() && report.contains("runs") && report["runs"].size() == sweep.runs.size();
-}
-
-// The table and figures of the sweep in `dir`, from its run folders.
-int collect(const fs::path& dir) {
-  Sweep sweep = read_plan(dir);
-  const FolderLock lock(sweep.out, "lnt sweep --collect");
-  // a table of every run is not replaced by one of some of them (one of some runs is, as they finish)
-  std::vector<std::string> unfinished;
-  if (holds_every_run(sweep))
-    for (const PlannedRun& run : sweep.runs)
-      if (const RunState state = run_state(dir / run.name, summary_in(dir / run.name), ""); state != RunState::finished)
-        unfinished.push_back(run.name + " (" + to_string(state) + ")");
-  const double total = sittings_total(sweep.out);
-  if (!unfinished.empty()) {
-    // the table of the runs that are finished goes beside the complete one, in partial/
-    const fs::path partial = sweep.out / "partial";
-    std::error_code ec;
-    fs::create_directories(partial, ec);
-    if (ec) throw IoError("cannot create '" + partial.string() + "': " + ec.message());
-    report_sweep(sweep, nullptr, total > 0 ? std::optional<double>(total) : std::nullopt, /*figures=*/false, partial);
-    std::cerr << "error: " << unfinished.size() << " of " << sweep.runs.size() << " runs are not finished:";
-    for (const auto& name : unfinished) std::cerr << " " << name;
-    std::cerr << "\nthe table, headline, JSON, CSV and figures of every run in " << dir.string()
-              << " are kept as they are; the table of the finished runs is in " << partial.string()
-              << "; `lnt sweep --status " << dir.string() << "` shows each run's state\n";
-    return 1;
-  }
-  const std::vector<std::string> missing =
-      report_sweep(sweep, nullptr, total > 0 ? std::optional<double>(total) : std::nullopt);
-  if (missing.empty()) {
-    std::error_code ec;
-    fs::remove_all(sweep.out / "partial", ec);  // a table of fewer runs, from an earlier --collect
-    return 0;
-  }
-  std::cerr << "error: " << missing.size() << " of " << sweep.runs.size() << " runs are not finished:";
-  for (const auto& m : missing) std::cerr << " " << m;
-  std::cerr << "\nthe table holds the others; `lnt sweep --status " << dir.string() << "` shows each run's state\n";
-  return 1;
-}
-
 }  // namespace
 
 int run_sweep(const SweepOptions& options) {
@@ -293,7 +211,7 @@ int run_sweep(const SweepOptions& options) {
     throw UserError("--status, --collect, --archive and --task read the sweep from its folder: give no config files");
   if (!options.into.empty() && options.archive.empty()) throw UserError("--into goes with --archive DIR");
   if (!options.status.empty()) return show_status(options.status);
-  if (!options.collect.empty()) return collect(options.collect);
+  if (!options.collect.empty()) return collect_sweep(options.collect, std::cout, std::cerr).complete() ? 0 : 1;
   if (!options.archive.empty()) {
     if (options.into.empty()) throw UserError("--archive DIR needs --into DEST (results/NAME, say)");
     const int copied = archive_sweep(options.archive, options.into);

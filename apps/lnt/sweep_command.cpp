@@ -108,7 +108,7 @@ class SweepCommand : public Subcommand {
     return run_sweep(o_);
   }
   // a Slurm task runs a run of the sweep: the code its folder records
-  std::string run_folder() const override { return o_.task >= 0 ? o_.out : ""; }
+  std::string run_folder() const override { return o_.task >= 0 ? o_.out.string() : ""; }
 
  private:
   SweepOptions o_;

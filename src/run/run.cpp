@@ -3,7 +3,9 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -77,11 +79,16 @@ int run_plot_script(const std::vector<std::string>& arguments, std::ostream& log
     for (char ch : a) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
     command += " '" + quoted + "'";
   }
-  // what this process printed comes first in a file or a pipe, not inside the script's lines
+  // the script's lines, its errors too, go to `log`, as they come
+  command += " 2>&1";
   std::cout.flush();
   std::cerr.flush();
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return -1;
+  std::array<char, 4096> chunk{};
+  while (const size_t n = std::fread(chunk.data(), 1, chunk.size(), pipe)) log.write(chunk.data(), static_cast<std::streamsize>(n));
   log.flush();
-  const int status = std::system(command.c_str());
+  const int status = ::pclose(pipe);
   if (status == -1) return -1;
   return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
 }

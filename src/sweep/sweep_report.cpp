@@ -23,6 +23,7 @@
 #include "lnt/sweep/run_metrics.hpp"
 #include "lnt/run/run_summary.hpp"
 #include "lnt/sweep/seed_aggregate.hpp"
+#include "lnt/sweep/sweep_plan.hpp"
 #include "lnt/sweep/sweep_table.hpp"
 
 namespace lnt {
@@ -73,7 +74,7 @@ std::array<double, kMetricCsvColumns.size()> metric_csv_values(const SeedAggrega
 class TableWriter {
  public:
   TableWriter(const Sweep& sweep, const SweepTable& t, nlohmann::json& report, const fs::path& into)
-      : sweep_(sweep), t_(t), report_(report), into_(into), csv_(SweepFolder(into).report_csv(sweep.report_name())),
+      : sweep_(sweep), t_(t), report_(report), into_(into),
         metrics_(t.columns), all_metrics_(t.metrics.begin(), t.metrics.begin() + t.reported_metrics) {
     for (const SweepRow& row : t.rows) width_ = std::max(width_, static_cast<int>(row.cell().size()) + 2);
     for (const RunMetric* m : all_metrics_)
@@ -95,6 +96,7 @@ class TableWriter {
                 "not early aborts\n";
     table_ << intervals_.str();
     if (any_few_seeds_) table_ << "! fewer than " << kFewSeeds << " seeds: the interval says little\n";
+    write_file_atomically(SweepFolder(into_).report_csv(sweep_.report_name()), csv_.str());
     write_file_atomically(SweepFolder(into_).report_json(sweep_.report_name()), report_.dump(2) + "\n");
     write_file_atomically(SweepFolder(into_).table(), table_.str());
     return table_.str();
@@ -231,8 +233,7 @@ class TableWriter {
   const SweepTable& t_;
   nlohmann::json& report_;
   fs::path into_;  // The folder of table.txt, the JSON and the CSV.
-  std::ofstream csv_;
-  std::ostringstream table_, intervals_;
+  std::ostringstream csv_, table_, intervals_;
   std::vector<const RunMetric*> metrics_, all_metrics_;
   int width_ = 30, metric_width_ = 8;
   bool idle_column_ = true, any_headline_ = false, any_never_aborted_ = false, any_few_seeds_ = false;
@@ -359,15 +360,17 @@ double sittings_total(const fs::path& out) {
   return total;
 }
 
-// Each sitting of the sweep adds a line: the wall time of a tier spread over several sittings.
+// Each sitting of the sweep adds a line: the wall time of a tier spread over several sittings. The
+// file is written whole each time (its lines so far, then the new one), so that it is never cut short.
 void append_stamped_row(const fs::path& file, const std::string& header, const std::string& row) {
-  const bool fresh = !fs::exists(file);
-  std::ofstream csv(file, std::ios::app);
-  if (fresh) csv << header << '\n';
+  std::ostringstream text;
+  if (std::ifstream in(file, std::ios::binary); in) text << in.rdbuf();
+  if (text.tellp() <= 0) text << header << '\n';
   const std::time_t now = std::time(nullptr);
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  csv << stamp << ',' << row << '\n';
+  text << stamp << ',' << row << '\n';
+  write_file_atomically(file, text.str());
 }
 
 double record_sitting(const fs::path& out, double seconds, size_t ran, size_t planned) {
@@ -379,7 +382,7 @@ double record_sitting(const fs::path& out, double seconds, size_t ran, size_t pl
 
 namespace {
 
-void write_figures(const Sweep& sweep, const SweepTable& t) {
+void write_figures(const Sweep& sweep, const SweepTable& t, std::ostream& out) {
   const std::string name = sweep.report_name();
   if (t.run_folders.empty()) return;
   const SweepFolder folder(sweep.out);
@@ -390,33 +393,38 @@ void write_figures(const Sweep& sweep, const SweepTable& t) {
     args = t.run_folders;
     args.insert(args.end(), {"--out", folder.plots().string(), "--compare-only"});
   }
-  if (run_plot_script(args, std::cerr) == 0)
-    std::cout << "\n" << (sweep.from_file ? "figures" : "comparison plots") << " in " << folder.plots().string()
+  if (run_plot_script(args, out) == 0)
+    out << "\n" << (sweep.from_file ? "figures" : "comparison plots") << " in " << folder.plots().string()
               << ", table in " << folder.table().string() << "\n";
 }
 
 }  // namespace
 
-std::vector<std::string> report_sweep(const Sweep& sweep, const std::vector<int>* exit_codes,
-                                      std::optional<double> wall_seconds, bool figures, const fs::path& into_folder) {
-  const fs::path into = into_folder.empty() ? sweep.out : into_folder;
+std::vector<std::string> report_sweep(const Sweep& sweep, std::ostream& out, const ReportOptions& options) {
+  const fs::path into = options.into.empty() ? sweep.out : options.into;
   nlohmann::json report{{"runs", nlohmann::json::array()}, {"groups", nlohmann::json::object()}};
   if (sweep.from_file || !sweep.spec.grid.empty()) {
     report["experiment"] = describe_json(sweep);
-    if (wall_seconds) report["experiment"]["wall_seconds_all_sittings"] = *wall_seconds;
+    if (options.wall_seconds) report["experiment"]["wall_seconds_all_sittings"] = *options.wall_seconds;
   }
-  const SweepTable table = make_sweep_table(sweep, exit_codes);
+  const SweepTable table = make_sweep_table(sweep, options.exit_codes);
   for (const RunSummary& s : table.summaries) report["runs"].push_back(s);
-  std::cout << "\n" << write_tables(sweep, table, report, into);
+  out << "\n" << write_tables(sweep, table, report, into);
   const std::string headline = headline_markdown(sweep, table);
   std::error_code ec;
   if (headline.empty())
     fs::remove(SweepFolder(into).headline(), ec);
   else
     write_file_atomically(SweepFolder(into).headline(), headline + headline_notes());
-  if (!sweep.spec.paper.empty()) std::cout << "paper: " << sweep.spec.paper << "\n";
-  if (figures) write_figures(sweep, table);
+  if (!sweep.spec.paper.empty()) out << "paper: " << sweep.spec.paper << "\n";
+  if (options.figures) write_figures(sweep, table, out);
   return table.missing;
+}
+
+std::vector<std::string> report_sweep(const Sweep& sweep, const std::vector<int>* exit_codes,
+                                      std::optional<double> wall_seconds, bool figures, const fs::path& into) {
+  return report_sweep(sweep, std::cout,
+                      ReportOptions{.exit_codes = exit_codes, .wall_seconds = wall_seconds, .figures = figures, .into = into});
 }
 
 }  // namespace lnt

@@ -39,9 +39,11 @@ TEST(SweepReport, AProgramMakesTheTableOfAResultsFolder) {
   sweep.out = out;
   sweep.runs = plan_runs(sweep.spec, &*sweep.tier, {}, out);
   ASSERT_EQ(sweep.runs.size(), 6u);
+  std::ostringstream stream;  // the report prints to the stream it is given, and nowhere else
   ::testing::internal::CaptureStdout();
-  const std::vector<std::string> missing = report_sweep(sweep, nullptr, std::nullopt, /*figures=*/false);
-  const std::string printed = ::testing::internal::GetCapturedStdout();
+  const std::vector<std::string> missing = report_sweep(sweep, stream, {.figures = false});
+  EXPECT_EQ(::testing::internal::GetCapturedStdout(), "");
+  const std::string printed = stream.str();
   EXPECT_TRUE(missing.empty());
   EXPECT_EQ(contents(out / "table.txt"), contents(results / "table.txt"));
   EXPECT_NE(printed.find(contents(results / "table.txt")), std::string::npos) << printed;

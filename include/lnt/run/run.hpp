@@ -69,8 +69,8 @@ RunResult resume_run(const std::filesystem::path& folder, const std::vector<std:
   return resume_run(folder, overrides, options, from);
 }
 
-// Run the plot script with the given arguments (run folders, --out ...).
-// Returns its exit code; -1 when python3 or the script cannot be found.
+// Run the plot script with the given arguments (run folders, --out ...); what it prints, its
+// errors too, goes to `log`. Returns its exit code; -1 when python3 or the script cannot be found.
 int run_plot_script(const std::vector<std::string>& arguments, std::ostream& log);
 
 // Where the plot script is, the first that exists of: $LNT_PLOT_SCRIPT; the

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <filesystem>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,14 +15,22 @@
 
 namespace lnt {
 
-// Read the runs' folders and write the table, headline, JSON, CSV and, with `figures`, the
-// figures; prints the table. `exit_codes`, when given, are this sitting's (a run that did not
-// exit 0 is missing). `wall_seconds` is the tier's total over its sittings. Returns the runs
-// that did not finish, with their status if they have one. `into`: the folder of the table,
-// headline, JSON and CSV, when not the sweep's own (the figures always go to the sweep's plots/).
-std::vector<std::string> report_sweep(const Sweep& sweep, const std::vector<int>* exit_codes,
-                                      std::optional<double> wall_seconds, bool figures = true,
-                                      const std::filesystem::path& into = {});
+// What a report is made from, beyond the sweep.
+struct ReportOptions {
+  const std::vector<int>* exit_codes = nullptr;  // This sitting's, if given: a run that did not exit 0 is missing.
+  std::optional<double> wall_seconds;            // The tier's total over its sittings.
+  bool figures = true;                           // Also the figures (into the sweep's own plots/).
+  std::filesystem::path into;                    // The table's, headline's, JSON's and CSV's folder; empty: the sweep's.
+};
+
+// Read the runs' folders and write the table, headline, JSON and CSV (each file atomically) and
+// the figures; the table, and the plot script's lines, go to `out`. Returns the runs that did
+// not finish, with their status if they have one.
+std::vector<std::string> report_sweep(const Sweep& sweep, std::ostream& out, const ReportOptions& options = {});
+// The same, printed to std::cout.
+[[deprecated("give report_sweep the stream to print to and a ReportOptions")]] std::vector<std::string> report_sweep(
+    const Sweep& sweep, const std::vector<int>* exit_codes, std::optional<double> wall_seconds, bool figures = true,
+    const std::filesystem::path& into = {});
 
 // Append "UTC time,row" to a CSV file, its header first if the file is new.
 void append_stamped_row(const std::filesystem::path& file, const std::string& header, const std::string& row);
