@@ -8,18 +8,18 @@
 #ifdef RL_TOOLS_BACKEND_ENABLE_BLAS
 #define RL_TOOLS_NN_DISABLE_GENERIC_FORWARD_BACKWARD
 #endif
-#include <rl_tools/operations/cpu_mux.h>
-#include <rl_tools/nn/optimizers/adam/instance/operations_generic.h>
 #include <rl_tools/nn/operations_cpu_mux.h>
+#include <rl_tools/nn/optimizers/adam/instance/operations_generic.h>
+#include <rl_tools/operations/cpu_mux.h>
 #ifdef LNT_BENCH_TD3
 #include <rl_tools/nn/layers/td3_sampling/operations_generic.h>
 #else
 #include <rl_tools/nn/layers/sample_and_squash/operations_generic.h>
 #endif
-#include <rl_tools/nn_models/mlp/operations_generic.h>
-#include <rl_tools/nn_models/sequential/operations_generic.h>
-#include <rl_tools/nn_models/random_uniform/operations_generic.h>
 #include <rl_tools/nn/optimizers/adam/operations_generic.h>
+#include <rl_tools/nn_models/mlp/operations_generic.h>
+#include <rl_tools/nn_models/random_uniform/operations_generic.h>
+#include <rl_tools/nn_models/sequential/operations_generic.h>
 #include <rl_tools/rl/environments/environments.h>
 #include <rl_tools/rl/environments/operations_generic.h>
 
@@ -65,7 +65,8 @@ template <typename DEVICE, typename T, typename TI, typename RNG>
 static void sample_initial_parameters(DEVICE&, const rl::environments::Synthetic<T, TI>&,
                                       rl::environments::synthetic::Parameters&, RNG&) {}
 template <typename DEVICE, typename T, typename TI>
-static void initial_parameters(DEVICE&, const rl::environments::Synthetic<T, TI>&, rl::environments::synthetic::Parameters&) {}
+static void initial_parameters(DEVICE&, const rl::environments::Synthetic<T, TI>&,
+                               rl::environments::synthetic::Parameters&) {}
 template <typename DEVICE, typename T, typename TI>
 static void initial_state(DEVICE&, const rl::environments::Synthetic<T, TI>&, rl::environments::synthetic::Parameters&,
                           rl::environments::synthetic::State<T, TI>& state) {
@@ -73,8 +74,8 @@ static void initial_state(DEVICE&, const rl::environments::Synthetic<T, TI>&, rl
 }
 template <typename DEVICE, typename T, typename TI, typename RNG>
 static void sample_initial_state(DEVICE& device, const rl::environments::Synthetic<T, TI>&,
-                                 rl::environments::synthetic::Parameters&, rl::environments::synthetic::State<T, TI>& state,
-                                 RNG& rng) {
+                                 rl::environments::synthetic::Parameters&,
+                                 rl::environments::synthetic::State<T, TI>& state, RNG& rng) {
   for (TI i = 0; i < 17; ++i) state.x[i] = random::normal_distribution::sample(device.random, (T)0, (T)1, rng);
 }
 template <typename DEVICE, typename T, typename TI, typename ACTION_SPEC, typename RNG>
@@ -93,7 +94,8 @@ static T reward(DEVICE& device, const rl::environments::Synthetic<T, TI>&, rl::e
 template <typename DEVICE, typename T, typename TI, typename OBS_TYPE_SPEC, typename OBS_SPEC, typename RNG>
 static void observe(DEVICE&, const rl::environments::Synthetic<T, TI>&, const rl::environments::synthetic::Parameters&,
                     const rl::environments::synthetic::State<T, TI>& state,
-                    const rl::environments::synthetic::Observation<OBS_TYPE_SPEC>&, Matrix<OBS_SPEC>& observation, RNG&) {
+                    const rl::environments::synthetic::Observation<OBS_TYPE_SPEC>&, Matrix<OBS_SPEC>& observation,
+                    RNG&) {
   for (TI i = 0; i < 17; ++i) set(observation, 0, i, state.x[i]);
 }
 template <typename DEVICE, typename T, typename TI, typename RNG>

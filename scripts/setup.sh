@@ -13,6 +13,7 @@ packages=(
   nlohmann-json3-dev             # summaries, checkpoints
   zlib1g-dev                     # checkpoint checksums (CRC-32)
   libgtest-dev                   # tests
+  clang-format                   # the sources' formatting, checked by a test (.clang-format)
   libmujoco-dev libqhull-dev     # MuJoCo physics
   libbox2d-dev                   # Box2D physics (bipedal-walker)
   libegl-dev libegl-mesa0 libgl1-mesa-dri  # offscreen rendering (EGL, Mesa's software renderer)

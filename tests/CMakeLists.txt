@@ -92,6 +92,11 @@ add_test(NAME Layers.FoldersIncludeEachOtherOneWayOnly
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers/one_way_includes.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(Layers.FoldersIncludeEachOtherOneWayOnly PROPERTIES LABELS unit)
 
+# Every C++ source follows the root .clang-format (docs/architecture.md, "Formatting").
+add_test(NAME Format.EverySourceFollowsClangFormat
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(Format.EverySourceFollowsClangFormat PROPERTIES LABELS unit)
+
 # lnt export: the models pass onnx.checker and ONNX Runtime gives lnt's own answers.
 add_test(NAME Export.OnnxModelsRunInOnnxRuntimeAsLntAnswers
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_export.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/export_check)

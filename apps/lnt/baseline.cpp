@@ -10,9 +10,9 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "subcommand.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/run/baseline.hpp"
+#include "subcommand.hpp"
 
 namespace lnt::cli {
 
@@ -65,8 +65,8 @@ int run_baseline(const std::vector<std::string>& tasks, int64_t episodes, int64_
       const BaselinePolicy policy = b->policy;
       if (!markdown)
         std::cout << std::left << std::setw(26) << name << std::setw(8) << steps << std::setw(8) << to_string(policy)
-                  << std::setw(36) << interval(b->mean_return, 3) << std::setw(9) << std::fixed
-                  << std::setprecision(2) << b->eval.success_rate << b->eval.irreversible_rate << "\n";
+                  << std::setw(36) << interval(b->mean_return, 3) << std::setw(9) << std::fixed << std::setprecision(2)
+                  << b->eval.success_rate << b->eval.irreversible_rate << "\n";
       out.push_back({{"env", name},
                      {"horizon", steps},
                      {"policy", to_string(policy)},
@@ -93,7 +93,8 @@ class BaselineCommand : public Subcommand {
   explicit BaselineCommand(CLI::App& app)
       : Subcommand(app.add_subcommand("baseline", "deployed return of doing nothing (idle) and of random actions")) {
     command_->add_option("tasks", tasks_, "registered environments (default: all)");
-    command_->add_option("--episodes", episodes_, "episodes per policy")->check(CLI::Range(int64_t{1}, int64_t{1000000}));
+    command_->add_option("--episodes", episodes_, "episodes per policy")
+        ->check(CLI::Range(int64_t{1}, int64_t{1000000}));
     command_->add_option("--horizon", horizon_, "steps per episode (default: each task's)")
         ->check(CLI::Range(int64_t{1}, int64_t{1000000}));
     command_->add_option("--json", json_, "also write the figures to this JSON file");

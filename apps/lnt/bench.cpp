@@ -14,16 +14,16 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "lnt/core/agent_facets.hpp"
-#include "subcommand.hpp"
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/agents/sac.hpp"
 #include "lnt/agents/td3.hpp"
+#include "lnt/core/agent_facets.hpp"
 #include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/run/run.hpp"
 #include "lnt/run/runtime.hpp"
 #include "lnt/trainer/update_worker.hpp"
+#include "subcommand.hpp"
 
 namespace lnt::cli {
 namespace {
@@ -123,8 +123,7 @@ void bench_python_reference(std::ostream& out, const BenchOptions& o, int64_t ba
   const int status = pipe ? pclose(pipe) : -1;
   const auto parsed = nlohmann::json::parse(reply, nullptr, false);
   if (status != 0 || parsed.is_discarded()) {
-    out << "           PyTorch reference: failed to run " << script.string()
-        << " (Debian's python3-torch is needed)\n";
+    out << "           PyTorch reference: failed to run " << script.string() << " (Debian's python3-torch is needed)\n";
     return;
   }
   const double ref = parsed["sac_updates_per_second"].get<double>();
@@ -132,8 +131,7 @@ void bench_python_reference(std::ostream& out, const BenchOptions& o, int64_t ba
   row["python_torch_threads"] = parsed.value("torch_threads", -1);
   row["python_openblas_threads"] = parsed.value("openblas_threads", -1);
   out << "           threads: lnt " << torch::get_num_threads() << " (libtorch) and " << openblas_threads()
-      << " (OpenBLAS); reference " << row["python_torch_threads"] << " and " << row["python_openblas_threads"]
-      << "\n";
+      << " (OpenBLAS); reference " << row["python_torch_threads"] << " and " << row["python_openblas_threads"] << "\n";
   out << "           PyTorch reference SAC: " << ref << " updates/s -> lnt " << std::setprecision(2)
       << row["sac_updates_per_second"].get<double>() / ref << "x; LNT steps/s vs the reference's "
       << "sequential " << std::setprecision(1) << ref / 2 << " (two updates per step): " << std::setprecision(2)
@@ -155,9 +153,13 @@ int run_bench(const BenchOptions& o) {
   const double gemm_per_s = gemm_rate(o.seconds);
   out << "GEMM 256x256x256: " << gemm_per_s / 1e9 << " GFLOP/s\n\n";
 
-  nlohmann::json report{{"observations", o.observations}, {"actions", o.actions},          {"hidden", o.hidden},
-                        {"threads", 1},                   {"seconds_per_figure", o.seconds},
-                        {"gemm_flops_per_second", gemm_per_s}, {"batches", nlohmann::json::array()}};
+  nlohmann::json report{{"observations", o.observations},
+                        {"actions", o.actions},
+                        {"hidden", o.hidden},
+                        {"threads", 1},
+                        {"seconds_per_figure", o.seconds},
+                        {"gemm_flops_per_second", gemm_per_s},
+                        {"batches", nlohmann::json::array()}};
   for (int64_t batch : {int64_t{256}, int64_t{64}}) {
     nlohmann::json row{{"batch", batch}};
     for (const std::string algo : {"sac", "td3"}) bench_algorithm(out, o, algo, batch, row);
@@ -179,8 +181,8 @@ namespace {
 class BenchCommand : public Subcommand {
  public:
   explicit BenchCommand(CLI::App& app)
-      : Subcommand(app.add_subcommand("bench",
-                                      "learner throughput: SAC and TD3 updates/s, both agents at once, GEMM")) {
+      : Subcommand(
+            app.add_subcommand("bench", "learner throughput: SAC and TD3 updates/s, both agents at once, GEMM")) {
     command_->add_option("--obs", o_.observations, "observation size")->check(CLI::Range(int64_t{1}, int64_t{4096}));
     command_->add_option("--act", o_.actions, "action size")->check(CLI::Range(int64_t{1}, int64_t{256}));
     command_->add_option("--seconds", o_.seconds, "seconds per figure")->check(CLI::Range(0.1, 600.0));

@@ -13,8 +13,8 @@
 
 #include "commands.hpp"
 #include "lnt/agents/failure_critic.hpp"
-#include "lnt/core/agent_facets.hpp"
 #include "lnt/config/config_loader.hpp"
+#include "lnt/core/agent_facets.hpp"
 #include "lnt/core/clock.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/run/runtime.hpp"
@@ -42,9 +42,9 @@ struct LoopRun {
   std::string env;
   Mode mode = Mode::lnt;
   int threads = 1;
-  bool failure = false;                        // With the failure critic.
+  bool failure = false;                                                // With the failure critic.
   double forward_flops = 0.0, reset_flops = 0.0, failure_flops = 0.0;  // Per update; 0 for a learner it lacks.
-  double gemm = 0.0;                           // FLOP/s per thread.
+  double gemm = 0.0;                                                   // FLOP/s per thread.
   TrainerProfile p;
   double steps = 0.0, wall = 0.0;
 
@@ -115,14 +115,13 @@ void print_loop_figures(std::ostream& out, const LoopRun& run) {
       << std::setprecision(1) << "ceiling, " << run.threads << " x the GEMM rate: " << run.ceiling()
       << " steps/s; reached: " << 100.0 * run.fraction_of_ceiling() << "%\n"
       << "where a step's time goes on the calling thread (ms per step, share of the wall time):\n";
-  const std::vector<std::pair<std::string, double>> parts{
-      {"env", p.env},
-      {"act", p.act},
-      {"critics' values for the abort rules", p.query},
-      {"updates on this thread", run.main_thread_updates()},
-      {"helping the other thread's update", p.helping},
-      {"idle, waiting for the other thread", run.idle()},
-      {"bookkeeping", run.bookkeeping()}};
+  const std::vector<std::pair<std::string, double>> parts{{"env", p.env},
+                                                          {"act", p.act},
+                                                          {"critics' values for the abort rules", p.query},
+                                                          {"updates on this thread", run.main_thread_updates()},
+                                                          {"helping the other thread's update", p.helping},
+                                                          {"idle, waiting for the other thread", run.idle()},
+                                                          {"bookkeeping", run.bookkeeping()}};
   for (const auto& [name, seconds] : parts)
     out << "  " << std::left << std::setw(36) << name << std::right << std::setprecision(2) << std::setw(8)
         << ms(seconds) << " ms " << std::setprecision(1) << std::setw(6) << share(seconds) << "%\n";

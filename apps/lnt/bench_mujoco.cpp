@@ -84,8 +84,24 @@ double testspeed(const std::string& model_file, int64_t steps, double noise, dou
   char line[512];
   double rate = -1.0;
   while (std::fgets(line, sizeof line, pipe))
-    if (std::sscanf(line, " Steps per second : %lf", &rate) != 1) std::sscanf(line, " Contacts per step : %lf", &contacts);
+    if (std::sscanf(line, " Steps per second : %lf", &rate) != 1)
+      std::sscanf(line, " Contacts per step : %lf", &contacts);
   pclose(pipe);
+  return rate;
+}
+
+// mujoco-testspeed's physics steps/s on the task's own model, starting where the task starts (its
+// reset state becomes qpos0), saved to `file` for it; `contacts` receives its contacts per step.
+double testspeed_of_task(MujocoTask& task, const std::filesystem::path& file, double steps, double noise,
+                         double& contacts) {
+  std::vector<float> obs(static_cast<size_t>(task.observation_space().flat_size()));
+  task.reset(0, obs);
+  mjModel* copy = mj_copyModel(nullptr, task.physics().model());
+  std::copy(task.physics().data()->qpos, task.physics().data()->qpos + copy->nq, copy->qpos0);
+  mj_saveModel(copy, file.c_str(), nullptr, 0);
+  mj_deleteModel(copy);
+  const double rate = testspeed(file.string(), static_cast<int64_t>(steps), noise, contacts);
+  if (!std::getenv("LNT_KEEP_BENCH_MODELS")) std::filesystem::remove(file);
   return rate;
 }
 
@@ -96,12 +112,14 @@ int run_mujoco_bench(const BenchOptions& o) {
   const bool have_testspeed = std::filesystem::exists("/usr/bin/mujoco-testspeed");
   if (!have_testspeed) std::cerr << "warning: /usr/bin/mujoco-testspeed is missing (apt install libmujoco-samples)\n";
   const double noise = 0.01;  // testspeed's control noise
-  out << std::fixed << std::setprecision(1) << "lnt bench --mujoco: " << o.seconds << " s per figure, one thread, control noise "
-            << std::setprecision(2) << noise << " (as mujoco-testspeed), physics steps/s\n\n"
-            << std::left << std::setw(16) << "task" << std::right << std::setw(6) << "skip" << std::setw(14)
-            << "env steps/s" << std::setw(14) << "lnt" << std::setw(14) << "testspeed" << std::setw(12) << "overhead" << std::setw(12) << "mj_step" << std::setw(12) << "overhead"
-            << std::setw(18) << "lnt, corner a" << std::setw(12) << "contacts" << std::setw(12) << "(testspeed)"
-            << "\n";
+  out << std::fixed << std::setprecision(1) << "lnt bench --mujoco: " << o.seconds
+      << " s per figure, one thread, control noise " << std::setprecision(2) << noise
+      << " (as mujoco-testspeed), physics steps/s\n\n"
+      << std::left << std::setw(16) << "task" << std::right << std::setw(6) << "skip" << std::setw(14) << "env steps/s"
+      << std::setw(14) << "lnt" << std::setw(14) << "testspeed" << std::setw(12) << "overhead" << std::setw(12)
+      << "mj_step" << std::setw(12) << "overhead" << std::setw(18) << "lnt, corner a" << std::setw(12) << "contacts"
+      << std::setw(12) << "(testspeed)"
+      << "\n";
   nlohmann::json report = nlohmann::json::array();
   const auto dir = std::filesystem::temp_directory_path();
   for (const EnvSpec& spec : EnvRegistry::global().all()) {
@@ -115,24 +133,16 @@ int run_mujoco_bench(const BenchOptions& o) {
     const double raw_rate = raw_steps_per_second(task, noise, o.seconds);
     const double physics_rate = env_rate * task.frame_skip();
     double reference = -1.0;
-    if (have_testspeed) {
-      const std::string file = (dir / ("lnt-bench-" + spec.name + ".mjb")).string();
-      // the same model, starting where the task starts: its reset state becomes qpos0
-      std::vector<float> obs(static_cast<size_t>(env->observation_space().flat_size()));
-      env->reset(0, obs);
-      mjModel* copy = mj_copyModel(nullptr, task.physics().model());
-      std::copy(task.physics().data()->qpos, task.physics().data()->qpos + copy->nq, copy->qpos0);
-      mj_saveModel(copy, file.c_str(), nullptr, 0);
-      mj_deleteModel(copy);
-      reference = testspeed(file, static_cast<int64_t>(physics_rate * o.seconds), noise, reference_contacts);
-      if (!std::getenv("LNT_KEEP_BENCH_MODELS")) std::filesystem::remove(file);
-    }
+    if (have_testspeed)
+      reference = testspeed_of_task(task, dir / ("lnt-bench-" + spec.name + ".mjb"), physics_rate * o.seconds, noise,
+                                    reference_contacts);
     out << std::left << std::setw(16) << spec.name << std::right << std::setw(6) << task.frame_skip()
-              << std::setprecision(0) << std::setw(14) << env_rate << std::setw(14) << physics_rate << std::setw(14)
-              << reference << std::setw(11) << std::setprecision(1) << 100.0 * (reference / physics_rate - 1.0)
-              << "%" << std::setprecision(0) << std::setw(12) << raw_rate << std::setw(11) << std::setprecision(1)
-              << 100.0 * (raw_rate / physics_rate - 1.0) << "%" << std::setprecision(0) << std::setw(18) << random_rate * task.frame_skip() << std::setprecision(1)
-              << std::setw(12) << contacts << std::setw(12) << reference_contacts << "\n";
+        << std::setprecision(0) << std::setw(14) << env_rate << std::setw(14) << physics_rate << std::setw(14)
+        << reference << std::setw(11) << std::setprecision(1) << 100.0 * (reference / physics_rate - 1.0) << "%"
+        << std::setprecision(0) << std::setw(12) << raw_rate << std::setw(11) << std::setprecision(1)
+        << 100.0 * (raw_rate / physics_rate - 1.0) << "%" << std::setprecision(0) << std::setw(18)
+        << random_rate * task.frame_skip() << std::setprecision(1) << std::setw(12) << contacts << std::setw(12)
+        << reference_contacts << "\n";
     report.push_back({{"task", spec.name},
                       {"frame_skip", task.frame_skip()},
                       {"env_steps_per_second", env_rate},
@@ -144,7 +154,7 @@ int run_mujoco_bench(const BenchOptions& o) {
                       {"physics_steps_per_second_random_actions", random_rate * task.frame_skip()}});
   }
   out << "\noverhead: how much faster mujoco-testspeed, or a bare mj_step loop, steps the same model "
-               "than lnt's task wrapper does (physics steps/s)\n";
+         "than lnt's task wrapper does (physics steps/s)\n";
   if (!o.json_out.empty()) {
     write_bench_report(report, o.json_out);
   }

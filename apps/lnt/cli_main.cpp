@@ -70,8 +70,8 @@ void load_plugins(const std::vector<std::string>& given, const std::string& run_
   // only a folder that holds a run (or a sweep) says which code it needs; the command names any other
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!run_folder.empty() && (fs::exists(lnt::RunFolder(run_folder).config(), ec) ||
-                              lnt::SweepFolder(run_folder).holds_sweep()))
+  if (!run_folder.empty() &&
+      (fs::exists(lnt::RunFolder(run_folder).config(), ec) || lnt::SweepFolder(run_folder).holds_sweep()))
     lnt::load_recorded_plugins(run_folder);
   std::string list;
   for (const std::string& path : lnt::loaded_plugins()) list += (list.empty() ? "" : ":") + path;

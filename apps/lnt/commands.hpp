@@ -22,9 +22,9 @@ namespace lnt::cli {
 
 // Settings of `lnt train`: what to train or resume (a sweep's RunAttempt), and what to show.
 struct TrainOptions : RunAttempt {
-  bool progress = true;                // Progress lines.
-  bool plots = true;                   // Plots at the end.
-  bool plots_when_stopped = true;      // Also when a signal stops the run.
+  bool progress = true;            // Progress lines.
+  bool plots = true;               // Plots at the end.
+  bool plots_when_stopped = true;  // Also when a signal stops the run.
 };
 
 // run_commands.cpp: one run folder.
@@ -60,15 +60,15 @@ int run_baseline(const std::vector<std::string>& tasks, int64_t episodes, int64_
 // Settings of `lnt sweep` (and `lnt demo`, a sweep over the bundled 4x4 configs): what the sweep
 // is (the library's SweepRequest), how its runs are made, or what to do instead with its folder.
 struct SweepOptions : SweepRequest {
-  int jobs = 2;                        // Runs at once (one process each).
-  bool overwrite = false;              // Start every run again, even those finished.
-  std::string backend = "local";       // local: child processes here; slurm: one job array.
-  SlurmOptions slurm;                  // --slurm-* flags, over the experiment file's [slurm].
-  std::string status;                  // Instead: the state of each run of the sweep in this folder.
-  std::string collect;                 // Instead: the table and figures of the sweep in this folder.
-  std::string archive;                 // Instead: copy the compact outputs of the sweep in this folder...
-  std::string into;                    // ...into this one (results/NAME), where --collect rebuilds them.
-  int task = -1;                       // Instead: make run number `task` of the sweep in `out` (a Slurm task).
+  int jobs = 2;                   // Runs at once (one process each).
+  bool overwrite = false;         // Start every run again, even those finished.
+  std::string backend = "local";  // local: child processes here; slurm: one job array.
+  SlurmOptions slurm;             // --slurm-* flags, over the experiment file's [slurm].
+  std::string status;             // Instead: the state of each run of the sweep in this folder.
+  std::string collect;            // Instead: the table and figures of the sweep in this folder.
+  std::string archive;            // Instead: copy the compact outputs of the sweep in this folder...
+  std::string into;               // ...into this one (results/NAME), where --collect rebuilds them.
+  int task = -1;                  // Instead: make run number `task` of the sweep in `out` (a Slurm task).
 };
 
 // Run every cell (config x grid values) with every seed, skipping runs
@@ -85,15 +85,15 @@ int run_compare(const std::string& a, const std::string& b, const std::vector<st
 
 // Settings of `lnt bench`.
 struct BenchOptions {
-  int64_t observations = 17;             // Observation size of the synthetic transitions.
-  int64_t actions = 6;                   // Action size.
-  std::vector<int64_t> hidden{256, 256}; // Hidden widths of actor and critics.
-  double seconds = 3.0;                  // Measuring time per figure.
-  bool python = false;                   // Also run the PyTorch reference (bench/sac_reference.py).
-  bool mujoco = false;                   // Instead: simulation speed of the MuJoCo tasks vs mujoco-testspeed.
-  std::string loop;                      // Instead: the training loop of this config, after its warm-up.
-  std::vector<std::string> overrides;    // section.key=value for the loop's config.
-  std::string json_out;                  // Also write the figures to this JSON file ("-": stdout).
+  int64_t observations = 17;              // Observation size of the synthetic transitions.
+  int64_t actions = 6;                    // Action size.
+  std::vector<int64_t> hidden{256, 256};  // Hidden widths of actor and critics.
+  double seconds = 3.0;                   // Measuring time per figure.
+  bool python = false;                    // Also run the PyTorch reference (bench/sac_reference.py).
+  bool mujoco = false;                    // Instead: simulation speed of the MuJoCo tasks vs mujoco-testspeed.
+  std::string loop;                       // Instead: the training loop of this config, after its warm-up.
+  std::vector<std::string> overrides;     // section.key=value for the loop's config.
+  std::string json_out;                   // Also write the figures to this JSON file ("-": stdout).
 };
 
 // Where a bench's readable lines go: stdout, or stderr when its JSON goes to stdout.
@@ -119,8 +119,8 @@ struct RenderOptions {
   std::string out;         // .mp4 (every step) or .png (a strip of `frames` steps).
   int frames = 6;          // Moments in a PNG strip.
   int width = 640, height = 480;
-  int64_t steps = 0;       // Steps per phase; 0: the run's horizon T.
-  int64_t seed = 0;        // Seed of the initial state.
+  int64_t steps = 0;  // Steps per phase; 0: the run's horizon T.
+  int64_t seed = 0;   // Seed of the initial state.
 };
 
 // Draw a rollout (forward, then reset policy) or an initial state offscreen.

@@ -12,15 +12,15 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "subcommand.hpp"
 #include "lnt/core/error.hpp"
+#include "lnt/run/baseline.hpp"
 #include "lnt/run/folders.hpp"
 #include "lnt/run/run_folder.hpp"
-#include "lnt/run/baseline.hpp"
-#include "lnt/sweep/run_metrics.hpp"
 #include "lnt/run/run_summary.hpp"
+#include "lnt/sweep/run_metrics.hpp"
 #include "lnt/sweep/seed_aggregate.hpp"
 #include "lnt/sweep/sweep_table.hpp"
+#include "subcommand.hpp"
 
 namespace lnt::cli {
 namespace fs = std::filesystem;
@@ -48,8 +48,7 @@ std::vector<fs::path> run_folders(const fs::path& path) {
   if (fs::is_directory(path, ec)) {
     for (const auto& entry : fs::directory_iterator(path, ec))
       if (entry.is_directory() && is_run_folder(entry.path())) folders.push_back(entry.path());
-    if (folders.empty())
-      throw UserError("'" + path.string() + "' holds no run folder (a folder with a summary.json)");
+    if (folders.empty()) throw UserError("'" + path.string() + "' holds no run folder (a folder with a summary.json)");
   } else {
     const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
     const std::string prefix = path.filename().string() + "-seed";
@@ -111,10 +110,8 @@ void describe(std::ostream& out, const char* side, const RunSet& set) {
   }
 }
 
-}  // namespace
-
-int run_compare(const std::string& a_path, const std::string& b_path, const std::vector<std::string>& metric_names,
-                const std::string& json_out) {
+// The metrics a user named, or the sweep table's with their evaluation trends.
+std::vector<const RunMetric*> metrics_named(const std::vector<std::string>& metric_names) {
   std::vector<const RunMetric*> metrics;
   for (const std::string& name : metric_names) {
     const RunMetric* m = find_run_metric(name);
@@ -129,11 +126,12 @@ int run_compare(const std::string& a_path, const std::string& b_path, const std:
     for (const std::string& name : default_table_metrics()) metrics.push_back(find_run_metric(name));
     metrics = with_eval_trends(metrics);
   }
-  const RunSet a = read_runs(a_path), b = read_runs(b_path);
-  std::ostringstream out;
-  describe(out, "A", a);
-  describe(out, "B", b);
-  if (tasks_of(a) != tasks_of(b)) out << "warning: A and B ran different tasks or budgets\n";
+  return metrics;
+}
+
+// One line per metric: both sides' means and IQMs with intervals, and P(A better); also into `report`.
+void compare_metrics(std::ostream& out, const RunSet& a, const RunSet& b, const std::vector<const RunMetric*>& metrics,
+                     nlohmann::json& report) {
   int name_width = 8;
   for (const RunMetric* m : metrics) name_width = std::max(name_width, static_cast<int>(std::strlen(m->name)) + 2);
   constexpr int kEstimate = 28;
@@ -143,9 +141,6 @@ int run_compare(const std::string& a_path, const std::string& b_path, const std:
       << std::setw(kEstimate) << "B mean [95% CI]" << std::setw(kEstimate) << "A IQM [95% CI]" << std::setw(kEstimate)
       << "B IQM [95% CI]"
       << "P(A better) [95% CI]\n";
-  nlohmann::json report{{"a", {{"path", a.path}, {"runs", a.names}}},
-                        {"b", {{"path", b.path}, {"runs", b.names}}},
-                        {"metrics", nlohmann::json::object()}};
   bool few_seeds = false;
   for (const RunMetric* m : metrics) {
     const std::vector<double> x = values_of(a, *m), y = values_of(b, *m);
@@ -169,7 +164,10 @@ int run_compare(const std::string& a_path, const std::string& b_path, const std:
   }
   if (few_seeds) out << "! fewer than " << kFewSeeds << " seeds: the interval says little\n";
   report["few_seeds"] = few_seeds;
-  // doing nothing beside each side's deployed return
+}
+
+// Doing nothing beside each side's deployed return; also into `report`.
+void compare_idle(std::ostream& out, const RunSet& a, const RunSet& b, nlohmann::json& report) {
   out << "\n";
   for (const auto& [side, set] : {std::pair<const char*, const RunSet*>{"a", &a}, {"b", &b}}) {
     const IdleComparison idle = compare_with_idle(set->runs, std::string("compare|eval_return_last_k|") + side);
@@ -182,6 +180,23 @@ int run_compare(const std::string& a_path, const std::string& b_path, const std:
     report[side]["idle_return"] = idle.idle_return ? nlohmann::json(*idle.idle_return) : nlohmann::json();
     report[side]["beats_idle"] = idle.beats_idle ? nlohmann::json(*idle.beats_idle) : nlohmann::json();
   }
+}
+
+}  // namespace
+
+int run_compare(const std::string& a_path, const std::string& b_path, const std::vector<std::string>& metric_names,
+                const std::string& json_out) {
+  const std::vector<const RunMetric*> metrics = metrics_named(metric_names);
+  const RunSet a = read_runs(a_path), b = read_runs(b_path);
+  std::ostringstream out;
+  describe(out, "A", a);
+  describe(out, "B", b);
+  if (tasks_of(a) != tasks_of(b)) out << "warning: A and B ran different tasks or budgets\n";
+  nlohmann::json report{{"a", {{"path", a.path}, {"runs", a.names}}},
+                        {"b", {{"path", b.path}, {"runs", b.names}}},
+                        {"metrics", nlohmann::json::object()}};
+  compare_metrics(out, a, b, metrics, report);
+  compare_idle(out, a, b, report);
   std::cout << out.str();
   if (!json_out.empty()) write_file_atomically(json_out, report.dump(2) + "\n");
   return 0;

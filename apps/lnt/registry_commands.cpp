@@ -7,7 +7,6 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "subcommand.hpp"
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
@@ -15,6 +14,7 @@
 #include "lnt/envs/registry.hpp"
 #include "lnt/sweep/experiment_plan.hpp"
 #include "lnt/sweep/run_metrics.hpp"
+#include "subcommand.hpp"
 
 namespace lnt::cli {
 
@@ -34,13 +34,25 @@ std::string cell(const std::string& text) {
 }
 
 const std::vector<std::string> kSectionDocs{
-    "run", "budget, seeds and outputs", "env", "the environment", "lnt", "the training protocol",
-    "forward", "the forward agent", "reset", "the reset agent (lnt mode only)",
-    "failure", "the failure critic and its veto (lnt mode only, off by default)",
-    "experiment", "what the experiment runs and shows; also `set`, a table of config keys for every run",
-    "tiers.NAME", "one budget tier; also `set`, config keys for its runs, and `slurm`, its own [slurm] keys",
-    "slurm", "sbatch options of `--backend slurm`: a tier's `slurm` table wins over these, a flag --slurm-KEY "
-             "(`_` written `-`) wins over both"};
+    "run",
+    "budget, seeds and outputs",
+    "env",
+    "the environment",
+    "lnt",
+    "the training protocol",
+    "forward",
+    "the forward agent",
+    "reset",
+    "the reset agent (lnt mode only)",
+    "failure",
+    "the failure critic and its veto (lnt mode only, off by default)",
+    "experiment",
+    "what the experiment runs and shows; also `set`, a table of config keys for every run",
+    "tiers.NAME",
+    "one budget tier; also `set`, config keys for its runs, and `slurm`, its own [slurm] keys",
+    "slurm",
+    "sbatch options of `--backend slurm`: a tier's `slurm` table wins over these, a flag --slurm-KEY "
+    "(`_` written `-`) wins over both"};
 
 std::string section_doc(const std::string& section) {
   for (size_t i = 0; i + 1 < kSectionDocs.size(); i += 2)
@@ -66,8 +78,8 @@ void print_markdown(const std::vector<KeyDoc>& keys) {
       if (!algo.empty()) std::cout << "\n### algo = \"" << algo << "\"\n";
       std::cout << "\n| key | default | allowed | what it does |\n|---|---|---|---|\n";
     }
-    std::cout << "| `" << k.key << "` | `" << cell(k.default_value) << "` | " << cell(k.allowed) << " | "
-              << cell(k.doc) << " |\n";
+    std::cout << "| `" << k.key << "` | `" << cell(k.default_value) << "` | " << cell(k.allowed) << " | " << cell(k.doc)
+              << " |\n";
   }
 }
 
@@ -80,8 +92,8 @@ void print_experiment_markdown(const std::vector<KeyDoc>& keys) {
       std::cout << (&k == &keys.front() ? "" : "\n") << "`[" << section << "]`: " << cell(section_doc(section))
                 << "\n\n| key | default | allowed | what it does |\n|---|---|---|---|\n";
     }
-    std::cout << "| `" << k.key << "` | `" << cell(k.default_value) << "` | " << cell(k.allowed) << " | "
-              << cell(k.doc) << " |\n";
+    std::cout << "| `" << k.key << "` | `" << cell(k.default_value) << "` | " << cell(k.allowed) << " | " << cell(k.doc)
+              << " |\n";
   }
 }
 
@@ -99,8 +111,7 @@ void print_plain(const std::vector<KeyDoc>& keys) {
       if (!algo.empty()) std::cout << "  with algo = \"" << algo << "\":\n";
     }
     const std::string indent = k.algo.empty() ? "  " : "    ";
-    std::cout << indent << std::left << std::setw(28) << k.key << std::setw(14) << k.default_value << k.allowed
-              << "\n"
+    std::cout << indent << std::left << std::setw(28) << k.key << std::setw(14) << k.default_value << k.allowed << "\n"
               << indent << "    " << k.doc << "\n";
   }
 }
@@ -109,10 +120,12 @@ void print_plain(const std::vector<KeyDoc>& keys) {
 
 int run_envs() {
   size_t tags_width = 6;
-  for (const EnvSpec& spec : EnvRegistry::global().all()) tags_width = std::max(tags_width, joined_tags(spec).size() + 2);
+  for (const EnvSpec& spec : EnvRegistry::global().all())
+    tags_width = std::max(tags_width, joined_tags(spec).size() + 2);
   const int tw = static_cast<int>(tags_width);
   std::cout << std::left << std::setw(26) << "name" << std::setw(10) << "obs" << std::setw(14) << "actions"
-            << std::setw(9) << "horizon" << std::setw(tw) << "tags" << "description\n";
+            << std::setw(9) << "horizon" << std::setw(tw) << "tags"
+            << "description\n";
   for (const EnvSpec& spec : EnvRegistry::global().all()) {
     auto env = spec.make(EnvConfig{spec.name, 0, {}, {}});
     std::cout << std::setw(26) << spec.name << std::setw(10) << env->observation_space().describe() << std::setw(14)
@@ -126,7 +139,8 @@ int run_keys(const std::string& section, bool markdown, bool experiment) {
   std::vector<KeyDoc> keys = experiment ? experiment_keys() : config_keys();
   if (!section.empty()) {
     std::vector<KeyDoc> kept;
-    std::copy_if(keys.begin(), keys.end(), std::back_inserter(kept), [&](const KeyDoc& k) { return k.section == section; });
+    std::copy_if(keys.begin(), keys.end(), std::back_inserter(kept),
+                 [&](const KeyDoc& k) { return k.section == section; });
     if (kept.empty()) {
       std::string sections;
       for (const KeyDoc& k : keys)

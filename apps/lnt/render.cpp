@@ -13,18 +13,18 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "subcommand.hpp"
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
-#include "lnt/run/trained_run.hpp"
+#include "lnt/render/canvas.hpp"
+#include "lnt/render/offscreen_renderer.hpp"
+#include "lnt/render/view.hpp"
 #include "lnt/run/checkpoint_store.hpp"
 #include "lnt/run/folder_lock.hpp"
 #include "lnt/run/folders.hpp"
 #include "lnt/run/runtime.hpp"
-#include "lnt/render/canvas.hpp"
-#include "lnt/render/offscreen_renderer.hpp"
-#include "lnt/render/view.hpp"
+#include "lnt/run/trained_run.hpp"
+#include "subcommand.hpp"
 
 namespace lnt::cli {
 
@@ -34,10 +34,10 @@ namespace {
 
 // One moment of the rollout.
 struct Moment {
-  std::string phase;   // "start", "forward" or "reset".
-  int64_t step = 0;    // Step within the phase.
-  double reward = 0.0; // Forward reward (forward phase) or reset reward (reset phase).
-  int64_t index = 0;   // Position in the whole rollout.
+  std::string phase;    // "start", "forward" or "reset".
+  int64_t step = 0;     // Step within the phase.
+  double reward = 0.0;  // Forward reward (forward phase) or reset reward (reset phase).
+  int64_t index = 0;    // Position in the whole rollout.
 };
 
 std::string subtitle(const Moment& m) {
@@ -99,7 +99,8 @@ std::pair<int64_t, double> roll_out(Environment& env, Scene& scene, uint64_t see
 }
 
 // A strip: `frames` moments evenly spaced over the rollout, side by side.
-void write_strip(const RenderOptions& o, int64_t moments, const std::function<void(const std::function<void(const Moment&)>&)>& replay,
+void write_strip(const RenderOptions& o, int64_t moments,
+                 const std::function<void(const std::function<void(const Moment&)>&)>& replay,
                  const std::function<const std::vector<uint8_t>&(const Moment&)>& draw) {
   const int64_t n = std::min<int64_t>(std::max(o.frames, 1), moments);
   std::vector<int64_t> wanted;
@@ -121,14 +122,16 @@ int run_render(const RenderOptions& o) {
   // drawing into a run folder makes render one of its writers
   std::optional<FolderLock> lock;
   if (!o.run_dir.empty()) {
-    const fs::path folder = fs::weakly_canonical(o.run_dir), out_dir = fs::weakly_canonical(fs::absolute(o.out)).parent_path();
+    const fs::path folder = fs::weakly_canonical(o.run_dir),
+                   out_dir = fs::weakly_canonical(fs::absolute(o.out)).parent_path();
     const auto [end, rest] = std::mismatch(folder.begin(), folder.end(), out_dir.begin(), out_dir.end());
     if (end == folder.end() && fs::exists(RunFolder(folder).config())) lock.emplace(folder, "lnt render");
   }
   Scene scene = load_scene(o);
   const EnvSpec& spec = check_env_config(scene.env_config);
   if (!spec.view)
-    throw UserError("render: '" + spec.name + "' does not say how it is drawn: give its EnvSpec a view, a function "
+    throw UserError("render: '" + spec.name +
+                    "' does not say how it is drawn: give its EnvSpec a view, a function "
                     "(Environment&, width, height) -> std::unique_ptr<View> that draws the current state (a Canvas "
                     "does for a 2-D task; docs/environments.md)");
   const auto extension = fs::path(o.out).extension();
@@ -170,8 +173,8 @@ namespace {
 class RenderCommand : public Subcommand {
  public:
   explicit RenderCommand(CLI::App& app)
-      : Subcommand(app.add_subcommand("render",
-                                      "draw a run's forward and reset policies (MP4 or PNG strip), or a task")) {
+      : Subcommand(
+            app.add_subcommand("render", "draw a run's forward and reset policies (MP4 or PNG strip), or a task")) {
     command_->add_option("run_dir", o_.run_dir, "run folder");
     command_->add_option("--env", o_.env, "draw this task's initial state instead of a run");
     command_->add_option("--checkpoint", o_.checkpoint, "checkpoint folder (default RUN_DIR/checkpoints)");

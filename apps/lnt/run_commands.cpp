@@ -8,20 +8,20 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "subcommand.hpp"
 #include "lnt/agents/agent_registry.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/deploy/export.hpp"
-#include "lnt/run/trained_run.hpp"
 #include "lnt/envs/registry.hpp"
+#include "lnt/run/baseline.hpp"
 #include "lnt/run/checkpoint_store.hpp"
 #include "lnt/run/folders.hpp"
 #include "lnt/run/run.hpp"
-#include "lnt/run/baseline.hpp"
 #include "lnt/run/run_summary.hpp"
 #include "lnt/run/runtime.hpp"
+#include "lnt/run/trained_run.hpp"
 #include "lnt/trainer/evaluation.hpp"
+#include "subcommand.hpp"
 
 namespace lnt::cli {
 
@@ -67,7 +67,7 @@ int run_train(TrainOptions o) {
     // with --resume every positional argument is an override
     if (!o.config.empty()) o.overrides.insert(o.overrides.begin(), o.config);
     result = resume_run(o.resume, o.overrides, options,
-                               o.resume_previous ? CheckpointGeneration::previous : CheckpointGeneration::latest);
+                        o.resume_previous ? CheckpointGeneration::previous : CheckpointGeneration::latest);
   } else {
     if (o.config.empty()) throw UserError("train needs a config file, or --resume RUN_DIR");
     result = train_run(load_config(o.config, o.overrides), options);
@@ -92,12 +92,14 @@ int run_eval(const std::string& run_dir, int64_t episodes, bool json) {
   const EvalResult idle = idle_evaluation(*env, config.env.horizon, episodes, seed);
   if (json) {
     auto of = [](const EvalResult& e) {
-      return nlohmann::json{{"episodes", e.episodes}, {"mean_return", e.mean_return},
-                            {"success_rate", e.success_rate}, {"irreversible_rate", e.irreversible_rate}};
+      return nlohmann::json{{"episodes", e.episodes},
+                            {"mean_return", e.mean_return},
+                            {"success_rate", e.success_rate},
+                            {"irreversible_rate", e.irreversible_rate}};
     };
-    std::cout << nlohmann::json{{"run", run_dir}, {"env", config.env.name}, {"deployed", of(r)}, {"idle", of(idle)}}
-                     .dump(2)
-              << "\n";
+    std::cout
+        << nlohmann::json{{"run", run_dir}, {"env", config.env.name}, {"deployed", of(r)}, {"idle", of(idle)}}.dump(2)
+        << "\n";
     return 0;
   }
   const EnvSpec* spec = EnvRegistry::global().find(config.env.name);
@@ -187,7 +189,8 @@ class EvalCommand : public Subcommand {
 class ExportCommand : public Subcommand {
  public:
   explicit ExportCommand(CLI::App& app)
-      : Subcommand(app.add_subcommand("export", "a run's policies and abort test as ONNX models, for use outside lnt")) {
+      : Subcommand(
+            app.add_subcommand("export", "a run's policies and abort test as ONNX models, for use outside lnt")) {
     command_->add_option("run_dir", run_dir_, "run folder")->required();
     command_->add_option("--out", out_, "folder of the export (default: RUN/export)");
   }
@@ -200,7 +203,8 @@ class ExportCommand : public Subcommand {
 
 class PlotCommand : public Subcommand {
  public:
-  explicit PlotCommand(CLI::App& app) : Subcommand(app.add_subcommand("plot", "plot one run folder, or compare several")) {
+  explicit PlotCommand(CLI::App& app)
+      : Subcommand(app.add_subcommand("plot", "plot one run folder, or compare several")) {
     command_->add_option("run_dirs", run_dirs_, "run folders")->required();
     command_->add_option("--out", out_,
                          "where the plots go instead of each RUN/plots: one run's into OUT, several runs' into "

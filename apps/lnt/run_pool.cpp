@@ -71,8 +71,8 @@ std::vector<std::string> train_argv(const fs::path& self, const RunAttempt& atte
 }
 
 std::string fallback_line(int exit_code, bool fresh) {
-  return "resuming failed (exit " + std::to_string(exit_code) + "): " +
-         (fresh ? "starting the run again" : "resuming from the previous checkpoint");
+  return "resuming failed (exit " + std::to_string(exit_code) +
+         "): " + (fresh ? "starting the run again" : "resuming from the previous checkpoint");
 }
 
 }  // namespace
@@ -84,8 +84,13 @@ namespace {
 class Pool {
  public:
   Pool(std::vector<RunJob>& jobs, int parallel, const fs::path& logs, size_t* started)
-      : jobs_(jobs), parallel_(parallel), logs_(logs), started_(started), self_(own_executable()),
-        exit_codes_(jobs.size(), 0), attempt_(jobs.size(), 0) {
+      : jobs_(jobs),
+        parallel_(parallel),
+        logs_(logs),
+        started_(started),
+        self_(own_executable()),
+        exit_codes_(jobs.size(), 0),
+        attempt_(jobs.size(), 0) {
     if (self_.empty()) throw UserError("cannot find the lnt binary itself (/proc/self/exe)");
     for (size_t i = 0; i < jobs.size(); ++i)
       if (jobs[i].start != RunJob::Start::finished) queue_.push_back(i);
@@ -145,7 +150,8 @@ class Pool {
         running_[pid] = i;
         if (started_) ++*started_;
         // where it starts (a resumed run: its checkpoint's steps), for its rate
-        first_seen_[i] = {std::max<int64_t>(0, steps_done(logs_.parent_path() / jobs_[i].run.name)), seconds_since(start_)};
+        first_seen_[i] = {std::max<int64_t>(0, steps_done(logs_.parent_path() / jobs_[i].run.name)),
+                          seconds_since(start_)};
       }
     }
   }
@@ -184,13 +190,14 @@ class Pool {
       rate_sum += rate;
       steps_left += static_cast<double>(std::max<int64_t>(0, total - done));
       line << "; " << jobs_[i].run.name << " " << done << "/" << total;
-      if (rate > 0) line << " (" << std::fixed << std::setprecision(0) << rate << " steps/s, " << duration(
-                            static_cast<double>(std::max<int64_t>(0, total - done)) / rate) << " left)";
+      if (rate > 0)
+        line << " (" << std::fixed << std::setprecision(0) << rate << " steps/s, "
+             << duration(static_cast<double>(std::max<int64_t>(0, total - done)) / rate) << " left)";
     }
     if (line.str().empty()) return;
     for (size_t k = next_; k < queue_.size(); ++k) steps_left += static_cast<double>(total_steps(queue_[k]));
-    std::cout << "  sweep at " << std::fixed << std::setprecision(0) << now << " s: " << ended_ << "/"
-              << queue_.size() << " ended" << line.str();
+    std::cout << "  sweep at " << std::fixed << std::setprecision(0) << now << " s: " << ended_ << "/" << queue_.size()
+              << " ended" << line.str();
     if (rate_sum > 0) std::cout << "; about " << duration(steps_left / rate_sum) << " left in all";
     std::cout << "\n" << std::flush;
   }
@@ -199,9 +206,12 @@ class Pool {
   static std::string duration(double seconds) {
     std::ostringstream o;
     o << std::fixed << std::setprecision(0);
-    if (seconds < 120) o << seconds << " s";
-    else if (seconds < 7200) o << seconds / 60 << " min";
-    else o << std::setprecision(1) << seconds / 3600 << " h";
+    if (seconds < 120)
+      o << seconds << " s";
+    else if (seconds < 7200)
+      o << seconds / 60 << " min";
+    else
+      o << std::setprecision(1) << seconds / 3600 << " h";
     return o.str();
   }
 
@@ -225,9 +235,9 @@ class Pool {
     ++ended_;
     const int code = exit_codes_[i];
     std::cout << "  [" << ended_ << "/" << queue_.size() << "] " << jobs_[i].run.name
-              << (code == 0    ? " done"
+              << (code == 0   ? " done"
                   : stopping_ ? " stopped (exit " + std::to_string(code) + ")"
-                               : " FAILED (exit " + std::to_string(code) + ", see log)")
+                              : " FAILED (exit " + std::to_string(code) + ", see log)")
               << " at " << std::fixed << std::setprecision(0) << seconds_since(start_) << " s\n"
               << std::flush;
   }
@@ -239,7 +249,7 @@ class Pool {
   const fs::path self_;
   std::vector<int> exit_codes_;
   std::vector<size_t> attempt_;
-  std::vector<size_t> queue_;       // The jobs to make, in order.
+  std::vector<size_t> queue_;  // The jobs to make, in order.
   std::map<pid_t, size_t> running_;
   size_t next_ = 0, finished_ = 0, ended_ = 0;  // finished: ended or never started; ended: ran and ended
   bool stopping_ = false;

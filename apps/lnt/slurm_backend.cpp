@@ -59,7 +59,7 @@ CommandOutput run_command(const std::vector<std::string>& argv) {
   char err_name[] = "/tmp/lnt-command-XXXXXX";
   const int err_fd = ::mkostemp(err_name, O_CLOEXEC);
   if (err_fd >= 0) ::unlink(err_name);  // gone with its descriptor, however this process ends
-  std::cout.flush();  // this process's lines first in a file or a pipe
+  std::cout.flush();                    // this process's lines first in a file or a pipe
   std::cerr.flush();
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -215,8 +215,8 @@ int submit_to_slurm(const Sweep& sweep, const SlurmOptions& slurm, const std::ve
     }
     const CommandOutput release = run_command({"scontrol", "release", id});
     if (release.code != 0) {
-      std::cerr << "error: scontrol release " << id << " failed (exit " << release.code << "): "
-                << trimmed(release.err) << "\nthe job is held; release it with `scontrol release " << id << "`\n";
+      std::cerr << "error: scontrol release " << id << " failed (exit " << release.code << "): " << trimmed(release.err)
+                << "\nthe job is held; release it with `scontrol release " << id << "`\n";
       return 1;
     }
   }

@@ -31,9 +31,9 @@ int submit_to_slurm(const Sweep& sweep, const SlurmOptions& slurm, const std::ve
 
 // One array task as the queue knows it.
 struct QueuedTask {
-  std::string id;     // "1234_5".
-  std::string state;  // PENDING, RUNNING, REQUEUED, COMPLETED, FAILED, ... (squeue, or sacct).
-  std::string reason; // squeue's reason for a pending task.
+  std::string id;      // "1234_5".
+  std::string state;   // PENDING, RUNNING, REQUEUED, COMPLETED, FAILED, ... (squeue, or sacct).
+  std::string reason;  // squeue's reason for a pending task.
 };
 
 // The sweep's tasks by array index, from the jobs in OUT/slurm/jobs.csv: in

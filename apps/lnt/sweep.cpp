@@ -47,7 +47,6 @@ std::string bundled_config_dir() {
 
 namespace {
 
-
 std::string describe_start(const Sweep& sweep, const std::vector<RunJob>& jobs) {
   size_t done = 0, resumed = 0;
   for (const RunJob& job : jobs) {
@@ -62,14 +61,14 @@ std::string describe_start(const Sweep& sweep, const std::vector<RunJob>& jobs) 
 }
 
 size_t finished_count(const std::vector<RunJob>& jobs) {
-  return static_cast<size_t>(std::count_if(jobs.begin(), jobs.end(),
-                                           [](const RunJob& j) { return j.start == RunJob::Start::finished; }));
+  return static_cast<size_t>(
+      std::count_if(jobs.begin(), jobs.end(), [](const RunJob& j) { return j.start == RunJob::Start::finished; }));
 }
 
 int report_missing(const Sweep& sweep, const std::vector<std::string>& missing) {
   if (missing.empty()) return 0;
-  std::cerr << "error: " << missing.size() << " runs did not finish (first: " << missing.front() << "); see their logs in "
-            << SweepFolder(sweep.out).logs().string() << "\n";
+  std::cerr << "error: " << missing.size() << " runs did not finish (first: " << missing.front()
+            << "); see their logs in " << SweepFolder(sweep.out).logs().string() << "\n";
   return 1;
 }
 
@@ -97,10 +96,11 @@ int run_local(Sweep& sweep, const SweepOptions& options) {
             << std::flush;
   const std::vector<int> exit_codes = run_pool(jobs, options.jobs, SweepFolder(sweep.out).logs(), &started_now);
   const double total = record_sitting(sweep.out, seconds_since(started), started_now, jobs.size());
-  const std::vector<std::string> missing = report_sweep(sweep, std::cout, {.exit_codes = &exit_codes, .wall_seconds = total});
+  const std::vector<std::string> missing =
+      report_sweep(sweep, std::cout, {.exit_codes = &exit_codes, .wall_seconds = total});
   if (sweep.from_file)
-    std::cout << "wall time of this tier over all sittings: " << std::fixed << std::setprecision(0) << total
-              << " s (" << SweepFolder(sweep.out).sittings().string() << ")\n";
+    std::cout << "wall time of this tier over all sittings: " << std::fixed << std::setprecision(0) << total << " s ("
+              << SweepFolder(sweep.out).sittings().string() << ")\n";
   if (stop_signal()) return 128 + stop_signal();
   return report_missing(sweep, missing);
 }
@@ -161,7 +161,6 @@ int run_task(const SweepOptions& options) {
   return run_in_process(job, log);
 }
 
-
 // Each run's state, from its folder and from the queue.
 int show_status(const fs::path& dir) {
   std::string backend;
@@ -185,7 +184,9 @@ int show_status(const fs::path& dir) {
     const int64_t done = steps_done(folder);
     const int64_t total = total_steps_of(run);
     std::string slurm;
-    if (queued) slurm = task->second.id + " " + slurm_state + (task->second.reason.empty() ? "" : " (" + task->second.reason + ")");
+    if (queued)
+      slurm =
+          task->second.id + " " + slurm_state + (task->second.reason.empty() ? "" : " (" + task->second.reason + ")");
     std::cout << std::setw(static_cast<int>(width)) << run.name << std::setw(13) << to_string(state) << std::setw(20)
               << ((done < 0 ? std::string("-") : std::to_string(done)) + " / " + std::to_string(total)) << slurm
               << "\n";
@@ -204,8 +205,7 @@ int show_status(const fs::path& dir) {
 }  // namespace
 
 int run_sweep(const SweepOptions& options) {
-  const int modes =
-      !options.status.empty() + !options.collect.empty() + !options.archive.empty() + (options.task >= 0);
+  const int modes = !options.status.empty() + !options.collect.empty() + !options.archive.empty() + (options.task >= 0);
   if (modes > 1) throw UserError("give one of --status, --collect, --archive and --task");
   if (modes == 1 && !options.configs.empty())
     throw UserError("--status, --collect, --archive and --task read the sweep from its folder: give no config files");

@@ -87,7 +87,8 @@ void add_sweep_options(CLI::App* cmd, SweepOptions& o) {
 class SweepCommand : public Subcommand {
  public:
   explicit SweepCommand(CLI::App& app)
-      : Subcommand(app.add_subcommand("sweep", "run configs, or an experiment file's grid, over seeds and compare them")),
+      : Subcommand(
+            app.add_subcommand("sweep", "run configs, or an experiment file's grid, over seeds and compare them")),
         slurm_(command_, "--slurm-", "Slurm: ") {
     command_->add_option("configs", o_.configs, "config files, or one experiment file (experiments/*.toml)");
     command_->add_option("--tier", o_.tier, "budget tier of the experiment file (quick, local, paper, ...)");

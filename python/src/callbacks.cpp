@@ -14,9 +14,7 @@ namespace lnt::python {
 namespace {
 
 // JSON text into Python objects and back (summaries, counters, callback states).
-py::object from_json(const nlohmann::json& value) {
-  return py::module_::import("json").attr("loads")(value.dump());
-}
+py::object from_json(const nlohmann::json& value) { return py::module_::import("json").attr("loads")(value.dump()); }
 nlohmann::json to_json(const py::handle& value) {
   return nlohmann::json::parse(py::module_::import("json").attr("dumps")(value).cast<std::string>());
 }
@@ -67,8 +65,8 @@ bool go_on(const py::object& returned) { return returned.is_none() || py::bool_(
 
 PythonCallback::PythonCallback(py::object callback) : callback_(std::move(callback)) {
   name_ = py::str(py::type::handle_of(callback_).attr("__name__"));
-  for (const char* method : {"on_run_start", "on_step", "on_evaluation", "on_episode", "on_checkpoint",
-                             "on_run_end", "state", "load_state"})
+  for (const char* method :
+       {"on_run_start", "on_step", "on_evaluation", "on_episode", "on_checkpoint", "on_run_end", "state", "load_state"})
     if (py::hasattr(callback_, method)) methods_.insert(method);
 }
 
@@ -126,7 +124,8 @@ void PythonCallback::load_state(const nlohmann::json& state) {
 
 std::vector<std::shared_ptr<Callback>> python_callbacks(const py::list& callbacks) {
   std::vector<std::shared_ptr<Callback>> out;
-  for (const py::handle& c : callbacks) out.push_back(std::make_shared<PythonCallback>(py::reinterpret_borrow<py::object>(c)));
+  for (const py::handle& c : callbacks)
+    out.push_back(std::make_shared<PythonCallback>(py::reinterpret_borrow<py::object>(c)));
   return out;
 }
 
@@ -138,13 +137,15 @@ void bind_callbacks(py::module_& m) {
       .def_property_readonly("env_steps", [](const RunContext& r) { return r.counters().env_steps; })
       .def_property_readonly("episodes", [](const RunContext& r) { return r.counters().episodes; })
       .def_property_readonly("hard_resets", [](const RunContext& r) { return r.counters().hard_resets; })
-      .def_property_readonly("counters", [](const RunContext& r) { return from_json(nlohmann::json(r.counters())); },
-                             "Every counter of the run, as summary.json's counters.")
-      .def_property_readonly("evaluation",
-                             [](const RunContext& r) -> py::object {
-                               return r.evaluation() ? py::object(evaluation_dict(*r.evaluation())) : py::none();
-                             },
-                             "The deployed evaluation after this episode, if one ran.")
+      .def_property_readonly(
+          "counters", [](const RunContext& r) { return from_json(nlohmann::json(r.counters())); },
+          "Every counter of the run, as summary.json's counters.")
+      .def_property_readonly(
+          "evaluation",
+          [](const RunContext& r) -> py::object {
+            return r.evaluation() ? py::object(evaluation_dict(*r.evaluation())) : py::none();
+          },
+          "The deployed evaluation after this episode, if one ran.")
       .def("request_checkpoint", &RunContext::request_checkpoint,
            "A checkpoint after this episode's calls (on_checkpoint follows).");
 }

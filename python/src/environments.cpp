@@ -22,7 +22,6 @@ py::dict space_dict(const Space& s) {
   return d;
 }
 
-
 // One of lnt's registered environments, stepped from Python.
 class LntEnv {
  public:
@@ -227,7 +226,8 @@ void register_env(const std::string& name, py::object factory, int64_t horizon, 
 
 // The C++ loop's trajectory of `name` from reset(seed) under `actions` (one row each):
 // (observations [T + 1, obs], rewards [T], reset rewards [T]), for comparing lnt.make's.
-py::tuple cpp_rollout(const std::string& name, uint64_t seed, py::array_t<float, py::array::c_style | py::array::forcecast> actions) {
+py::tuple cpp_rollout(const std::string& name, uint64_t seed,
+                      py::array_t<float, py::array::c_style | py::array::forcecast> actions) {
   EnvConfig config;
   config.name = name;
   check_env_config(config);

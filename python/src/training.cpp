@@ -55,31 +55,36 @@ py::tuple run(const std::string& config, const std::vector<std::string>& overrid
 }  // namespace
 
 void bind_training(py::module_& m) {
-  m.def("train", [](const std::string& config, const std::vector<std::string>& overrides, bool progress,
-                    bool plots, bool overwrite, const py::list& callbacks) {
-          return run(config, overrides, "", progress, plots, overwrite, callbacks);
-        },
-        py::arg("config"), py::arg("overrides"), py::arg("progress"), py::arg("plots"), py::arg("overwrite"),
-        py::arg("callbacks") = py::list());
-  m.def("resume", [](const std::string& run_dir, const std::vector<std::string>& overrides, bool progress,
-                     bool plots, const py::list& callbacks) {
-          return run("", overrides, run_dir, progress, plots, false, callbacks);
-        },
-        py::arg("run_dir"), py::arg("overrides"), py::arg("progress"), py::arg("plots"),
-        py::arg("callbacks") = py::list());
-  m.def("set_share_dir", [](const std::string& dir) { set_package_share_dir(dir); }, py::arg("dir"),
-        "Where the plot script lnt_plot.py is (the package's own copy).");
-  m.def("check_environment", [](const std::string& name, int64_t steps) {
-    CheckOptions options;
-    options.steps = steps;
-    std::vector<std::string> problems;
-    {
-      py::gil_scoped_release release;  // a Python environment takes the GIL for each call
-      problems = check_environment(EnvRegistry::global().get(name), options);
-    }
-    kept_python_error().reset();  // an exception it raised is among the problems, in words
-    return problems;
-  }, py::arg("name"), py::arg("steps"));
+  m.def(
+      "train",
+      [](const std::string& config, const std::vector<std::string>& overrides, bool progress, bool plots,
+         bool overwrite,
+         const py::list& callbacks) { return run(config, overrides, "", progress, plots, overwrite, callbacks); },
+      py::arg("config"), py::arg("overrides"), py::arg("progress"), py::arg("plots"), py::arg("overwrite"),
+      py::arg("callbacks") = py::list());
+  m.def(
+      "resume",
+      [](const std::string& run_dir, const std::vector<std::string>& overrides, bool progress, bool plots,
+         const py::list& callbacks) { return run("", overrides, run_dir, progress, plots, false, callbacks); },
+      py::arg("run_dir"), py::arg("overrides"), py::arg("progress"), py::arg("plots"),
+      py::arg("callbacks") = py::list());
+  m.def(
+      "set_share_dir", [](const std::string& dir) { set_package_share_dir(dir); }, py::arg("dir"),
+      "Where the plot script lnt_plot.py is (the package's own copy).");
+  m.def(
+      "check_environment",
+      [](const std::string& name, int64_t steps) {
+        CheckOptions options;
+        options.steps = steps;
+        std::vector<std::string> problems;
+        {
+          py::gil_scoped_release release;  // a Python environment takes the GIL for each call
+          problems = check_environment(EnvRegistry::global().get(name), options);
+        }
+        kept_python_error().reset();  // an exception it raised is among the problems, in words
+        return problems;
+      },
+      py::arg("name"), py::arg("steps"));
 }
 
 }  // namespace lnt::python

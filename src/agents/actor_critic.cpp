@@ -21,8 +21,8 @@ ActorCriticAgent::ActorCriticAgent(const ActorCriticConfig& config, const Space&
       rng_(seed),
       critics_(nullptr),
       target_critics_(nullptr),
-      buffer_(checked_replay_capacity(config.replay.buffer_size, observation_space.flat_size(), action_space.flat_size(),
-                                      name_),
+      buffer_(checked_replay_capacity(config.replay.buffer_size, observation_space.flat_size(),
+                                      action_space.flat_size(), name_),
               observation_space.flat_size(), action_space.flat_size()) {
   if (action_space.is_discrete())
     throw ConfigError(name_ + ".algo needs a box action space; this environment's actions are " +
@@ -179,7 +179,8 @@ EnsemblePass& ActorCriticAgent::critics_on_rows(const float* observations, const
 const float* ActorCriticAgent::actions_grad(int64_t members) {
   EnsemblePass& critics = *critic_pass_;
   const int64_t n = critics.rows(), in = critics.inputs();
-  if (input_grads_.size() < static_cast<size_t>(members * n * in)) input_grads_.resize(static_cast<size_t>(members * n * in));
+  if (input_grads_.size() < static_cast<size_t>(members * n * in))
+    input_grads_.resize(static_cast<size_t>(members * n * in));
   if (action_grads_.size() < static_cast<size_t>(n * action_size_))
     action_grads_.resize(static_cast<size_t>(n * action_size_));
   for_ranges(work_, members, [&](int64_t first, int64_t count) {
@@ -188,7 +189,8 @@ const float* ActorCriticAgent::actions_grad(int64_t members) {
   for (int64_t i = 0; i < n; ++i)
     for (int64_t j = 0; j < action_size_; ++j) {
       float sum = 0.0f;
-      for (int64_t m = 0; m < members; ++m) sum += input_grads_[static_cast<size_t>((m * n + i) * in + observation_size_ + j)];
+      for (int64_t m = 0; m < members; ++m)
+        sum += input_grads_[static_cast<size_t>((m * n + i) * in + observation_size_ + j)];
       action_grads_[static_cast<size_t>(i * action_size_ + j)] = sum;
     }
   return action_grads_.data();
@@ -221,7 +223,7 @@ double ActorCriticAgent::step_critics(const ReplayBatch& batch, const torch::Ten
   const torch::Tensor observations = shared ? batch.observations[0] : batch.observations.contiguous();
   const torch::Tensor actions = shared ? batch.actions[0] : batch.actions.contiguous();
   const float* x = critic_rows(observations.data_ptr<float>(), actions.data_ptr<float>(), shared ? b : k * b);
-  const torch::Tensor y = target.contiguous();                     // [K, B]
+  const torch::Tensor y = target.contiguous();  // [K, B]
   const float* wanted = y.data_ptr<float>();
   critics_->define_weight_grads();
   zero_gradients(*critic_optimizer_);
@@ -264,7 +266,8 @@ void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double
 
 UpdateStats ActorCriticAgent::update() {
   UpdateStats stats;
-  if (buffer_.size() < std::max(config_.replay.learning_starts, int64_t{1}) || observed_ % config_.replay.train_every != 0)
+  if (buffer_.size() < std::max(config_.replay.learning_starts, int64_t{1}) ||
+      observed_ % config_.replay.train_every != 0)
     return stats;
   const ReplayBatch batch = buffer_.sample(rng_, config_.replay.ensemble_size, config_.replay.batch_size,
                                            config_.replay.ensemble_batches == EnsembleBatches::independent);

@@ -45,8 +45,8 @@ double discount(const AgentConfig& config) {
   return AgentRegistry::global().get(config.algo).discount(config.settings);
 }
 
-std::unique_ptr<Agent> make_agent(const AgentConfig& config, const Space& observation_space,
-                                  const Space& action_space, uint64_t seed, const std::string& name) {
+std::unique_ptr<Agent> make_agent(const AgentConfig& config, const Space& observation_space, const Space& action_space,
+                                  uint64_t seed, const std::string& name) {
   return AgentRegistry::global().get(config.algo).make(config.settings, observation_space, action_space, seed, name);
 }
 

@@ -39,8 +39,8 @@ void read_counters(torch::serialize::InputArchive& archive, const std::string& k
   torch::Tensor saved;
   archive.read(key, saved);
   if (saved.numel() != static_cast<int64_t>(counters.size()))
-    throw std::invalid_argument("checkpoint: '" + key + "' holds " + std::to_string(saved.numel()) +
-                                " counters, not " + std::to_string(counters.size()));
+    throw std::invalid_argument("checkpoint: '" + key + "' holds " + std::to_string(saved.numel()) + " counters, not " +
+                                std::to_string(counters.size()));
   int64_t i = 0;
   for (int64_t* c : counters) *c = saved[i++].item<int64_t>();
 }

@@ -9,8 +9,8 @@
 
 namespace lnt {
 
-DdpgAgent::DdpgAgent(const DdpgConfig& config, const Space& observation_space, const Space& action_space,
-                     uint64_t seed, std::string name)
+DdpgAgent::DdpgAgent(const DdpgConfig& config, const Space& observation_space, const Space& action_space, uint64_t seed,
+                     std::string name)
     : ActorCriticAgent(config.base, observation_space, action_space, seed, std::move(name)),
       ddpg_(config),
       actor_(observation_size_, action_size_, config.base.hidden, config.base.actor_learning_rate, seed + 2),

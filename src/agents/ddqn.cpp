@@ -12,8 +12,8 @@
 
 namespace lnt {
 
-DdqnAgent::DdqnAgent(const DdqnConfig& config, const Space& observation_space,
-                     const Space& action_space, uint64_t seed, std::string name)
+DdqnAgent::DdqnAgent(const DdqnConfig& config, const Space& observation_space, const Space& action_space, uint64_t seed,
+                     std::string name)
     : config_(config),
       name_(std::move(name)),
       observation_space_(observation_space),
@@ -33,8 +33,8 @@ DdqnAgent::DdqnAgent(const DdqnConfig& config, const Space& observation_space,
   target_ = EnsembleMlp(net);
   target_->copy_parameters_from(*online_);
   for (auto& p : target_->parameters()) p.set_requires_grad(false);
-  optimizer_ = std::make_unique<torch::optim::Adam>(online_->parameters(),
-                                                    torch::optim::AdamOptions(config.learning_rate));
+  optimizer_ =
+      std::make_unique<torch::optim::Adam>(online_->parameters(), torch::optim::AdamOptions(config.learning_rate));
   input_ = torch::zeros({1, observation_size_});
   online_pass_.emplace(*online_);
   target_pass_.emplace(*target_);
@@ -103,14 +103,12 @@ bool DdqnAgent::act_batch(std::span<const float> observations, std::span<float> 
   return true;
 }
 
-void DdqnAgent::q_values(std::span<const float> observation, const Action& action,
-                         std::span<float> values) {
+void DdqnAgent::q_values(std::span<const float> observation, const Action& action, std::span<float> values) {
   const EnsemblePass& q = values_at(observation);
   for (size_t m = 0; m < values.size(); ++m) values[m] = q.output(static_cast<int64_t>(m))[action.index];
 }
 
-void DdqnAgent::target_q_values(std::span<const float> observation, const Action& action,
-                                std::span<float> values) {
+void DdqnAgent::target_q_values(std::span<const float> observation, const Action& action, std::span<float> values) {
   EnsemblePass& q = *target_act_pass_;
   q.prepare(1);
   q.forward(observation.data(), 0, 0, q.members());
@@ -141,8 +139,8 @@ UpdateStats DdqnAgent::update() {
   stats.updated = true;
   stats.loss = loss / static_cast<double>(config_.replay.ensemble_size);
   if (!std::isfinite(stats.loss))
-    throw NumericalError(name_ + " agent: the critic loss is not finite at update " +
-                         std::to_string(updates_) + " (try a smaller learning rate)");
+    throw NumericalError(name_ + " agent: the critic loss is not finite at update " + std::to_string(updates_) +
+                         " (try a smaller learning rate)");
   if (updates_ % config_.target_update_period == 0) target_->copy_parameters_from(*online_);
   return stats;
 }

@@ -97,8 +97,8 @@ void EnsemblePass::backward(int64_t first, int64_t count, bool weight_grads, flo
     float* spare[2] = {grad_a_.data() + m * rows_ * widest_, grad_b_.data() + m * rows_ * widest_};
     for (int64_t l = layers - 1; l >= 0; --l) {
       const int64_t fan_in = width_[l], fan_out = width_[l + 1];
-      const float* below = l > 0 ? hidden_[static_cast<size_t>(l - 1)].data() + m * rows_ * fan_in
-                                 : inputs_[static_cast<size_t>(m)];
+      const float* below =
+          l > 0 ? hidden_[static_cast<size_t>(l - 1)].data() + m * rows_ * fan_in : inputs_[static_cast<size_t>(m)];
       const torch::Tensor& w_tensor = weights[static_cast<size_t>(l)];
       const float* w = w_tensor.data_ptr<float>() + m * fan_in * fan_out;
       if (weight_grads) {
@@ -111,9 +111,8 @@ void EnsemblePass::backward(int64_t first, int64_t count, bool weight_grads, flo
       }
       if (l == 0 && !input_grad) break;
       float* down = l > 0 ? spare[l % 2] : input_grad + (m - first) * input_grad_stride;
-      cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasTrans, n, static_cast<int>(fan_in), static_cast<int>(fan_out),
-                  1.0f, grad, static_cast<int>(fan_out), w, static_cast<int>(fan_out), 0.0f, down,
-                  static_cast<int>(fan_in));
+      cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasTrans, n, static_cast<int>(fan_in), static_cast<int>(fan_out), 1.0f,
+                  grad, static_cast<int>(fan_out), w, static_cast<int>(fan_out), 0.0f, down, static_cast<int>(fan_in));
       if (l > 0) relu_mask(down, below, rows_ * fan_in);  // through the ReLU below
       grad = down;
     }

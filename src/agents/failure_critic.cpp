@@ -53,7 +53,8 @@ FailureCritic::FailureCritic(const FailureCriticConfig& config, const Space& obs
   target_heads_ = EnsembleMlp(shape);
   target_heads_->copy_parameters_from(*heads_);
   for (auto& p : target_heads_->parameters()) p.set_requires_grad(false);
-  optimizer_ = std::make_unique<torch::optim::Adam>(heads_->parameters(), torch::optim::AdamOptions(config.learning_rate));
+  optimizer_ =
+      std::make_unique<torch::optim::Adam>(heads_->parameters(), torch::optim::AdamOptions(config.learning_rate));
   input_ = torch::zeros({1, observation_size_ + encoded_action_size_});
   next_actions_ = torch::zeros({config.batch_size, stored_action_size_});
 }

@@ -10,9 +10,9 @@ namespace lnt {
 namespace {
 // One parameter tensor's step, vectorised for AVX2 where the CPU has it (chosen when the program loads).
 __attribute__((target_clones("avx2", "default"))) void adam_update(float* w, const float* g, float* m, float* v,
-                                                                    int64_t n, float b1, float b2, float one_minus_b1,
-                                                                    float one_minus_b2, float root_correction2,
-                                                                    float eps, float step_size) {
+                                                                   int64_t n, float b1, float b2, float one_minus_b1,
+                                                                   float one_minus_b2, float root_correction2,
+                                                                   float eps, float step_size) {
   for (int64_t i = 0; i < n; ++i) {
     m[i] = m[i] * b1 + one_minus_b1 * g[i];
     v[i] = v[i] * b2 + one_minus_b2 * g[i] * g[i];
@@ -50,8 +50,8 @@ void fused_adam_step(torch::optim::Adam& optimizer) {
       if (!p.is_contiguous() || !p.grad().is_contiguous())
         throw std::logic_error("fused_adam_step: parameters and gradients must be contiguous");
       adam_update(p.data_ptr<float>(), p.grad().data_ptr<float>(), state.exp_avg().data_ptr<float>(),
-                  state.exp_avg_sq().data_ptr<float>(), p.numel(), b1, b2, one_minus_b1, one_minus_b2,
-                  root_correction2, eps, step_size);
+                  state.exp_avg_sq().data_ptr<float>(), p.numel(), b1, b2, one_minus_b1, one_minus_b2, root_correction2,
+                  eps, step_size);
     }
   }
 }

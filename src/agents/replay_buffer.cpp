@@ -14,7 +14,8 @@ namespace lnt {
 int64_t checked_replay_capacity(int64_t capacity, int64_t observation_size, int64_t action_size,
                                 const std::string& agent) {
   // observation and next observation, action, reward, terminal: floats
-  const double bytes = static_cast<double>(capacity) * static_cast<double>(2 * observation_size + action_size + 2) * 4.0;
+  const double bytes =
+      static_cast<double>(capacity) * static_cast<double>(2 * observation_size + action_size + 2) * 4.0;
   const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
   if (memory > 0 && bytes > 0.8 * memory) {
     std::ostringstream m;

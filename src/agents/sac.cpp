@@ -20,8 +20,8 @@ torch::Tensor squashed_gaussian_log_prob(const torch::Tensor& u, const torch::Te
   return (gaussian - squash).sum(-1);
 }
 
-SacAgent::SacAgent(const SacConfig& config, const Space& observation_space, const Space& action_space,
-                   uint64_t seed, std::string name)
+SacAgent::SacAgent(const SacConfig& config, const Space& observation_space, const Space& action_space, uint64_t seed,
+                   std::string name)
     : ActorCriticAgent(config.base, observation_space, action_space, seed, std::move(name)),
       sac_(config),
       target_entropy_(is_set(config.target_entropy) ? config.target_entropy : -static_cast<double>(action_size_)),
@@ -45,8 +45,8 @@ std::pair<torch::Tensor, torch::Tensor> SacAgent::gaussian(const torch::Tensor& 
   const torch::Tensor out = actor_->forward(observations).squeeze(0);  // [N, 2 act]
   const torch::Tensor mean = out.narrow(-1, 0, action_size_);
   // log std squashed smoothly into [min, max]
-  const torch::Tensor log_std =
-      kSacLogStdMin + 0.5 * (kSacLogStdMax - kSacLogStdMin) * (torch::tanh(out.narrow(-1, action_size_, action_size_)) + 1.0);
+  const torch::Tensor log_std = kSacLogStdMin + 0.5 * (kSacLogStdMax - kSacLogStdMin) *
+                                                    (torch::tanh(out.narrow(-1, action_size_, action_size_)) + 1.0);
   return {mean, log_std};
 }
 

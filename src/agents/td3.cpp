@@ -8,8 +8,8 @@
 
 namespace lnt {
 
-Td3Agent::Td3Agent(const Td3Config& config, const Space& observation_space, const Space& action_space,
-                   uint64_t seed, std::string name)
+Td3Agent::Td3Agent(const Td3Config& config, const Space& observation_space, const Space& action_space, uint64_t seed,
+                   std::string name)
     : ActorCriticAgent(config.base, observation_space, action_space, seed, std::move(name)),
       td3_(config),
       actor_(observation_size_, action_size_, config.base.hidden, config.base.actor_learning_rate, seed + 2),
@@ -55,8 +55,8 @@ double Td3Agent::learn(const ReplayBatch& batch) {
   // every policy_delay steps: the actor up the first critic (loss -mean Q_0(s, pi(s))), then all targets
   if (++critic_steps_ % td3_.policy_delay == 0) {
     const torch::Tensor obs = flat(batch.observations).contiguous();
-    EnsemblePass& critics = critics_on_rows(obs.data_ptr<float>(), actor_.actions(obs.data_ptr<float>(), n, false),
-                                            n, /*members=*/1);
+    EnsemblePass& critics =
+        critics_on_rows(obs.data_ptr<float>(), actor_.actions(obs.data_ptr<float>(), n, false), n, /*members=*/1);
     std::fill_n(critics.output_grad(0), n, -1.0f / static_cast<float>(n));
     actor_.step(actions_grad(1));
     soft_update(*actor_.target, *actor_.online);

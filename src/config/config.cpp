@@ -33,16 +33,17 @@ void resolve_config(ExperimentConfig& c) {
   // the rules across keys hold for a resolved config too: code may have edited it since
   const EnvSpec& spec = check_env_config(c.env);
   if (c.failure.enabled && c.lnt.mode != Mode::lnt)
-    throw ConfigError("failure.enabled: the failure critic vetoes forward actions, which only lnt.mode = \"lnt\" "
-                      "does (this config has lnt.mode = \"" + to_string(c.lnt.mode) + "\")");
+    throw ConfigError(
+        "failure.enabled: the failure critic vetoes forward actions, which only lnt.mode = \"lnt\" "
+        "does (this config has lnt.mode = \"" +
+        to_string(c.lnt.mode) + "\")");
   if (c.resolved) return;
   if (c.env.horizon == 0) c.env.horizon = spec.default_horizon;
   if (c.env.reset_reward.empty() && !spec.reset_rewards.empty()) c.env.reset_reward = spec.reset_rewards.front().name;
   if (!is_set(c.lnt.q_min))
-    c.lnt.q_min = c.lnt.protocol == Protocol::paper
-                      ? discounted_q_min(c.lnt.safety, c.env.horizon, discount(c.reset),
-                                         spec.lowest_reset_reward(c.env.reset_reward))
-                      : -(1.0 - c.lnt.safety) * static_cast<double>(c.env.horizon);
+    c.lnt.q_min = c.lnt.protocol == Protocol::paper ? discounted_q_min(c.lnt.safety, c.env.horizon, discount(c.reset),
+                                                                       spec.lowest_reset_reward(c.env.reset_reward))
+                                                    : -(1.0 - c.lnt.safety) * static_cast<double>(c.env.horizon);
   if (!is_set(c.lnt.terminal_reset_value)) {
     const double gamma = discount(c.reset);
     c.lnt.terminal_reset_value = gamma * spec.lowest_reset_reward(c.env.reset_reward) / (1.0 - gamma);

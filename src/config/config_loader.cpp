@@ -10,8 +10,8 @@
 
 #include <toml++/toml.h>
 
-#include "lnt/core/error.hpp"
 #include "config/toml_fields.hpp"
+#include "lnt/core/error.hpp"
 
 namespace lnt {
 namespace {
@@ -78,8 +78,7 @@ ExperimentConfig from_table(const toml::table& root) {
   for (auto&& [k, v] : root) {
     const std::string key(k.str());
     if (std::find(kSections.begin(), kSections.end(), key) == kSections.end())
-      throw ConfigError(key + ": unknown section or key at the top level; allowed sections: [" + join(kSections) +
-                        "]");
+      throw ConfigError(key + ": unknown section or key at the top level; allowed sections: [" + join(kSections) + "]");
   }
   ExperimentConfig c;
   read_section(root, "run", c.run);
@@ -136,8 +135,8 @@ void apply_override(toml::table& root, const std::string& text) {
     throw ConfigError("override '" + text + "': the key must be section.key, e.g. lnt.safety=0.5");
   const std::string section = path.substr(0, dot), key = path.substr(dot + 1);
   if (std::find(kSections.begin(), kSections.end(), section) == kSections.end())
-    throw ConfigError("override '" + text + "': unknown section '" + section + "'; allowed sections: " +
-                      join(kSections));
+    throw ConfigError("override '" + text + "': unknown section '" + section +
+                      "'; allowed sections: " + join(kSections));
 
   // a TOML value if it parses as one, otherwise the bare text as a string; a text key's value is
   // its text as written unless it is a quoted TOML string
@@ -221,12 +220,9 @@ ExperimentConfig load_config(const std::string& path, const std::vector<std::str
 std::string to_toml(const ExperimentConfig& config) {
   ExperimentConfig c = config;
   resolve_config(c);
-  const toml::table root{{"run", section_toml(c.run)},
-                         {"env", section_toml(c.env)},
-                         {"lnt", section_toml(c.lnt)},
-                         {"forward", agent_table(c.forward)},
-                         {"reset", agent_table(c.reset)},
-                         {"failure", section_toml(c.failure)}};
+  const toml::table root{{"run", section_toml(c.run)},    {"env", section_toml(c.env)},
+                         {"lnt", section_toml(c.lnt)},    {"forward", agent_table(c.forward)},
+                         {"reset", agent_table(c.reset)}, {"failure", section_toml(c.failure)}};
   std::ostringstream out;
   out << "# Resolved lnt config: every value the run used, derived ones included.\n" << root << "\n";
   return out.str();

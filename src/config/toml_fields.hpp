@@ -202,13 +202,20 @@ class Reader : public FieldVisitor {
 
   static std::string type_name(const toml::node& n) {
     switch (n.type()) {
-      case toml::node_type::string: return "a string";
-      case toml::node_type::integer: return "an integer";
-      case toml::node_type::floating_point: return "a float";
-      case toml::node_type::boolean: return "a boolean";
-      case toml::node_type::array: return "an array";
-      case toml::node_type::table: return "a table";
-      default: return "a date or time";
+      case toml::node_type::string:
+        return "a string";
+      case toml::node_type::integer:
+        return "an integer";
+      case toml::node_type::floating_point:
+        return "a float";
+      case toml::node_type::boolean:
+        return "a boolean";
+      case toml::node_type::array:
+        return "an array";
+      case toml::node_type::table:
+        return "a table";
+      default:
+        return "a date or time";
     }
   }
 
@@ -284,8 +291,8 @@ class KeyLister : public FieldVisitor {
 
  private:
   void add(const char* key, std::string type, std::string default_value, std::string allowed, const char* doc) {
-    keys.push_back({section_, algo_, key, std::move(type), std::move(default_value), std::move(allowed),
-                    doc ? doc : ""});
+    keys.push_back(
+        {section_, algo_, key, std::move(type), std::move(default_value), std::move(allowed), doc ? doc : ""});
   }
   std::string section_, algo_;
 };

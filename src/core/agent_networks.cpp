@@ -63,8 +63,8 @@ void AgentNetworks::check() const {
   if (!critics.weights.empty()) {
     critics.check();
     if (critics.inputs() != obs + (discrete ? 0 : act) || critics.outputs() != (discrete ? action_space.n : 1))
-      throw std::invalid_argument("the critic networks do not fit the spaces (" + observation_space.describe() +
-                                  ", " + action_space.describe() + ")");
+      throw std::invalid_argument("the critic networks do not fit the spaces (" + observation_space.describe() + ", " +
+                                  action_space.describe() + ")");
   }
 }
 
@@ -87,8 +87,7 @@ void AgentNetworks::act(std::span<const float> observation, Action& action) cons
   action.index = std::max_element(mean.begin(), mean.end()) - mean.begin();  // the first of the highest
 }
 
-void AgentNetworks::q_values(std::span<const float> observation, const Action& action,
-                             std::span<float> values) const {
+void AgentNetworks::q_values(std::span<const float> observation, const Action& action, std::span<float> values) const {
   if (critics.weights.empty()) throw std::logic_error("AgentNetworks::q_values: there are no critic networks");
   std::vector<float> input(observation.begin(), observation.end());
   if (!action_space.is_discrete()) {

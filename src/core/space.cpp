@@ -25,17 +25,14 @@ Space Space::box(std::vector<float> low, std::vector<float> high) {
 }
 
 Space Space::box(int64_t dim, float low, float high) {
-  return box(std::vector<float>(static_cast<size_t>(dim), low),
-             std::vector<float>(static_cast<size_t>(dim), high));
+  return box(std::vector<float>(static_cast<size_t>(dim), low), std::vector<float>(static_cast<size_t>(dim), high));
 }
 
 Space Space::unbounded_box(int64_t dim) {
   return box(dim, -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity());
 }
 
-int64_t Space::flat_size() const {
-  return kind == Kind::discrete ? 1 : static_cast<int64_t>(low.size());
-}
+int64_t Space::flat_size() const { return kind == Kind::discrete ? 1 : static_cast<int64_t>(low.size()); }
 
 std::string Space::describe() const {
   if (kind == Kind::discrete) return "Discrete(" + std::to_string(n) + ")";

@@ -85,8 +85,8 @@ double probability_of_improvement(std::span<const double> x, std::span<const dou
   return wins / static_cast<double>(x.size() * y.size());
 }
 
-Estimate probability_of_improvement_interval(std::span<const double> x, std::span<const double> y,
-                                             bool lower_is_better, const BootstrapOptions& options) {
+Estimate probability_of_improvement_interval(std::span<const double> x, std::span<const double> y, bool lower_is_better,
+                                             const BootstrapOptions& options) {
   const double value = probability_of_improvement(x, y, lower_is_better);
   if (std::isnan(value)) return {kNaN, kNaN, kNaN};
   std::mt19937_64 rng(options.seed);

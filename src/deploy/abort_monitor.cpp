@@ -4,8 +4,8 @@
 #include <stdexcept>
 
 #include "lnt/core/error.hpp"
-#include "lnt/run/trained_run.hpp"
 #include "lnt/deploy/export_folder.hpp"
+#include "lnt/run/trained_run.hpp"
 
 namespace lnt {
 
@@ -24,8 +24,8 @@ AbortMonitor AbortMonitor::load(const std::string& path) {
     const nlohmann::json description = read_export_description(path);
     AgentNetworks n = exported_networks(path, description, "abort_test");
     const nlohmann::json* test = description.contains("abort_test") ? &description["abort_test"] : nullptr;
-    const auto rule = test && (*test)["rule"].is_string() ? value_of(kAbortRules, (*test)["rule"].get<std::string>())
-                                                           : std::nullopt;
+    const auto rule =
+        test && (*test)["rule"].is_string() ? value_of(kAbortRules, (*test)["rule"].get<std::string>()) : std::nullopt;
     if (!rule || !(*test)["q_min"].is_number())
       throw UserError("'" + path + "/export.json': abort_test has no valid rule and q_min");
     return AbortMonitor(std::move(n), *rule, (*test)["q_min"].get<double>());

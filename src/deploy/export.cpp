@@ -9,9 +9,9 @@
 #include "lnt/core/error.hpp"
 #include "lnt/deploy/onnx_model.hpp"
 #include "lnt/deploy/space_json.hpp"
-#include "lnt/run/trained_run.hpp"
 #include "lnt/run/folders.hpp"
 #include "lnt/run/run_folder.hpp"
+#include "lnt/run/trained_run.hpp"
 
 namespace lnt {
 
@@ -70,8 +70,8 @@ std::vector<fs::path> export_run(const fs::path& run_folder, const fs::path& out
   std::error_code error;
   fs::create_directories(out, error);
   if (error) throw IoError("cannot create '" + out.string() + "': " + error.message());
-  const std::string from = " of " + fs::absolute(run_folder).lexically_normal().string() + " (" +
-                           run.config.env.name + ", lnt export)";
+  const std::string from =
+      " of " + fs::absolute(run_folder).lexically_normal().string() + " (" + run.config.env.name + ", lnt export)";
   std::vector<fs::path> files;
   nlohmann::json models;
   const AgentNetworks forward = networks_of(*run.forward);

@@ -31,11 +31,11 @@ void KeepBestExport::on_checkpoint(RunContext& run) {
   std::error_code ec;
   fs::remove_all(staging, ec);
   export_run(run.folder(), staging, options_);
-  write_file_atomically(best_file(staging), nlohmann::json{{"mean_return", *best_return_},
-                                                           {"success_rate", best_success_},
-                                                           {"env_steps", best_env_steps_}}
-                                                    .dump(1) +
-                                                "\n");
+  write_file_atomically(
+      best_file(staging),
+      nlohmann::json{{"mean_return", *best_return_}, {"success_rate", best_success_}, {"env_steps", best_env_steps_}}
+              .dump(1) +
+          "\n");
   fs::remove_all(out_, ec);
   fs::rename(staging, out_, ec);
   if (ec) throw IoError("cannot rename '" + staging.string() + "' to '" + out_.string() + "': " + ec.message());

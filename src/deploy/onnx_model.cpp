@@ -134,7 +134,7 @@ void write_policy_model(const AgentNetworks& n, const std::string& path, const s
   const int64_t obs = n.observation_space.flat_size();
   g.value(true, "observation", onnx::TensorProto::FLOAT, {-1, obs});
   const std::string x = g.node("Unsqueeze", {"observation", g.integers("axis0", {0})});  // [1, N, obs]
-  const std::string out = g.ensemble(n.policy, x);                                        // [K, N, outputs]
+  const std::string out = g.ensemble(n.policy, x);                                       // [K, N, outputs]
   if (n.action_space.is_discrete()) {
     const std::string mean = g.node("ReduceMean", {out});
     g.attribute("axes", std::vector<int64_t>{0});
@@ -146,8 +146,9 @@ void write_policy_model(const AgentNetworks& n, const std::string& path, const s
   } else {
     const std::string unit = g.node("Tanh", {g.node("Squeeze", {out, "axis0"})});  // [N, A]
     const std::string shifted = g.node("Add", {unit, g.scalar("one", 1.0f)});
-    g.node("Add", {g.node("Mul", {shifted, g.floats("action_scale", box_action_scale(n.action_space))}),
-                   g.floats("action_low", n.action_space.low)},
+    g.node("Add",
+           {g.node("Mul", {shifted, g.floats("action_scale", box_action_scale(n.action_space))}),
+            g.floats("action_low", n.action_space.low)},
            "action");
     g.value(false, "action", onnx::TensorProto::FLOAT, {-1, n.action_space.flat_size()});
   }
@@ -177,8 +178,8 @@ void write_abort_model(const AgentNetworks& n, AbortRule rule, double q_min, con
     // the critics read the action scaled to [-1, 1], clamped
     const std::string scaled = g.node("Div", {g.node("Sub", {"action", g.floats("action_low", n.action_space.low)}),
                                               g.floats("action_scale", box_action_scale(n.action_space))});
-    const std::string unit = g.node("Clip", {g.node("Sub", {scaled, g.scalar("one", 1.0f)}),
-                                             g.scalar("minus_one", -1.0f), "one"});
+    const std::string unit =
+        g.node("Clip", {g.node("Sub", {scaled, g.scalar("one", 1.0f)}), g.scalar("minus_one", -1.0f), "one"});
     const std::string x = g.node("Concat", {"observation", unit});
     g.attribute("axis", int64_t{1});
     const std::string out = g.ensemble(n.critics, g.node("Unsqueeze", {x, axis0}));  // [K, N, 1]
@@ -188,7 +189,9 @@ void write_abort_model(const AgentNetworks& n, AbortRule rule, double q_min, con
   g.attribute("perm", std::vector<int64_t>{1, 0});
   g.value(false, "q_values", onnx::TensorProto::FLOAT, {-1, k});
   // optimistic: all K below Q_min (the largest is); pessimistic: any (the smallest); realistic: the mean
-  const char* reduce = rule == AbortRule::optimistic ? "ReduceMax" : rule == AbortRule::pessimistic ? "ReduceMin" : "ReduceMean";
+  const char* reduce = rule == AbortRule::optimistic    ? "ReduceMax"
+                       : rule == AbortRule::pessimistic ? "ReduceMin"
+                                                        : "ReduceMean";
   const std::string vote = g.node(reduce, {"q_values"});
   g.attribute("axes", std::vector<int64_t>{1});
   g.attribute("keepdims", int64_t{0});

@@ -4,8 +4,8 @@
 #include <stdexcept>
 
 #include "lnt/core/error.hpp"
-#include "lnt/run/trained_run.hpp"
 #include "lnt/deploy/export_folder.hpp"
+#include "lnt/run/trained_run.hpp"
 
 namespace lnt {
 
@@ -21,8 +21,7 @@ Policy::Policy(AgentNetworks networks) : networks_(std::move(networks)) {
 Policy Policy::load(const std::string& path, const std::string& agent) {
   if (agent != "forward" && agent != "reset")
     throw UserError("Policy::load: agent is \"forward\" or \"reset\", not \"" + agent + "\"");
-  if (is_export_folder(path))
-    return Policy(exported_networks(path, read_export_description(path), agent + "_policy"));
+  if (is_export_folder(path)) return Policy(exported_networks(path, read_export_description(path), agent + "_policy"));
   TrainedRun run = load_trained_run(path);
   Agent* chosen = agent == "forward" ? run.forward.get() : run.reset.get();
   if (!chosen) throw UserError("run folder '" + path + "' has no reset agent (it is not a Leave No Trace run)");

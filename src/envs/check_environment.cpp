@@ -11,7 +11,7 @@ namespace lnt {
 
 namespace {
 
-constexpr size_t kGuard = 8;              // Floats past the observation, to catch writes beyond it.
+constexpr size_t kGuard = 8;             // Floats past the observation, to catch writes beyond it.
 constexpr float kUnwritten = -7.25e33f;  // What the buffer holds before the environment writes.
 
 // An observation buffer with a guard zone behind it.
@@ -28,7 +28,8 @@ class ObservationBuffer {
     size_t written = 0;
     for (size_t i = 0; i < size_; ++i) written += data_[i] != kUnwritten;
     if (written < size_)
-      return "writes " + std::to_string(written) + " of the " + std::to_string(size_) + " floats of its observation space";
+      return "writes " + std::to_string(written) + " of the " + std::to_string(size_) +
+             " floats of its observation space";
     for (size_t i = size_; i < data_.size(); ++i)
       if (data_[i] != kUnwritten)
         return "writes past the " + std::to_string(size_) + " floats of its observation space";
@@ -73,8 +74,7 @@ class Failures {
 bool same_outcome(const StepResult& a, const StepResult& b) {
   return a.reward == b.reward && a.reset_reward == b.reset_reward && a.terminated == b.terminated &&
          a.reset_done == b.reset_done && a.irreversible == b.irreversible && a.success == b.success &&
-         a.cost == b.cost &&
-         (a.failure == nullptr) == (b.failure == nullptr);
+         a.cost == b.cost && (a.failure == nullptr) == (b.failure == nullptr);
 }
 
 // The random rollout of one reset reward: two instances side by side.
@@ -97,8 +97,9 @@ void check_rollout(const EnvSpec& spec, const ResetRewardSpec& reward, const Che
   const StepResult first = a->step(act, oa.prepare());  // an idle first step
   b->step(act, ob.prepare());
   if (spec.starts_in_reset_set && !first.reset_done)
-    failures.add("start " + which, which + ": a first idle step from reset() leaves the reset set "
-                                          "(the spec says the system starts in it)");
+    failures.add("start " + which, which +
+                                       ": a first idle step from reset() leaves the reset set "
+                                       "(the spec says the system starts in it)");
   double best = reward.lowest;
   std::mt19937_64 rng(options.seed);
   for (int64_t t = 0; t < options.steps; ++t) {
@@ -117,13 +118,13 @@ void check_rollout(const EnvSpec& spec, const ResetRewardSpec& reward, const Che
       failures.add("reward", at + "forward reward " + number(ra.reward) + " is outside [" + number(spec.reward_low) +
                                  ", " + number(spec.reward_high) + "]");
     if (!std::isfinite(ra.reset_reward) || ra.reset_reward < reward.lowest || ra.reset_reward > 0.0)
-      failures.add("range " + which, at + which + " " + number(ra.reset_reward) + " is outside [" +
-                                         number(reward.lowest) + ", 0]");
+      failures.add("range " + which,
+                   at + which + " " + number(ra.reset_reward) + " is outside [" + number(reward.lowest) + ", 0]");
     if (!(ra.cost >= 0.0 && ra.cost <= 1.0))  // NaN too
       failures.add("cost", at + "cost " + number(ra.cost) + " is outside [0, 1]");
     if (ra.reset_done && !(ra.reset_reward > reward.done_above))
-      failures.add("done " + which, at + "reset_done with " + which + " " + number(ra.reset_reward) +
-                                        ", not above " + number(reward.done_above));
+      failures.add("done " + which, at + "reset_done with " + which + " " + number(ra.reset_reward) + ", not above " +
+                                        number(reward.done_above));
     if (!ra.reset_done) best = std::max(best, ra.reset_reward);  // the best seen outside the reset set
     if (ra.terminated || t % 100 == 99) {
       a->reset(static_cast<uint64_t>(t), oa.prepare());
@@ -132,7 +133,8 @@ void check_rollout(const EnvSpec& spec, const ResetRewardSpec& reward, const Che
   }
   if (spec.starts_in_reset_set && first.reset_reward < best - 0.01)
     failures.add("start " + which, which + ": " + number(first.reset_reward) + " at the start, below the " +
-                                       number(best) + " seen outside the reset set (the reset task would pay more "
+                                       number(best) +
+                                       " seen outside the reset set (the reset task would pay more "
                                        "for leaving its goal than for staying)");
 }
 
@@ -182,11 +184,15 @@ void check_scripted_fall(const EnvSpec& spec, const CheckOptions& options, Failu
   if (!spec.scripted_fall) return;
   auto env = spec.make(EnvConfig{spec.name, 0, {}, {}});
   const StepResult last = spec.scripted_fall(*env);
-  if (last.failure) failures.add("fall", "the scripted fall fails to simulate (" + std::string(last.failure) + ")");
-  else if (!last.irreversible) failures.add("fall", "the scripted fall does not reach an irreversible state");
-  else if (last.reset_done) failures.add("fall", "the scripted fall ends in the reset set");
-  else if (last.cost != 1.0) failures.add("fall", "the scripted fall's last step has cost " + number(last.cost) +
-                                                     ", not 1: a failure critic would not see it");
+  if (last.failure)
+    failures.add("fall", "the scripted fall fails to simulate (" + std::string(last.failure) + ")");
+  else if (!last.irreversible)
+    failures.add("fall", "the scripted fall does not reach an irreversible state");
+  else if (last.reset_done)
+    failures.add("fall", "the scripted fall ends in the reset set");
+  else if (last.cost != 1.0)
+    failures.add("fall", "the scripted fall's last step has cost " + number(last.cost) +
+                             ", not 1: a failure critic would not see it");
   if (last.failure || !last.irreversible || last.terminated) return;
   // a fall ends the forward reward's growth: flailing where it fell earns no more than idling at the start
   std::vector<float> obs(static_cast<size_t>(env->observation_space().flat_size()));

@@ -12,8 +12,7 @@ namespace lnt {
 std::vector<std::string> frozen_lake_4x4() { return {"SFFF", "FHFH", "FFFH", "HFFG"}; }
 
 std::vector<std::string> frozen_lake_8x8() {
-  return {"SFFFFFFF", "FFFFFFFF", "FFFHFFFF", "FFFFFHFF",
-          "FFFHFFFF", "FHHFFFHF", "FHFFHFHF", "FFFHFFFG"};
+  return {"SFFFFFFF", "FFFFFFFF", "FFFHFFFF", "FFFFFHFF", "FFFHFFFF", "FHHFFFHF", "FHFFHFHF", "FFFHFFFG"};
 }
 
 std::vector<std::string> absorbing_goal_4x4() { return {"SFFF", "FHFH", "FFFA", "HFFG"}; }
@@ -34,41 +33,54 @@ bool grid_next_to_absorbing(const GridLayout& layout, int64_t cell) {
 int64_t grid_move(const GridLayout& layout, int64_t cell, int64_t action) {
   int64_t r = cell / layout.cols, c = cell % layout.cols;
   switch (action) {
-    case 0: c = std::max<int64_t>(c - 1, 0); break;
-    case 1: r = std::min<int64_t>(r + 1, layout.rows - 1); break;
-    case 2: c = std::min<int64_t>(c + 1, layout.cols - 1); break;
-    case 3: r = std::max<int64_t>(r - 1, 0); break;
-    default: break;
+    case 0:
+      c = std::max<int64_t>(c - 1, 0);
+      break;
+    case 1:
+      r = std::min<int64_t>(r + 1, layout.rows - 1);
+      break;
+    case 2:
+      c = std::min<int64_t>(c + 1, layout.cols - 1);
+      break;
+    case 3:
+      r = std::max<int64_t>(r - 1, 0);
+      break;
+    default:
+      break;
   }
   return r * layout.cols + c;
 }
 
 void validate_grid_map(const std::vector<std::string>& rows) {
   if (rows.empty() || rows.front().empty())
-    throw ConfigError("env.map: the map is empty; give rows of characters, e.g. [\"SFFF\", \"FHFH\", \"FFFH\", \"HFFG\"]");
+    throw ConfigError(
+        "env.map: the map is empty; give rows of characters, e.g. [\"SFFF\", \"FHFH\", \"FFFH\", \"HFFG\"]");
   int starts = 0, goals = 0;
   for (size_t r = 0; r < rows.size(); ++r) {
     if (rows[r].size() != rows.front().size())
-      throw ConfigError("env.map: row " + std::to_string(r) + " has " +
-                        std::to_string(rows[r].size()) + " cells, row 0 has " +
-                        std::to_string(rows.front().size()) + "; all rows must have the same length");
+      throw ConfigError("env.map: row " + std::to_string(r) + " has " + std::to_string(rows[r].size()) +
+                        " cells, row 0 has " + std::to_string(rows.front().size()) +
+                        "; all rows must have the same length");
     for (char c : rows[r]) {
       switch (c) {
-        case grid_cell::start: ++starts; break;
+        case grid_cell::start:
+          ++starts;
+          break;
         case grid_cell::goal:
-        case grid_cell::absorbing_goal: ++goals; break;
+        case grid_cell::absorbing_goal:
+          ++goals;
+          break;
         case grid_cell::free:
-        case grid_cell::hole: break;
+        case grid_cell::hole:
+          break;
         default:
-          throw ConfigError(std::string("env.map: unknown cell '") + c + "' in row " +
-                            std::to_string(r) +
+          throw ConfigError(std::string("env.map: unknown cell '") + c + "' in row " + std::to_string(r) +
                             "; allowed: S (start), F (free), H (hole), G (goal), A (absorbing goal)");
       }
     }
   }
   if (starts != 1)
-    throw ConfigError("env.map: the map has " + std::to_string(starts) +
-                      " start cells 'S'; it needs exactly one");
+    throw ConfigError("env.map: the map has " + std::to_string(starts) + " start cells 'S'; it needs exactly one");
   if (goals == 0) throw ConfigError("env.map: the map has no goal cell 'G' or 'A'");
 }
 
@@ -83,7 +95,6 @@ GridWorld::GridWorld(std::vector<std::string> rows) {
     if (layout_.at(c) == grid_cell::start) start_ = c;
   cell_ = start_;
 }
-
 
 void GridWorld::write_observation(std::span<float> observation) const {
   std::fill(observation.begin(), observation.end(), 0.0f);
@@ -135,8 +146,10 @@ StepResult walk_into_absorbing_cell(GridWorld& env) {
       if (parent[static_cast<size_t>(next)] >= 0) continue;
       parent[static_cast<size_t>(next)] = cell;
       via[static_cast<size_t>(next)] = a;
-      if (grid_is_absorbing(layout, next)) target = next;
-      else queue.push_back(next);
+      if (grid_is_absorbing(layout, next))
+        target = next;
+      else
+        queue.push_back(next);
     }
   }
   std::vector<int64_t> path;

@@ -13,11 +13,16 @@ namespace {
 
 Rgb tile_colour(char cell) {
   switch (cell) {
-    case grid_cell::start: return {200, 220, 240};
-    case grid_cell::hole: return {40, 40, 60};
-    case grid_cell::goal: return {110, 200, 110};
-    case grid_cell::absorbing_goal: return {230, 190, 60};
-    default: return {235, 235, 235};
+    case grid_cell::start:
+      return {200, 220, 240};
+    case grid_cell::hole:
+      return {40, 40, 60};
+    case grid_cell::goal:
+      return {110, 200, 110};
+    case grid_cell::absorbing_goal:
+      return {230, 190, 60};
+    default:
+      return {235, 235, 235};
   }
 }
 
@@ -30,7 +35,8 @@ class GridView : public View {
     const int bar = phase_bar_height(canvas_);
     const double tile = std::min(static_cast<double>(canvas_.width()) / layout.cols,
                                  static_cast<double>(canvas_.height() - bar) / layout.rows);
-    const double x0 = (canvas_.width() - tile * layout.cols) / 2, y0 = bar + (canvas_.height() - bar - tile * layout.rows) / 2;
+    const double x0 = (canvas_.width() - tile * layout.cols) / 2,
+                 y0 = bar + (canvas_.height() - bar - tile * layout.rows) / 2;
     canvas_.clear({120, 120, 120});
     for (int64_t r = 0; r < layout.rows; ++r)
       for (int64_t c = 0; c < layout.cols; ++c) {

@@ -23,8 +23,10 @@ class PendulumView : public View {
     const double theta = pendulum_.angle();
     const double ux = -std::sin(theta), uy = -std::cos(theta);  // along the rod, image y down
     const Point2 tip{cx + length * ux, cy + length * uy};
-    canvas_.polygon({{cx - half_width * uy, cy + half_width * ux}, {tip[0] - half_width * uy, tip[1] + half_width * ux},
-                     {tip[0] + half_width * uy, tip[1] - half_width * ux}, {cx + half_width * uy, cy - half_width * ux}},
+    canvas_.polygon({{cx - half_width * uy, cy + half_width * ux},
+                     {tip[0] - half_width * uy, tip[1] + half_width * ux},
+                     {tip[0] + half_width * uy, tip[1] - half_width * ux},
+                     {cx + half_width * uy, cy - half_width * ux}},
                     {204, 77, 77});
     canvas_.disc(tip, 2.0 * half_width, {150, 40, 40});
     canvas_.disc({cx, cy}, half_width, {40, 40, 40});

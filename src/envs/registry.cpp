@@ -39,9 +39,7 @@ void register_builtins(EnvRegistry& r) {
 
 }  // namespace
 
-bool EnvSpec::has_tag(const std::string& tag) const {
-  return std::find(tags.begin(), tags.end(), tag) != tags.end();
-}
+bool EnvSpec::has_tag(const std::string& tag) const { return std::find(tags.begin(), tags.end(), tag) != tags.end(); }
 
 const ResetRewardSpec& EnvSpec::reset_reward(const std::string& wanted) const {
   if (wanted.empty() && !reset_rewards.empty()) return reset_rewards.front();
@@ -66,7 +64,8 @@ EnvRegistry& EnvRegistry::global() {
 
 void EnvRegistry::add(EnvSpec spec) {
   if (!spec.make) throw std::invalid_argument("the environment '" + spec.name + "' has no factory");
-  if (spec.reset_rewards.empty()) throw std::invalid_argument("the environment '" + spec.name + "' has no reset reward");
+  if (spec.reset_rewards.empty())
+    throw std::invalid_argument("the environment '" + spec.name + "' has no reset reward");
   Registry::add(std::move(spec));
 }
 
@@ -83,8 +82,6 @@ const EnvSpec& check_env_config(const EnvConfig& config) {
   return spec;
 }
 
-std::unique_ptr<Environment> make_environment(const EnvConfig& config) {
-  return check_env_config(config).make(config);
-}
+std::unique_ptr<Environment> make_environment(const EnvConfig& config) { return check_env_config(config).make(config); }
 
 }  // namespace lnt

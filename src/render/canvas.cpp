@@ -31,7 +31,8 @@ void Canvas::polygon(const std::vector<Point2>& p, Rgb c) {
   double top = p[0][1], bottom = p[0][1];
   for (const auto& q : p) top = std::min(top, q[1]), bottom = std::max(bottom, q[1]);
   std::vector<double> crossings;
-  for (int y = std::max(0, static_cast<int>(std::floor(top))); y <= std::min(height_ - 1, static_cast<int>(bottom)); ++y) {
+  for (int y = std::max(0, static_cast<int>(std::floor(top))); y <= std::min(height_ - 1, static_cast<int>(bottom));
+       ++y) {
     const double yc = y + 0.5;
     crossings.clear();
     for (size_t i = 0; i < p.size(); ++i) {

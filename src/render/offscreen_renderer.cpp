@@ -48,9 +48,22 @@ OffscreenRenderer::OffscreenRenderer(mjModel* model, int width, int height)
     throw UserError("render: width and height must be in [16, 4096]");
   Impl& r = *impl_;
   r.display = open_display();
-  const EGLint attributes[] = {EGL_RED_SIZE,     8,  EGL_GREEN_SIZE,   8, EGL_BLUE_SIZE,       8,
-                               EGL_ALPHA_SIZE,   8,  EGL_DEPTH_SIZE,   24, EGL_STENCIL_SIZE,    8,
-                               EGL_SURFACE_TYPE, EGL_PBUFFER_BIT,      EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+  const EGLint attributes[] = {EGL_RED_SIZE,
+                               8,
+                               EGL_GREEN_SIZE,
+                               8,
+                               EGL_BLUE_SIZE,
+                               8,
+                               EGL_ALPHA_SIZE,
+                               8,
+                               EGL_DEPTH_SIZE,
+                               24,
+                               EGL_STENCIL_SIZE,
+                               8,
+                               EGL_SURFACE_TYPE,
+                               EGL_PBUFFER_BIT,
+                               EGL_RENDERABLE_TYPE,
+                               EGL_OPENGL_BIT,
                                EGL_NONE};
   EGLConfig config;
   EGLint count = 0;
@@ -105,8 +118,8 @@ void OffscreenRenderer::render(mjData* data, const std::string& title, const std
   mjr_readPixels(bottom_up.data(), nullptr, viewport, &r.gl);
   rgb.resize(bottom_up.size());
   for (int y = 0; y < height_; ++y)
-    std::memcpy(rgb.data() + row * static_cast<size_t>(y), bottom_up.data() + row * static_cast<size_t>(height_ - 1 - y),
-                row);
+    std::memcpy(rgb.data() + row * static_cast<size_t>(y),
+                bottom_up.data() + row * static_cast<size_t>(height_ - 1 - y), row);
 }
 
 std::vector<uint8_t> side_by_side(const std::vector<std::vector<uint8_t>>& frames, int width, int height) {

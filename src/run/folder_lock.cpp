@@ -56,14 +56,14 @@ bool FolderLock::try_lock(const std::filesystem::path& folder) {
     while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
     ::close(fd_);
     fd_ = -1;
-    if (error != EWOULDBLOCK)
-      throw UserError("cannot lock '" + path_.string() + "': " + std::strerror(error));
+    if (error != EWOULDBLOCK) throw UserError("cannot lock '" + path_.string() + "': " + std::strerror(error));
     throw FolderBusy("'" + folder.string() + "' is in use by another process (" +
                      (holder.empty() ? std::string("it has not said which yet") : holder) +
                      "); wait for it to end, or stop it first");
   }
   // the holder before us removes the file as it lets go: a lock on a file no longer at the path is no lock
-  struct stat held {}, named {};
+  struct stat held {
+  }, named{};
   if (::fstat(fd_, &held) == 0 && ::stat(path_.c_str(), &named) == 0 && held.st_ino == named.st_ino &&
       held.st_dev == named.st_dev)
     return true;

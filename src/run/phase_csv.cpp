@@ -38,9 +38,10 @@ std::vector<std::string> split_fields(const std::string& line) {
 
 const std::vector<std::string>& phase_columns() {
   static const std::vector<std::string> columns{
-      "phase",       "episode",      "kind",         "start_step",  "steps",       "outcome",
-      "attempt",     "began_fallen", "fell",         "q_first_mean", "q_first_min", "q_first_max",
-      "q_veto_mean", "q_veto_min",   "q_veto_max",   "discounted_reset_return"};
+      "phase",       "episode",      "kind",        "start_step",
+      "steps",       "outcome",      "attempt",     "began_fallen",
+      "fell",        "q_first_mean", "q_first_min", "q_first_max",
+      "q_veto_mean", "q_veto_min",   "q_veto_max",  "discounted_reset_return"};
   return columns;
 }
 

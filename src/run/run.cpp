@@ -22,9 +22,9 @@
 #include "lnt/run/baseline.hpp"
 #include "lnt/run/build_info.hpp"
 #include "lnt/run/callbacks.hpp"
-#include "lnt/run/phase_csv.hpp"
 #include "lnt/run/folder_lock.hpp"
 #include "lnt/run/folders.hpp"
+#include "lnt/run/phase_csv.hpp"
 #include "lnt/run/run_folder.hpp"
 #include "lnt/run/runtime.hpp"
 #include "lnt/run/session.hpp"
@@ -55,7 +55,8 @@ std::filesystem::path plot_script_path() {
     const fs::path beside = exe.parent_path().parent_path() / "share" / "lnt" / "lnt_plot.py";
     if (fs::exists(beside, ec)) return beside;
   }
-  if (const fs::path package = package_share_dir() / "lnt_plot.py"; !package_share_dir().empty() && fs::exists(package, ec))
+  if (const fs::path package = package_share_dir() / "lnt_plot.py";
+      !package_share_dir().empty() && fs::exists(package, ec))
     return package;
   return LNT_INSTALLED_PLOT_SCRIPT;
 }
@@ -86,7 +87,8 @@ int run_plot_script(const std::vector<std::string>& arguments, std::ostream& log
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return -1;
   std::array<char, 4096> chunk{};
-  while (const size_t n = std::fread(chunk.data(), 1, chunk.size(), pipe)) log.write(chunk.data(), static_cast<std::streamsize>(n));
+  while (const size_t n = std::fread(chunk.data(), 1, chunk.size(), pipe))
+    log.write(chunk.data(), static_cast<std::streamsize>(n));
   log.flush();
   const int status = ::pclose(pipe);
   if (status == -1) return -1;
@@ -101,8 +103,8 @@ void check_before_training(const EnvConfig& env) {
   options.steps = 1000;
   const std::vector<std::string> failures = check_environment(check_env_config(env), options);
   if (failures.empty()) return;
-  std::string message = "environment '" + env.name + "' fails its conformance check (lnt check-env " + env.name +
-                        " says more):";
+  std::string message =
+      "environment '" + env.name + "' fails its conformance check (lnt check-env " + env.name + " says more):";
   for (const std::string& f : failures) message += "\n  - " + f;
   throw UserError(message + "\nrun.check_env=false trains without the check");
 }
@@ -353,11 +355,12 @@ class RunLoop {
   void stop_on_write_failure(const IoError& e) {
     write_failed_ = true;
     status_ = RunStatus::interrupted;
-    message_ = std::string(e.what()) +
-               (checkpoint_steps_ < 0 ? std::string("; no checkpoint was written yet: make room, then start the run again")
-                                      : "; the checkpoint of step " + std::to_string(checkpoint_steps_) +
-                                            " and the rows before it are kept: make room, then lnt train --resume " +
-                                            folder_.string() + " continues the run");
+    message_ =
+        std::string(e.what()) +
+        (checkpoint_steps_ < 0 ? std::string("; no checkpoint was written yet: make room, then start the run again")
+                               : "; the checkpoint of step " + std::to_string(checkpoint_steps_) +
+                                     " and the rows before it are kept: make room, then lnt train --resume " +
+                                     folder_.string() + " continues the run");
     log_ << "error: " << message_ << "\n";
   }
 
@@ -374,11 +377,11 @@ class RunLoop {
       failure_ = std::current_exception();  // its own exception, as it was
     }
     status_ = RunStatus::failed;
-    message_ = who + e.what() + "; " +
-               (checkpoint_steps_ < 0 ? "no checkpoint was written yet: " + fix + ", then start the run again"
-                                      : "the checkpoint of step " + std::to_string(checkpoint_steps_) + " is kept: " +
-                                            fix + ", then lnt train --resume " + folder_.string() +
-                                            " continues from it");
+    message_ =
+        who + e.what() + "; " +
+        (checkpoint_steps_ < 0 ? "no checkpoint was written yet: " + fix + ", then start the run again"
+                               : "the checkpoint of step " + std::to_string(checkpoint_steps_) + " is kept: " + fix +
+                                     ", then lnt train --resume " + folder_.string() + " continues from it");
     log_ << "error: " << message_ << "\n";
   }
 
@@ -396,17 +399,16 @@ class RunLoop {
            << " forward episodes in a row vetoed before their first step; hard reset (" << c.stall_hard_resets
            << " so far)" << std::endl;
     if (record.simulation_failure)
-      log_ << tag() << " episode " << record.episode << ", step " << c.env_steps << ": "
-           << record.simulation_failure << "; hard reset (" << c.simulation_failures << " so far)" << std::endl;
+      log_ << tag() << " episode " << record.episode << ", step " << c.env_steps << ": " << record.simulation_failure
+           << "; hard reset (" << c.simulation_failures << " so far)" << std::endl;
   }
 
   // A stop signal (checkpointed, resumable), a callback's stop or a stalled trainer ends the run here.
   bool stopped_early() {
     if (context_.stop_requested() && within_budget()) {  // at its budget, a run is complete whatever was asked
       status_ = RunStatus::stopped;
-      message_ = "stopped by " + context_.stopped_by() + " at step " + std::to_string(counters().env_steps) +
-                 " of " + std::to_string(config_.run.total_steps) + "; lnt train --resume " + folder_.string() +
-                 " goes on";
+      message_ = "stopped by " + context_.stopped_by() + " at step " + std::to_string(counters().env_steps) + " of " +
+                 std::to_string(config_.run.total_steps) + "; lnt train --resume " + folder_.string() + " goes on";
       log_ << message_ << "\n";
       return true;
     }
@@ -437,8 +439,7 @@ class RunLoop {
     if (last_eval_)
       line << " | eval success " << std::fixed << std::setprecision(2) << last_eval_->success_rate << " return "
            << std::setprecision(1) << last_eval_->mean_return;
-    line << " | " << std::setprecision(0) << std::fixed << c.env_steps / std::max(clock_.seconds(), 1e-9)
-         << " steps/s";
+    line << " | " << std::setprecision(0) << std::fixed << c.env_steps / std::max(clock_.seconds(), 1e-9) << " steps/s";
     log_ << line.str() << std::endl;
   }
 
@@ -491,9 +492,9 @@ class RunLoop {
   std::optional<EvalResult> last_eval_;
   std::optional<EvalResult> idle_eval_;  // The zero action on the final evaluation's episodes.
   RunContext context_;
-  std::shared_ptr<CallbackList> user_;             // RunOptions::callbacks.
+  std::shared_ptr<CallbackList> user_;  // RunOptions::callbacks.
   std::shared_ptr<PeriodicEvaluation> evaluation_;
-  CallbackList all_;                               // The run's own callbacks around the user's.
+  CallbackList all_;               // The run's own callbacks around the user's.
   int64_t checkpoint_steps_ = -1;  // Env steps of the last checkpoint written or resumed from; -1: none.
   bool write_failed_ = false;
   bool broken_ = false;           // The environment or a callback failed: no more steps, no checkpoint.
@@ -559,7 +560,7 @@ bool completed_before(const std::filesystem::path& folder) {
 }  // namespace
 
 RunResult resume_run(const std::filesystem::path& folder, const std::vector<std::string>& overrides,
-                            const RunOptions& options, CheckpointGeneration from) {
+                     const RunOptions& options, CheckpointGeneration from) {
   std::ostream& log = options.log ? *options.log : std::cerr;
   const auto config_path = RunFolder(folder).config();
   if (!std::filesystem::exists(config_path))
@@ -575,8 +576,9 @@ RunResult resume_run(const std::filesystem::path& folder, const std::vector<std:
   same.run.checkpoint_every_steps = saved.run.checkpoint_every_steps;
   same.run.progress_every_seconds = saved.run.progress_every_seconds;
   if (to_toml(same) != to_toml(saved))
-    throw ConfigError("a resumed run may change only run.total_steps, run.max_episodes, run.eval_every_steps, "
-                      "run.checkpoint_every_steps and run.progress_every_seconds");
+    throw ConfigError(
+        "a resumed run may change only run.total_steps, run.max_episodes, run.eval_every_steps, "
+        "run.checkpoint_every_steps and run.progress_every_seconds");
 
   if (const std::string warning = configure_runtime(); !warning.empty()) log << warning << "\n";
   Session session(config);

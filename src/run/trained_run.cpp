@@ -20,8 +20,8 @@ namespace {
 // The run's config with the agents' replay buffers at one transition: loading
 // only the networks needs none. A config whose agents have no such keys is read as it is.
 ExperimentConfig config_without_buffers(const fs::path& config_file) {
-  const std::vector<std::string> overrides{"forward.buffer_size=1", "forward.learning_starts=0",
-                                           "reset.buffer_size=1", "reset.learning_starts=0"};
+  const std::vector<std::string> overrides{"forward.buffer_size=1", "forward.learning_starts=0", "reset.buffer_size=1",
+                                           "reset.learning_starts=0"};
   try {
     return load_config(config_file.string(), overrides);
   } catch (const ConfigError&) {

@@ -339,9 +339,8 @@ std::vector<std::string> short_grid_keys(const std::vector<GridAxis>& grid) {
   std::vector<std::string> short_keys;
   for (const GridAxis& axis : grid) {
     const std::string last = axis.key.substr(axis.key.find('.') + 1);
-    const bool shared = std::count_if(grid.begin(), grid.end(), [&](const GridAxis& a) {
-                          return a.key.substr(a.key.find('.') + 1) == last;
-                        }) > 1;
+    const bool shared = std::count_if(grid.begin(), grid.end(),
+                                      [&](const GridAxis& a) { return a.key.substr(a.key.find('.') + 1) == last; }) > 1;
     short_keys.push_back(shared ? axis.key : last);
   }
   return short_keys;
@@ -367,7 +366,11 @@ class RunPlanner {
  public:
   RunPlanner(const ExperimentSpec& spec, std::vector<std::string> common, int seeds, const fs::path& out,
              bool check_configs)
-      : spec_(spec), common_(std::move(common)), seeds_(seeds), out_(out), short_keys_(short_grid_keys(spec.grid)),
+      : spec_(spec),
+        common_(std::move(common)),
+        seeds_(seeds),
+        out_(out),
+        short_keys_(short_grid_keys(spec.grid)),
         check_configs_(check_configs) {
     std::set<std::string> stems;
     for (const auto* list : {&spec.configs, &spec.baselines})
@@ -391,13 +394,19 @@ class RunPlanner {
     }
     folder = folder_safe(folder);
     for (int seed = 0; seed < seeds_; ++seed) {
-      PlannedRun run{.cell = label, .config = config, .config_name = stem, .baseline = baseline, .grid = grid,
-                     .seed = seed, .name = folder + "-seed" + std::to_string(seed), .overrides = overrides};
+      PlannedRun run{.cell = label,
+                     .config = config,
+                     .config_name = stem,
+                     .baseline = baseline,
+                     .grid = grid,
+                     .seed = seed,
+                     .name = folder + "-seed" + std::to_string(seed),
+                     .overrides = overrides};
       if (!names_.insert(run.name).second)
         throw ConfigError("two runs would share the folder '" + run.name + "': rename a config");
-      run.overrides.insert(run.overrides.end(), {"run.seed=" + std::to_string(seed),
-                                                 "run.output_dir=" + toml_string(out_.string()),
-                                                 "run.name=" + toml_string(run.name)});
+      run.overrides.insert(run.overrides.end(),
+                           {"run.seed=" + std::to_string(seed), "run.output_dir=" + toml_string(out_.string()),
+                            "run.name=" + toml_string(run.name)});
       try {
         if (check_configs_) load_config(config, run.overrides);
       } catch (const ConfigError& error) {
@@ -437,8 +446,8 @@ std::vector<PlannedRun> plan_runs(const ExperimentSpec& spec, const ExperimentTi
 
 std::vector<KeyDoc> experiment_keys() {
   std::vector<KeyDoc> keys = toml_fields::keys("experiment", ExperimentSpec{});
-  for (const std::vector<KeyDoc>& more : {toml_fields::keys("tiers.NAME", ExperimentTier{}),
-                                           toml_fields::keys("slurm", SlurmOptions{})})
+  for (const std::vector<KeyDoc>& more :
+       {toml_fields::keys("tiers.NAME", ExperimentTier{}), toml_fields::keys("slurm", SlurmOptions{})})
     keys.insert(keys.end(), more.begin(), more.end());
   return keys;
 }

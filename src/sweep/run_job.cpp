@@ -22,7 +22,8 @@ std::string first_difference(const std::string& a, const std::string& b) {
   while (true) {
     const bool more_x = static_cast<bool>(std::getline(x, p)), more_y = static_cast<bool>(std::getline(y, q));
     if (!more_x && !more_y) return "";
-    if (!more_x || !more_y || p != q) return "it has '" + (more_x ? p : "") + "', this sweep '" + (more_y ? q : "") + "'";
+    if (!more_x || !more_y || p != q)
+      return "it has '" + (more_x ? p : "") + "', this sweep '" + (more_y ? q : "") + "'";
   }
 }
 
@@ -58,8 +59,9 @@ RunJob plan_job(PlannedRun run, const fs::path& out, bool overwrite) {
                       "); give --overwrite to start its runs again, or another --out");
     }
     if (saved != planned)
-      throw UserError("run folder '" + folder.string() + "' holds a run of another config: " +
-                      first_difference(saved, planned) + "; give --overwrite to start its runs again, or another --out");
+      throw UserError("run folder '" + folder.string() +
+                      "' holds a run of another config: " + first_difference(saved, planned) +
+                      "; give --overwrite to start its runs again, or another --out");
     std::optional<RunSummary> summary;
     if (fs::exists(RunFolder(folder).summary(), ec)) {
       try {

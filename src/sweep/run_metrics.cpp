@@ -20,11 +20,10 @@ std::vector<RunMetric> protocol_metrics() {
       {"hard_resets_per_episode", "per episode",
        "hard resets per forward episode, episodes without an env step not counted (status quo: 1)", 2, 14, B::lower,
        [](S s) -> Value { return s.hard_resets_per_episode(); }},
-      {"early_aborts", "early aborts", "forward episodes ended by a veto (of the reset critics or the failure critic)", 1,
-       18, B::neither,
-       [](S s) -> Value { return count(s.counters.early_aborts); }},
-      {"irreversible_visits", "irreversible", "entries into an irreversible state (falls, holes, pits)", 1, 16, B::lower,
-       [](S s) -> Value { return count(s.counters.irreversible_visits); }},
+      {"early_aborts", "early aborts", "forward episodes ended by a veto (of the reset critics or the failure critic)",
+       1, 18, B::neither, [](S s) -> Value { return count(s.counters.early_aborts); }},
+      {"irreversible_visits", "irreversible", "entries into an irreversible state (falls, holes, pits)", 1, 16,
+       B::lower, [](S s) -> Value { return count(s.counters.irreversible_visits); }},
   };
 }
 
@@ -35,10 +34,12 @@ std::vector<RunMetric> evaluation_metrics() {
        [](S s) -> Value { return s.final_eval.success_rate; }},
       {"eval_return", "eval return", "deployed forward policy: return per episode at the end", 1, 16, B::higher,
        [](S s) -> Value { return s.final_eval.mean_return; }},
-      {"eval_success_last_k", "last-K success", "deployed success rate, mean of the last K evaluations (run.eval_last_k)",
-       2, 16, B::higher, [](S s) -> Value { return s.eval_trend ? Value(s.eval_trend->last_k_success) : std::nullopt; }},
-      {"eval_return_last_k", "last-K return", "deployed return per episode, mean of the last K evaluations (run.eval_last_k)", 1, 15,
-       B::higher, [](S s) -> Value { return s.eval_trend ? Value(s.eval_trend->last_k_return) : std::nullopt; }},
+      {"eval_success_last_k", "last-K success",
+       "deployed success rate, mean of the last K evaluations (run.eval_last_k)", 2, 16, B::higher,
+       [](S s) -> Value { return s.eval_trend ? Value(s.eval_trend->last_k_success) : std::nullopt; }},
+      {"eval_return_last_k", "last-K return",
+       "deployed return per episode, mean of the last K evaluations (run.eval_last_k)", 1, 15, B::higher,
+       [](S s) -> Value { return s.eval_trend ? Value(s.eval_trend->last_k_return) : std::nullopt; }},
       {"eval_success_auc", "success AUC", "deployed success rate over the run: area under its curve / its span", 2, 13,
        B::higher, [](S s) -> Value { return s.eval_trend ? Value(s.eval_trend->success_auc) : std::nullopt; }},
       {"eval_return_auc", "return AUC", "deployed return over the run: area under its curve / its span", 1, 12,
@@ -51,8 +52,8 @@ std::vector<RunMetric> evaluation_metrics() {
 // Why: where aborts fall on grids, falls, resets, the failure critic, idle, who took the steps.
 std::vector<RunMetric> diagnostic_metrics() {
   return {
-      {"fraction_aborts_next_to_absorbing", "aborts near abs.", "grids: the share of early aborts made next to an absorbing cell (in time)",
-       2, 16, B::higher,
+      {"fraction_aborts_next_to_absorbing", "aborts near abs.",
+       "grids: the share of early aborts made next to an absorbing cell (in time)", 2, 16, B::higher,
        [](S s) -> Value {
          if (!s.grid || s.counters.early_aborts == 0) return std::nullopt;
          return s.grid->fraction_aborts_next_to_absorbing;
@@ -73,17 +74,19 @@ std::vector<RunMetric> diagnostic_metrics() {
          if (c.stepped_reset_phases == 0) return std::nullopt;
          return count(c.stepped_reset_successes) / count(c.stepped_reset_phases);
        }},
-      {"aborts_by_failure_critic", "by failure critic", "with [failure]: early aborts the failure critic voted for", 1, 18, B::neither,
-       [](S s) -> Value { return count(s.counters.aborts_by_failure_critic); }},
-      {"post_abort_fall_rate", "post-abort falls", "the share of reset phases after an early abort that end in a fall", 2, 17, B::lower,
+      {"aborts_by_failure_critic", "by failure critic", "with [failure]: early aborts the failure critic voted for", 1,
+       18, B::neither, [](S s) -> Value { return count(s.counters.aborts_by_failure_critic); }},
+      {"post_abort_fall_rate", "post-abort falls", "the share of reset phases after an early abort that end in a fall",
+       2, 17, B::lower,
        [](S s) -> Value {
          if (s.counters.early_aborts == 0) return std::nullopt;
          return count(s.counters.post_abort_falls) / count(s.counters.early_aborts);
        }},
-      {"reset_phase_falls", "reset-phase falls", "entries into an irreversible state during reset phases", 1, 18, B::lower,
-       [](S s) -> Value { return count(s.counters.reset_phase_falls); }},
-      {"idle_return", "idle return", "the zero action (doing nothing): return per episode on the final evaluation's episodes",
-       1, 14, B::neither, [](S s) -> Value { return s.idle_eval ? Value(s.idle_eval->mean_return) : std::nullopt; }},
+      {"reset_phase_falls", "reset-phase falls", "entries into an irreversible state during reset phases", 1, 18,
+       B::lower, [](S s) -> Value { return count(s.counters.reset_phase_falls); }},
+      {"idle_return", "idle return",
+       "the zero action (doing nothing): return per episode on the final evaluation's episodes", 1, 14, B::neither,
+       [](S s) -> Value { return s.idle_eval ? Value(s.idle_eval->mean_return) : std::nullopt; }},
       {"forward_steps", "fwd steps", "env steps the forward agent took (practice at the task)", 0, 12, B::neither,
        [](S s) -> Value { return count(s.counters.forward_steps); }},
       {"reset_steps", "reset steps", "env steps the reset agent took", 0, 13, B::neither,
@@ -92,8 +95,8 @@ std::vector<RunMetric> diagnostic_metrics() {
        [](S s) -> Value { return count(s.counters.first_step_vetoes); }},
       {"full_episodes", "reached T", "forward episodes that ran all T steps", 0, 11, B::neither,
        [](S s) -> Value { return count(s.counters.full_episodes); }},
-      {"stall_hard_resets", "stall resets", "hard resets after lnt.stall_limit vetoed episodes in a row", 1, 14, B::lower,
-       [](S s) -> Value { return count(s.counters.stall_hard_resets); }},
+      {"stall_hard_resets", "stall resets", "hard resets after lnt.stall_limit vetoed episodes in a row", 1, 14,
+       B::lower, [](S s) -> Value { return count(s.counters.stall_hard_resets); }},
       {"empty_episodes", "empty episodes", "episodes without an env step (a veto inside the reset set)", 0, 16,
        B::neither,
        [](S s) -> Value { return s.counters.empty_episodes < 0 ? Value() : Value(count(s.counters.empty_episodes)); }},
@@ -116,12 +119,10 @@ std::vector<RunMetric> phase_metrics() {
        "second half of training: the share of reset phases (with a step) that began in an irreversible state", 2, 14,
        B::lower,
        [](S s) -> Value {
-         return s.phases ? share(s.phases->second_half_began_fallen, s.phases->second_half_reset_phases)
-                         : std::nullopt;
+         return s.phases ? share(s.phases->second_half_began_fallen, s.phases->second_half_reset_phases) : std::nullopt;
        }},
-      {"calibration_bias", "Q bias", "reset critics: mean Q at a reset phase's start minus the return it earned", 1,
-       10, B::neither,
-       [](S s) -> Value { return s.phases ? s.phases->calibration_bias : std::nullopt; }},
+      {"calibration_bias", "Q bias", "reset critics: mean Q at a reset phase's start minus the return it earned", 1, 10,
+       B::neither, [](S s) -> Value { return s.phases ? s.phases->calibration_bias : std::nullopt; }},
       {"falls_per_forward_step", "falls/fwd step", "forward phases that fell, per forward step", 5, 16, B::lower,
        [](S s) -> Value { return s.phases ? s.phases->falls_per_forward_step : std::nullopt; }},
   };
@@ -143,9 +144,12 @@ const std::vector<RunMetric>& run_metrics() {
 
 const char* to_string(Better better) {
   switch (better) {
-    case Better::higher: return "higher";
-    case Better::lower: return "lower";
-    case Better::neither: break;
+    case Better::higher:
+      return "higher";
+    case Better::lower:
+      return "lower";
+    case Better::neither:
+      break;
   }
   return "neither";
 }
@@ -162,11 +166,13 @@ const RunMetric& run_metric(const std::string& name) {
 }
 
 const std::vector<std::string>& default_table_metrics() {
-  static const std::vector<std::string> names{"hard_resets",  "hard_resets_per_episode", "early_aborts",
-                                              "irreversible_visits", "eval_success", "eval_return",
-                                              "reward_per_step", "fraction_aborts_next_to_absorbing",
-                                              "eval_success_last_k", "eval_return_last_k",  "forward_steps",
-                                              "reset_steps", "first_step_vetoes", "full_episodes"};
+  static const std::vector<std::string> names{"hard_resets",         "hard_resets_per_episode",
+                                              "early_aborts",        "irreversible_visits",
+                                              "eval_success",        "eval_return",
+                                              "reward_per_step",     "fraction_aborts_next_to_absorbing",
+                                              "eval_success_last_k", "eval_return_last_k",
+                                              "forward_steps",       "reset_steps",
+                                              "first_step_vetoes",   "full_episodes"};
   return names;
 }
 

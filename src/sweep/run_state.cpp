@@ -29,7 +29,8 @@ RunState run_state(const fs::path& folder, const std::optional<RunSummary>& summ
       slurm_state == "REQUEUE_HOLD" || slurm_state == "SUSPENDED")
     return RunState::pending;
   if (summary || RunFolder(folder).has_checkpoint()) return RunState::interrupted;
-  if (!slurm_state.empty() && slurm_state != "COMPLETED") return RunState::failed;  // ended (sacct) without a checkpoint
+  if (!slurm_state.empty() && slurm_state != "COMPLETED")
+    return RunState::failed;  // ended (sacct) without a checkpoint
   return fs::exists(folder, ec) ? RunState::interrupted : RunState::not_started;
 }
 

@@ -52,7 +52,10 @@ std::string format_estimate(const Estimate& e, int precision) {
 nlohmann::json estimate_json(const Estimate& e) { return {{"value", e.value}, {"low", e.low}, {"high", e.high}}; }
 
 nlohmann::json aggregate_json(const SeedAggregate& a) {
-  return {{"runs", a.runs}, {"mean", a.mean}, {"sd", a.sd}, {"mean_ci", estimate_json(a.mean_ci)},
+  return {{"runs", a.runs},
+          {"mean", a.mean},
+          {"sd", a.sd},
+          {"mean_ci", estimate_json(a.mean_ci)},
           {"iqm", estimate_json(a.iqm)}};
 }
 

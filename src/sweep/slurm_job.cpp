@@ -18,8 +18,8 @@ bool is_name(const std::string& value) { return value.empty() || matches(value, 
 // The script's own lines: a second one would contradict what the backend relies on. sbatch
 // takes any unique abbreviation of a long option, as getopt does. Empty: none.
 std::string owned_option(const std::string& line) {
-  static const std::vector<std::string> owned = {"--array", "--output", "--error", "--requeue", "--no-requeue",
-                                                 "--signal", "--open-mode", "--job-name", "--chdir", "--wrap"};
+  static const std::vector<std::string> owned = {"--array",  "--output",    "--error",    "--requeue", "--no-requeue",
+                                                 "--signal", "--open-mode", "--job-name", "--chdir",   "--wrap"};
   const std::string name = line.substr(0, line.find('='));
   for (const std::string& own : owned)
     if (own.rfind(name, 0) == 0) return own;
@@ -38,7 +38,8 @@ void SlurmOptions::fields(FieldVisitor& f) {
             "'" + time + "': expected minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS, e.g. 1-00:00:00");
   f.integer("cpus_per_task", cpus_per_task, {0, 1024}, "sbatch --cpus-per-task; 0: 2, one thread per agent");
   f.string("mem", mem, true, "sbatch --mem of each run: a number with an optional K, M, G or T; empty: the cluster's");
-  f.require(mem.empty() || matches(mem, "[0-9]+[KMGT]?"), "mem", "'" + mem + "': expected a size such as 4000, 8G or 500M");
+  f.require(mem.empty() || matches(mem, "[0-9]+[KMGT]?"), "mem",
+            "'" + mem + "': expected a size such as 4000, 8G or 500M");
   f.string("account", account, true, "sbatch --account to charge; empty: the user's default");
   f.require(is_name(account), "account", "'" + account + "': expected letters, digits and _.,+- only");
   f.integer("max_running", max_running, {0, 100000}, "array tasks at once (--array=...%N); 0: no limit");

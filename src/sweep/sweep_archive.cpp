@@ -64,8 +64,10 @@ int archive_sweep(const fs::path& folder, const fs::path& dest) {
     std::error_code ec;
     if (!fs::exists(RunFolder(from).summary(), ec)) continue;
     const RunFolder source(from), copy(dest / run.name);
-    for (const auto& [file, into] : {std::pair{source.summary(), copy.summary()}, {source.config(), copy.config()},
-                                     {source.progress(), copy.progress()}, {source.phases(), copy.phases()}})
+    for (const auto& [file, into] : {std::pair{source.summary(), copy.summary()},
+                                     {source.config(), copy.config()},
+                                     {source.progress(), copy.progress()},
+                                     {source.phases(), copy.phases()}})
       if (fs::exists(file, ec)) copy_into(file, into);
     ++copied;
   }

@@ -56,8 +56,8 @@ Sweep describe_sweep(const SweepRequest& request) {
       sweep.spec.grid.push_back(std::move(axis));
   }
   sweep.out = !request.out.empty() ? fs::path(request.out)
-              : sweep.from_file     ? fs::path("runs") / sweep.spec.name / sweep.tier->name
-                                    : fs::path("runs/sweep");
+              : sweep.from_file    ? fs::path("runs") / sweep.spec.name / sweep.tier->name
+                                   : fs::path("runs/sweep");
   return sweep;
 }
 
@@ -90,13 +90,10 @@ void write_plan(const Sweep& sweep, const SweepRequest& request, const std::stri
   // absolute, so that a Slurm task or a later --collect from elsewhere reads the same files
   nlohmann::json configs = nlohmann::json::array();
   for (const auto& c : request.configs) configs.push_back(fs::absolute(c).lexically_normal().string());
-  const nlohmann::json plan{{"backend", backend},
-                            {"configs", configs},
-                            {"tier", sweep.tier ? sweep.tier->name : ""},
-                            {"seeds", request.seeds},
-                            {"grid", request.grid},
-                            {"overrides", sweep.overrides},
-                            {"runs", names_of(sweep.runs)}};
+  const nlohmann::json plan{
+      {"backend", backend},          {"configs", configs},   {"tier", sweep.tier ? sweep.tier->name : ""},
+      {"seeds", request.seeds},      {"grid", request.grid}, {"overrides", sweep.overrides},
+      {"runs", names_of(sweep.runs)}};
   write_file_atomically(SweepFolder(sweep.out).plan(), plan.dump(2) + "\n");
   record_plugins(sweep.out);  // --status, --collect and Slurm tasks load them again
 }
@@ -135,7 +132,8 @@ void check_plan_folder(const Sweep& sweep, bool overwrite) {
   for (const std::string& name : held)
     if (std::find(planned.begin(), planned.end(), name) == planned.end())
       throw UserError("'" + sweep.out.string() + "' holds another sweep (" + std::to_string(held.size()) +
-                      " runs; this one does not plan its run " + name + "), whose plan, table and figures this one "
+                      " runs; this one does not plan its run " + name +
+                      "), whose plan, table and figures this one "
                       "would replace: give another --out, or --overwrite to replace it");
 }
 

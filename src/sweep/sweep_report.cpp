@@ -1,8 +1,8 @@
 // The sweep's table, JSON, CSV and figures from its runs' folders.
 #include "lnt/sweep/sweep_report.hpp"
 
-#include <array>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <ctime>
@@ -20,8 +20,8 @@
 #include "lnt/run/folders.hpp"
 #include "lnt/run/run.hpp"
 #include "lnt/run/run_folder.hpp"
-#include "lnt/sweep/run_metrics.hpp"
 #include "lnt/run/run_summary.hpp"
+#include "lnt/sweep/run_metrics.hpp"
 #include "lnt/sweep/seed_aggregate.hpp"
 #include "lnt/sweep/sweep_plan.hpp"
 #include "lnt/sweep/sweep_table.hpp"
@@ -59,9 +59,9 @@ std::string csv_number(const std::optional<double>& v) { return v ? csv_number(*
 
 // A metric's columns in the CSV: mean, sd, the mean's interval, the IQM with its interval, and
 // P(improvement) on the status quo with its interval; their values, in the same order.
-constexpr std::array<const char*, 10> kMetricCsvColumns{"_mean", "_sd",      "_mean_low",        "_mean_high", "_iqm",
-                                                        "_iqm_low", "_iqm_high", "_p_vs_status_quo", "_p_low",
-                                                        "_p_high"};
+constexpr std::array<const char*, 10> kMetricCsvColumns{"_mean",  "_sd",      "_mean_low", "_mean_high",
+                                                        "_iqm",   "_iqm_low", "_iqm_high", "_p_vs_status_quo",
+                                                        "_p_low", "_p_high"};
 std::array<double, kMetricCsvColumns.size()> metric_csv_values(const SeedAggregate& a, const Estimate& p) {
   return {a.mean, a.sd, a.mean_ci.low, a.mean_ci.high, a.iqm.value, a.iqm.low, a.iqm.high, p.value, p.low, p.high};
 }
@@ -74,8 +74,12 @@ std::array<double, kMetricCsvColumns.size()> metric_csv_values(const SeedAggrega
 class TableWriter {
  public:
   TableWriter(const Sweep& sweep, const SweepTable& t, nlohmann::json& report, const fs::path& into)
-      : sweep_(sweep), t_(t), report_(report), into_(into),
-        metrics_(t.columns), all_metrics_(t.metrics.begin(), t.metrics.begin() + t.reported_metrics) {
+      : sweep_(sweep),
+        t_(t),
+        report_(report),
+        into_(into),
+        metrics_(t.columns),
+        all_metrics_(t.metrics.begin(), t.metrics.begin() + t.reported_metrics) {
     for (const SweepRow& row : t.rows) width_ = std::max(width_, static_cast<int>(row.cell().size()) + 2);
     for (const RunMetric* m : all_metrics_)
       metric_width_ = std::max(metric_width_, static_cast<int>(std::strlen(m->name)) + 2);
@@ -144,8 +148,8 @@ class TableWriter {
       csv_ << ',' << label;
       if (!label.empty()) grid[axis.key] = label;
     }
-    csv_ << ',' << csv_number(vs.per_run) << ',' << csv_number(vs.per_episode) << ','
-         << csv_number(vs.per_forward_step) << ',' << (vs.never_aborted ? "true" : "false");
+    csv_ << ',' << csv_number(vs.per_run) << ',' << csv_number(vs.per_episode) << ',' << csv_number(vs.per_forward_step)
+         << ',' << (vs.never_aborted ? "true" : "false");
     const nlohmann::json headline{{"hard_resets_vs_status_quo", or_null(vs.per_run)},
                                   {"hard_resets_per_episode_vs_status_quo", or_null(vs.per_episode)},
                                   {"hard_resets_per_forward_step_vs_status_quo", or_null(vs.per_forward_step)},
@@ -176,7 +180,8 @@ class TableWriter {
       const std::optional<SeedAggregate>& a = row.metric(*m).aggregate;
       const std::string text = a ? mean_sd_text(*a, m->precision) : "-";
       // a value wider than its column still ends with a space before the next one
-      table_ << std::setw(column_width(*m)) << (text.size() < static_cast<size_t>(column_width(*m)) ? text : text + ' ');
+      table_ << std::setw(column_width(*m))
+             << (text.size() < static_cast<size_t>(column_width(*m)) ? text : text + ' ');
     }
   }
 
@@ -266,8 +271,8 @@ std::string headline_text(const SweepRow& row, const RunMetric& m) {
   const double reference = mean_of(theirs.values);
   if (std::strcmp(m.name, "hard_resets") == 0)
     o << ", " << share_text(mine.aggregate->mean_ci.value, reference) << " ["
-      << share_text(mine.aggregate->mean_ci.low, reference) << ", " << share_text(mine.aggregate->mean_ci.high, reference)
-      << "]";
+      << share_text(mine.aggregate->mean_ci.low, reference) << ", "
+      << share_text(mine.aggregate->mean_ci.high, reference) << "]";
   o << std::fixed << std::setprecision(m.precision) << " vs " << reference;
   if (mine.vs_status_quo) o << "; P " << format_estimate(*mine.vs_status_quo, 2) << mark;
   return o.str();
@@ -332,7 +337,8 @@ nlohmann::json describe_json(const Sweep& sweep) {
   int seeds = 0;
   for (const PlannedRun& run : sweep.runs) seeds = std::max(seeds, run.seed + 1);
   int64_t steps = 0;
-  if (!sweep.runs.empty()) steps = load_run_settings(sweep.runs.front().config, sweep.runs.front().overrides).total_steps;
+  if (!sweep.runs.empty())
+    steps = load_run_settings(sweep.runs.front().config, sweep.runs.front().overrides).total_steps;
   return {{"name", s.name},
           {"title", s.title},
           {"paper", s.paper},
@@ -394,8 +400,9 @@ void write_figures(const Sweep& sweep, const SweepTable& t, std::ostream& out) {
     args.insert(args.end(), {"--out", folder.plots().string(), "--compare-only"});
   }
   if (run_plot_script(args, out) == 0)
-    out << "\n" << (sweep.from_file ? "figures" : "comparison plots") << " in " << folder.plots().string()
-              << ", table in " << folder.table().string() << "\n";
+    out << "\n"
+        << (sweep.from_file ? "figures" : "comparison plots") << " in " << folder.plots().string() << ", table in "
+        << folder.table().string() << "\n";
 }
 
 }  // namespace
@@ -423,8 +430,9 @@ std::vector<std::string> report_sweep(const Sweep& sweep, std::ostream& out, con
 
 std::vector<std::string> report_sweep(const Sweep& sweep, const std::vector<int>* exit_codes,
                                       std::optional<double> wall_seconds, bool figures, const fs::path& into) {
-  return report_sweep(sweep, std::cout,
-                      ReportOptions{.exit_codes = exit_codes, .wall_seconds = wall_seconds, .figures = figures, .into = into});
+  return report_sweep(
+      sweep, std::cout,
+      ReportOptions{.exit_codes = exit_codes, .wall_seconds = wall_seconds, .figures = figures, .into = into});
 }
 
 }  // namespace lnt

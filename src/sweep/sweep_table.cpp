@@ -41,8 +41,8 @@ void gather(const Sweep& sweep, const std::vector<int>* exit_codes, SweepTable& 
       table.missing.push_back(run.name + (s ? " (" + to_string(s->status) + ")" : ""));
       continue;
     }
-    auto row = std::find_if(table.rows.begin(), table.rows.end(),
-                            [&](const SweepRow& r) { return r.cell() == run.cell; });
+    auto row =
+        std::find_if(table.rows.begin(), table.rows.end(), [&](const SweepRow& r) { return r.cell() == run.cell; });
     if (row == table.rows.end()) {
       row = table.rows.insert(table.rows.end(), SweepRow{});
       row->planned = &run;
@@ -73,7 +73,8 @@ HardResetChange hard_reset_change(const SweepRow& row) {
   const std::vector<RunSummary>& sq = row.status_quo->runs;
   const double resets = mean_of_metric(runs, "hard_resets"), sq_resets = mean_of_metric(sq, "hard_resets");
   h.per_run = change(resets, sq_resets);
-  h.per_episode = change(mean_of_metric(runs, "hard_resets_per_episode"), mean_of_metric(sq, "hard_resets_per_episode"));
+  h.per_episode =
+      change(mean_of_metric(runs, "hard_resets_per_episode"), mean_of_metric(sq, "hard_resets_per_episode"));
   const double steps = mean_of_metric(runs, "forward_steps"), sq_steps = mean_of_metric(sq, "forward_steps");
   if (steps > 0 && sq_steps > 0) h.per_forward_step = change(resets / steps, sq_resets / sq_steps);
   h.never_aborted = runs.front().mode == Mode::lnt && mean_of_metric(runs, "early_aborts") == 0.0;

@@ -60,8 +60,8 @@ EvalResult evaluate(Environment& env, const PolicyFunction& policy, int64_t hori
 
 EvalResult evaluate(Environment& env, Agent& agent, int64_t horizon, int64_t episodes, uint64_t seed) {
   return evaluate(
-      env, [&agent](std::span<const float> obs, Action& action) { agent.act(obs, /*explore=*/false, action); },
-      horizon, episodes, seed);
+      env, [&agent](std::span<const float> obs, Action& action) { agent.act(obs, /*explore=*/false, action); }, horizon,
+      episodes, seed);
 }
 
 }  // namespace lnt

@@ -35,8 +35,8 @@ void FailureVeto::observe(std::span<const float> observation, const Action& acti
   if (profile_) add_failure_seconds(*profile_, seconds_since(start));
 }
 
-bool FailureVeto::keep_steering(std::span<const float> observation, int64_t steps_taken, Agent& forward,
-                                Agent& reset, std::mt19937_64& rng) {
+bool FailureVeto::keep_steering(std::span<const float> observation, int64_t steps_taken, Agent& forward, Agent& reset,
+                                std::mt19937_64& rng) {
   return steps_taken < config_.stabilise_steps &&
          least_risky_action(observation, forward, reset, rng) >= 0.5 * config_.epsilon;
 }
@@ -55,7 +55,8 @@ double FailureVeto::least_risky_action(std::span<const float> observation, Agent
       for (size_t d = 0; d < candidates_[i].values.size(); ++d) {
         const double low = actions_.low[d], high = actions_.high[d];
         const double u = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
-        candidates_[i].values[d] = static_cast<float>(std::isfinite(high - low) ? low + u * (high - low) : 2.0 * u - 1.0);
+        candidates_[i].values[d] =
+            static_cast<float>(std::isfinite(high - low) ? low + u * (high - low) : 2.0 * u - 1.0);
       }
   }
   double least = std::numeric_limits<double>::infinity();

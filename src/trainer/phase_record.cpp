@@ -8,16 +8,26 @@ namespace lnt {
 
 const char* to_string(PhaseOutcome outcome) {
   switch (outcome) {
-    case PhaseOutcome::horizon: return "horizon";
-    case PhaseOutcome::aborted: return "aborted";
-    case PhaseOutcome::terminated: return "terminated";
-    case PhaseOutcome::reached: return "reached";
-    case PhaseOutcome::already_there: return "already_there";
-    case PhaseOutcome::failed: return "failed";
-    case PhaseOutcome::fell: return "fell";
-    case PhaseOutcome::handed_back: return "handed_back";
-    case PhaseOutcome::gave_up: return "gave_up";
-    case PhaseOutcome::simulation_failure: return "simulation_failure";
+    case PhaseOutcome::horizon:
+      return "horizon";
+    case PhaseOutcome::aborted:
+      return "aborted";
+    case PhaseOutcome::terminated:
+      return "terminated";
+    case PhaseOutcome::reached:
+      return "reached";
+    case PhaseOutcome::already_there:
+      return "already_there";
+    case PhaseOutcome::failed:
+      return "failed";
+    case PhaseOutcome::fell:
+      return "fell";
+    case PhaseOutcome::handed_back:
+      return "handed_back";
+    case PhaseOutcome::gave_up:
+      return "gave_up";
+    case PhaseOutcome::simulation_failure:
+      return "simulation_failure";
   }
   return "?";
 }

@@ -9,8 +9,8 @@
 
 namespace lnt {
 
-Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_agent,
-                 Agent* reset_agent, uint64_t seed, FailureEstimator* failure)
+Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_agent, Agent* reset_agent, uint64_t seed,
+                 FailureEstimator* failure)
     : config_(config),
       env_(env),
       forward_(forward_agent),
@@ -35,16 +35,18 @@ Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_a
   if (reset_ && config_.mode == Mode::lnt) {
     reset_critics_ = facet<CriticValues>(*reset_);
     if (!reset_critics_)
-      throw std::invalid_argument("Trainer: the reset agent's critics veto forward actions, and this reset agent "
-                                  "gives no critic values (CriticValues)");
+      throw std::invalid_argument(
+          "Trainer: the reset agent's critics veto forward actions, and this reset agent "
+          "gives no critic values (CriticValues)");
     q_values_.assign(static_cast<size_t>(reset_critics_->ensemble_size()), 0.0f);
   }
   state_variables_ = dynamic_cast<const StateVariables*>(&env_);
   if (config_.mode == Mode::lnt && config_.protocol == Protocol::paper) {
     reset_targets_ = dynamic_cast<TargetCritics*>(reset_);
     if (!reset_targets_)
-      throw std::invalid_argument("Trainer: lnt.protocol = \"paper\" reads the reset agent's target critics, "
-                                  "and this reset agent has none (TargetCritics)");
+      throw std::invalid_argument(
+          "Trainer: lnt.protocol = \"paper\" reads the reset agent's target critics, "
+          "and this reset agent has none (TargetCritics)");
   }
   if (failure) failure_.emplace(config_.failure, *failure, env_.action_space());
 }

@@ -1,8 +1,8 @@
 // The trainer's state in a checkpoint: counters, the failed resets in a row,
 // the generator, where the system is and the action due next.
 #include <sstream>
-#include <string>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 
 #include "lnt/trainer/trainer.hpp"

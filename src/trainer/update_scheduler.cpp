@@ -50,8 +50,7 @@ void UpdateScheduler::update_failure() {
   }
 }
 
-void UpdateScheduler::note_update(const Agent& agent, const UpdateStats& stats, double seconds,
-                                  bool on_main_thread) {
+void UpdateScheduler::note_update(const Agent& agent, const UpdateStats& stats, double seconds, bool on_main_thread) {
   const bool forward = &agent == &forward_;
   if (stats.updated) track_update_seconds(update_seconds_[forward ? 0 : 1], seconds);
   if (!profile_) return;
@@ -119,8 +118,8 @@ UpdateStats UpdateScheduler::update_both(Agent& mine, Agent& other, bool with_fa
     const UpdateWorker::ThreadTimes& worker = worker_->times(1);
     profile_->main_waiting += main.waiting - main_before.waiting;
     profile_->helping += main.helping - main_before.helping;
-    profile_->worker_busy += worker_->seconds() - (worker.waiting - worker_before.waiting) +
-                             (worker.helping - worker_before.helping);
+    profile_->worker_busy +=
+        worker_->seconds() - (worker.waiting - worker_before.waiting) + (worker.helping - worker_before.helping);
   }
   return &here == &mine ? here_stats : there_stats;
 }

@@ -43,12 +43,14 @@ void UpdateWorker::end_assisting() {
 void UpdateWorker::help_for(double seconds) {
   if (seconds <= 0.0) return;
   const auto begin = Clock::now();
-  help(0, [&] { return state_.load(std::memory_order_acquire) == finished || seconds_since(begin) >= seconds; },
-       /*timed=*/true);
+  help(
+      0, [&] { return state_.load(std::memory_order_acquire) == finished || seconds_since(begin) >= seconds; },
+      /*timed=*/true);
 }
 
 UpdateStats UpdateWorker::wait() {
-  help(0, [this] { return state_.load(std::memory_order_acquire) == finished; }, /*timed=*/false);
+  help(
+      0, [this] { return state_.load(std::memory_order_acquire) == finished; }, /*timed=*/false);
   state_.store(idle, std::memory_order_release);
   signal();
   if (error_) std::rethrow_exception(error_);
@@ -149,7 +151,8 @@ void UpdateWorker::loop() {
     const int s = state_.load(std::memory_order_acquire);
     if (s == stopping) return;
     if (s == assisting) {
-      help(1, [this] { return state_.load(std::memory_order_acquire) != assisting; }, /*timed=*/false);
+      help(
+          1, [this] { return state_.load(std::memory_order_acquire) != assisting; }, /*timed=*/false);
       continue;
     }
     if (s != working) {
@@ -158,7 +161,8 @@ void UpdateWorker::loop() {
     }
     if (help_first_ > 0.0) {
       const auto begin = Clock::now();
-      help(1, [&] { return seconds_since(begin) >= help_first_; }, /*timed=*/true);
+      help(
+          1, [&] { return seconds_since(begin) >= help_first_; }, /*timed=*/true);
     }
     const auto begin = Clock::now();
     try {
@@ -170,7 +174,8 @@ void UpdateWorker::loop() {
     state_.store(finished, std::memory_order_release);
     signal();
     // help the calling thread's update until it has collected this one
-    help(1, [this] { return state_.load(std::memory_order_acquire) != finished; }, /*timed=*/false);
+    help(
+        1, [this] { return state_.load(std::memory_order_acquire) != finished; }, /*timed=*/false);
   }
 }
 

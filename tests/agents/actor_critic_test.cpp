@@ -43,9 +43,10 @@ double reference_log_prob(double u, double mean, double log_std) {
 
 TEST(Sac, SquashedLogProbMatchesTheChangeOfVariables) {
   for (double u : {-3.0, -0.7, 0.0, 0.4, 2.5}) {
-    const double got = squashed_gaussian_log_prob(torch::tensor({{u}}, torch::kDouble), torch::tensor({{0.2}}, torch::kDouble),
-                                                  torch::tensor({{-0.5}}, torch::kDouble))
-                           .item<double>();
+    const double got =
+        squashed_gaussian_log_prob(torch::tensor({{u}}, torch::kDouble), torch::tensor({{0.2}}, torch::kDouble),
+                                   torch::tensor({{-0.5}}, torch::kDouble))
+            .item<double>();
     EXPECT_NEAR(got, reference_log_prob(u, 0.2, -0.5), 1e-9) << "u = " << u;
   }
   // the density of a integrates to one over (-1, 1)
@@ -57,8 +58,8 @@ TEST(Sac, SquashedLogProbMatchesTheChangeOfVariables) {
   }
   EXPECT_NEAR(total, 1.0, 1e-3);
   // dimensions add up
-  const torch::Tensor two = squashed_gaussian_log_prob(torch::tensor({{0.3, -1.0}}), torch::zeros({1, 2}),
-                                                       torch::zeros({1, 2}));
+  const torch::Tensor two =
+      squashed_gaussian_log_prob(torch::tensor({{0.3, -1.0}}), torch::zeros({1, 2}), torch::zeros({1, 2}));
   EXPECT_NEAR(two.item<float>(), reference_log_prob(0.3, 0, 0) + reference_log_prob(-1.0, 0, 0), 1e-5);
 }
 
@@ -133,11 +134,13 @@ TEST(Sac, WithoutEntropyBackupTheCriticsEstimateThePlainReturn) {
 // critic pass of 704 (2 x (5*16 + 16*16 + 16)).
 TEST(ActorCritic, UpdateFlopsCountEveryPass) {
   // SAC: 4 actor passes; 6 of each critic (target 1, critic step 3, actor step 2: back to the actions only)
-  EXPECT_DOUBLE_EQ(update_flops_of(*make_actor_critic(config_for("sac", 2), kObs, kAct, 1, "f")), 8.0 * (4 * 736 + 6 * 2 * 704));
+  EXPECT_DOUBLE_EQ(update_flops_of(*make_actor_critic(config_for("sac", 2), kObs, kAct, 1, "f")),
+                   8.0 * (4 * 736 + 6 * 2 * 704));
   // TD3: the actor step (3 actor passes, 2 of the first critic alone) every other update
   EXPECT_DOUBLE_EQ(update_flops_of(*make_actor_critic(config_for("td3", 2), kObs, kAct, 1, "f")),
                    8.0 * (2.5 * 672 + (4.0 * 2 + 1.0) * 704));
-  EXPECT_DOUBLE_EQ(update_flops_of(*make_actor_critic(config_for("ddpg", 2), kObs, kAct, 1, "f")), 8.0 * (4 * 672 + 6 * 2 * 704));
+  EXPECT_DOUBLE_EQ(update_flops_of(*make_actor_critic(config_for("ddpg", 2), kObs, kAct, 1, "f")),
+                   8.0 * (4 * 672 + 6 * 2 * 704));
   // independent batches: the actor sees every member's batch, each critic all K of them
   AgentConfig independent = config_for("sac", 2);
   base_of(independent).replay.ensemble_batches = EnsembleBatches::independent;

@@ -64,8 +64,8 @@ TEST(EnsemblePass, TheWorkspaceGrowsAndShrinksWithTheBatch) {
     pass.forward(x.data_ptr<float>(), 0, 0, 2);
     const torch::Tensor expected = net->forward(x).detach();
     for (int64_t m = 0; m < 2; ++m)
-      EXPECT_TRUE(torch::allclose(torch::from_blob(const_cast<float*>(pass.output(m)), {rows, 1}), expected[m], 1e-5,
-                                  1e-6));
+      EXPECT_TRUE(
+          torch::allclose(torch::from_blob(const_cast<float*>(pass.output(m)), {rows, 1}), expected[m], 1e-5, 1e-6));
   }
   EXPECT_THROW(pass.prepare(0), std::invalid_argument);
   EXPECT_THROW(pass.forward(nullptr, 0, 1, 2), std::invalid_argument);
@@ -87,8 +87,8 @@ TEST(FusedAdam, FollowsLibTorchsAdam) {
     fused_adam_step(fused);
   }
   EXPECT_TRUE(torch::allclose(a, b, 1e-5, 1e-6));
-  const auto& state = static_cast<torch::optim::AdamParamState&>(
-      *fused.state().at(c10::guts::to_string(b.unsafeGetTensorImpl())));
+  const auto& state =
+      static_cast<torch::optim::AdamParamState&>(*fused.state().at(c10::guts::to_string(b.unsafeGetTensorImpl())));
   EXPECT_EQ(state.step(), 20);
   zero_gradients(fused);
   EXPECT_EQ(b.grad().abs().sum().item<float>(), 0.0f);

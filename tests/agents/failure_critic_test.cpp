@@ -128,7 +128,8 @@ TEST(FailureCritic, WithAnAgentTheTargetTakesTheAgentsBestActions) {
   observe_ledge(by_function, 5);
   observe_ledge(by_agent, 5);
   testing::ScriptedAgent right([](float) { return int64_t{1}; });
-  for (int i = 0; i < 10; ++i) EXPECT_DOUBLE_EQ(by_function.update(always_right).loss, by_agent.update(right).loss) << i;
+  for (int i = 0; i < 10; ++i)
+    EXPECT_DOUBLE_EQ(by_function.update(always_right).loss, by_agent.update(right).loss) << i;
   EXPECT_EQ(right.exploited, 10 * ledge_config().batch_size);  // act() without exploration, once per next state
   EXPECT_EQ(right.explored, 0);
 }

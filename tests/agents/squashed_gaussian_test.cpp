@@ -29,10 +29,10 @@ TEST(SquashedGaussian, SampleAndGradientsMatchAutograd) {
 
   SquashedGaussian by_hand(a);
   by_hand.sample(outputs.contiguous().data_ptr<float>(), noise.contiguous().data_ptr<float>(), n);
-  EXPECT_TRUE(torch::allclose(torch::from_blob(const_cast<float*>(by_hand.action()), {n, a}), action.detach(), 1e-5,
-                              1e-6));
-  EXPECT_TRUE(torch::allclose(torch::from_blob(const_cast<float*>(by_hand.log_prob()), {n}), log_prob.detach(), 1e-4,
-                              1e-5));
+  EXPECT_TRUE(
+      torch::allclose(torch::from_blob(const_cast<float*>(by_hand.action()), {n, a}), action.detach(), 1e-5, 1e-6));
+  EXPECT_TRUE(
+      torch::allclose(torch::from_blob(const_cast<float*>(by_hand.log_prob()), {n}), log_prob.detach(), 1e-4, 1e-5));
   torch::Tensor output_grad = torch::zeros({n, 2 * a});
   by_hand.backward(action_grad.contiguous().data_ptr<float>(), log_prob_grad.contiguous().data_ptr<float>(),
                    output_grad.data_ptr<float>());

@@ -85,8 +85,7 @@ TEST(ConfigLoader, TerminalResetValueIsStayingAtTheLowestResetRewardForever) {
   EXPECT_NEAR(parse_config(walker, {"env.reset_reward=hull_high", "reset.gamma=0.9"}).terminal_reset_value(),
               0.9 * (-5.0 - 5.0 * 3.14159265358979) / 0.1, 1e-6);
   EXPECT_NEAR(parse_config(walker, {"env.reset_reward=stand_still"}).terminal_reset_value(), 0.99 * -4.0 / 0.01, 1e-9);
-  EXPECT_DOUBLE_EQ(parse_config(walker, {"lnt.terminal_reset_value=-3"}).trainer_config().terminal_reset_value,
-                   -3.0);
+  EXPECT_DOUBLE_EQ(parse_config(walker, {"lnt.terminal_reset_value=-3"}).trainer_config().terminal_reset_value, -3.0);
   // a gridworld's reset reward is at least -1; DDQN's gamma is 0.99
   EXPECT_NEAR(parse_config("").terminal_reset_value(), -99.0, 1e-9);
   EXPECT_NE(error_of("", {"lnt.terminal_reset_value=low"}).find("lnt.terminal_reset_value"), std::string::npos);
@@ -102,10 +101,9 @@ TEST(ConfigLoader, ASacResetCriticLeavesOutTheEntropyBonus) {
 }
 
 TEST(ConfigLoader, OverridesTakeTomlValuesOrBareStrings) {
-  const ExperimentConfig c = parse_config(
-      "[forward]\nhidden = [8]\n",
-      {"forward.hidden=[32, 16]", "lnt.mode=status_quo", "run.name=my run", "reset.learning_rate=1e-3",
-       "lnt.share_experience=true", "run.seed=4"});
+  const ExperimentConfig c = parse_config("[forward]\nhidden = [8]\n",
+                                          {"forward.hidden=[32, 16]", "lnt.mode=status_quo", "run.name=my run",
+                                           "reset.learning_rate=1e-3", "lnt.share_experience=true", "run.seed=4"});
   EXPECT_EQ(c.forward.settings_as<DdqnConfig>().hidden, (std::vector<int64_t>{32, 16}));
   EXPECT_EQ(c.lnt.mode, Mode::status_quo);
   EXPECT_EQ(c.run.name, "my run");
@@ -121,7 +119,7 @@ TEST(ConfigLoader, AStringKeyTakesTheOverridesTextAsWritten) {
   EXPECT_EQ(parse_config("", {"run.name=true"}).run.name, "true");
   EXPECT_EQ(parse_config("", {"run.output_dir=1e3"}).run.output_dir, "1e3");
   EXPECT_EQ(parse_config("", {"run.name=\"quoted\""}).run.name, "quoted");  // a TOML string stays one
-  EXPECT_EQ(parse_config("", {"run.seed=7"}).run.seed, 7);                    // other keys: TOML values
+  EXPECT_EQ(parse_config("", {"run.seed=7"}).run.seed, 7);                  // other keys: TOML values
 }
 
 // A value of the wrong type in a file is named with its FILE:LINE, as an unknown key is.
@@ -165,7 +163,8 @@ TEST(ConfigLoader, AnUnknownKeyInAFileIsNamedWithItsLine) {
       << error_of("[run]\nseed = 1\nsead = 3\n", {});
   EXPECT_EQ(error_of("", {"run.sead=3"}).rfind("run.sead: unknown key", 0), 0u);  // an override has no line
   // a key of another algorithm, left over by a switch of algo, says whose it is
-  const std::string switched = error_of("[forward]\nalgo = \"ddqn\"\nepsilon_decay_steps = 100\n", {"forward.algo=sac"});
+  const std::string switched =
+      error_of("[forward]\nalgo = \"ddqn\"\nepsilon_decay_steps = 100\n", {"forward.algo=sac"});
   EXPECT_NE(switched.find("config:3: forward.epsilon_decay_steps: unknown key: it belongs to algo = \"ddqn\", and this "
                           "[forward] has algo = \"sac\""),
             std::string::npos)

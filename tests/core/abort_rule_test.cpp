@@ -9,9 +9,7 @@
 namespace lnt {
 namespace {
 
-bool abort_with(AbortRule rule, std::vector<float> q, double q_min = -20.0) {
-  return should_abort(rule, q, q_min);
-}
+bool abort_with(AbortRule rule, std::vector<float> q, double q_min = -20.0) { return should_abort(rule, q, q_min); }
 
 TEST(AbortRule, OptimisticAbortsOnlyWhenAllAreBelow) {
   EXPECT_TRUE(abort_with(AbortRule::optimistic, {-21, -25, -100}));

@@ -19,7 +19,8 @@ TEST(Statistics, MeanAndInterquartileMeanByHand) {
   // sorted 1 2 3 5 7 8 9 100: cut two each end, (3 + 5 + 7 + 8) / 4
   EXPECT_DOUBLE_EQ(interquartile_mean(std::vector<double>{5, 1, 9, 3, 7, 100, 2, 8}), 5.75);
   EXPECT_DOUBLE_EQ(interquartile_mean(std::vector<double>{1, 2, 30}), 11.0);  // three seeds: nothing cut
-  EXPECT_DOUBLE_EQ(interquartile_mean(std::vector<double>{10, 0, 1, 2, 3}), 2.0);  // five: one each end, (1 + 2 + 3) / 3
+  EXPECT_DOUBLE_EQ(interquartile_mean(std::vector<double>{10, 0, 1, 2, 3}),
+                   2.0);  // five: one each end, (1 + 2 + 3) / 3
   EXPECT_TRUE(std::isnan(interquartile_mean(std::vector<double>{})));
   EXPECT_TRUE(std::isnan(mean_of(std::vector<double>{})));
 }
@@ -72,8 +73,7 @@ TEST(Statistics, TheBootstrapIsStratified) {
 TEST(Statistics, TheIntervalApproachesTheExactBootstrapOne) {
   const std::vector<double> v{0, 1, 3, 10};
   std::vector<double> exact;
-  for (int i = 0; i < 256; ++i)
-    exact.push_back((v[i & 3] + v[(i >> 2) & 3] + v[(i >> 4) & 3] + v[(i >> 6) & 3]) / 4.0);
+  for (int i = 0; i < 256; ++i) exact.push_back((v[i & 3] + v[(i >> 2) & 3] + v[(i >> 4) & 3] + v[(i >> 6) & 3]) / 4.0);
   // the exact 10% and 90% quantiles, 1 and 6, lie inside steps of the exact distribution
   // (P(mean <= 0.75) = 19/256, P(mean <= 1) = 32/256; P(mean <= 5.75) = 225/256, P(mean <= 6) = 237/256)
   EXPECT_DOUBLE_EQ(quantile(exact, 0.1), 1.0);

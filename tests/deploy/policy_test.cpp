@@ -24,8 +24,8 @@ namespace fs = std::filesystem;
 // A finished run of `config` with `overrides`, in a fresh folder.
 fs::path trained(const std::string& name, const std::string& config, std::vector<std::string> overrides) {
   const fs::path dir = testing::temp_dir("deploy_" + name);
-  overrides.insert(overrides.end(), {"run.output_dir=" + dir.string(), "run.name=" + name,
-                                     "lnt.parallel_updates=false"});
+  overrides.insert(overrides.end(),
+                   {"run.output_dir=" + dir.string(), "run.name=" + name, "lnt.parallel_updates=false"});
   RunOptions options;
   options.progress = false;
   options.plots = false;
@@ -115,7 +115,8 @@ TEST_P(Deployed, PolicyAndAbortMonitorAnswerAsTheTrainersAgents) {
 INSTANTIATE_TEST_SUITE_P(
     Runs, Deployed,
     ::testing::Values(Case{"gridworld", "gridworld4x4-lnt.toml", {"run.total_steps=3000", "lnt.q_min=-9"}},
-                      Case{"pendulum", "pendulum-lnt-sac.toml",
+                      Case{"pendulum",
+                           "pendulum-lnt-sac.toml",
                            {"run.total_steps=600", "forward.learning_starts=300", "reset.learning_starts=300",
                             "forward.batch_size=32", "reset.batch_size=32", "run.eval_every_steps=0",
                             "lnt.q_min=-0.07"}}),

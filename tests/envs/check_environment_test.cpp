@@ -210,8 +210,8 @@ TEST(CheckEnvironment, ANanObservationIsNamed) {
 }
 
 TEST(CheckEnvironment, AResetRewardOutOfRangeIsNamed) {
-  EXPECT_TRUE(names(check_environment(spec_of<ResetRewardTooLow>("low"), quick()),
-                    "the reset reward -2 is outside [-1, 0]"));
+  EXPECT_TRUE(
+      names(check_environment(spec_of<ResetRewardTooLow>("low"), quick()), "the reset reward -2 is outside [-1, 0]"));
 }
 
 TEST(CheckEnvironment, EveryDeclaredResetRewardIsChecked) {

@@ -95,8 +95,8 @@ TEST(GridWorld, AbsorbingGoalRewardsButTraps) {
 TEST(GridWorld, AdjacencyToAbsorbingCells) {
   GridWorld env(frozen_lake_4x4());
   const GridLayout& l = *env.grid_layout();
-  EXPECT_FALSE(grid_next_to_absorbing(l, 0));  // start: neighbours (0,1) and (1,0) are free
-  EXPECT_TRUE(grid_next_to_absorbing(l, 1));   // (0,1) above the hole (1,1)
+  EXPECT_FALSE(grid_next_to_absorbing(l, 0));   // start: neighbours (0,1) and (1,0) are free
+  EXPECT_TRUE(grid_next_to_absorbing(l, 1));    // (0,1) above the hole (1,1)
   EXPECT_FALSE(grid_next_to_absorbing(l, 14));  // (3,2): neighbours (2,2) F, (3,1) F, (3,3) G
   EXPECT_TRUE(grid_next_to_absorbing(l, 13));   // (3,1): beside the hole (3,0)
   EXPECT_TRUE(grid_is_absorbing(l, 5));

@@ -15,8 +15,8 @@
 #include "lnt/config/config.hpp"
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
-#include "lnt/deploy/keep_best_export.hpp"
 #include "lnt/deploy/export_folder.hpp"
+#include "lnt/deploy/keep_best_export.hpp"
 #include "lnt/run/callbacks.hpp"
 #include "lnt/run/run.hpp"
 #include "support/files.hpp"
@@ -127,13 +127,21 @@ struct Recorder : Callback {
                     (run.evaluation() ? " evaluated" : ""));
     return true;
   }
-  void on_checkpoint(RunContext& run) override { calls.push_back("checkpoint " + std::to_string(run.counters().env_steps)); }
+  void on_checkpoint(RunContext& run) override {
+    calls.push_back("checkpoint " + std::to_string(run.counters().env_steps));
+  }
 };
 
 std::vector<std::string> overrides_for(const fs::path& dir, int64_t steps) {
-  return {"run.output_dir=" + dir.string(), "run.name=run", "run.total_steps=" + std::to_string(steps),
-          "run.eval_every_steps=400", "run.checkpoint_every_steps=1000", "run.check_env=false",
-          "lnt.parallel_updates=false", "forward.learning_starts=100", "reset.learning_starts=100"};
+  return {"run.output_dir=" + dir.string(),
+          "run.name=run",
+          "run.total_steps=" + std::to_string(steps),
+          "run.eval_every_steps=400",
+          "run.checkpoint_every_steps=1000",
+          "run.check_env=false",
+          "lnt.parallel_updates=false",
+          "forward.learning_starts=100",
+          "reset.learning_starts=100"};
 }
 
 RunResult train_with(const fs::path& dir, int64_t steps, std::vector<std::shared_ptr<Callback>> callbacks,
@@ -162,7 +170,8 @@ TEST(RunCallbacks, AResumedRunGetsTheCallsOfARunNeverStopped) {
   // the order within an episode: its evaluation, then the episode; a checkpoint after both
   const auto at = [&](const std::string& prefix) {
     return std::find_if(whole->calls.begin(), whole->calls.end(),
-                        [&](const std::string& c) { return c.rfind(prefix, 0) == 0; }) - whole->calls.begin();
+                        [&](const std::string& c) { return c.rfind(prefix, 0) == 0; }) -
+           whole->calls.begin();
   };
   const auto first_eval = at("eval ");
   ASSERT_LT(first_eval, static_cast<long>(whole->calls.size()));
@@ -200,7 +209,8 @@ TEST(RunCallbacks, AStopIsAFinishedRunAndAThrowAFailedOne) {
   EXPECT_EQ(s["status"], "stopped");
   EXPECT_EQ(s["counters"]["episodes"], 1);
   EXPECT_NE(s["message"].get<std::string>().find("stopped by callback 'enough' (on_episode) at step "),
-            std::string::npos) << s["message"];
+            std::string::npos)
+      << s["message"];
   EXPECT_TRUE(fs::exists(dir / "a" / "run" / "checkpoints" / "trainer.json"));
 
   auto thrower = std::make_shared<Script>("figures");

@@ -13,8 +13,8 @@ namespace lnt {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::temp_dir;
 using testing::read_file;
+using testing::temp_dir;
 
 void write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 

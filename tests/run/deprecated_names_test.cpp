@@ -25,10 +25,9 @@ TEST(DeprecatedNames, RunExperimentAndResumeExperimentStillRun) {
   options.plots = false;
   std::ostringstream log;
   options.log = &log;
-  const ExperimentConfig config = load_config(
-      LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml",
-      {"run.output_dir=" + dir.string(), "run.name=run", "run.total_steps=600", "run.check_env=false",
-       "lnt.parallel_updates=false"});
+  const ExperimentConfig config = load_config(LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml",
+                                              {"run.output_dir=" + dir.string(), "run.name=run", "run.total_steps=600",
+                                               "run.check_env=false", "lnt.parallel_updates=false"});
   const RunResult first = run_experiment(config, options);
   ASSERT_TRUE(first.ok) << log.str();
   EXPECT_EQ(first.summary.status, RunStatus::completed);

@@ -38,10 +38,17 @@ class FailingLine : public LineEnv {
     StepResult r = LineEnv::step(a, o);
     if (steps != bad_step_) return r;
     switch (how_) {
-      case How::nan_observation: o[0] = std::numeric_limits<float>::quiet_NaN(); break;
-      case How::infinite_reward: r.reward = std::numeric_limits<double>::infinity(); break;
-      case How::nan_reset_reward: r.reset_reward = std::numeric_limits<double>::quiet_NaN(); break;
-      case How::throws: throw std::runtime_error("motor driver fault");
+      case How::nan_observation:
+        o[0] = std::numeric_limits<float>::quiet_NaN();
+        break;
+      case How::infinite_reward:
+        r.reward = std::numeric_limits<double>::infinity();
+        break;
+      case How::nan_reset_reward:
+        r.reset_reward = std::numeric_limits<double>::quiet_NaN();
+        break;
+      case How::throws:
+        throw std::runtime_error("motor driver fault");
     }
     return r;
   }
@@ -65,10 +72,10 @@ void register_failing(const std::string& name, FailingLine::How how, int64_t bad
 }
 
 RunResult train_on(const std::string& env, const fs::path& dir, std::vector<std::string> overrides = {}) {
-  overrides.insert(overrides.end(), {"env.name=" + env, "run.output_dir=" + dir.string(), "run.name=run",
-                                     "run.total_steps=600", "run.eval_every_steps=0", "run.check_env=false",
-                                     "lnt.parallel_updates=false", "forward.learning_starts=50",
-                                     "reset.learning_starts=50"});
+  overrides.insert(overrides.end(),
+                   {"env.name=" + env, "run.output_dir=" + dir.string(), "run.name=run", "run.total_steps=600",
+                    "run.eval_every_steps=0", "run.check_env=false", "lnt.parallel_updates=false",
+                    "forward.learning_starts=50", "reset.learning_starts=50"});
   RunOptions options;
   options.progress = false;
   options.plots = false;
@@ -116,11 +123,10 @@ TEST(EnvironmentFailure, NonFiniteRewardsAreNamedToo) {
   register_failing("test-nan-reset-reward", FailingLine::How::nan_reset_reward, 41);
   const fs::path dir = temp_dir("env_failure_rewards");
   train_on("test-inf-reward", dir / "a");
-  EXPECT_NE(summary_of(dir / "a" / "run")["message"].get<std::string>().find("env step 40 (") , std::string::npos);
+  EXPECT_NE(summary_of(dir / "a" / "run")["message"].get<std::string>().find("env step 40 ("), std::string::npos);
   EXPECT_NE(summary_of(dir / "a" / "run")["message"].get<std::string>().find("reward is inf"), std::string::npos);
   train_on("test-nan-reset-reward", dir / "b");
-  EXPECT_NE(summary_of(dir / "b" / "run")["message"].get<std::string>().find("reset_reward is nan"),
-            std::string::npos);
+  EXPECT_NE(summary_of(dir / "b" / "run")["message"].get<std::string>().find("reset_reward is nan"), std::string::npos);
 }
 
 TEST(EnvironmentFailure, CountedAsASimulationFailureTheRunGoesOn) {

@@ -81,11 +81,11 @@ TEST(PhaseSummary, ResetSuccessByWhereThePhaseBeganCalibrationAndFalls) {
   const fs::path path = dir / "phases.csv";
   {
     PhaseCsv csv(path, {}, false);
-    csv.write(episode(1, 0, 10, 5, PhaseOutcome::reached));               // first half, reversible
-    csv.write(episode(2, 20, 10, 0, PhaseOutcome::already_there));        // no step: not counted
-    csv.write(episode(3, 60, 10, 5, PhaseOutcome::failed));               // second half, reversible
+    csv.write(episode(1, 0, 10, 5, PhaseOutcome::reached));                 // first half, reversible
+    csv.write(episode(2, 20, 10, 0, PhaseOutcome::already_there));          // no step: not counted
+    csv.write(episode(3, 60, 10, 5, PhaseOutcome::failed));                 // second half, reversible
     csv.write(episode(4, 80, 10, 5, PhaseOutcome::fell, /*fallen=*/true));  // second half, began fallen
-    csv.write(episode(5, 90, 10, 5, PhaseOutcome::reached));              // second half, reversible
+    csv.write(episode(5, 90, 10, 5, PhaseOutcome::reached));                // second half, reversible
   }
   const std::optional<PhaseSummary> s = summarise_phases(path, 100);
   ASSERT_TRUE(s);

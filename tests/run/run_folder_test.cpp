@@ -16,8 +16,8 @@ namespace lnt {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::temp_dir;
 using testing::read_file;
+using testing::temp_dir;
 
 TEST(ProgressCsv, EveryColumnIsDocumentedAndWrittenInOrder) {
   const fs::path dir = temp_dir("run_folder_csv");
@@ -47,8 +47,8 @@ TEST(ProgressCsv, EveryColumnIsDocumentedAndWrittenInOrder) {
     header += (header.empty() ? "" : ",") + std::string(c.name);
   }
   EXPECT_EQ(read_file(dir / "progress.csv"), header + "\n" +
-                                            "3,10,4,2,-1.5,1,0,0,0,0,0,1,0,0,-0.5,7,0.5,0.25,,0,,1.5\n"
-                                            "3,10,4,2,-1.5,1,0,0,0,0,0,1,0,0,-0.5,,,0.25,,1,2,2\n");
+                                                 "3,10,4,2,-1.5,1,0,0,0,0,0,1,0,0,-0.5,7,0.5,0.25,,0,,1.5\n"
+                                                 "3,10,4,2,-1.5,1,0,0,0,0,0,1,0,0,-0.5,,,0.25,,1,2,2\n");
   {
     ProgressCsv again(dir / "progress.csv", true);  // appending: no second header
   }
@@ -66,9 +66,7 @@ TEST(ProgressCsv, AppendingToAnOlderFileKeepsItsColumns) {
     if (name != "aborts_by_failure_critic" && name != "abort_to_fall_steps")
       old_header += (old_header.empty() ? "" : ",") + name;
   }
-  {
-    std::ofstream(dir / "progress.csv") << old_header << "\n";
-  }
+  { std::ofstream(dir / "progress.csv") << old_header << "\n"; }
   EpisodeRecord record;
   record.episode = 1;
   TrainerCounters counters;
@@ -77,9 +75,7 @@ TEST(ProgressCsv, AppendingToAnOlderFileKeepsItsColumns) {
     csv.write(record, counters, std::nullopt, 1.0);
   }
   EXPECT_EQ(read_file(dir / "progress.csv"), old_header + "\n1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,,,0,0,1\n");
-  {
-    std::ofstream(dir / "progress.csv") << "episode,something_else\n";
-  }
+  { std::ofstream(dir / "progress.csv") << "episode,something_else\n"; }
   EXPECT_THROW(ProgressCsv(dir / "progress.csv", true), UserError);
   fs::remove_all(dir);
 }

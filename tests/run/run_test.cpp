@@ -19,9 +19,11 @@ using namespace testing;  // lnt::testing: running the binary, reading run folde
 // goal, resets without a person most of the time, and aborts next to holes.
 TEST(Learning, LeaveNoTraceOnTheFourByFourGridworld) {
   const fs::path dir = temp_dir("learn");
-  const Output out = lnt("train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=20000 "
+  const Output out = lnt("train " LNT_SOURCE_DIR
+                         "/configs/gridworld4x4-lnt.toml run.total_steps=20000 "
                          "run.seed=1 run.name=learn lnt.parallel_updates=false --no-plots --no-progress "
-                         "run.output_dir=" + dir.string());
+                         "run.output_dir=" +
+                         dir.string());
   ASSERT_EQ(out.code, 0) << out.text;
   std::ifstream in(dir / "learn" / "summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);
@@ -56,9 +58,11 @@ class PendulumLearning : public ::testing::TestWithParam<PendulumCase> {};
 TEST_P(PendulumLearning, SwingsUpWithinAReducedBudget) {
   const PendulumCase c = GetParam();
   const fs::path dir = temp_dir("pendulum_" + c.algo);
-  const Output out = lnt("train " LNT_SOURCE_DIR "/configs/pendulum-" + c.algo + ".toml run.total_steps=" +
-                         std::to_string(c.steps) + " run.eval_every_steps=0 run.name=p --no-plots --no-progress "
-                         "run.output_dir=" + dir.string());
+  const Output out =
+      lnt("train " LNT_SOURCE_DIR "/configs/pendulum-" + c.algo + ".toml run.total_steps=" + std::to_string(c.steps) +
+          " run.eval_every_steps=0 run.name=p --no-plots --no-progress "
+          "run.output_dir=" +
+          dir.string());
   ASSERT_EQ(out.code, 0) << out.text;
   std::ifstream in(dir / "p" / "summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);

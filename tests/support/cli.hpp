@@ -76,8 +76,9 @@ inline std::vector<std::string> rows_without_time(const fs::path& file) {
 // Train `common` straight to `total` steps and, as "stopped", to `half`, then
 // resume "stopped" to `total`; expect the same rows and counters. Returns the
 // two summaries (straight, resumed).
-inline std::pair<nlohmann::json, nlohmann::json> expect_resume_equals_straight(const fs::path& dir, const std::string& common,
-                                                                         int total, int half) {
+inline std::pair<nlohmann::json, nlohmann::json> expect_resume_equals_straight(const fs::path& dir,
+                                                                               const std::string& common, int total,
+                                                                               int half) {
   const std::string budget = " run.total_steps=" + std::to_string(total);
   EXPECT_EQ(lnt(common + " run.name=straight" + budget).code, 0);
   EXPECT_EQ(lnt(common + " run.name=stopped run.total_steps=" + std::to_string(half)).code, 0);

@@ -80,7 +80,8 @@ TEST_F(ExperimentPlan, ReadsTheFileWithTheGridInItsOrder) {
 
 TEST_F(ExperimentPlan, ExpandsConfigsTimesGridTimesSeedsThenBaselines) {
   const ExperimentSpec spec = load_experiment_spec(write(kExperiment));
-  const std::vector<PlannedRun> runs = plan_runs(spec, spec.find_tier("local"), {"run.progress_every_seconds=5"}, "out");
+  const std::vector<PlannedRun> runs =
+      plan_runs(spec, spec.find_tier("local"), {"run.progress_every_seconds=5"}, "out");
   ASSERT_EQ(runs.size(), 2u * 2u * 2u + 2u);
   EXPECT_EQ(runs[0].name, "grid-lnt-ensemble_size=1-abort_rule=optimistic-seed0");
   EXPECT_EQ(runs[1].name, "grid-lnt-ensemble_size=1-abort_rule=optimistic-seed1");
@@ -99,10 +100,10 @@ TEST_F(ExperimentPlan, ExpandsConfigsTimesGridTimesSeedsThenBaselines) {
 }
 
 TEST_F(ExperimentPlan, NumbersKeepTheirTypeAndPrintShortest) {
-  const ExperimentSpec spec = load_experiment_spec(write(
-      "[experiment]\nconfigs = [\"configs/grid-lnt.toml\"]\n[grid]\n\"lnt.safety\" = [0.1, 0.3]\n"
-      "\"lnt.q_min\" = [-30.0, -2.5e-3]\n\"forward.hidden\" = [[64, 64], [8]]\n[tiers.quick]\n"));
-  EXPECT_EQ(spec.grid[0].values, (std::vector<std::string>{"0.1", "0.3"}));  // not 0.29999999999999999
+  const ExperimentSpec spec = load_experiment_spec(
+      write("[experiment]\nconfigs = [\"configs/grid-lnt.toml\"]\n[grid]\n\"lnt.safety\" = [0.1, 0.3]\n"
+            "\"lnt.q_min\" = [-30.0, -2.5e-3]\n\"forward.hidden\" = [[64, 64], [8]]\n[tiers.quick]\n"));
+  EXPECT_EQ(spec.grid[0].values, (std::vector<std::string>{"0.1", "0.3"}));        // not 0.29999999999999999
   EXPECT_EQ(spec.grid[1].values, (std::vector<std::string>{"-30.0", "-0.0025"}));  // still floats
   EXPECT_EQ(spec.grid[1].labels, (std::vector<std::string>{"-30", "-0.0025"}));
   EXPECT_EQ(spec.grid[2].values, (std::vector<std::string>{"[64, 64]", "[8]"}));
@@ -130,8 +131,7 @@ TEST_F(ExperimentPlan, AValueTheConfigRefusesFailsThePlanNamingTheRun) {
     plan_runs(bad, nullptr, {}, "out");
     FAIL() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("run grid-lnt-ensemble_size=0-abort_rule=optimistic-seed0"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("run grid-lnt-ensemble_size=0-abort_rule=optimistic-seed0"), std::string::npos)
         << e.what();
     EXPECT_NE(std::string(e.what()).find("ensemble_size"), std::string::npos) << e.what();
   }
@@ -159,8 +159,8 @@ TEST_F(ExperimentPlan, MalformedFilesNameTheFileAndTheKey) {
   EXPECT_NE(message(head + "[tiers.quick]\nseeds = 1001\n").find("between 0 and 1000"), std::string::npos);
   EXPECT_NE(message(head + "[tiers.quick]\nsteps = 5\n").find("tiers.quick.steps: unknown key"), std::string::npos);
   // an unknown key is named once with its file and line
-  EXPECT_EQ(message(head + "seed = 3\n" + tier).rfind((dir_ / "e.toml").string() + ":3: experiment.seed: unknown key", 0),
-            0u)
+  EXPECT_EQ(
+      message(head + "seed = 3\n" + tier).rfind((dir_ / "e.toml").string() + ":3: experiment.seed: unknown key", 0), 0u)
       << message(head + "seed = 3\n" + tier);
   EXPECT_NE(message("[experiment]\n" + tier).find("at least one config"), std::string::npos);
   EXPECT_EQ(message(head + tier), "no error");

@@ -44,7 +44,8 @@ TEST(SlurmJob, EachOptionIsCheckedBeforeItReachesAScript) {
   o.cpus_per_task = 0;  // 0: the default of 2
   EXPECT_EQ(refusal(o), "");
   o.cpus_per_task = -1;
-  EXPECT_NE(refusal(o).find("--slurm-cpus-per-task = -1 is out of range: must be between 0 and 1024"), std::string::npos)
+  EXPECT_NE(refusal(o).find("--slurm-cpus-per-task = -1 is out of range: must be between 0 and 1024"),
+            std::string::npos)
       << refusal(o);
   o.cpus_per_task = 4;
   o.extra = {"--qos=long", "--exclusive"};

@@ -53,7 +53,8 @@ TEST(SweepReport, AProgramMakesTheTableOfAResultsFolder) {
   ASSERT_EQ(table.rows.size(), 2u);
   EXPECT_EQ(table.rows[0].cell(), "pendulum-sac");
   EXPECT_EQ(table.rows[0].runs.size(), 3u);
-  EXPECT_EQ(table.rows[1].status_quo, &table.rows[0]);  // both run the status quo's protocol: the first is the reference
+  EXPECT_EQ(table.rows[1].status_quo,
+            &table.rows[0]);  // both run the status quo's protocol: the first is the reference
   const MetricCell& eval_return = table.rows[0].metric(run_metric("eval_return"));
   ASSERT_TRUE(eval_return.aggregate);
   EXPECT_NEAR(eval_return.aggregate->mean, -121.1, 0.05);

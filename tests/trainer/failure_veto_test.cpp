@@ -15,10 +15,10 @@
 namespace lnt {
 namespace {
 
+using testing::always;
 using testing::LineEnv;
 using testing::ScriptedAgent;
 using testing::ScriptedFailure;
-using testing::always;
 
 TrainerConfig failure_config(int64_t horizon, double epsilon = 0.5, int64_t abort_starts = 0) {
   TrainerConfig c;
@@ -171,7 +171,8 @@ TEST(FailureVeto, TheStepsFromAnAbortToTheFallThatFollowsAreRecorded) {
   // the reset agent goes further away once, then falls
   ScriptedAgent reset([](float pos) { return pos < 3 ? LineEnv::away : LineEnv::fall; },
                       [](float pos, int64_t) { return std::vector<float>{pos >= 2 ? -11.0f : -9.0f}; });
-  Trainer trainer(failure_config(5), env, forward, &reset, 1);  // the reset critics alone: delays without the failure critic
+  Trainer trainer(failure_config(5), env, forward, &reset,
+                  1);  // the reset critics alone: delays without the failure critic
   const EpisodeRecord r = trainer.run_episode();
   EXPECT_TRUE(r.early_abort);
   EXPECT_EQ(r.abort_to_fall_steps, 2);  // away to 3, then the fall
@@ -260,9 +261,9 @@ TEST(FailureVeto, StabilisingStopsAfterStabiliseStepsAndFollowsTheCriticWherever
   });
   Trainer trainer(stabilising_config(2), env, forward, &reset, 1, &failure);
   const EpisodeRecord r = trainer.run_episode();
-  EXPECT_EQ(r.stabilise_steps, 2);       // into the trap, and once more: the limit
-  EXPECT_EQ(r.abort_to_fall_steps, 1);   // a stabilising step's fall counts as the reset phase's
-  EXPECT_EQ(r.reset_steps, 10);          // the horizon: the reset agent acts for the other 8, stuck
+  EXPECT_EQ(r.stabilise_steps, 2);      // into the trap, and once more: the limit
+  EXPECT_EQ(r.abort_to_fall_steps, 1);  // a stabilising step's fall counts as the reset phase's
+  EXPECT_EQ(r.reset_steps, 10);         // the horizon: the reset agent acts for the other 8, stuck
   EXPECT_EQ(reset.explored + reset.exploited, 8);
   EXPECT_FALSE(r.reset_succeeded);
   EXPECT_EQ(trainer.counters().stabilise_steps, 2);

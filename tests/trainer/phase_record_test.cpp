@@ -13,9 +13,9 @@
 namespace lnt {
 namespace {
 
+using testing::always;
 using testing::LineEnv;
 using testing::ScriptedAgent;
-using testing::always;
 
 TrainerConfig config(Protocol protocol, int64_t horizon) {
   TrainerConfig c;
@@ -76,7 +76,7 @@ TEST(PhaseRecord, AnAbortedForwardPhaseAndTheResetPhaseThatReached) {
   EXPECT_EQ(p.attempt, 1);
   EXPECT_EQ(p.outcome, PhaseOutcome::reached);
   EXPECT_FALSE(p.began_fallen);
-  EXPECT_DOUBLE_EQ(p.q_first.mean, -11.0);  // home from position 2: the critic says -11
+  EXPECT_DOUBLE_EQ(p.q_first.mean, -11.0);           // home from position 2: the critic says -11
   EXPECT_DOUBLE_EQ(p.discounted_reset_return, 0.0);  // one step, into the reset set
 }
 
@@ -164,8 +164,8 @@ TEST(HonestCounting, AVetoInsideTheResetSetIsAnEmptyEpisodeNotAForwardOne) {
   const TrainerCounters& c = trainer.counters();
   EXPECT_EQ(c.episodes, 3);
   EXPECT_EQ(c.empty_episodes, 3);
-  EXPECT_EQ(c.reset_successes, 3);          // as before: every reset phase that ended in the reset set
-  EXPECT_EQ(c.stepped_reset_phases, 0);     // but none took a step
+  EXPECT_EQ(c.reset_successes, 3);       // as before: every reset phase that ended in the reset set
+  EXPECT_EQ(c.stepped_reset_phases, 0);  // but none took a step
   EXPECT_EQ(c.stepped_reset_successes, 0);
 }
 

@@ -14,9 +14,9 @@
 namespace lnt {
 namespace {
 
+using testing::always;
 using testing::LineEnv;
 using testing::ScriptedAgent;
-using testing::always;
 
 TrainerConfig config(Mode mode, int64_t horizon, int64_t attempts = 1) {
   TrainerConfig c;
@@ -236,10 +236,12 @@ TEST(Trainer, AnAbortOnlyIfRecoverableNeedsTheResetAgentsOwnActionToPass) {
   for (const Case k : {Case{false, 1, 2, 0}, Case{true, 2, 2, 1}, Case{true, 1, 10, 8}}) {
     LineEnv env;
     ScriptedAgent forward = always(LineEnv::away);
-    ScriptedAgent reset([](float) { return LineEnv::home; }, [k](float pos, int64_t a) {
-      if (a == LineEnv::home) return std::vector<float>{pos <= k.recoverable_up_to ? -9.0f : -11.0f};
-      return vetoes_from_position_2(pos);
-    });
+    ScriptedAgent reset([](float) { return LineEnv::home; },
+                        [k](float pos, int64_t a) {
+                          if (a == LineEnv::home)
+                            return std::vector<float>{pos <= k.recoverable_up_to ? -9.0f : -11.0f};
+                          return vetoes_from_position_2(pos);
+                        });
     TrainerConfig c = config(Mode::lnt, 10);
     c.abort_only_if_recoverable = k.only_if_recoverable;
     Trainer trainer(c, env, forward, &reset, 1);
@@ -280,7 +282,7 @@ TEST(Trainer, AHandBackEndsTheResetPhaseOnceTheForwardActionPassesAgain) {
     EXPECT_EQ(env.position(), 3);
     EXPECT_EQ(trainer.counters().hand_backs, 1);
     EXPECT_EQ(trainer.counters().reset_successes, 1);
-    EXPECT_EQ(forward.explored, 4);   // three forward steps proposed, one at the hand-back
+    EXPECT_EQ(forward.explored, 4);     // three forward steps proposed, one at the hand-back
     EXPECT_EQ(reset.q_queries, 4 + 1);  // and the reset phase's first action (the phase record's Q)
 
     // a checkpoint between the hand-back and the next episode keeps the action that passed
@@ -334,7 +336,7 @@ INSTANTIATE_TEST_SUITE_P(
                       RuleCase{AbortRule::realistic, {-30, -10, -10}, true},  // mean -16.7 < -10
                       RuleCase{AbortRule::pessimistic, {-30, -10, -10}, true},
                       RuleCase{AbortRule::optimistic, {-30, -11, -12}, true},
-                      RuleCase{AbortRule::realistic, {-12, -9, -8}, false},  // mean -9.67
+                      RuleCase{AbortRule::realistic, {-12, -9, -8}, false},      // mean -9.67
                       RuleCase{AbortRule::pessimistic, {-9, -9.5, -10}, false},  // -10 is at Q_min: safe
                       RuleCase{AbortRule::optimistic, {-10, -10, -10}, false},
                       RuleCase{AbortRule::realistic, {-10, -10, -10}, false},

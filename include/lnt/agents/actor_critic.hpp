@@ -64,8 +64,8 @@ class ActorCriticAgent : public Agent,
   void share_work(WorkShare* work) final { work_ = work; }
   void save(const std::string& path) const final;
   void load(const std::string& path) final;
-  std::optional<AgentNetworks> networks() const final;      // The deterministic policy and the K critics.
-  bool load_networks(const std::string& path) final;         // The actor and the online critics alone.
+  std::optional<AgentNetworks> networks() const final;  // The deterministic policy and the K critics.
+  bool load_networks(const std::string& path) final;    // The actor and the online critics alone.
 
   int64_t updates() const { return updates_; }
 
@@ -131,19 +131,19 @@ class ActorCriticAgent : public Agent,
   // [n, obs + act] rows of observations beside actions, into critic_input_ (grown if needed).
   const float* critic_rows(const float* observations, const float* actions, int64_t n);
 
-  std::optional<EnsemblePass> critic_pass_, target_pass_;  // Hand-written passes of critics_ and target_critics_.
-  std::optional<EnsemblePass> q_pass_;                     // critics_ at one (s, a), for q_values().
-  std::optional<EnsemblePass> target_q_pass_;              // target_critics_ at one (s, a), for target_q_values().
-  std::vector<float> q_row_;                               // Scratch: q_values()' row (s, a).
-  std::vector<float> critic_input_;                       // Scratch: critics' input rows.
-  std::vector<double> member_losses_;                     // Scratch: each critic's loss.
+  std::optional<EnsemblePass> critic_pass_, target_pass_;   // Hand-written passes of critics_ and target_critics_.
+  std::optional<EnsemblePass> q_pass_;                      // critics_ at one (s, a), for q_values().
+  std::optional<EnsemblePass> target_q_pass_;               // target_critics_ at one (s, a), for target_q_values().
+  std::vector<float> q_row_;                                // Scratch: q_values()' row (s, a).
+  std::vector<float> critic_input_;                         // Scratch: critics' input rows.
+  std::vector<double> member_losses_;                       // Scratch: each critic's loss.
   std::vector<float> lowest_, input_grads_, action_grads_;  // Scratch of lowest_target() and actions_grad().
   torch::Tensor target_;                                    // [K, B] scratch of bootstrap_target().
 
   torch::Tensor action_low_, action_scale_;  // env action = low + (unit + 1) * scale
   ReplayBuffer buffer_;
-  torch::Tensor input_;             // [1, obs] scratch for acting.
-  Action unit_action_;              // Scratch: an action in [-1, 1].
+  torch::Tensor input_;  // [1, obs] scratch for acting.
+  Action unit_action_;   // Scratch: an action in [-1, 1].
   int64_t observed_ = 0;
   int64_t updates_ = 0;
 };

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "lnt/core/fields.hpp"
 #include "lnt/core/agent.hpp"
+#include "lnt/core/fields.hpp"
 #include "lnt/core/registry.hpp"
 #include "lnt/core/space.hpp"
 
@@ -21,11 +21,11 @@ namespace lnt {
 // One registered algorithm. Its settings travel as std::any holding its own
 // config struct; the functions below know that type.
 struct AgentSpec {
-  std::string name;         // The value of `algo` in an agent section.
-  std::string description;  // One line for `lnt keys`.
-  std::function<std::any(AgentRole)> defaults;            // Default settings of a forward or reset agent.
-  std::function<void(FieldVisitor&, std::any&)> fields;   // The settings' field list.
-  std::function<double(const std::any&)> discount;        // gamma of the settings.
+  std::string name;                                      // The value of `algo` in an agent section.
+  std::string description;                               // One line for `lnt keys`.
+  std::function<std::any(AgentRole)> defaults;           // Default settings of a forward or reset agent.
+  std::function<void(FieldVisitor&, std::any&)> fields;  // The settings' field list.
+  std::function<double(const std::any&)> discount;       // gamma of the settings.
   std::function<std::unique_ptr<Agent>(const std::any& settings, const Space& observation_space,
                                        const Space& action_space, uint64_t seed, const std::string& name)>
       make;
@@ -47,10 +47,10 @@ AgentSpec agent_spec(std::string name, std::string description) {
   };
   spec.fields = [](FieldVisitor& v, std::any& settings) { std::any_cast<Config&>(settings).fields(v); };
   spec.discount = [](const std::any& settings) { return std::any_cast<const Config&>(settings).discount(); };
-  spec.make = [](const std::any& settings, const Space& observation_space, const Space& action_space,
-                 uint64_t seed, const std::string& agent_name) -> std::unique_ptr<Agent> {
-    return std::make_unique<AgentType>(std::any_cast<const Config&>(settings), observation_space, action_space,
-                                       seed, agent_name);
+  spec.make = [](const std::any& settings, const Space& observation_space, const Space& action_space, uint64_t seed,
+                 const std::string& agent_name) -> std::unique_ptr<Agent> {
+    return std::make_unique<AgentType>(std::any_cast<const Config&>(settings), observation_space, action_space, seed,
+                                       agent_name);
   };
   return spec;
 }
@@ -92,7 +92,7 @@ struct AgentConfig {
 double discount(const AgentConfig& config);
 
 // Build an agent for the given spaces; `name` ("forward", "reset") names it in messages.
-std::unique_ptr<Agent> make_agent(const AgentConfig& config, const Space& observation_space,
-                                  const Space& action_space, uint64_t seed, const std::string& name);
+std::unique_ptr<Agent> make_agent(const AgentConfig& config, const Space& observation_space, const Space& action_space,
+                                  uint64_t seed, const std::string& name);
 
 }  // namespace lnt

@@ -47,13 +47,19 @@ class Writer {
   explicit Writer(torch::serialize::OutputArchive& out) : out_(out) {}
   // Anything with save(OutputArchive&), in an archive of its own under `key`.
   template <class T>
-  void part(const std::string& key, const T& item) { write(out_, key, item); }
+  void part(const std::string& key, const T& item) {
+    write(out_, key, item);
+  }
   // Anything with save(Writer&), whose parts go into this archive itself.
   template <class T>
-  void parts_of(const T& item) { item.save(*this); }
+  void parts_of(const T& item) {
+    item.save(*this);
+  }
   void rng(const std::string& key, const std::mt19937_64& rng) { write_rng(out_, key, rng); }
   template <class... Counter>
-  void counters(const std::string& key, const Counter&... counters) { write_counters(out_, key, {counters...}); }
+  void counters(const std::string& key, const Counter&... counters) {
+    write_counters(out_, key, {counters...});
+  }
   void count(const std::string& key, const int64_t& value) { out_.write(key, torch::tensor(value)); }
   void tensor(const std::string& key, const torch::Tensor& value) { out_.write(key, value.detach()); }
   // A parameter that an optimiser holds: read back into the same tensor.
@@ -77,12 +83,18 @@ class Reader {
  public:
   explicit Reader(torch::serialize::InputArchive& in) : in_(in) {}
   template <class T>
-  void part(const std::string& key, T& item) { read(in_, key, item); }
+  void part(const std::string& key, T& item) {
+    read(in_, key, item);
+  }
   template <class T>
-  void parts_of(T& item) { item.load(*this); }
+  void parts_of(T& item) {
+    item.load(*this);
+  }
   void rng(const std::string& key, std::mt19937_64& rng) { read_rng(in_, key, rng); }
   template <class... Counter>
-  void counters(const std::string& key, Counter&... counters) { read_counters(in_, key, {&counters...}); }
+  void counters(const std::string& key, Counter&... counters) {
+    read_counters(in_, key, {&counters...});
+  }
   void count(const std::string& key, int64_t& value) {
     torch::Tensor t;
     in_.read(key, t);

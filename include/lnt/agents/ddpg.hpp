@@ -9,8 +9,8 @@ namespace lnt {
 
 // Exploration noise of DDPG.
 enum class DdpgNoise {
-  gaussian,           // Independent N(0, sigma) per step.
-  ornstein_uhlenbeck, // Temporally correlated: x += theta (0 - x) dt + sigma sqrt(dt) N(0, 1).
+  gaussian,            // Independent N(0, sigma) per step.
+  ornstein_uhlenbeck,  // Temporally correlated: x += theta (0 - x) dt + sigma sqrt(dt) N(0, 1).
 };
 
 inline const Choices<DdpgNoise> kDdpgNoises{{"gaussian", DdpgNoise::gaussian},

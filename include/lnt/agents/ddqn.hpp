@@ -56,24 +56,22 @@ class DdqnAgent : public Agent,
                   public UpdateCost {
  public:
   // `name` appears in error messages ("forward", "reset").
-  DdqnAgent(const DdqnConfig& config, const Space& observation_space, const Space& action_space,
-            uint64_t seed, std::string name);
+  DdqnAgent(const DdqnConfig& config, const Space& observation_space, const Space& action_space, uint64_t seed,
+            std::string name);
 
   void act(std::span<const float> observation, bool explore, Action& action) override;
   bool act_batch(std::span<const float> observations, std::span<float> actions) override;  // One pass.
   void observe(const Transition& transition) override;
   UpdateStats update() override;
   int64_t ensemble_size() const override { return config_.replay.ensemble_size; }
-  void q_values(std::span<const float> observation, const Action& action,
-                std::span<float> values) override;
-  void target_q_values(std::span<const float> observation, const Action& action,
-                       std::span<float> values) final;
+  void q_values(std::span<const float> observation, const Action& action, std::span<float> values) override;
+  void target_q_values(std::span<const float> observation, const Action& action, std::span<float> values) final;
   // Online and target network on s', online forward and backward on s: five passes of K members.
   double update_flops() const override;
   void save(const std::string& path) const override;
   void load(const std::string& path) override;
   std::optional<AgentNetworks> networks() const override;  // The online members, as policy and critics.
-  bool load_networks(const std::string& path) override;     // The online members alone.
+  bool load_networks(const std::string& path) override;    // The online members alone.
   // The K members' passes of an update are shared with `work` member range by member range.
   void share_work(WorkShare* work) override { work_ = work; }
 

@@ -21,7 +21,9 @@ class DeterministicActor {
                      double learning_rate, uint64_t seed);
 
   // Actions in [-1, 1] for observations [N, obs]: [N, act].
-  torch::Tensor forward(const torch::Tensor& observations) { return torch::tanh(online->forward(observations).squeeze(0)); }
+  torch::Tensor forward(const torch::Tensor& observations) {
+    return torch::tanh(online->forward(observations).squeeze(0));
+  }
   torch::Tensor forward_target(const torch::Tensor& observations) {
     return torch::tanh(target->forward(observations).squeeze(0));
   }

@@ -51,8 +51,8 @@ class EnsemblePass {
   int64_t rows_ = 0, capacity_ = 0;
   std::vector<std::vector<float>> hidden_;  // [K, rows, width] after each hidden layer's ReLU
   std::vector<float> outputs_, output_grads_;
-  std::vector<float> grad_a_, grad_b_;      // [K, rows, widest hidden]: gradients ping-ponged back
-  std::vector<const float*> inputs_;        // Each member's input rows, from forward().
+  std::vector<float> grad_a_, grad_b_;  // [K, rows, widest hidden]: gradients ping-ponged back
+  std::vector<const float*> inputs_;    // Each member's input rows, from forward().
 };
 
 }  // namespace lnt

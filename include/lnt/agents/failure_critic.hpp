@@ -25,10 +25,10 @@
 #include "lnt/agents/ensemble_mlp.hpp"
 #include "lnt/agents/failure_critic_config.hpp"
 #include "lnt/agents/replay_buffer.hpp"
-#include "lnt/core/fields.hpp"
 #include "lnt/core/agent.hpp"
 #include "lnt/core/agent_facets.hpp"
 #include "lnt/core/failure_estimator.hpp"
+#include "lnt/core/fields.hpp"
 #include "lnt/core/space.hpp"
 
 namespace lnt {

@@ -11,8 +11,8 @@
 namespace lnt {
 
 struct FailureCriticConfig {
-  double gamma = 0.9;                    // gamma_fail: how far ahead it looks (about 1 / (1 - gamma) steps).
-  int64_t ensemble_size = 3;             // K heads.
+  double gamma = 0.9;         // gamma_fail: how far ahead it looks (about 1 / (1 - gamma) steps).
+  int64_t ensemble_size = 3;  // K heads.
   std::vector<int64_t> hidden{256, 256};
   double learning_rate = 3e-4;
   double tau = 0.005;

@@ -106,12 +106,12 @@ class SacAgent : public ActorCriticAgent {
 
   // The update's passes, written by hand (learn()), and acting's (act_unit()).
   std::optional<EnsemblePass> actor_pass_, next_pass_;  // The actor on s (kept for its backward), on s'
-  SquashedGaussian next_sample_, now_sample_;  // a' ~ pi(s') for the target; a ~ pi(s) for the actor's loss
-  std::optional<EnsemblePass> act_pass_;       // The actor on one observation, for act_unit().
+  SquashedGaussian next_sample_, now_sample_;           // a' ~ pi(s') for the target; a ~ pi(s) for the actor's loss
+  std::optional<EnsemblePass> act_pass_;                // The actor on one observation, for act_unit().
   SquashedGaussian act_sample_;
   torch::Tensor act_noise_, next_noise_, noise_;  // Standard normal draws, [1, act] and [M*B, act]
-  std::vector<float> soft_values_;             // [M*B] min_k Q'_k(s', a') - alpha log pi(a'|s')
-  std::vector<float> log_prob_grad_;           // [M*B] dLoss/dlog pi
+  std::vector<float> soft_values_;                // [M*B] min_k Q'_k(s', a') - alpha log pi(a'|s')
+  std::vector<float> log_prob_grad_;              // [M*B] dLoss/dlog pi
 };
 
 }  // namespace lnt

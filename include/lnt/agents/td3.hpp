@@ -51,7 +51,7 @@ class Td3Agent : public ActorCriticAgent {
   DeterministicActor actor_;
   at::Generator generator_;
   int64_t critic_steps_ = 0;
-  torch::Tensor act_noise_, target_noise_;  // Normal draws: [1, act] for acting, [M*B, act] for smoothing.
+  torch::Tensor act_noise_, target_noise_;         // Normal draws: [1, act] for acting, [M*B, act] for smoothing.
   std::vector<float> next_actions_, action_grad_;  // Scratch, [M*B, act].
 };
 

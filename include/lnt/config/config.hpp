@@ -41,11 +41,13 @@ struct RunConfig {
     v.integer("seed", seed, {0}, "Seed of everything random in the run.");
     v.integer("total_steps", total_steps, {1}, "Env steps to train for (both phases count).");
     v.integer("max_episodes", max_episodes, {0}, "Stop after this many forward episodes; 0: no limit.");
-    v.integer("eval_every_steps", eval_every_steps, {0}, "Deployed evaluation period in env steps; 0: only at the end.");
+    v.integer("eval_every_steps", eval_every_steps, {0},
+              "Deployed evaluation period in env steps; 0: only at the end.");
     v.integer("eval_episodes", eval_episodes, {1, 100000}, "Episodes per deployed evaluation.");
     v.integer("eval_last_k", eval_last_k, {1, 100000},
               "Summaries and tables also give the mean of the last K deployed evaluations, the final one included.");
-    v.integer("checkpoint_every_steps", checkpoint_every_steps, {0}, "Checkpoint period in env steps; 0: only at the end.");
+    v.integer("checkpoint_every_steps", checkpoint_every_steps, {0},
+              "Checkpoint period in env steps; 0: only at the end.");
     v.number("progress_every_seconds", progress_every_seconds, {0.0, 1e6, true}, "Terminal progress line period.");
     v.choice("non_finite", non_finite, kNonFinitePolicies,
              "A step whose observation, reward or reset reward is not finite: stop (the run ends, failed, naming "
@@ -59,8 +61,8 @@ struct RunConfig {
 // forward actions, next to the reset critics' (lnt mode only; off by default).
 struct FailureConfig {
   bool enabled = false;
-  FailureAbortConfig abort;     // epsilon, abort_rule, abort_starts: when it vetoes.
-  FailureCriticConfig critic;   // gamma, K, networks, buffers: how it learns.
+  FailureAbortConfig abort;    // epsilon, abort_rule, abort_starts: when it vetoes.
+  FailureCriticConfig critic;  // gamma, K, networks, buffers: how it learns.
 
   void fields(FieldVisitor& v) {
     v.boolean("enabled", enabled,

@@ -27,8 +27,8 @@ std::string to_toml(const ExperimentConfig& config);
 
 // One documented config key, as `lnt keys` prints it.
 struct KeyDoc {
-  std::string section;        // "run", "env", "lnt", "forward" or "reset".
-  std::string algo;           // Agent sections: the algorithm the key belongs to; empty otherwise.
+  std::string section;  // "run", "env", "lnt", "forward" or "reset".
+  std::string algo;     // Agent sections: the algorithm the key belongs to; empty otherwise.
   std::string key;
   std::string type;           // "integer", "number", "boolean", "string", "integer array", ...
   std::string default_value;  // In TOML syntax ("unset" for an optional number).

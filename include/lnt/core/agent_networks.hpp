@@ -14,9 +14,9 @@ namespace lnt {
 // K multilayer perceptrons of one shape, ReLU after every hidden layer.
 struct DenseEnsemble {
   int64_t members = 1;
-  std::vector<int64_t> widths;               // inputs, the hidden widths, outputs
-  std::vector<std::vector<float>> weights;   // per layer: [K, in, out], row-major
-  std::vector<std::vector<float>> biases;    // per layer: [K, out]
+  std::vector<int64_t> widths;              // inputs, the hidden widths, outputs
+  std::vector<std::vector<float>> weights;  // per layer: [K, in, out], row-major
+  std::vector<std::vector<float>> biases;   // per layer: [K, out]
 
   int64_t inputs() const { return widths.front(); }
   int64_t outputs() const { return widths.back(); }

@@ -73,8 +73,7 @@ class FieldVisitor {
   virtual void integer_list(const char* key, std::vector<int64_t>& value, IntRange each, const char* doc) = 0;
   virtual void string_list(const char* key, std::vector<std::string>& value, const char* doc) = 0;
   // One of `names`; `index` is the position of the value among them.
-  virtual void choice_index(const char* key, size_t& index, const std::vector<std::string>& names,
-                            const char* doc) = 0;
+  virtual void choice_index(const char* key, size_t& index, const std::vector<std::string>& names, const char* doc) = 0;
   // A rule across fields: a reader rejects the section with "section.key what"
   // when `holds` is false; other visitors ignore it.
   virtual void require(bool holds, const char* key, const std::string& what) = 0;

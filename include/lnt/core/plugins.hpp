@@ -13,9 +13,9 @@
 
 #include <filesystem>
 
-#include "lnt/core/error.hpp"
 #include <string>
 #include <vector>
+#include "lnt/core/error.hpp"
 
 // The entry point of a plugin:  LNT_PLUGIN { lnt::EnvRegistry::global().add(spec); }
 #define LNT_PLUGIN extern "C" __attribute__((visibility("default"))) void lnt_register_plugin()

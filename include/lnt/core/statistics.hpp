@@ -46,8 +46,8 @@ Estimate bootstrap(std::span<const double> values, Statistic statistic, const Bo
 // P(X < Y) (hard resets, falls). NaN when either side is empty.
 double probability_of_improvement(std::span<const double> x, std::span<const double> y, bool lower_is_better);
 // The same with a percentile interval, X and Y resampled each on its own.
-Estimate probability_of_improvement_interval(std::span<const double> x, std::span<const double> y,
-                                             bool lower_is_better, const BootstrapOptions& options = {});
+Estimate probability_of_improvement_interval(std::span<const double> x, std::span<const double> y, bool lower_is_better,
+                                             const BootstrapOptions& options = {});
 
 // The q-quantile (q in [0, 1]) of values, interpolating linearly between
 // order statistics; NaN for no values.

@@ -14,8 +14,7 @@ class TargetCritics {
  public:
   virtual ~TargetCritics() = default;
   // Write the K target critic values Q'_k(observation, action) into `values` (size K).
-  virtual void target_q_values(std::span<const float> observation, const Action& action,
-                               std::span<float> values) = 0;
+  virtual void target_q_values(std::span<const float> observation, const Action& action, std::span<float> values) = 0;
 };
 
 }  // namespace lnt

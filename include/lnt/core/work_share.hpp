@@ -15,8 +15,9 @@ class RangeTask {
  public:
   template <class F, class = std::enable_if_t<!std::is_same_v<std::remove_cvref_t<F>, RangeTask>>>
   RangeTask(F&& f)  // NOLINT: implicit on purpose, like std::function
-      : object_(const_cast<void*>(static_cast<const void*>(&f))),
-        call_([](void* o, int64_t first, int64_t count) { (*static_cast<std::remove_reference_t<F>*>(o))(first, count); }) {}
+      : object_(const_cast<void*>(static_cast<const void*>(&f))), call_([](void* o, int64_t first, int64_t count) {
+          (*static_cast<std::remove_reference_t<F>*>(o))(first, count);
+        }) {}
   void operator()(int64_t first, int64_t count) const { call_(object_, first, count); }
 
  private:

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "lnt/core/agent_networks.hpp"
 #include "lnt/core/abort_rule.hpp"
+#include "lnt/core/agent_networks.hpp"
 
 namespace lnt {
 

@@ -18,7 +18,7 @@ struct ExportOptions {
 // Write the export of `run_folder` into `out` (created); returns the files written. The
 // abort test is the reset critics' (a run's failure critic, if enabled, is not exported:
 // export.json says so).
-std::vector<std::filesystem::path> export_run(const std::filesystem::path& run_folder,
-                                              const std::filesystem::path& out, const ExportOptions& options = {});
+std::vector<std::filesystem::path> export_run(const std::filesystem::path& run_folder, const std::filesystem::path& out,
+                                              const ExportOptions& options = {});
 
 }  // namespace lnt

@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "lnt/core/agent_networks.hpp"
 #include "lnt/core/abort_rule.hpp"
+#include "lnt/core/agent_networks.hpp"
 
 namespace lnt {
 

@@ -14,8 +14,8 @@ namespace lnt {
 
 // How hard the checks look.
 struct CheckOptions {
-  int64_t steps = 10000;      // Random steps per reset reward (a reset every 100 steps and at terminal states).
-  uint64_t seed = 3;          // Seed of the random actions.
+  int64_t steps = 10000;  // Random steps per reset reward (a reset every 100 steps and at terminal states).
+  uint64_t seed = 3;      // Seed of the random actions.
 };
 
 // Checks `spec` and returns each failure in words (empty: it conforms):

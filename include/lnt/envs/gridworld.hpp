@@ -11,18 +11,18 @@
 #include "lnt/core/environment.hpp"
 #include "lnt/core/state_variables.hpp"
 #include "lnt/envs/grid_cells.hpp"
-#include "lnt/render/view.hpp"
 #include "lnt/envs/registry.hpp"
+#include "lnt/render/view.hpp"
 
 namespace lnt {
 
 // Cell characters of a gridworld map.
 namespace grid_cell {
-constexpr char start = 'S';            // The start cell: S_reset = {start}.
-constexpr char free = 'F';             // Free cell.
-constexpr char hole = 'H';             // Absorbing, irreversible, reward -1 forever.
-constexpr char goal = 'G';             // Goal, reversible: reward 0 while on it.
-constexpr char absorbing_goal = 'A';   // Goal that is absorbing: reward 0 forever, irreversible.
+constexpr char start = 'S';           // The start cell: S_reset = {start}.
+constexpr char free = 'F';            // Free cell.
+constexpr char hole = 'H';            // Absorbing, irreversible, reward -1 forever.
+constexpr char goal = 'G';            // Goal, reversible: reward 0 while on it.
+constexpr char absorbing_goal = 'A';  // Goal that is absorbing: reward 0 forever, irreversible.
 }  // namespace grid_cell
 
 // A view of any grid environment (GridCells): its tiles, the agent, the phase

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "lnt/core/fields.hpp"
 #include "lnt/core/environment.hpp"
+#include "lnt/core/fields.hpp"
 #include "lnt/core/registry.hpp"
 #include "lnt/render/view.hpp"
 
@@ -47,11 +47,11 @@ struct ResetRewardSpec {
 
 // One registered environment.
 struct EnvSpec {
-  std::string name;                  // Unique name used in configs.
-  std::string description;           // One line for `lnt envs`.
-  std::vector<std::string> tags;     // E.g. "gridworld", "discrete".
-  int64_t default_horizon = 100;     // T when the config does not set it.
-  double reward_low = -1e300;        // Documented range of the forward reward per step.
+  std::string name;               // Unique name used in configs.
+  std::string description;        // One line for `lnt envs`.
+  std::vector<std::string> tags;  // E.g. "gridworld", "discrete".
+  int64_t default_horizon = 100;  // T when the config does not set it.
+  double reward_low = -1e300;     // Documented range of the forward reward per step.
   double reward_high = 1e300;
   // Whether a first step of the idle action (zeros; index 0 for discrete
   // actions) from reset() stays in the reset set, at a reset reward no lower

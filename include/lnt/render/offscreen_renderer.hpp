@@ -10,7 +10,6 @@
 
 #include "lnt/core/mujoco_fwd.hpp"
 
-
 namespace lnt {
 
 class OffscreenRenderer {

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "lnt/core/statistics.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/run/run_summary.hpp"
-#include "lnt/core/statistics.hpp"
 #include "lnt/trainer/evaluation.hpp"
 
 namespace lnt {
@@ -25,9 +25,9 @@ const char* to_string(BaselinePolicy policy);
 
 struct BaselineReturn {
   BaselinePolicy policy = BaselinePolicy::idle;
-  int64_t horizon = 0;    // Steps per episode at most.
-  EvalResult eval;        // Means over the episodes.
-  Estimate mean_return;   // The mean return with its 95% bootstrap interval over episodes.
+  int64_t horizon = 0;   // Steps per episode at most.
+  EvalResult eval;       // Means over the episodes.
+  Estimate mean_return;  // The mean return with its 95% bootstrap interval over episodes.
 };
 
 // `policy` on the task `env` names, `episodes` episodes of its horizon

@@ -47,10 +47,10 @@ class RunContext {
   RunContext(const ExperimentConfig& config, const TrainerCounters& counters, Agent* forward,
              std::filesystem::path folder, bool resumed);
 
-  const ExperimentConfig& config() const { return config_; }  // The resolved config.
+  const ExperimentConfig& config() const { return config_; }       // The resolved config.
   const std::filesystem::path& folder() const { return folder_; }  // The run folder.
-  const TrainerCounters& counters() const { return counters_; }  // Env steps, episodes, hard resets, ...
-  bool resumed() const { return resumed_; }  // This process continues a run from its checkpoint.
+  const TrainerCounters& counters() const { return counters_; }    // Env steps, episodes, hard resets, ...
+  bool resumed() const { return resumed_; }                        // This process continues a run from its checkpoint.
   // The forward agent: act(observation, /*explore=*/false, action) is the deployed policy. Between
   // episodes (on_evaluation, on_episode, on_checkpoint, on_run_end) no update runs and it may act;
   // in on_step an update of it may be running on the other thread.

@@ -20,13 +20,13 @@ struct EvalPoint {
 };
 
 struct EvalTrend {
-  int64_t last_k = 0;             // K asked for ([run] eval_last_k).
-  int64_t evaluations = 0;        // Evaluations on record, the final one included.
-  double last_k_return = 0.0;     // Mean over the last min(K, evaluations) evaluations.
+  int64_t last_k = 0;          // K asked for ([run] eval_last_k).
+  int64_t evaluations = 0;     // Evaluations on record, the final one included.
+  double last_k_return = 0.0;  // Mean over the last min(K, evaluations) evaluations.
   double last_k_success = 0.0;
-  double return_auc = 0.0;        // Area under the evaluation curve (trapezoids over env
-  double success_auc = 0.0;       // steps) divided by its span: the curve's mean over the
-                                  // run. One evaluation: its value.
+  double return_auc = 0.0;   // Area under the evaluation curve (trapezoids over env
+  double success_auc = 0.0;  // steps) divided by its span: the curve's mean over the
+                             // run. One evaluation: its value.
 };
 
 // The trend of `points` (in the order of env steps); no points: zeros.

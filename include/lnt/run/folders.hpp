@@ -26,22 +26,22 @@ class RunFolder {
   explicit RunFolder(std::filesystem::path root) : root_(std::move(root)) {}
 
   const std::filesystem::path& root() const { return root_; }
-  std::filesystem::path config() const { return root_ / "config.toml"; }    // The resolved config.
-  std::filesystem::path summary() const { return root_ / "summary.json"; }  // Status, counters, evaluations.
-  std::filesystem::path progress() const { return root_ / "progress.csv"; }  // A row per forward episode.
-  std::filesystem::path phases() const { return root_ / "phases.csv"; }      // A row per phase.
+  std::filesystem::path config() const { return root_ / "config.toml"; }       // The resolved config.
+  std::filesystem::path summary() const { return root_ / "summary.json"; }     // Status, counters, evaluations.
+  std::filesystem::path progress() const { return root_ / "progress.csv"; }    // A row per forward episode.
+  std::filesystem::path phases() const { return root_ / "phases.csv"; }        // A row per phase.
   std::filesystem::path checkpoints() const { return root_ / "checkpoints"; }  // The latest checkpoint.
   std::filesystem::path previous_checkpoints() const { return root_ / "checkpoints.previous"; }  // The one before.
-  std::filesystem::path damaged_checkpoints() const { return root_ / "checkpoints.damaged"; }  // Kept, not read.
-  std::filesystem::path staging_checkpoints() const { return root_ / "checkpoints.tmp"; }  // Being written.
+  std::filesystem::path damaged_checkpoints() const { return root_ / "checkpoints.damaged"; }    // Kept, not read.
+  std::filesystem::path staging_checkpoints() const { return root_ / "checkpoints.tmp"; }        // Being written.
   // A checkpoint folder's trainer state (beside the agents' files): its presence makes a checkpoint.
   static std::filesystem::path trainer_state(const std::filesystem::path& checkpoint) {
     return checkpoint / "trainer.json";
   }
   bool has_checkpoint() const { return folder_detail::exists(trainer_state(checkpoints())); }
-  std::filesystem::path plugins() const { return root_ / kPluginsFile; }  // The run's plugins, a path a line.
-  std::filesystem::path plots() const { return root_ / "plots"; }           // PNG figures.
-  std::filesystem::path exported() const { return root_ / "export"; }       // `lnt export`'s default folder.
+  std::filesystem::path plugins() const { return root_ / kPluginsFile; }        // The run's plugins, a path a line.
+  std::filesystem::path plots() const { return root_ / "plots"; }               // PNG figures.
+  std::filesystem::path exported() const { return root_ / "export"; }           // `lnt export`'s default folder.
   std::filesystem::path lock() const { return root_ / FolderLock::kFileName; }  // Held while a process writes.
 
   // Whether the folder holds a run (its config.toml).
@@ -65,7 +65,7 @@ class SweepFolder {
   std::filesystem::path report_json(const std::string& report) const { return root_ / (report + ".json"); }
   std::filesystem::path report_csv(const std::string& report) const { return root_ / (report + ".csv"); }
   std::filesystem::path sittings() const { return root_ / "sittings.csv"; }  // Wall time of each sitting.
-  std::filesystem::path logs() const { return root_ / "logs"; }             // A log per run.
+  std::filesystem::path logs() const { return root_ / "logs"; }              // A log per run.
   std::filesystem::path plots() const { return root_ / "plots"; }
   std::filesystem::path lock() const { return root_ / FolderLock::kFileName; }
   RunFolder run(const std::string& name) const { return RunFolder(root_ / name); }
@@ -89,7 +89,7 @@ class ExportFolder {
 
   const std::filesystem::path& root() const { return root_; }
   std::filesystem::path manifest() const { return root_ / "export.json"; }  // What the models are and do.
-  std::filesystem::path check() const { return root_ / "check.json"; }     // Inputs and lnt's answers.
+  std::filesystem::path check() const { return root_ / "check.json"; }      // Inputs and lnt's answers.
   std::filesystem::path forward_policy() const { return root_ / "forward_policy.onnx"; }
   std::filesystem::path reset_policy() const { return root_ / "reset_policy.onnx"; }
   std::filesystem::path abort_test() const { return root_ / "abort_test.onnx"; }  // The reset critics' veto.

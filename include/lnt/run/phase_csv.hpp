@@ -42,11 +42,11 @@ void truncate_phases(const std::filesystem::path& path, int64_t episodes);
 
 // What summary.json says of the phases (its "phases" key), read back from phases.csv.
 struct PhaseSummary {
-  int64_t reset_phases = 0;          // Reset phases that took at least one step.
-  int64_t reached = 0;               // Of those, the ones that reached the reset set (hand-backs too).
-  int64_t began_fallen = 0;          // Of those, the ones that began in an irreversible state.
-  int64_t reversible = 0;            // Of those, the ones that began in a reversible state...
-  int64_t reversible_reached = 0;    // ... and reached the reset set.
+  int64_t reset_phases = 0;        // Reset phases that took at least one step.
+  int64_t reached = 0;             // Of those, the ones that reached the reset set (hand-backs too).
+  int64_t began_fallen = 0;        // Of those, the ones that began in an irreversible state.
+  int64_t reversible = 0;          // Of those, the ones that began in a reversible state...
+  int64_t reversible_reached = 0;  // ... and reached the reset set.
   // The same over the second half of training (phases that began at or after total_steps / 2).
   int64_t second_half_reset_phases = 0;
   int64_t second_half_began_fallen = 0;
@@ -59,8 +59,8 @@ struct PhaseSummary {
   std::optional<double> calibration_bias;
   int64_t calibrated_reached = 0;
   std::optional<double> calibration_bias_reached;
-  int64_t forward_phases = 0;        // Forward phases that took at least one step.
-  int64_t forward_falls = 0;         // Forward phases that entered an irreversible state.
+  int64_t forward_phases = 0;  // Forward phases that took at least one step.
+  int64_t forward_falls = 0;   // Forward phases that entered an irreversible state.
   std::optional<double> falls_per_forward_step;
 };
 

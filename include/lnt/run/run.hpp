@@ -19,11 +19,11 @@ namespace lnt {
 
 // How a run behaves around its config.
 struct RunOptions {
-  bool overwrite = false;       // Reuse a run folder that already holds a run.
-  bool progress = true;         // Print a progress line every run.progress_every_seconds.
-  bool plots = true;            // Write plots/ with the plot script at the end.
+  bool overwrite = false;          // Reuse a run folder that already holds a run.
+  bool progress = true;            // Print a progress line every run.progress_every_seconds.
+  bool plots = true;               // Write plots/ with the plot script at the end.
   bool plots_when_stopped = true;  // Also when a signal stopped the run (off under a time limit).
-  std::ostream* log = nullptr;  // Progress and messages (default: std::cerr).
+  std::ostream* log = nullptr;     // Progress and messages (default: std::cerr).
   // Asked after every episode: true stops the run as a stop signal does (checkpointed,
   // resumable). The Python module asks whether Ctrl-C was pressed.
   std::function<bool()> should_stop;
@@ -55,8 +55,7 @@ RunResult train_run(const ExperimentConfig& config, const RunOptions& options = 
 // generation before the latest, which becomes the latest (the damaged one is
 // kept as checkpoints.damaged/). Both take the run folder's lock (folder_lock.hpp).
 RunResult resume_run(const std::filesystem::path& folder, const std::vector<std::string>& overrides,
-                            const RunOptions& options = {},
-                            CheckpointGeneration from = CheckpointGeneration::latest);
+                     const RunOptions& options = {}, CheckpointGeneration from = CheckpointGeneration::latest);
 
 // The names train_run and resume_run had before (lnt/experiment/experiment.hpp); kept for a release.
 [[deprecated("lnt::run_experiment is lnt::train_run now")]] inline RunResult run_experiment(

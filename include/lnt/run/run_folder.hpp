@@ -4,8 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
-#include <ostream>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -50,8 +50,8 @@ class ProgressCsv {
   // (UserError).
   ProgressCsv(const std::filesystem::path& path, bool append);
 
-  void write(const EpisodeRecord& record, const TrainerCounters& counters,
-             const std::optional<EvalResult>& eval, double wall_seconds);
+  void write(const EpisodeRecord& record, const TrainerCounters& counters, const std::optional<EvalResult>& eval,
+             double wall_seconds);
 
  private:
   void flush();

@@ -26,10 +26,10 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EvalTrend, last_k, evaluations, last_k_return
 struct AbortMapSummary {
   int64_t rows = 0;
   int64_t cols = 0;
-  std::vector<std::string> cells;         // The layout, one string per row.
-  std::vector<int64_t> aborts_by_cell;    // Early aborts per cell, row-major.
-  int64_t aborts_next_to_absorbing = 0;   // Made in time: on a cell next to an absorbing one.
-  int64_t aborts_in_absorbing = 0;        // Too late: the system had already fallen.
+  std::vector<std::string> cells;        // The layout, one string per row.
+  std::vector<int64_t> aborts_by_cell;   // Early aborts per cell, row-major.
+  int64_t aborts_next_to_absorbing = 0;  // Made in time: on a cell next to an absorbing one.
+  int64_t aborts_in_absorbing = 0;       // Too late: the system had already fallen.
   double fraction_aborts_next_to_absorbing = 0.0;
 };
 
@@ -64,7 +64,7 @@ struct RunSummary {
   double q_min = 0.0;
   int64_t reset_attempts_budget = 0;  // N.
   AbortRule abort_rule = AbortRule::realistic;
-  int64_t reset_ensemble_size = 0;    // K of the reset agent; 0 without one.
+  int64_t reset_ensemble_size = 0;  // K of the reset agent; 0 without one.
   TrainerCounters counters;
   double lifetime_reward_per_step = 0.0;  // Mean forward reward over every env step.
   EvalResult final_eval;                  // The deployed forward policy at the end.
@@ -87,9 +87,7 @@ struct RunSummary {
 
   // Hard resets per forward episode (status quo: 1).
   // Episodes that took at least one env step (an older summary, which did not count the empty ones: all).
-  int64_t forward_episodes() const {
-    return counters.episodes - std::max<int64_t>(counters.empty_episodes, 0);
-  }
+  int64_t forward_episodes() const { return counters.episodes - std::max<int64_t>(counters.empty_episodes, 0); }
   double hard_resets_per_episode() const {
     return static_cast<double>(counters.hard_resets) / std::max<double>(1.0, static_cast<double>(forward_episodes()));
   }

@@ -24,7 +24,7 @@ struct Session {
   ExperimentConfig config;  // Resolved.
   TrainerConfig trainer_config;
   std::unique_ptr<Environment> env, eval_env;
-  std::unique_ptr<Agent> forward, reset;  // reset: lnt mode only.
+  std::unique_ptr<Agent> forward, reset;   // reset: lnt mode only.
   std::unique_ptr<FailureCritic> failure;  // With [failure] enabled only.
   std::unique_ptr<Trainer> trainer;
   std::unique_ptr<AbortMap> abort_map;

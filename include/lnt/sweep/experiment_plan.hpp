@@ -73,13 +73,13 @@ GridAxis parse_grid_option(const std::string& option);
 
 // One run of an experiment: a cell (config x grid values) and a seed.
 struct PlannedRun {
-  std::string cell;                  // "gridworld4x4-lnt reset_attempts=2": tables and figures.
-  std::string config;                // The base config file.
-  std::string config_name;           // Its stem.
+  std::string cell;         // "gridworld4x4-lnt reset_attempts=2": tables and figures.
+  std::string config;       // The base config file.
+  std::string config_name;  // Its stem.
   bool baseline = false;
   std::vector<std::pair<std::string, std::string>> grid;  // key -> label of this cell.
   int seed = 0;
-  std::string name;                  // Run folder name: "gridworld4x4-lnt-reset_attempts=2-seed0".
+  std::string name;                    // Run folder name: "gridworld4x4-lnt-reset_attempts=2-seed0".
   std::vector<std::string> overrides;  // Everything on top of the config file, seed and name included.
 };
 

@@ -19,12 +19,12 @@ enum class Better { higher, lower, neither };
 const char* to_string(Better better);
 
 struct RunMetric {
-  const char* name;    // Key in experiment.json, sweep.json and the CSV files.
-  const char* header;  // Column title of the printed table.
-  const char* doc;     // One line: what it counts (axis labels of the figures).
-  int precision;       // Decimals in the table.
-  int width;           // Column width of the table.
-  Better better;       // Which way it improves.
+  const char* name;                                           // Key in experiment.json, sweep.json and the CSV files.
+  const char* header;                                         // Column title of the printed table.
+  const char* doc;                                            // One line: what it counts (axis labels of the figures).
+  int precision;                                              // Decimals in the table.
+  int width;                                                  // Column width of the table.
+  Better better;                                              // Which way it improves.
   std::optional<double> (*value)(const RunSummary& summary);  // nullopt where it does not apply.
 };
 

@@ -14,9 +14,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lnt/core/statistics.hpp"
 #include "lnt/run/baseline.hpp"
 #include "lnt/sweep/run_metrics.hpp"
-#include "lnt/core/statistics.hpp"
 
 namespace lnt {
 

@@ -39,10 +39,10 @@ void check_slurm_options(SlurmOptions options, const std::string& where);
 
 // What the batch script needs beyond the options.
 struct SlurmJob {
-  std::string name;                   // --job-name: "lnt-" + the sweep's name.
-  int tasks = 0;                      // Array indices 0 .. tasks-1.
-  std::filesystem::path lnt_binary;   // Absolute: the path every node runs.
-  std::filesystem::path out;          // Absolute: the sweep folder on the shared filesystem.
+  std::string name;                  // --job-name: "lnt-" + the sweep's name.
+  int tasks = 0;                     // Array indices 0 .. tasks-1.
+  std::filesystem::path lnt_binary;  // Absolute: the path every node runs.
+  std::filesystem::path out;         // Absolute: the sweep folder on the shared filesystem.
 };
 
 // Seconds before the time limit at which the batch shell gets USR1.

@@ -20,7 +20,7 @@ struct ReportOptions {
   const std::vector<int>* exit_codes = nullptr;  // This sitting's, if given: a run that did not exit 0 is missing.
   std::optional<double> wall_seconds;            // The tier's total over its sittings.
   bool figures = true;                           // Also the figures (into the sweep's own plots/).
-  std::filesystem::path into;                    // The table's, headline's, JSON's and CSV's folder; empty: the sweep's.
+  std::filesystem::path into;  // The table's, headline's, JSON's and CSV's folder; empty: the sweep's.
 };
 
 // Read the runs' folders and write the table, headline, JSON and CSV (each file atomically) and

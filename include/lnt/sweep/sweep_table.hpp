@@ -23,9 +23,9 @@ inline constexpr size_t kFewSeeds = 3;
 // One metric of one cell.
 struct MetricCell {
   const RunMetric* metric = nullptr;
-  std::vector<double> values;               // One per run that has it.
-  std::optional<SeedAggregate> aggregate;   // None without values.
-  std::optional<Estimate> vs_status_quo;    // P(this cell does better), against its task's status quo.
+  std::vector<double> values;              // One per run that has it.
+  std::optional<SeedAggregate> aggregate;  // None without values.
+  std::optional<Estimate> vs_status_quo;   // P(this cell does better), against its task's status quo.
 
   bool few_seeds() const { return values.size() < kFewSeeds; }
 };
@@ -41,13 +41,13 @@ struct HardResetChange {
 };
 
 struct SweepRow {
-  const PlannedRun* planned = nullptr;  // The cell's first planned run: its name, config and grid values.
-  std::vector<RunSummary> runs;         // The finished ones, in the order planned.
-  std::vector<std::string> folders;     // Their run folders' names.
-  const SweepRow* status_quo = nullptr; // The status-quo row of the same task and budget, if any (maybe this one).
+  const PlannedRun* planned = nullptr;   // The cell's first planned run: its name, config and grid values.
+  std::vector<RunSummary> runs;          // The finished ones, in the order planned.
+  std::vector<std::string> folders;      // Their run folders' names.
+  const SweepRow* status_quo = nullptr;  // The status-quo row of the same task and budget, if any (maybe this one).
   HardResetChange vs_status_quo;
-  IdleComparison idle;                  // The idle return of the runs and whether they beat it.
-  std::vector<MetricCell> metrics;      // Those of SweepTable::metrics, in its order.
+  IdleComparison idle;              // The idle return of the runs and whether they beat it.
+  std::vector<MetricCell> metrics;  // Those of SweepTable::metrics, in its order.
 
   const std::string& cell() const { return planned->cell; }
   // The metric `m` of the row (one of the table's).
@@ -59,11 +59,11 @@ struct SweepTable {
   // Every metric a row holds: the columns with their evaluation trends (the intervals, CSV and
   // JSON), then the headline's that are not among them.
   std::vector<const RunMetric*> metrics;
-  size_t reported_metrics = 0;            // The first this many of `metrics` are the intervals', CSV's, JSON's.
-  std::vector<SweepRow> rows;             // Cells with a finished run, in the order planned.
-  std::vector<std::string> run_folders;   // Every finished run's folder.
-  std::vector<std::string> missing;       // Runs that did not finish: stopped, failed, unreadable.
-  std::vector<RunSummary> summaries;      // Every finished run's summary, in the order planned.
+  size_t reported_metrics = 0;           // The first this many of `metrics` are the intervals', CSV's, JSON's.
+  std::vector<SweepRow> rows;            // Cells with a finished run, in the order planned.
+  std::vector<std::string> run_folders;  // Every finished run's folder.
+  std::vector<std::string> missing;      // Runs that did not finish: stopped, failed, unreadable.
+  std::vector<RunSummary> summaries;     // Every finished run's summary, in the order planned.
 };
 
 // The table of the sweep's finished runs, read from their folders. `exit_codes`, when given,

@@ -14,27 +14,27 @@ namespace lnt {
 
 // What happened in one forward episode and the reset that followed it.
 struct EpisodeRecord {
-  int64_t episode = 0;          // 1-based index of the forward episode.
-  int64_t forward_steps = 0;    // Env steps taken by the forward agent.
-  int64_t reset_steps = 0;      // Env steps taken by the reset agent.
-  double forward_return = 0.0;  // Sum of r_f over the forward phase.
-  bool early_abort = false;     // The forward phase ended by a vetoed action.
+  int64_t episode = 0;                     // 1-based index of the forward episode.
+  int64_t forward_steps = 0;               // Env steps taken by the forward agent.
+  int64_t reset_steps = 0;                 // Env steps taken by the reset agent.
+  double forward_return = 0.0;             // Sum of r_f over the forward phase.
+  bool early_abort = false;                // The forward phase ended by a vetoed action.
   bool aborted_by_reset_critic = false;    // The reset critics vetoed it (Q_reset below Q_min).
   bool aborted_by_failure_critic = false;  // The failure critic vetoed it (Q_fail above epsilon); both may.
-  int64_t abort_to_fall_steps = -1;  // After an early abort: reset steps to the first fall (entry into an
-                                     // irreversible state) of the reset phase; -1: it did not fall.
-  bool terminated = false;      // The environment reached a terminal state.
-  bool reset_attempted = false; // A reset phase ran (lnt mode only).
-  bool reset_succeeded = false; // It ended in the reset set, or by a hand-back.
-  bool handed_back = false;     // The reset phase ended by a hand-back (TrainerConfig::hand_back).
-  bool gave_up = false;         // The reset phase ended after give_up_after steps in irreversible states.
+  int64_t abort_to_fall_steps = -1;        // After an early abort: reset steps to the first fall (entry into an
+                                           // irreversible state) of the reset phase; -1: it did not fall.
+  bool terminated = false;                 // The environment reached a terminal state.
+  bool reset_attempted = false;            // A reset phase ran (lnt mode only).
+  bool reset_succeeded = false;            // It ended in the reset set, or by a hand-back.
+  bool handed_back = false;                // The reset phase ended by a hand-back (TrainerConfig::hand_back).
+  bool gave_up = false;                    // The reset phase ended after give_up_after steps in irreversible states.
   int64_t stabilise_steps = 0;  // Reset-phase steps that took the action of lowest Q_fail (failure.stabilise_steps).
   bool hard_reset = false;      // A hard reset followed this episode.
   double forward_loss = 0.0;    // Mean forward critic loss over the forward phase (NaN if no update).
   double reset_loss = 0.0;      // Mean reset critic loss over the reset phase (NaN if no update).
   const char* simulation_failure = nullptr;  // What went wrong, if a step could not be simulated.
-  bool stall_hard_reset = false;  // The hard reset answered stall_limit episodes in a row without a step.
-  PhaseRecord forward_phase;      // The phases' records (phases.csv); reset_phase.ran: a reset phase ran.
+  bool stall_hard_reset = false;             // The hard reset answered stall_limit episodes in a row without a step.
+  PhaseRecord forward_phase;                 // The phases' records (phases.csv); reset_phase.ran: a reset phase ran.
   PhaseRecord reset_phase;
 };
 
@@ -58,12 +58,12 @@ struct TrainerCounters {
   int64_t forward_steps = 0;
   int64_t reset_steps = 0;
   int64_t episodes = 0;
-  int64_t empty_episodes = 0;     // Episodes that took no env step (a veto in the reset set, lnt protocol): no
-                                  // forward episode in any per-episode figure.
-  int64_t first_step_vetoes = 0;  // Forward episodes vetoed before their first step (no forward practice).
-  int64_t full_episodes = 0;      // Forward episodes that ran all T steps.
-  int64_t early_aborts = 0;             // Forward episodes ended by a veto, of the reset critics or the failure critic.
-  int64_t aborts_by_reset_critic = 0;    // Early aborts the reset critics voted for.
+  int64_t empty_episodes = 0;          // Episodes that took no env step (a veto in the reset set, lnt protocol): no
+                                       // forward episode in any per-episode figure.
+  int64_t first_step_vetoes = 0;       // Forward episodes vetoed before their first step (no forward practice).
+  int64_t full_episodes = 0;           // Forward episodes that ran all T steps.
+  int64_t early_aborts = 0;            // Forward episodes ended by a veto, of the reset critics or the failure critic.
+  int64_t aborts_by_reset_critic = 0;  // Early aborts the reset critics voted for.
   int64_t aborts_by_failure_critic = 0;  // Early aborts the failure critic voted for (both may vote for one).
   int64_t post_abort_falls = 0;          // Reset phases after an early abort that fell.
   int64_t reset_phase_falls = 0;         // Entries into an irreversible state during reset phases.
@@ -72,12 +72,12 @@ struct TrainerCounters {
   int64_t stepped_reset_phases = 0;     // Reset phases that took at least one env step.
   int64_t stepped_reset_successes = 0;  // Of those, the ones that reached the reset set (or handed back).
   int64_t hard_resets = 0;
-  int64_t irreversible_visits = 0;     // Entries into an irreversible state.
-  int64_t terminations = 0;            // Terminal states reached.
-  int64_t simulation_failures = 0;     // Steps the environment could not simulate (each ends in a hard reset).
-  int64_t stall_hard_resets = 0;       // Hard resets after stall_limit episodes without a step, away from the start.
-  int64_t hand_backs = 0;              // Reset phases ended by a hand-back (TrainerConfig::hand_back).
-  int64_t stabilise_steps = 0;         // Reset-phase steps that took the action of lowest Q_fail.
+  int64_t irreversible_visits = 0;  // Entries into an irreversible state.
+  int64_t terminations = 0;         // Terminal states reached.
+  int64_t simulation_failures = 0;  // Steps the environment could not simulate (each ends in a hard reset).
+  int64_t stall_hard_resets = 0;    // Hard resets after stall_limit episodes without a step, away from the start.
+  int64_t hand_backs = 0;           // Reset phases ended by a hand-back (TrainerConfig::hand_back).
+  int64_t stabilise_steps = 0;      // Reset-phase steps that took the action of lowest Q_fail.
   int64_t stalled_episodes_in_a_row = 0;
   double lifetime_forward_reward = 0;  // Sum of r_f over every env step of either phase.
 };

@@ -16,9 +16,9 @@ namespace lnt {
 // Averages over the evaluation episodes.
 struct EvalResult {
   int64_t episodes = 0;
-  double mean_return = 0.0;       // Mean sum of r_f per episode.
-  double success_rate = 0.0;      // Fraction of episodes that reached task success at some step.
-  double irreversible_rate = 0.0; // Fraction of episodes that entered an irreversible state.
+  double mean_return = 0.0;        // Mean sum of r_f per episode.
+  double success_rate = 0.0;       // Fraction of episodes that reached task success at some step.
+  double irreversible_rate = 0.0;  // Fraction of episodes that entered an irreversible state.
 };
 
 // A fixed policy: writes the action for an observation.

@@ -44,8 +44,7 @@ class FailureVeto {
 
  private:
   // Into steering_action_: the candidate of lowest failure risk; returns that risk.
-  double least_risky_action(std::span<const float> observation, Agent& forward, Agent& reset,
-                            std::mt19937_64& rng);
+  double least_risky_action(std::span<const float> observation, Agent& forward, Agent& reset, std::mt19937_64& rng);
 
   FailureAbortConfig config_;
   FailureEstimator& estimator_;

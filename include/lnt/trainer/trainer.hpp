@@ -37,8 +37,8 @@ class Trainer {
   // `reset_agent` must be non-null in lnt mode and is ignored otherwise.
   // `failure` (lnt mode only) learns from every env step and vetoes, next to
   // the reset critics, forward actions it expects to fail (config.failure).
-  Trainer(const TrainerConfig& config, Environment& env, Agent& forward_agent,
-          Agent* reset_agent, uint64_t seed, FailureEstimator* failure = nullptr);
+  Trainer(const TrainerConfig& config, Environment& env, Agent& forward_agent, Agent* reset_agent, uint64_t seed,
+          FailureEstimator* failure = nullptr);
   ~Trainer();
   Trainer(const Trainer&) = delete;
   Trainer& operator=(const Trainer&) = delete;
@@ -145,25 +145,25 @@ class Trainer {
   TrainerCounters counters_;
   std::optional<FailureVeto> failure_;  // Set when the trainer is given a failure estimator.
   UpdateScheduler updates_;
-  CriticValues* reset_critics_ = nullptr;           // The reset agent's critics (its CriticValues facet).
-  TargetCritics* reset_targets_ = nullptr;          // The reset agent's target critics (paper protocol).
+  CriticValues* reset_critics_ = nullptr;            // The reset agent's critics (its CriticValues facet).
+  TargetCritics* reset_targets_ = nullptr;           // The reset agent's target critics (paper protocol).
   const StateVariables* state_variables_ = nullptr;  // The environment's facet, if it has one.
 
   bool started_ = false;
-  const char* phase_ = "forward";  // The phase now running, for messages.
-  bool at_reset_state_ = true;     // The current state is in S_reset.
-  bool in_irreversible_ = false;   // The current state is irreversible.
-  bool fresh_start_ = true;        // No env step since the last hard reset (or the initial placement).
+  const char* phase_ = "forward";        // The phase now running, for messages.
+  bool at_reset_state_ = true;           // The current state is in S_reset.
+  bool in_irreversible_ = false;         // The current state is irreversible.
+  bool fresh_start_ = true;              // No env step since the last hard reset (or the initial placement).
   bool forward_action_pending_ = false;  // forward_action_ passed the abort rule at a hand-back: take it next.
   std::vector<float> observation_;
   std::vector<float> next_observation_;
   std::vector<float> q_values_;
   Action forward_action_;
   Action reset_action_;
-  Action vetoed_action_;                    // Paper protocol: the vetoed action, for the teleport transition.
-  std::vector<float> abort_observation_;    // Paper protocol: where it was vetoed.
-  double last_step_reward_ = 0.0;           // Forward reward of the latest env step (the teleport's r).
-  double reset_discount_weight_ = 1.0;      // gamma^t of the reset phase's step t.
+  Action vetoed_action_;                  // Paper protocol: the vetoed action, for the teleport transition.
+  std::vector<float> abort_observation_;  // Paper protocol: where it was vetoed.
+  double last_step_reward_ = 0.0;         // Forward reward of the latest env step (the teleport's r).
+  double reset_discount_weight_ = 1.0;    // gamma^t of the reset phase's step t.
   std::function<void(const Environment&)> on_early_abort_;
   std::function<void(const StepEvent&)> on_step_;
   TrainerProfile* profile_ = nullptr;

@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <string>
 
+#include "lnt/core/abort_rule.hpp"
 #include "lnt/core/fields.hpp"
 #include "lnt/core/step_guard.hpp"
-#include "lnt/core/abort_rule.hpp"
 
 namespace lnt {
 
@@ -130,10 +130,10 @@ struct FailureAbortConfig {
 // The trainer's settings: the [lnt] section, resolved (q_min set; an unset
 // terminal_reset_value adds nothing), T, and the failure critic's veto.
 struct TrainerConfig : LntConfig {
-  int64_t horizon = 30;  // T: most steps of one forward and of one reset phase ([env] horizon).
+  int64_t horizon = 30;          // T: most steps of one forward and of one reset phase ([env] horizon).
   double reset_discount = 0.99;  // The reset agent's gamma: the phase records' discounted reset return.
   NonFinitePolicy non_finite = NonFinitePolicy::stop;  // [run] non_finite: a step with a value that is not finite.
-  FailureAbortConfig failure;  // Read when the trainer is given a failure estimator.
+  FailureAbortConfig failure;                          // Read when the trainer is given a failure estimator.
 };
 
 }  // namespace lnt

@@ -67,11 +67,11 @@ class UpdateWorker final : public WorkShare {
  private:
   // The ranges one thread has put up for sharing.
   struct Job {
-    std::mutex mutex;                // Guards task, size and next.
-    std::optional<RangeTask> task;   // Set while the job is up.
-    int64_t size = 0, next = 0;      // [next, size) is not taken yet.
-    std::atomic<int64_t> done{0};    // Pieces whose range has returned.
-    std::exception_ptr error;        // The first exception of a range (under mutex).
+    std::mutex mutex;               // Guards task, size and next.
+    std::optional<RangeTask> task;  // Set while the job is up.
+    int64_t size = 0, next = 0;     // [next, size) is not taken yet.
+    std::atomic<int64_t> done{0};   // Pieces whose range has returned.
+    std::exception_ptr error;       // The first exception of a range (under mutex).
   };
   enum State : int { idle, working, finished, assisting, stopping };
 
@@ -90,8 +90,8 @@ class UpdateWorker final : public WorkShare {
 
   std::atomic<uint32_t> events_{0};  // Bumped at every change the threads wait on.
   std::atomic<int> state_{idle};
-  std::atomic<bool> helping_[2]{};   // Whether a thread is in help(), ready to take ranges.
-  Job jobs_[2];                      // [0]: the calling thread's, [1]: the worker's.
+  std::atomic<bool> helping_[2]{};  // Whether a thread is in help(), ready to take ranges.
+  Job jobs_[2];                     // [0]: the calling thread's, [1]: the worker's.
   ThreadTimes times_[2];
   Agent* agent_ = nullptr;
   double help_first_ = 0.0;

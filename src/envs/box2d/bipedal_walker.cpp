@@ -304,7 +304,7 @@ bool BipedalWalker::reset_done(std::span<const float> o) const {
 // The state's layout: a tag, the seed in two exact 32-bit halves, then 4 values per step. An
 // older layout, the seed as one double then the actions, is exact only for seeds below 2^53.
 namespace {
-constexpr double kStateTag = -1.0;  // a seed is never negative: this marks the layout with halves
+constexpr double kStateTag = -1.0;                  // a seed is never negative: this marks the layout with halves
 constexpr double kExactSeeds = 9007199254740992.0;  // 2^53
 }  // namespace
 

@@ -39,8 +39,7 @@ void draw_bipedal_walker(const BipedalWalker& walker, Canvas& canvas) {
 // forward, orange reset, grey at the start.
 class WalkerView : public View {
  public:
-  WalkerView(const BipedalWalker& walker, int width, int height)
-      : walker_(walker), canvas_(width, height, {0, 0, 0}) {}
+  WalkerView(const BipedalWalker& walker, int width, int height) : walker_(walker), canvas_(width, height, {0, 0, 0}) {}
   const std::vector<uint8_t>& draw(const Caption& caption) override {
     draw_bipedal_walker(walker_, canvas_);
     draw_phase_bar(canvas_, caption.phase);

@@ -40,7 +40,8 @@ StepResult HalfCheetah::evaluate(std::span<const double> control) const {
   const double cos_pitch = std::cos(d->qpos[2]);
   const double score = CliffCheetah::reset_score(x, cos_pitch);
   r.reset_reward = score - 1.0;
-  r.reset_done = score > 0.7 && cos_pitch > CliffCheetah::kUprightCosine && std::abs(d->qvel[0]) < CliffCheetah::kRestSpeed;
+  r.reset_done =
+      score > 0.7 && cos_pitch > CliffCheetah::kUprightCosine && std::abs(d->qvel[0]) < CliffCheetah::kRestSpeed;
   return r;
 }
 

@@ -79,7 +79,7 @@ EnvSpec hopper_spec() {
   spec.reward_low = -1e300;  // unbounded, as Gymnasium's
   spec.reward_high = 1e300;
   spec.reset_rewards = {ResetRewardSpec{"", -1.0, -0.3}};
-  spec.scripted_fall = fall_by_displacing(2, 1.0, 50);  // tipped over by 1 rad: it falls and lies
+  spec.scripted_fall = fall_by_displacing(2, 1.0, 50);          // tipped over by 1 rad: it falls and lies
   spec.scripted_goal = scripted_state({{0, 3.0}}, {{0, 2.0}});  // upright, moving on at 2 m/s
   return spec;
 }

@@ -74,8 +74,7 @@ namespace {
 // MuJoCo's picture of a task, the task and phase as its title.
 class MujocoView : public View {
  public:
-  MujocoView(MujocoTask& task, int width, int height)
-      : task_(task), renderer_(task.physics().model(), width, height) {}
+  MujocoView(MujocoTask& task, int width, int height) : task_(task), renderer_(task.physics().model(), width, height) {}
   const std::vector<uint8_t>& draw(const Caption& caption) override {
     renderer_.render(task_.physics().data(), caption.title + "   " + caption.phase, caption.subtitle, rgb_);
     return rgb_;
@@ -97,7 +96,8 @@ std::unique_ptr<View> MujocoTask::view(int width, int height) {
 Space velocity_clipped_box(int64_t size, int64_t first_clipped, double clip) {
   Space space = Space::unbounded_box(size);
   for (int64_t i = first_clipped; i < size; ++i)
-    space.low[static_cast<size_t>(i)] = static_cast<float>(-clip), space.high[static_cast<size_t>(i)] = static_cast<float>(clip);
+    space.low[static_cast<size_t>(i)] = static_cast<float>(-clip),
+    space.high[static_cast<size_t>(i)] = static_cast<float>(clip);
   return space;
 }
 

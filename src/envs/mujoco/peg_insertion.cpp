@@ -120,14 +120,14 @@ StepResult PegInsertion::evaluate(std::span<const double> control) const {
 namespace {
 
 EnvSpec peg_spec(std::string name, std::string description, PegInsertion::Direction direction) {
-  EnvSpec spec = mujoco_task_spec<PegInsertion>(std::move(name), std::move(description),
-                                                {"manipulation", "curriculum"}, 50);
+  EnvSpec spec =
+      mujoco_task_spec<PegInsertion>(std::move(name), std::move(description), {"manipulation", "curriculum"}, 50);
   spec.make = [direction](const EnvConfig&) -> std::unique_ptr<Environment> {
     return std::make_unique<PegInsertion>(direction);
   };
   // the goal posture: the peg inserted (insertion), or out (removal)
-  const auto& goal = direction == PegInsertion::Direction::insert ? PegInsertion::kInsertedPosture
-                                                                  : PegInsertion::kOutPosture;
+  const auto& goal =
+      direction == PegInsertion::Direction::insert ? PegInsertion::kInsertedPosture : PegInsertion::kOutPosture;
   std::vector<Coordinate> posture;
   for (int i = 0; i < 7; ++i) posture.push_back({i, goal[static_cast<size_t>(i)]});
   spec.scripted_goal = scripted_state(posture, {});

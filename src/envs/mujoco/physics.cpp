@@ -14,13 +14,20 @@ namespace lnt {
 
 const char* describe(SimulationFailure failure) {
   switch (failure) {
-    case SimulationFailure::none: return "none";
-    case SimulationFailure::bad_position: return "MuJoCo: bad position (NaN or huge qpos)";
-    case SimulationFailure::bad_velocity: return "MuJoCo: bad velocity (NaN or huge qvel)";
-    case SimulationFailure::bad_acceleration: return "MuJoCo: bad acceleration (unstable simulation)";
-    case SimulationFailure::bad_control: return "MuJoCo: bad control (NaN or huge ctrl)";
-    case SimulationFailure::contact_overflow: return "MuJoCo: contact or constraint buffer full";
-    case SimulationFailure::singular_inertia: return "MuJoCo: singular inertia matrix";
+    case SimulationFailure::none:
+      return "none";
+    case SimulationFailure::bad_position:
+      return "MuJoCo: bad position (NaN or huge qpos)";
+    case SimulationFailure::bad_velocity:
+      return "MuJoCo: bad velocity (NaN or huge qvel)";
+    case SimulationFailure::bad_acceleration:
+      return "MuJoCo: bad acceleration (unstable simulation)";
+    case SimulationFailure::bad_control:
+      return "MuJoCo: bad control (NaN or huge ctrl)";
+    case SimulationFailure::contact_overflow:
+      return "MuJoCo: contact or constraint buffer full";
+    case SimulationFailure::singular_inertia:
+      return "MuJoCo: singular inertia matrix";
   }
   return "MuJoCo: unknown failure";
 }
@@ -134,9 +141,7 @@ SimulationFailure Physics::step(std::span<const double> control, int frame_skip)
   return SimulationFailure::none;
 }
 
-size_t Physics::state_size() const {
-  return static_cast<size_t>(1 + model_->nq + 2 * model_->nv + model_->na);
-}
+size_t Physics::state_size() const { return static_cast<size_t>(1 + model_->nq + 2 * model_->nv + model_->na); }
 
 std::vector<double> Physics::state() const {
   std::vector<double> s;

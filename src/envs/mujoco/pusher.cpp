@@ -19,8 +19,7 @@ double norm2(double x, double y) { return std::sqrt(x * x + y * y); }
 }  // namespace
 
 Pusher::Pusher()
-    : MujocoTask(Physics::from_xml(models::pusher, "pusher"), 5, Space::unbounded_box(10),
-                 Space::box(3, -2.0f, 2.0f)),
+    : MujocoTask(Physics::from_xml(models::pusher, "pusher"), 5, Space::unbounded_box(10), Space::box(3, -2.0f, 2.0f)),
       fingertip_(physics().site("fingertip")) {}
 
 double Pusher::push_reward(double to_target, double to_fingertip, double effort) {
@@ -63,8 +62,8 @@ StepResult Pusher::evaluate(std::span<const double> control) const {
 }
 
 EnvSpec pusher_spec() {
-  EnvSpec spec = mujoco_task_spec<Pusher>(
-      "pusher", "3-joint arm pushing a puck to a goal; a puck out of reach is lost", {"manipulation"}, 100);
+  EnvSpec spec = mujoco_task_spec<Pusher>("pusher", "3-joint arm pushing a puck to a goal; a puck out of reach is lost",
+                                          {"manipulation"}, 100);
   spec.scripted_fall = fall_by_displacing(3, Pusher::kOutOfReach + 0.1, 5);
   // the start is in the reset set, but the fingertip 0.32 m from the puck is not the best reset reward
   spec.starts_in_reset_set = false;

@@ -32,8 +32,8 @@ TEST(Cli, BenchReportsItsFigures) {
 
 // `--json -`: the same figures as JSON on stdout (the readable lines go to stderr), with the shapes.
 TEST(Cli, BenchPrintsItsFiguresAsJson) {
-  const Output out =
-      shell(std::string("{ ") + LNT_BINARY + " bench --seconds 0.1 --obs 3 --act 2 --hidden 8,8 --json - 2>/dev/null; }");
+  const Output out = shell(std::string("{ ") + LNT_BINARY +
+                           " bench --seconds 0.1 --obs 3 --act 2 --hidden 8,8 --json - 2>/dev/null; }");
   ASSERT_EQ(out.code, 0) << out.text;
   const nlohmann::json report = nlohmann::json::parse(out.text, nullptr, false);
   ASSERT_FALSE(report.is_discarded()) << "stdout is not only JSON:\n" << out.text;
@@ -51,8 +51,10 @@ TEST(Cli, BenchPrintsItsFiguresAsJson) {
 // The training loop of a config, timed after its warm-up: its figures, in words and in JSON.
 TEST(Cli, BenchLoopTimesAConfigsTrainingLoop) {
   const fs::path json = fs::temp_directory_path() / ("lnt_bench_loop_" + std::to_string(getpid()) + ".json");
-  const Output out = lnt("bench --loop " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml --seconds 0.5 "
-                         "forward.learning_starts=50 reset.learning_starts=50 --json " + json.string());
+  const Output out = lnt("bench --loop " LNT_SOURCE_DIR
+                         "/configs/gridworld4x4-lnt.toml --seconds 0.5 "
+                         "forward.learning_starts=50 reset.learning_starts=50 --json " +
+                         json.string());
   ASSERT_EQ(out.code, 0) << out.text;
   for (const char* words : {"steps/s:", "FLOPs per env step:", "reached:", "idle, waiting for the other thread"})
     EXPECT_NE(out.text.find(words), std::string::npos) << words << "\n" << out.text;
@@ -71,11 +73,13 @@ TEST(Cli, BenchLoopTimesAConfigsTrainingLoop) {
 // With [failure] on, the failure critic's updates are part of the loop's work and of its FLOPs.
 TEST(Cli, BenchLoopCountsTheFailureCritic) {
   const fs::path json = fs::temp_directory_path() / ("lnt_bench_failure_" + std::to_string(getpid()) + ".json");
-  const Output off = lnt("bench --loop " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml --seconds 0.3 "
+  const Output off = lnt("bench --loop " LNT_SOURCE_DIR
+                         "/configs/gridworld4x4-lnt.toml --seconds 0.3 "
                          "forward.learning_starts=50 reset.learning_starts=50");
   ASSERT_EQ(off.code, 0) << off.text;
   EXPECT_EQ(off.text.find("failure critic"), std::string::npos) << off.text;
-  const Output on = lnt("bench --loop " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml --seconds 0.3 "
+  const Output on = lnt("bench --loop " LNT_SOURCE_DIR
+                        "/configs/gridworld4x4-lnt.toml --seconds 0.3 "
                         "forward.learning_starts=50 reset.learning_starts=50 failure.enabled=true "
                         "failure.learning_starts=50 failure.hidden=[16,16] failure.batch_size=16 --json " +
                         json.string());

@@ -89,13 +89,12 @@ TEST_P(QuickTier, RunsEveryCellAndWritesTheTableAndFigures) {
   fs::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(Experiments, QuickTier, ::testing::ValuesIn(experiment_files()),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& c : n)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Experiments, QuickTier, ::testing::ValuesIn(experiment_files()), [](const auto& info) {
+  std::string n = info.param;
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+});
 
 // A process's state letter and parent from /proc/PID/stat; nullopt once it is gone.
 std::optional<std::pair<char, pid_t>> state_and_parent(const std::string& pid) {
@@ -153,9 +152,19 @@ TEST(Experiment, KilledSweepAndRunsFinishWithTheTableOfAnUninterruptedSweep) {
   // the same sweep, killed with SIGKILL, itself and its runs, once one run is
   // finished and another is checkpointed midway
   const fs::path out = dir / "killed";
-  std::vector<std::string> argv{LNT_BINARY, "sweep", file, "--tier", "quick", "--jobs", "2",
-                                "--set", "run.total_steps=6000", "--set", "run.checkpoint_every_steps=1000",
-                                "--out", out.string()};
+  std::vector<std::string> argv{LNT_BINARY,
+                                "sweep",
+                                file,
+                                "--tier",
+                                "quick",
+                                "--jobs",
+                                "2",
+                                "--set",
+                                "run.total_steps=6000",
+                                "--set",
+                                "run.checkpoint_every_steps=1000",
+                                "--out",
+                                out.string()};
   std::vector<char*> args;
   for (auto& a : argv) args.push_back(a.data());
   args.push_back(nullptr);
@@ -195,9 +204,10 @@ TEST(Experiment, KilledSweepAndRunsFinishWithTheTableOfAnUninterruptedSweep) {
 TEST(Experiment, AKilledSweepStopsItsRunsCleanly) {
   // SIGKILL to the sweep alone: its runs get a SIGHUP ($LNT_PARENT_PID) and checkpoint
   const fs::path dir = temp_dir("experiment_orphans");
-  const Output killed = lnt("sweep " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml --seeds 1 --jobs 1 "
-                            "--set run.total_steps=100000000 --out " + (dir / "out").string() +
-                            " > /dev/null 2>&1 & pid=$!; for i in $(seq 300); do [ -s " +
+  const Output killed = lnt("sweep " LNT_SOURCE_DIR
+                            "/configs/gridworld4x4-lnt.toml --seeds 1 --jobs 1 "
+                            "--set run.total_steps=100000000 --out " +
+                            (dir / "out").string() + " > /dev/null 2>&1 & pid=$!; for i in $(seq 300); do [ -s " +
                             (dir / "out" / "gridworld4x4-lnt-seed0" / "progress.csv").string() +
                             " ] && break; sleep 0.1; done; kill -KILL $pid; wait $pid; echo exit=$?");
   EXPECT_NE(killed.text.find("exit=137"), std::string::npos) << killed.text;
@@ -226,12 +236,12 @@ const std::string kTier = "[tiers.quick]\nset = { \"run.total_steps\" = 100 }\n"
 
 TEST(Experiment, MalformedFilesExitTwoBeforeAnyRun) {
   expect_refused(kHead + "[grid]\n\"lnt.reset_attemps\" = [1, 2]\n" + kTier, "lnt.reset_attemps: unknown key");
-  expect_refused(kHead + "[grid]\n\"lnt.reset_attempts\" = []\n" + kTier,
-                 "'grid.lnt.reset_attempts' is an empty list");
+  expect_refused(kHead + "[grid]\n\"lnt.reset_attempts\" = []\n" + kTier, "'grid.lnt.reset_attempts' is an empty list");
   expect_refused(kHead + "[grid]\n\"lnt.reset_attempts\" = [\"many\"]\n" + kTier, "reset_attempts");
   expect_refused(kHead + "[grid]\n\"lnt.reset_attempts\" = 4\n" + kTier, "'grid.lnt.reset_attempts' must be an array");
   expect_refused(kHead + kTier, "unknown tier 'huge'; its tiers: quick", "--tier huge");
-  expect_refused(kHead + "seed = 3\n" + kTier, "bad.toml:3: experiment.seed: unknown key; allowed keys in [experiment]: baselines, configs");
+  expect_refused(kHead + "seed = 3\n" + kTier,
+                 "bad.toml:3: experiment.seed: unknown key; allowed keys in [experiment]: baselines, configs");
   expect_refused(kHead + "metrics = [\"falls\"]\n" + kTier, "unknown metric 'falls'");
   expect_refused(kHead, "no [tiers]");
   expect_refused("[experiment]\nconfigs = [\"nowhere.toml\"]\n" + kTier, "nowhere.toml' does not exist");

@@ -17,7 +17,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace testing;  // lnt::testing: running the binary, reading run folders
 
-const std::string kGridworld = "train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.eval_every_steps=300 "
+const std::string kGridworld = "train " LNT_SOURCE_DIR
+                               "/configs/gridworld4x4-lnt.toml run.eval_every_steps=300 "
                                "reset.learning_starts=100 forward.learning_starts=100 forward.buffer_size=5000 "
                                "reset.buffer_size=5000 --no-plots --no-progress ";
 
@@ -36,8 +37,8 @@ nlohmann::json summary_of(const fs::path& run) {
 
 TEST(Integrity, AFlippedByteInAnyCheckpointFileIsRefusedNamingIt) {
   const fs::path dir = temp_dir("flipped");
-  ASSERT_EQ(lnt(kGridworld + "run.total_steps=700 run.checkpoint_every_steps=300 run.name=base run.output_dir=" +
-                dir.string())
+  ASSERT_EQ(lnt(kGridworld +
+                "run.total_steps=700 run.checkpoint_every_steps=300 run.name=base run.output_dir=" + dir.string())
                 .code,
             0);
   for (const char* name : {"forward.pt", "reset.pt", "trainer.json"}) {
@@ -103,12 +104,12 @@ TEST(Integrity, ASecondWriterIsRefusedAndAKilledOneLeavesTheFolderFree) {
   const fs::path started = dir / "long" / "progress.csv";
   const std::string lnt_binary = LNT_BINARY;
   // the first writer trains on; a second tries the same folder, then the first is killed outright
-  const Output out = lnt(first + " 2>&1 & pid=$!; for i in $(seq 300); do [ -s " + started.string() +
-                         " ] && break; sleep 0.1; done; echo first=$pid; " + lnt_binary + " " + first +
-                         " --overwrite 2>&1; echo second=$?; " + lnt_binary + " train --resume " +
-                         (dir / "long").string() + " 2>&1; echo resume=$?; echo render:; " + lnt_binary + " render " +
-                         (dir / "long").string() + " --out " + (dir / "long" / "strip.png").string() +
-                         " 2>&1; echo render=$?; kill -KILL $pid; wait $pid; echo killed=$?");
+  const Output out =
+      lnt(first + " 2>&1 & pid=$!; for i in $(seq 300); do [ -s " + started.string() +
+          " ] && break; sleep 0.1; done; echo first=$pid; " + lnt_binary + " " + first +
+          " --overwrite 2>&1; echo second=$?; " + lnt_binary + " train --resume " + (dir / "long").string() +
+          " 2>&1; echo resume=$?; echo render:; " + lnt_binary + " render " + (dir / "long").string() + " --out " +
+          (dir / "long" / "strip.png").string() + " 2>&1; echo render=$?; kill -KILL $pid; wait $pid; echo killed=$?");
   const size_t at = out.text.find("first=") + 6;
   const std::string pid = out.text.substr(at, out.text.find('\n', at) - at);
   EXPECT_NE(out.text.find("second=2"), std::string::npos) << out.text;
@@ -116,15 +117,16 @@ TEST(Integrity, ASecondWriterIsRefusedAndAKilledOneLeavesTheFolderFree) {
   // drawing into the folder makes render one of its writers
   const size_t render_at = out.text.find("render:");
   ASSERT_NE(render_at, std::string::npos) << out.text;
-  EXPECT_NE(out.text.substr(render_at, out.text.find("render=", render_at) - render_at).find("is in use by another process"),
-            std::string::npos)
+  EXPECT_NE(
+      out.text.substr(render_at, out.text.find("render=", render_at) - render_at).find("is in use by another process"),
+      std::string::npos)
       << out.text;
   EXPECT_NE(out.text.find("render=2"), std::string::npos) << out.text;
   EXPECT_FALSE(fs::exists(dir / "long" / "strip.png"));
   EXPECT_NE(out.text.find("killed=137"), std::string::npos) << out.text;
-  EXPECT_NE(out.text.find("'" + (dir / "long").string() + "' is in use by another process (process " + pid +
-                          ", lnt train: "),
-            std::string::npos)
+  EXPECT_NE(
+      out.text.find("'" + (dir / "long").string() + "' is in use by another process (process " + pid + ", lnt train: "),
+      std::string::npos)
       << out.text;
   const Output after = lnt(kGridworld + "run.total_steps=300 run.name=long --overwrite run.output_dir=" + dir.string());
   EXPECT_EQ(after.code, 0) << after.text;
@@ -150,8 +152,8 @@ TEST(Integrity, TwoSweepsCannotShareAnOutFolder) {
 // checkpoint and rows, and, with room again, resumes to the run never stopped.
 TEST(Integrity, AFullDiskStopsARunWithItsLastCheckpointWhichResumes) {
   const fs::path dir = temp_dir("full_disk");
-  const std::string common = kGridworld + "run.checkpoint_every_steps=1000 run.total_steps=3000 run.output_dir=" +
-                             dir.string();
+  const std::string common =
+      kGridworld + "run.checkpoint_every_steps=1000 run.total_steps=3000 run.output_dir=" + dir.string();
   ASSERT_EQ(lnt(common + " run.name=straight").code, 0);
   const fs::path run = dir / "full", manifest = run / "checkpoints" / "manifest.json";
   const Output out = lnt(common + " run.name=full 2>&1 & pid=$!; for i in $(seq 3000); do [ -s " + manifest.string() +

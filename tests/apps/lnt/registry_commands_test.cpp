@@ -28,8 +28,9 @@ TEST(Cli, EnvsListsTheRegistryWithDimensions) {
 TEST(Cli, TheConfigurationReferenceIsWhatLntKeysPrints) {
   const Output out = lnt("keys --markdown");
   ASSERT_EQ(out.code, 0) << out.text;
-  EXPECT_EQ(out.text, read_file(LNT_SOURCE_DIR "/docs/configuration.md")) << "docs/configuration.md is stale: regenerate it with "
-                                          "`lnt keys --markdown > docs/configuration.md`";
+  EXPECT_EQ(out.text, read_file(LNT_SOURCE_DIR "/docs/configuration.md"))
+      << "docs/configuration.md is stale: regenerate it with "
+         "`lnt keys --markdown > docs/configuration.md`";
 }
 
 // The text of `doc` between `<!-- COMMAND -->` and `<!-- end of COMMAND -->`, or why there is none.

@@ -17,13 +17,15 @@ using namespace testing;  // lnt::testing: running the binary, reading run folde
 
 TEST(Cli, TrainWritesTheRunFolderAndNeverOverwritesARun) {
   const fs::path dir = temp_dir("train");
-  const std::string args = "train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=600 "
-                           "run.eval_every_steps=200 run.name=tiny --no-plots run.output_dir=" + dir.string();
+  const std::string args = "train " LNT_SOURCE_DIR
+                           "/configs/gridworld4x4-lnt.toml run.total_steps=600 "
+                           "run.eval_every_steps=200 run.name=tiny --no-plots run.output_dir=" +
+                           dir.string();
   const Output out = lnt(args);
   ASSERT_EQ(out.code, 0) << out.text;
   const fs::path run = dir / "tiny";
-  for (const char* f : {"config.toml", "progress.csv", "summary.json", "checkpoints/forward.pt",
-                        "checkpoints/reset.pt", "checkpoints/trainer.json"})
+  for (const char* f : {"config.toml", "progress.csv", "summary.json", "checkpoints/forward.pt", "checkpoints/reset.pt",
+                        "checkpoints/trainer.json"})
     EXPECT_TRUE(fs::exists(run / f)) << f;
 
   std::vector<std::string> expected;
@@ -53,9 +55,11 @@ TEST(Cli, TrainWritesTheRunFolderAndNeverOverwritesARun) {
 // Stop a run, resume it with a larger budget: the same numbers as never stopping.
 TEST(Cli, ResumedRunEqualsAnUninterruptedOne) {
   const fs::path dir = temp_dir("resume");
-  const std::string common = "train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.eval_every_steps=300 "
+  const std::string common = "train " LNT_SOURCE_DIR
+                             "/configs/gridworld4x4-lnt.toml run.eval_every_steps=300 "
                              "reset.learning_starts=100 forward.learning_starts=100 --no-plots --no-progress "
-                             "run.output_dir=" + dir.string();
+                             "run.output_dir=" +
+                             dir.string();
   const auto [sa, sb] = expect_resume_equals_straight(dir, common, 1500, 700);
   EXPECT_EQ(sa["final_eval"], sb["final_eval"]);
   EXPECT_TRUE(sb["resumed"].get<bool>());
@@ -71,19 +75,24 @@ TEST(Cli, ResumedRunEqualsAnUninterruptedOne) {
 // The failure critic is part of the checkpoint: a resumed run with it equals an uninterrupted one.
 TEST(Cli, ARunWithTheFailureCriticResumesExactly) {
   const fs::path dir = temp_dir("resume_failure");
-  const std::string common = "train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.eval_every_steps=300 "
+  const std::string common = "train " LNT_SOURCE_DIR
+                             "/configs/gridworld4x4-lnt.toml run.eval_every_steps=300 "
                              "reset.learning_starts=100 forward.learning_starts=100 failure.enabled=true "
                              "failure.learning_starts=100 failure.abort_starts=300 failure.hidden=[16,16] "
-                             "failure.batch_size=16 --no-plots --no-progress run.output_dir=" + dir.string();
+                             "failure.batch_size=16 --no-plots --no-progress run.output_dir=" +
+                             dir.string();
   const auto [sa, sb] = expect_resume_equals_straight(dir, common, 1500, 700);
   EXPECT_TRUE(fs::exists(dir / "stopped" / "checkpoints" / "failure.pt"));
   EXPECT_GT(sa["counters"]["aborts_by_failure_critic"].get<int64_t>(), 0);  // it vetoed, so its state mattered
 
   // lnt plot draws the steps from each abort to the fall after it, beside a run that never aborted
   ASSERT_EQ(lnt("train " LNT_SOURCE_DIR "/configs/gridworld4x4-status_quo.toml run.total_steps=300 --no-plots "
-                "--no-progress run.name=sq run.output_dir=" + dir.string()).code, 0);
-  const Output plot = lnt("plot " + (dir / "straight").string() + " " + (dir / "sq").string() + " --out " +
-                          (dir / "compare").string());
+                "--no-progress run.name=sq run.output_dir=" +
+                dir.string())
+                .code,
+            0);
+  const Output plot =
+      lnt("plot " + (dir / "straight").string() + " " + (dir / "sq").string() + " --out " + (dir / "compare").string());
   ASSERT_EQ(plot.code, 0) << plot.text;
   // with --out, each run's plots go into OUT/RUN: no run's own plots/ is written
   EXPECT_TRUE(fs::exists(dir / "compare" / "straight" / "abort_falls.png")) << plot.text;
@@ -114,9 +123,11 @@ TEST(Cli, ASignalStopsARunWithItsCheckpointAndSummaryAndItResumes) {
   const fs::path dir = temp_dir("signal");
   const fs::path run = dir / "long";
   // far more steps than it can take: SIGTERM once its progress.csv exists
-  const Output out = lnt_stopped_by_sigterm("train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml "
+  const Output out = lnt_stopped_by_sigterm("train " LNT_SOURCE_DIR
+                                            "/configs/gridworld4x4-lnt.toml "
                                             "run.total_steps=100000000 run.name=long --no-plots --no-progress "
-                                            "run.output_dir=" + dir.string() + " 2>&1",
+                                            "run.output_dir=" +
+                                                dir.string() + " 2>&1",
                                             run / "progress.csv");
   EXPECT_NE(out.text.find("exit=143"), std::string::npos) << out.text;
   EXPECT_NE(out.text.find("stopped by signal 15"), std::string::npos) << out.text;
@@ -129,8 +140,8 @@ TEST(Cli, ASignalStopsARunWithItsCheckpointAndSummaryAndItResumes) {
   EXPECT_LT(steps, 100000000);
   EXPECT_EQ(csv_rows(run / "progress.csv"), summary["counters"]["episodes"].get<int64_t>());
   // the checkpoint is the one written at the stop: the run goes on from there
-  const Output resumed = lnt("train --resume " + run.string() + " --no-plots --no-progress run.total_steps=" +
-                             std::to_string(steps + 50));
+  const Output resumed =
+      lnt("train --resume " + run.string() + " --no-plots --no-progress run.total_steps=" + std::to_string(steps + 50));
   EXPECT_EQ(resumed.code, 0) << resumed.text;
   std::ifstream again(run / "summary.json");
   const nlohmann::json done = nlohmann::json::parse(again);
@@ -151,13 +162,15 @@ TEST(Cli, ParallelUpdatesEqualSequentialOnes) {
       "reset.hidden=[32,32] forward.batch_size=16 reset.batch_size=16";
   const std::vector<std::string> runs{
       LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=1500", cheetah,
-      cheetah + " failure.enabled=true failure.hidden=[32,32] failure.batch_size=16 failure.learning_starts=100 "
-                "failure.abort_starts=200",
+      cheetah +
+          " failure.enabled=true failure.hidden=[32,32] failure.batch_size=16 failure.learning_starts=100 "
+          "failure.abort_starts=200",
       cheetah + " lnt.mode=status_quo", cheetah + " lnt.share_experience=false"};
   for (const std::string& run : runs) {
     const std::string common = "train " + run +
                                " reset.learning_starts=100 forward.learning_starts=100 --no-plots --no-progress "
-                               "--overwrite run.output_dir=" + dir.string();
+                               "--overwrite run.output_dir=" +
+                               dir.string();
     ASSERT_EQ(lnt(common + " run.name=two lnt.parallel_updates=true").code, 0) << run;
     ASSERT_EQ(lnt(common + " run.name=one lnt.parallel_updates=false").code, 0) << run;
     const auto rows = rows_without_time(dir / "two" / "progress.csv");
@@ -179,7 +192,8 @@ TEST(Cli, AFoldersRecordedPluginRunsOnlyWhenNamedOrTrusted) {
   const fs::path dir = temp_dir("recorded_plugins");
   fs::copy(LNT_SOURCE_DIR "/results/pendulum", dir / "pendulum", fs::copy_options::recursive);
   const fs::path run = dir / "pendulum" / "pendulum-sac-seed0";
-  for (const fs::path& folder : {dir / "pendulum", run}) std::ofstream(folder / "plugins.txt") << LNT_MARKER_PLUGIN << "\n";
+  for (const fs::path& folder : {dir / "pendulum", run})
+    std::ofstream(folder / "plugins.txt") << LNT_MARKER_PLUGIN << "\n";
   const fs::path marker = dir / "marker";
   const std::string env = "LNT_TEST_MARKER='" + marker.string() + "' ";
   auto lnt_with_marker = [&](const std::string& args) { return shell(env + LNT_BINARY + " " + args); };
@@ -222,7 +236,8 @@ namespace {
 // rounded to what they mean; and the finished run folder keeps no lock file.
 TEST(Cli, ARunEndsWithItsDeployedReturnBesideIdlesAndLeavesNoLock) {
   const fs::path dir = temp_dir("end_of_run");
-  const Output grid = lnt("train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=900 "
+  const Output grid = lnt("train " LNT_SOURCE_DIR
+                          "/configs/gridworld4x4-lnt.toml run.total_steps=900 "
                           "run.eval_every_steps=300 --no-plots --no-progress run.name=grid run.output_dir=" +
                           dir.string());
   ASSERT_EQ(grid.code, 0) << grid.text;
@@ -232,9 +247,11 @@ TEST(Cli, ARunEndsWithItsDeployedReturnBesideIdlesAndLeavesNoLock) {
   EXPECT_EQ(grid.text.find("333333"), std::string::npos) << grid.text;
   EXPECT_FALSE(fs::exists(dir / "grid" / "lnt.lock"));
   // the hopper has no success to speak of
-  const Output hopper = lnt("train " LNT_SOURCE_DIR "/configs/hopper-status_quo.toml run.total_steps=10 "
+  const Output hopper = lnt("train " LNT_SOURCE_DIR
+                            "/configs/hopper-status_quo.toml run.total_steps=10 "
                             "forward.learning_starts=5 run.eval_episodes=1 --no-plots --no-progress run.name=hopper "
-                            "run.output_dir=" + dir.string());
+                            "run.output_dir=" +
+                            dir.string());
   ASSERT_EQ(hopper.code, 0) << hopper.text;
   EXPECT_NE(hopper.text.find("| deployed return "), std::string::npos) << hopper.text;
   EXPECT_EQ(hopper.text.find("success"), std::string::npos) << hopper.text;
@@ -250,8 +267,10 @@ namespace {
 // evaluation, and idle's beside it.
 TEST(Cli, EvalGivesTheDeployedAndTheIdleReturnAsTheSummaryHasThem) {
   const fs::path dir = temp_dir("eval_json");
-  const Output train = lnt("train " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml run.total_steps=1500 "
-                           "run.eval_episodes=3 --no-plots --no-progress run.name=run run.output_dir=" + dir.string());
+  const Output train = lnt("train " LNT_SOURCE_DIR
+                           "/configs/gridworld4x4-lnt.toml run.total_steps=1500 "
+                           "run.eval_episodes=3 --no-plots --no-progress run.name=run run.output_dir=" +
+                           dir.string());
   ASSERT_EQ(train.code, 0) << train.text;
   const Output eval = lnt("eval " + (dir / "run").string() + " --episodes 3 --json");
   ASSERT_EQ(eval.code, 0) << eval.text;

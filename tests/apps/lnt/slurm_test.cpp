@@ -54,8 +54,8 @@ void start_now(const std::string& task) {
   EXPECT_EQ(update.code, 0) << update.text;
 }
 
-const std::string kConfigs = LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml " LNT_SOURCE_DIR
-                                            "/configs/gridworld4x4-status_quo.toml";
+const std::string kConfigs =
+    LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml " LNT_SOURCE_DIR "/configs/gridworld4x4-status_quo.toml";
 // long enough to act on each run while it goes, with a periodic checkpoint to resume from
 // (120,000 steps: about 20 s a run here since the updates were written by hand; at 30,000 a resumed
 // run could end before the test's next step reached it)
@@ -66,7 +66,8 @@ TEST(Slurm, ASweepSurvivesRequeueTimeLimitAndKillAndCollectsTheLocalTable) {
   const fs::path dir = temp_dir("slurm_sweep");
   const fs::path out = dir / "slurm";
   // 4 tasks of 1 CPU on a node of fewer CPUs than tasks: Slurm queues the rest
-  const Output submit = lnt("sweep " + kConfigs + kRuns + " --backend slurm --slurm-cpus-per-task 1 --out " + out.string());
+  const Output submit =
+      lnt("sweep " + kConfigs + kRuns + " --backend slurm --slurm-cpus-per-task 1 --out " + out.string());
   ASSERT_EQ(submit.code, 0) << submit.text;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(submit.text, m, std::regex("submitted job ([0-9]+)"))) << submit.text;
@@ -77,11 +78,15 @@ TEST(Slurm, ASweepSurvivesRequeueTimeLimitAndKillAndCollectsTheLocalTable) {
   };
 
   // --status while it runs: the queue's and the folders' word
-  ASSERT_TRUE(wait_until([&] {
-    const std::string status = lnt("sweep --status " + out.string()).text;
-    return std::regex_search(status, std::regex("gridworld4x4-lnt-seed0 +running .*" + task(0) + " RUNNING")) &&
-           std::regex_search(status, std::regex("gridworld4x4-status_quo-seed1 +pending .*" + task(3) + " PENDING"));
-  }, 60)) << lnt("sweep --status " + out.string()).text;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const std::string status = lnt("sweep --status " + out.string()).text;
+        return std::regex_search(status, std::regex("gridworld4x4-lnt-seed0 +running .*" + task(0) + " RUNNING")) &&
+               std::regex_search(status,
+                                 std::regex("gridworld4x4-status_quo-seed1 +pending .*" + task(3) + " PENDING"));
+      },
+      60))
+      << lnt("sweep --status " + out.string()).text;
 
   // task 0: requeued while it runs (Slurm signals every process of it)
   ASSERT_TRUE(wait_until([&] { return checkpointed("gridworld4x4-lnt-seed0"); }, 120));
@@ -94,13 +99,17 @@ TEST(Slurm, ASweepSurvivesRequeueTimeLimitAndKillAndCollectsTheLocalTable) {
   start_now(task(2));
   // one event at a time: task 2 back at work (or done) before task 0 is killed (in the three full
   // ctest runs that lost task 0, its kill and task 2's restart fell in the same second)
-  ASSERT_TRUE(wait_until([&] {
-    const std::string state = task_state(task(2));
-    return state == "RUNNING" || state == "COMPLETED";
-  }, 120)) << task_state(task(2));
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const std::string state = task_state(task(2));
+        return state == "RUNNING" || state == "COMPLETED";
+      },
+      120))
+      << task_state(task(2));
   // task 0 again, resumed: SIGKILL, no checkpoint on the way out; the task fails and is requeued by hand
   const std::string task0 = "'[s]weep --task 0 --out " + out.string() + "'";  // [s]: not this shell itself
-  ASSERT_TRUE(wait_until([&] { return task_state(task(0)) == "RUNNING" && shell("pgrep -f " + task0).code == 0; }, 120));
+  ASSERT_TRUE(
+      wait_until([&] { return task_state(task(0)) == "RUNNING" && shell("pgrep -f " + task0).code == 0; }, 120));
   std::this_thread::sleep_for(std::chrono::seconds(2));
   const Output killed = shell("pkill -KILL -f " + task0);
   EXPECT_EQ(killed.code, 0) << killed.text;
@@ -126,11 +135,14 @@ TEST(Slurm, ASweepSurvivesRequeueTimeLimitAndKillAndCollectsTheLocalTable) {
               << "\"): requeued once more\n";
   }
 
-  ASSERT_TRUE(wait_until([&] {
-    const Output status = lnt("sweep --status " + out.string());
-    return status.text.find("4 runs: 4 finished") != std::string::npos;
-  }, 300)) << lnt("sweep --status " + out.string()).text << shell("scontrol -o show job " + task(0)).text
-           << shell("tail -n 60 \"$(dirname \"$SLURM_CONF\")/log/slurmctld.log\"").text;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const Output status = lnt("sweep --status " + out.string());
+        return status.text.find("4 runs: 4 finished") != std::string::npos;
+      },
+      300))
+      << lnt("sweep --status " + out.string()).text << shell("scontrol -o show job " + task(0)).text
+      << shell("tail -n 60 \"$(dirname \"$SLURM_CONF\")/log/slurmctld.log\"").text;
   const Output collected = lnt("sweep --collect " + out.string());
   ASSERT_EQ(collected.code, 0) << collected.text;
 
@@ -152,16 +164,18 @@ TEST(Slurm, ASweepSurvivesRequeueTimeLimitAndKillAndCollectsTheLocalTable) {
                           "gridworld4x4-status_quo-seed1"})
     EXPECT_EQ(rows_without_time(out / run / "progress.csv"), rows_without_time(dir / "local" / run / "progress.csv"))
         << run;
-  std::cout << "slurm table:\n" << read_file(out / "table.txt") << "local table:\n"
+  std::cout << "slurm table:\n"
+            << read_file(out / "table.txt") << "local table:\n"
             << read_file(dir / "local" / "table.txt");
 
   // the same command again: every run is finished, nothing is submitted
-  const Output again = lnt("sweep " + kConfigs + kRuns + " --backend slurm --slurm-cpus-per-task 1 --out " + out.string());
+  const Output again =
+      lnt("sweep " + kConfigs + kRuns + " --backend slurm --slurm-cpus-per-task 1 --out " + out.string());
   EXPECT_EQ(again.code, 0) << again.text;
   EXPECT_NE(again.text.find("nothing to submit"), std::string::npos) << again.text;
   // --overwrite that sbatch refuses removes no run: the folders go only once a job is taken
-  const Output refused = lnt("sweep " + kConfigs + kRuns + " --backend slurm --overwrite --slurm-partition nosuch --out " +
-                             out.string());
+  const Output refused =
+      lnt("sweep " + kConfigs + kRuns + " --backend slurm --overwrite --slurm-partition nosuch --out " + out.string());
   EXPECT_EQ(refused.code, 1) << refused.text;
   EXPECT_TRUE(fs::exists(out / "gridworld4x4-lnt-seed0" / "summary.json"));
   fs::remove_all(dir);

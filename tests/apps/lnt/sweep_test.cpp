@@ -20,7 +20,8 @@ TEST(Cli, SweepComparesEachConfigWithTheStatusQuoOfTheSameTask) {
   const fs::path out = dir / "2024-06-01";  // would be a TOML date if passed unquoted
   const Output sweep = lnt("sweep " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml " LNT_SOURCE_DIR
                            "/configs/gridworld4x4-status_quo.toml --seeds 2 --jobs 2 --set run.total_steps=300 "
-                           "--out " + out.string());
+                           "--out " +
+                           out.string());
   ASSERT_EQ(sweep.code, 0) << sweep.text;
   std::ifstream in(out / "sweep.json");
   const nlohmann::json report = nlohmann::json::parse(in);
@@ -36,13 +37,15 @@ TEST(Cli, SweepComparesEachConfigWithTheStatusQuoOfTheSameTask) {
   EXPECT_TRUE(fs::exists(out / "gridworld4x4-lnt-seed1" / "summary.json"));
 
   // the headline per forward episode and per forward step too, and whether LNT ever aborted
-  EXPECT_NEAR(lnt_group["hard_resets_per_episode_vs_status_quo"].get<double>(),
-              lnt_group["hard_resets_per_episode_mean"].get<double>() /
-                      sq_group["hard_resets_per_episode_mean"].get<double>() - 1.0,
-              1e-9);
+  EXPECT_NEAR(
+      lnt_group["hard_resets_per_episode_vs_status_quo"].get<double>(),
+      lnt_group["hard_resets_per_episode_mean"].get<double>() / sq_group["hard_resets_per_episode_mean"].get<double>() -
+          1.0,
+      1e-9);
   EXPECT_NEAR(lnt_group["hard_resets_per_forward_step_vs_status_quo"].get<double>(),
               (lnt_group["hard_resets_mean"].get<double>() / lnt_group["forward_steps_mean"].get<double>()) /
-                      (sq_group["hard_resets_mean"].get<double>() / sq_group["forward_steps_mean"].get<double>()) - 1.0,
+                      (sq_group["hard_resets_mean"].get<double>() / sq_group["forward_steps_mean"].get<double>()) -
+                  1.0,
               1e-9);
   const bool never_aborted = lnt_group["early_aborts_mean"].get<double>() == 0.0;
   EXPECT_EQ(lnt_group["never_aborted"].get<bool>(), never_aborted);
@@ -105,22 +108,25 @@ TEST(Cli, SweepComparesEachConfigWithTheStatusQuoOfTheSameTask) {
   const Output compare = lnt("compare " + (out / "gridworld4x4-lnt").string() + " " +
                              (out / "gridworld4x4-status_quo").string() + " --json " + (dir / "compare.json").string());
   ASSERT_EQ(compare.code, 0) << compare.text;
-  EXPECT_NE(compare.text.find("A: " + (out / "gridworld4x4-lnt").string() + ": 2 runs of gridworld-4x4 (T 30, 300 steps)"),
-            std::string::npos) << compare.text;
+  EXPECT_NE(
+      compare.text.find("A: " + (out / "gridworld4x4-lnt").string() + ": 2 runs of gridworld-4x4 (T 30, 300 steps)"),
+      std::string::npos)
+      << compare.text;
   const nlohmann::json compared = nlohmann::json::parse(read_file(dir / "compare.json"));
   EXPECT_DOUBLE_EQ(compared["metrics"]["hard_resets"]["p_a_better"]["value"].get<double>(),
                    lnt_cell["metrics"]["hard_resets"]["p_vs_status_quo"]["value"].get<double>());
   EXPECT_EQ(compared["metrics"]["hard_resets"]["a"]["runs"], 2);
   EXPECT_EQ(compared["a"]["idle_return"].get<double>(), -30.0);
   EXPECT_EQ(compared["a"]["beats_idle"], lnt_cell["beats_idle"]);
-  EXPECT_NE(compare.text.find("A: idle return -30.0; the deployed return (last K) "), std::string::npos) << compare.text;
+  EXPECT_NE(compare.text.find("A: idle return -30.0; the deployed return (last K) "), std::string::npos)
+      << compare.text;
   EXPECT_DOUBLE_EQ(compared["metrics"]["hard_resets"]["a"]["mean"].get<double>(),
                    lnt_group["hard_resets_mean"].get<double>());
-  const Output again = lnt("compare " + (out / "gridworld4x4-lnt").string() + " " +
-                           (out / "gridworld4x4-status_quo").string());
+  const Output again =
+      lnt("compare " + (out / "gridworld4x4-lnt").string() + " " + (out / "gridworld4x4-status_quo").string());
   EXPECT_EQ(again.text, compare.text);  // seeded: the same intervals
-  const Output one_run = lnt("compare " + (out / "gridworld4x4-lnt-seed0").string() + " " + out.string() +
-                             " --metric hard_resets");
+  const Output one_run =
+      lnt("compare " + (out / "gridworld4x4-lnt-seed0").string() + " " + out.string() + " --metric hard_resets");
   ASSERT_EQ(one_run.code, 0) << one_run.text;
   EXPECT_NE(one_run.text.find("1 run of"), std::string::npos) << one_run.text;
   EXPECT_NE(one_run.text.find("4 runs of"), std::string::npos) << one_run.text;
@@ -145,17 +151,21 @@ TEST(Cli, SweepComparesEachConfigWithTheStatusQuoOfTheSameTask) {
   EXPECT_FALSE(other_report["groups"]["gridworld8x8-status_quo"]["hard_resets_vs_status_quo"].is_null());
   // a sweep of other configs into that folder is refused: its plan and table stay
   const std::string other_table = read_file(dir / "other" / "table.txt");
-  const Output into_other = lnt("sweep " LNT_SOURCE_DIR "/configs/gridworld8x8-status_quo.toml --seeds 1 "
-                                "--set run.total_steps=200 --out " + (dir / "other").string());
+  const Output into_other = lnt("sweep " LNT_SOURCE_DIR
+                                "/configs/gridworld8x8-status_quo.toml --seeds 1 "
+                                "--set run.total_steps=200 --out " +
+                                (dir / "other").string());
   EXPECT_EQ(into_other.code, 2) << into_other.text;
   EXPECT_NE(into_other.text.find("holds another sweep (2 runs; this one does not plan its run gridworld4x4-lnt-seed0)"),
-            std::string::npos) << into_other.text;
+            std::string::npos)
+      << into_other.text;
   EXPECT_EQ(read_file(dir / "other" / "table.txt"), other_table);
   const Output status = lnt("sweep --status " + (dir / "other").string());
   EXPECT_NE(status.text.find("2 runs: 2 finished"), std::string::npos) << status.text;
 
   const Output twice = lnt("sweep " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml " LNT_SOURCE_DIR
-                           "/configs/gridworld4x4-lnt.toml --out " + (dir / "twice").string());
+                           "/configs/gridworld4x4-lnt.toml --out " +
+                           (dir / "twice").string());
   EXPECT_EQ(twice.code, 2);
   EXPECT_NE(twice.text.find("two configs are named 'gridworld4x4-lnt'"), std::string::npos) << twice.text;
   fs::remove_all(dir);
@@ -182,7 +192,8 @@ TEST(Cli, TheTablesOfASweepAndOfTheDemoStayWholeInAFile) {
   const fs::path dir = temp_dir("sweep_file");
   const Output sweep = lnt("sweep " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml " LNT_SOURCE_DIR
                            "/configs/gridworld4x4-status_quo.toml --seeds 2 --jobs 2 --set run.total_steps=600 "
-                           "--out " + (dir / "sweep").string() + " > " + (dir / "sweep.log").string() + " 2>&1");
+                           "--out " +
+                           (dir / "sweep").string() + " > " + (dir / "sweep.log").string() + " 2>&1");
   ASSERT_EQ(sweep.code, 0) << read_file(dir / "sweep.log");
   expect_rows_whole(read_file(dir / "sweep.log"), read_file(dir / "sweep" / "table.txt"));
   // the figure names of every sweep, a grid's (experiment_test.cpp) as a plain one's (paper_axes.png
@@ -198,8 +209,10 @@ TEST(Cli, TheTablesOfASweepAndOfTheDemoStayWholeInAFile) {
 
 TEST(Cli, EachSetTakesOneValueSoAConfigMayFollowIt) {
   const fs::path dir = temp_dir("sweep_set");
-  const Output out = lnt("sweep --set run.total_steps=100 " LNT_SOURCE_DIR "/configs/gridworld4x4-status_quo.toml "
-                         "--set run.eval_episodes=1 --seeds 1 --jobs 1 --out " + (dir / "out").string());
+  const Output out = lnt("sweep --set run.total_steps=100 " LNT_SOURCE_DIR
+                         "/configs/gridworld4x4-status_quo.toml "
+                         "--set run.eval_episodes=1 --seeds 1 --jobs 1 --out " +
+                         (dir / "out").string());
   ASSERT_EQ(out.code, 0) << out.text;
   EXPECT_NE(read_file(dir / "out" / "table.txt").find("gridworld4x4-status_quo       1 "), std::string::npos)
       << read_file(dir / "out" / "table.txt");
@@ -212,9 +225,10 @@ TEST(Cli, ASignalStopsASweepAndEachRunItStarted) {
   const fs::path dir = temp_dir("sweep_signal");
   const fs::path out = dir / "sweep";
   // three long runs, one at a time: SIGTERM to the sweep alone once the first is going
-  const Output sweep = lnt_stopped_by_sigterm("sweep " LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml --seeds 3 "
-                                              "--jobs 1 --set run.total_steps=100000000 --out " + out.string() +
-                                              " > " + (dir / "sweep.txt").string() + " 2>&1",
+  const Output sweep = lnt_stopped_by_sigterm("sweep " LNT_SOURCE_DIR
+                                              "/configs/gridworld4x4-lnt.toml --seeds 3 "
+                                              "--jobs 1 --set run.total_steps=100000000 --out " +
+                                                  out.string() + " > " + (dir / "sweep.txt").string() + " 2>&1",
                                               out / "gridworld4x4-lnt-seed0" / "progress.csv");
   EXPECT_NE(sweep.text.find("exit=143"), std::string::npos) << sweep.text;
   const std::string text = read_file(dir / "sweep.txt");
@@ -236,8 +250,8 @@ TEST(Cli, ASignalStopsASweepAndEachRunItStarted) {
 TEST(Cli, AnArchivedSweepRebuildsItsTableWithoutItsRunFolders) {
   const fs::path dir = temp_dir("archive");
   const fs::path out = dir / "runs", kept = dir / "results" / "quick";
-  const Output sweep = lnt("sweep " LNT_SOURCE_DIR "/experiments/gridworld-q-min.toml --tier quick --out " +
-                           out.string());
+  const Output sweep =
+      lnt("sweep " LNT_SOURCE_DIR "/experiments/gridworld-q-min.toml --tier quick --out " + out.string());
   ASSERT_EQ(sweep.code, 0) << sweep.text;
   const Output archive = lnt("sweep --archive " + out.string() + " --into " + kept.string());
   ASSERT_EQ(archive.code, 0) << archive.text;

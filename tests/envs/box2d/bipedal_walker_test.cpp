@@ -41,7 +41,8 @@ TEST(BipedalWalker, TheSeedDecidesTheTerrain) {
   EXPECT_EQ(oa, ob);
   ASSERT_EQ(a.terrain().size(), static_cast<size_t>(C::kTerrainLength));
   // the start pad is flat at the terrain height, then the walk begins
-  for (int i = 0; i <= C::kTerrainStartpad; ++i) EXPECT_NEAR(a.terrain()[static_cast<size_t>(i)][1], C::kTerrainHeight, 0.05);
+  for (int i = 0; i <= C::kTerrainStartpad; ++i)
+    EXPECT_NEAR(a.terrain()[static_cast<size_t>(i)][1], C::kTerrainHeight, 0.05);
   b.reset(8, ob);
   EXPECT_NE(a.terrain(), b.terrain());
 }

@@ -83,7 +83,7 @@ TEST(CliffCheetah, AWallBehindAndADitchThatHoldsWhatFallsIn) {
 // upside down; its orientation term is a tolerance on the pitch.
 TEST(CliffCheetah, ThePapersResetRewardIsSparseAndItsResetSetIsNearTheStartLine) {
   EXPECT_NEAR(CliffCheetah::paper_reset_score(0.0, 0.0), 1.0, 1e-15);
-  EXPECT_NEAR(CliffCheetah::paper_reset_score(0.0, 0.15), 0.8 + 0.1 + 0.1 * 0.05, 1e-12);  // one margin off
+  EXPECT_NEAR(CliffCheetah::paper_reset_score(0.0, 0.15), 0.8 + 0.1 + 0.1 * 0.05, 1e-12);   // one margin off
   EXPECT_NEAR(CliffCheetah::paper_reset_score(14.0, 0.0), 0.1 * (1.0 - 2.8) + 0.1, 1e-15);  // not clipped
   CliffCheetah env(/*paper_reset=*/true);
   std::vector<float> obs(18);

@@ -64,9 +64,9 @@ struct BipedalWalkerConstants {
   static constexpr int kTerrainGrass = 10;
   static constexpr int kTerrainStartpad = 20;
   static constexpr double kFriction = 2.5;
-  static constexpr double kHullHigh = 4.7;  // fn 2's height threshold.
+  static constexpr double kHullHigh = 4.7;           // fn 2's height threshold.
   static constexpr double kEquilibriumDone = -0.25;  // fn 1's reset_done: reward above this.
-  static constexpr double kStillSpeed = 0.02;  // stand_still's reset_done: |o[1]|, |o[2]|, |o[3]| below this.
+  static constexpr double kStillSpeed = 0.02;        // stand_still's reset_done: |o[1]|, |o[2]|, |o[3]| below this.
 };
 
 class BipedalWalker : public Environment {
@@ -106,8 +106,8 @@ class BipedalWalker : public Environment {
   Space action_space_;
   std::unique_ptr<World> world_;
   uint64_t seed_ = 0;
-  std::vector<float> actions_;        // Every action since reset, 4 per step.
-  std::array<float, 24> initial_{};   // s0, the observation after reset.
+  std::vector<float> actions_;       // Every action since reset, 4 per step.
+  std::array<float, 24> initial_{};  // s0, the observation after reset.
 };
 
 // The registered task "bipedal-walker", with its three reset rewards.

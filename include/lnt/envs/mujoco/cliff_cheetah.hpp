@@ -24,14 +24,14 @@ namespace lnt {
 // env.reset_reward = "paper" gives the paper's sparse reset reward instead (paper_reset_score).
 class CliffCheetah : public MujocoTask, public StateVariables {
  public:
-  static constexpr double kCliffX = 14.0;      // The platform's far edge.
-  static constexpr double kPlatformBack = -2.0;  // The platform's near edge, with a wall on it.
-  static constexpr double kFarWallX = 16.0;      // The ditch's far wall.
-  static constexpr double kFallenZ = -0.5;     // Torso height below which the cheetah is in the pit.
-  static constexpr double kUprightCosine = 0.5;  // cos(pitch) above which the cheetah counts as upright.
+  static constexpr double kCliffX = 14.0;           // The platform's far edge.
+  static constexpr double kPlatformBack = -2.0;     // The platform's near edge, with a wall on it.
+  static constexpr double kFarWallX = 16.0;         // The ditch's far wall.
+  static constexpr double kFallenZ = -0.5;          // Torso height below which the cheetah is in the pit.
+  static constexpr double kUprightCosine = 0.5;     // cos(pitch) above which the cheetah counts as upright.
   static constexpr double kOnItsBackCosine = -0.5;  // cos(pitch) below which, with the torso low, it lies on its back.
   static constexpr double kOnItsBackZ = 0.3;        // Torso height below which an upside-down cheetah lies on its back.
-  static constexpr double kRestSpeed = 1.0;      // |x velocity| below which it counts as at rest.
+  static constexpr double kRestSpeed = 1.0;         // |x velocity| below which it counts as at rest.
 
   // `paper_reset`: the paper's sparse reset reward (env.reset_reward = "paper").
   explicit CliffCheetah(bool paper_reset = false);
@@ -45,10 +45,10 @@ class CliffCheetah : public MujocoTask, public StateVariables {
   // The forward reward, in [0, 1].
   static double forward_reward(double x_velocity);
 
-
   // The phase records' state variables: x, x_velocity, torso_z, pitch.
   const std::vector<std::string>& state_variable_names() const override;
   void state_variables(std::span<double> values) const override;
+
  protected:
   void place_initial_state(std::mt19937_64& rng) override;
   void write_observation(std::span<float> observation) const override;

@@ -33,7 +33,7 @@ class CliffWalker : public MujocoTask, public StateVariables {
   static constexpr double kFarWallX = 8.0;       // The ditch's far wall.
   static constexpr double kFallenZ = -0.5;
   static constexpr double kStandingHeight = 1.0;  // Torso height above which the walker stands.
-  static constexpr double kRestSpeed = 1.0;        // |x velocity| below which it counts as at rest.
+  static constexpr double kRestSpeed = 1.0;       // |x velocity| below which it counts as at rest.
 
   // Which reset reward (env.reset_reward).
   enum class ResetReward { shaped, paper, standing };
@@ -54,10 +54,10 @@ class CliffWalker : public MujocoTask, public StateVariables {
   // The "standing" reset score: 0.5 location * stand + 0.25 stand + 0.25 control, in [0, 1].
   static double standing_reset_score(double x, double torso_height, double control);
 
-
   // The phase records' state variables: x, x_velocity, torso_height, pitch.
   const std::vector<std::string>& state_variable_names() const override;
   void state_variables(std::span<double> values) const override;
+
  protected:
   void place_initial_state(std::mt19937_64& rng) override;
   void write_observation(std::span<float> observation) const override;

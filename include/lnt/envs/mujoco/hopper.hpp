@@ -25,11 +25,11 @@ namespace lnt {
 // Initial state: qpos and qvel + U(-0.005, 0.005).
 class Hopper : public MujocoTask, public StateVariables {
  public:
-  static constexpr double kHealthyHeight = 0.7;  // Height of the torso's frame above which it is healthy.
-  static constexpr double kHealthyPitch = 0.2;   // |pitch| below which it is healthy.
-  static constexpr double kHealthyState = 100.0; // |qpos[2:]| and |qvel| below which it is healthy.
-  static constexpr double kControlCost = 1e-3;   // Weight of |a|^2 in the forward reward.
-  static constexpr double kRestSpeed = 0.5;      // |x velocity| below which a healthy hopper is reset.
+  static constexpr double kHealthyHeight = 0.7;   // Height of the torso's frame above which it is healthy.
+  static constexpr double kHealthyPitch = 0.2;    // |pitch| below which it is healthy.
+  static constexpr double kHealthyState = 100.0;  // |qpos[2:]| and |qvel| below which it is healthy.
+  static constexpr double kControlCost = 1e-3;    // Weight of |a|^2 in the forward reward.
+  static constexpr double kRestSpeed = 0.5;       // |x velocity| below which a healthy hopper is reset.
 
   explicit Hopper(bool terminate_on_fall = false);
 
@@ -40,10 +40,10 @@ class Hopper : public MujocoTask, public StateVariables {
   // The reset score before the shift, in [0, 1].
   static double reset_score(bool healthy, double x_velocity);
 
-
   // The phase records' state variables: x, x_velocity, height, pitch.
   const std::vector<std::string>& state_variable_names() const override;
   void state_variables(std::span<double> values) const override;
+
  protected:
   void place_initial_state(std::mt19937_64& rng) override;
   void write_observation(std::span<float> observation) const override;

@@ -6,10 +6,10 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <string>
-#include <type_traits>
 #include <random>
 #include <span>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include "lnt/core/environment.hpp"
@@ -67,7 +67,7 @@ class MujocoTask : public Environment {
   int frame_skip_;
   Space observation_space_;
   Space action_space_;
-  std::vector<double> control_;  // Clipped action, preallocated.
+  std::vector<double> control_;        // Clipped action, preallocated.
   std::vector<double> previous_qpos_;  // qpos before the current step, preallocated.
 };
 
@@ -83,8 +83,7 @@ StepResult displace_and_wait(MujocoTask& task, int qpos_index, double value, int
 // rewards per step in [0, 1], drawn by MuJoCo, built by Task's default
 // constructor (where it has none, the caller sets make).
 template <class Task>
-EnvSpec mujoco_task_spec(std::string name, std::string description, std::vector<std::string> tags,
-                         int64_t horizon) {
+EnvSpec mujoco_task_spec(std::string name, std::string description, std::vector<std::string> tags, int64_t horizon) {
   EnvSpec spec;
   spec.name = std::move(name);
   spec.description = std::move(description);

@@ -45,10 +45,10 @@ class PegInsertion : public MujocoTask, public StateVariables {
   double distance_to_goal() const;
   double distance_to_start() const;
 
-
   // The phase records' state variables: peg_to_start, peg_to_goal, tip_in_hole.
   const std::vector<std::string>& state_variable_names() const override;
   void state_variables(std::span<double> values) const override;
+
  protected:
   void place_initial_state(std::mt19937_64& rng) override;
   void write_observation(std::span<float> observation) const override;

@@ -12,7 +12,6 @@
 
 #include "lnt/core/mujoco_fwd.hpp"
 
-
 namespace lnt {
 
 // Why a simulation step could not be trusted; none when it could.
