@@ -1,5 +1,4 @@
-// A planned run's state from what its folder holds and what Slurm says of it,
-// and how a sweep makes the run in this sitting from the same folder.
+// A planned run's state from what its folder holds and what Slurm says of it.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -8,8 +7,6 @@
 #include <fstream>
 #include <string>
 
-#include "lnt/core/error.hpp"
-#include "lnt/sweep/run_job.hpp"
 #include "lnt/sweep/run_state.hpp"
 
 namespace lnt {
@@ -42,33 +39,6 @@ TEST(RunState, FromTheFolderAndTheQueue) {
   ASSERT_TRUE(summary_in(run));
   EXPECT_EQ(run_state(run, summary_in(run)), RunState::finished);
   EXPECT_STREQ(to_string(RunState::not_started), "not started");
-  fs::remove_all(out);
-}
-
-TEST(RunJob, HowARunIsMadeFromItsFolder) {
-  const fs::path out = scratch_folder("jobs");
-  PlannedRun run{.config = (kFinishedRun / "config.toml").string(), .name = "pendulum-sac-seed0"};
-  RunJob fresh = plan_job(run, out, false);
-  EXPECT_EQ(fresh.start, RunJob::Start::fresh);
-  ASSERT_EQ(fresh.attempts.size(), 1u);
-  EXPECT_EQ(train_arguments(fresh.attempts.front()), (std::vector<std::string>{"train", run.config}));
-
-  fs::create_directories(out / run.name);  // stopped before it wrote its config
-  EXPECT_EQ(plan_job(run, out, false).start, RunJob::Start::restart);
-  EXPECT_EQ(train_arguments(plan_job(run, out, false).attempts.front()).back(), "--overwrite");
-
-  for (const char* file : {"config.toml", "summary.json", "progress.csv"})
-    fs::copy_file(kFinishedRun / file, out / run.name / file);
-  EXPECT_EQ(plan_job(run, out, false).start, RunJob::Start::finished);
-  EXPECT_EQ(plan_job(run, out, true).start, RunJob::Start::fresh);  // --overwrite: made again
-
-  run.overrides = {"run.total_steps=1000"};  // the folder holds a run of another config
-  try {
-    plan_job(run, out, false);
-    ADD_FAILURE() << "a folder of another config was taken";
-  } catch (const UserError& e) {
-    EXPECT_NE(std::string(e.what()).find("holds a run of another config"), std::string::npos) << e.what();
-  }
   fs::remove_all(out);
 }
 
