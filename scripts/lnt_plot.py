@@ -50,6 +50,9 @@ except ImportError as exc:
     print(f"error: {exc.name} is needed to plot (Debian: apt-get install python3-matplotlib)", file=sys.stderr)
     sys.exit(2)
 
+# The files of a run folder this script reads, as lnt::RunFolder names them (include/lnt/run/folders.hpp).
+PROGRESS_FILE, SUMMARY_FILE, PHASES_FILE = "progress.csv", "summary.json", "phases.csv"
+
 # progress.csv columns this script reads (by name; others are ignored).
 PROGRESS_COLUMNS = ("episode", "env_steps", "forward_steps", "episode_return", "hard_reset", "hard_resets",
                     "irreversible_visits", "lifetime_reward_per_step", "eval_return")
@@ -181,8 +184,8 @@ def load_run(run_dir):
         "name": name,
         "group": config_group(name),
         "dir": folder,
-        "progress": read_progress(folder / "progress.csv"),
-        "summary": read_summary(folder / "summary.json"),
+        "progress": read_progress(folder / PROGRESS_FILE),
+        "summary": read_summary(folder / SUMMARY_FILE),
     }
 
 
@@ -673,8 +676,8 @@ def write_run_plots(run, plots=None):
         plot_aborts_heatmap(run, plots / "aborts_heatmap.png")
     if has_abort_falls(run):
         plot_abort_falls(run, plots / "abort_falls.png")
-    if (run["dir"] / "phases.csv").is_file():
-        phases = read_phases(run["dir"] / "phases.csv")
+    if (run["dir"] / PHASES_FILE).is_file():
+        phases = read_phases(run["dir"] / PHASES_FILE)
         if calibrated(phases).any():
             plot_calibration(run, phases, plots / "calibration.png")
         else:
