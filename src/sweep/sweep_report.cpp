@@ -259,15 +259,16 @@ std::string share_text(double x, double reference) {
 
 // One headline cell: the cell's mean with its interval, the status quo's mean, and P(the cell
 // does better) with its interval; for hard resets also the cell's share of the status quo's.
-// The status quo's own cell: its mean with its interval.
+// The status quo's own cell, and a figure the status quo has none of: the mean with its interval.
 std::string headline_text(const SweepRow& row, const RunMetric& m) {
   const MetricCell& mine = row.metric(m);
   const MetricCell& theirs = row.status_quo->metric(m);
-  if (!mine.aggregate || theirs.values.empty()) return "-";
+  if (!mine.aggregate) return "-";
   const std::string mark = mine.few_seeds() ? " !" : "";
   std::ostringstream o;
   o << format_estimate(mine.aggregate->mean_ci, m.precision) << mark;
-  if (&row == row.status_quo) return o.str();
+  // the status quo's own cell, or a figure the status quo has none of (reset phases): the cell's alone
+  if (&row == row.status_quo || theirs.values.empty()) return o.str();
   const double reference = mean_of(theirs.values);
   if (std::strcmp(m.name, "hard_resets") == 0)
     o << ", " << share_text(mine.aggregate->mean_ci.value, reference) << " ["
