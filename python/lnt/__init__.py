@@ -10,9 +10,10 @@ with the Gymnasium API, Python environments for lnt, and trained policies.
 from __future__ import annotations
 
 import json
+import math
 import pathlib
 from dataclasses import dataclass, field
-from typing import Any, Callable, Optional, Sequence
+from typing import Any, Callable, Mapping, Optional, Sequence
 
 import sys
 
@@ -238,7 +239,8 @@ class StopOnReturn(Callback):
 def train(config, overrides: Sequence[str] = (), env: Optional[str] = None,
           run_dir=None, progress: bool = True, plots: bool = True, overwrite: bool = False,
           callbacks: Sequence[Any] = ()) -> RunResult:
-    """Train from a TOML config file with key=value overrides, as `lnt train`, which it
+    """Train from a TOML config file (or a dict of its sections: {"env": {"name": "gridworld4x4"}, ...})
+    with key=value overrides, as `lnt train`, which it
     follows in its defaults too: progress lines on stderr (`progress`) and the run's plots
     (`plots`); lnt.configs() is the folder of the bundled configs. `env` sets
     env.name; `run_dir` the run folder (run.output_dir and run.name). The run goes on in
@@ -253,13 +255,47 @@ def train(config, overrides: Sequence[str] = (), env: Optional[str] = None,
     evaluation, episode and checkpoint (see lnt.Callback); with none, the run never takes the GIL
     for them."""
     extra = list(overrides)
+    text = ""
+    if isinstance(config, Mapping):
+        text, config = _toml_text(config), "the config dict"
     if env is not None:
         extra.append(f"env.name={env}")
     if run_dir is not None:
         run_dir = pathlib.Path(run_dir).absolute()
         extra += [f"run.output_dir={run_dir.parent}", f"run.name={run_dir.name}"]
-    folder, summary, _ = _lnt.train(str(config), extra, progress, plots, overwrite, list(callbacks))
+    folder, summary, _ = _lnt.train(str(config), extra, progress, plots, overwrite, list(callbacks), text)
     return _result(folder, summary)
+
+
+def _toml_value(value, where: str) -> str:
+    """A value of a config dict in TOML syntax: a bool, a number, a string or a list of them."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        if isinstance(value, float) and not math.isfinite(value):
+            return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
+        return repr(value)
+    if isinstance(value, str):
+        return json.dumps(value)  # a JSON string is a TOML basic string
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v, where) for v in value) + "]"
+    raise UserError(f"config dict: {where} is a {type(value).__name__}; give a bool, number, string or list")
+
+
+def _toml_text(config: Mapping, prefix: str = "") -> str:
+    """A config dict ({"run": {"total_steps": 3000}, "env": {"name": ...}}) as TOML text: each
+    dict a table, each other value a key of it."""
+    lines, tables = [], []
+    for key, value in config.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, Mapping):
+            tables.append(_toml_text(value, name + "."))
+        elif not prefix:
+            raise UserError(f"config dict: '{key}' must be a section (a dict), as [{key}] is in a config file")
+        else:
+            lines.append(f"{json.dumps(str(key))} = {_toml_value(value, name)}")
+    head = f"[{prefix[:-1]}]\n" if prefix and lines else ""
+    return head + "".join(line + "\n" for line in lines) + "".join(tables)
 
 
 def resume(run_dir, overrides: Sequence[str] = (), progress: bool = True, plots: bool = True,

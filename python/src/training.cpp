@@ -1,8 +1,7 @@
-// lnt.train and lnt.resume: a run in C++ with the GIL released, stopped cleanly
-// (checkpoint and summary written) when Python has a signal to handle (Ctrl-C),
-// which is then raised. A Python environment's exception is raised as it was (after the
-// run folder's summary is written), a value it returned that is not finite as lnt.EnvironmentError; a
-// Ctrl-C that arrives inside a Python environment's call is raised from there,
+// lnt.train and lnt.resume: a run (of a config file, or of a dict as TOML text) in C++ with the GIL released, stopped
+// cleanly (checkpoint and summary written) when Python has a signal to handle (Ctrl-C), which is then raised. A Python
+// environment's exception is raised as it was (after the run folder's summary is written), a value it returned that is
+// not finite as lnt.EnvironmentError; a Ctrl-C that arrives inside a Python environment's call is raised from there,
 // the run keeping its last periodic checkpoint. Python callbacks (callbacks.hpp) are called as C++
 // ones; one that raises ends the run, failed, and its exception is raised as it was.
 #include "callbacks.hpp"
@@ -14,9 +13,18 @@ namespace lnt::python {
 
 namespace {
 
+// What a run is made from: a config file, or the TOML text of a config given as a dict.
+struct ConfigSource {
+  std::string file;
+  std::string text;  // When given, the config; `file` names it in messages.
+  ExperimentConfig load(const std::vector<std::string>& overrides) const {
+    return text.empty() ? load_config(file, overrides) : parse_config(text, overrides, file);
+  }
+};
+
 // (run folder, summary.json's text) of a new run of `config` with `overrides`, or of the
 // run in `resume_dir` continued.
-py::tuple run(const std::string& config, const std::vector<std::string>& overrides, const std::string& resume_dir,
+py::tuple run(const ConfigSource& config, const std::vector<std::string>& overrides, const std::string& resume_dir,
               bool progress, bool plots, bool overwrite, const py::list& callbacks) {
   std::optional<py::error_already_set> signal_error;
   RunOptions options;
@@ -36,8 +44,8 @@ py::tuple run(const std::string& config, const std::vector<std::string>& overrid
   {
     py::gil_scoped_release release;  // a PythonError from the environment is raised as it was (module.cpp)
     try {
-      result = resume_dir.empty() ? train_run(load_config(config, overrides), options)
-                                  : resume_run(resume_dir, overrides, options);
+      result =
+          resume_dir.empty() ? train_run(config.load(overrides), options) : resume_run(resume_dir, overrides, options);
     } catch (const UserError&) {
       // a Python environment that raised in the check before training: its own exception, traceback and all
       py::gil_scoped_acquire gil;
@@ -58,14 +66,15 @@ void bind_training(py::module_& m) {
   m.def(
       "train",
       [](const std::string& config, const std::vector<std::string>& overrides, bool progress, bool plots,
-         bool overwrite,
-         const py::list& callbacks) { return run(config, overrides, "", progress, plots, overwrite, callbacks); },
+         bool overwrite, const py::list& callbacks, const std::string& config_text) {
+        return run(ConfigSource{config, config_text}, overrides, "", progress, plots, overwrite, callbacks);
+      },
       py::arg("config"), py::arg("overrides"), py::arg("progress"), py::arg("plots"), py::arg("overwrite"),
-      py::arg("callbacks") = py::list());
+      py::arg("callbacks") = py::list(), py::arg("config_text") = "");
   m.def(
       "resume",
       [](const std::string& run_dir, const std::vector<std::string>& overrides, bool progress, bool plots,
-         const py::list& callbacks) { return run("", overrides, run_dir, progress, plots, false, callbacks); },
+         const py::list& callbacks) { return run({}, overrides, run_dir, progress, plots, false, callbacks); },
       py::arg("run_dir"), py::arg("overrides"), py::arg("progress"), py::arg("plots"),
       py::arg("callbacks") = py::list());
   m.def(

@@ -39,6 +39,45 @@ def test_train_returns_the_run_and_its_summary(tmp_path):
     assert resumed.env_steps >= 2500 and resumed.summary["resumed"]
 
 
+def test_train_takes_a_dict_of_sections_as_it_takes_a_config_file(tmp_path):
+    import tomllib
+    config = tomllib.loads(GRID.read_text())  # the same config, as a dict
+    config["run"]["total_steps"] = 800
+    quiet = dict(plots=False, progress=False)
+    from_dict = lnt.train(config, ["lnt.parallel_updates=false"], run_dir=tmp_path / "dict", **quiet)
+    from_file = lnt.train(GRID, ["run.total_steps=800", "lnt.parallel_updates=false"], run_dir=tmp_path / "file",
+                          **quiet)
+    assert from_dict.status == "completed" and from_dict.env_steps >= 800
+    assert from_dict.summary["counters"] == from_file.summary["counters"]
+    # the run folder holds the resolved config: it resumes as any run does
+    assert lnt.resume(from_dict.folder, ["run.total_steps=1200"], **quiet).env_steps >= 1200
+    config["run"]["total_step"] = 5
+    with pytest.raises(lnt.UserError) as caught:
+        lnt.train(config, run_dir=tmp_path / "bad", **quiet)
+    assert "total_step" in str(caught.value) and "the config dict" in str(caught.value)
+    with pytest.raises(lnt.UserError, match="must be a section"):
+        lnt.train({"total_steps": 5}, run_dir=tmp_path / "bad", **quiet)
+    with pytest.raises(lnt.UserError, match="run.total_steps is a dict|run.total_steps is a set"):
+        lnt.train({"run": {"total_steps": {1}}}, run_dir=tmp_path / "bad", **quiet)
+    assert not (tmp_path / "bad").exists()
+
+
+def test_a_policy_acts_on_a_batch_as_on_each_of_its_observations(tmp_path):
+    grid = lnt.train(GRID, ["run.total_steps=600"], run_dir=tmp_path / "grid", plots=False, progress=False)
+    pendulum = lnt.train(SOURCE_DIR / "configs" / "pendulum-sac.toml",
+                         ["run.total_steps=300", "forward.learning_starts=100", "forward.hidden=[16,16]"],
+                         run_dir=tmp_path / "pendulum", plots=False, progress=False)
+    for result, task in ((grid, "gridworld-4x4"), (pendulum, "pendulum")):
+        policy, env = lnt.Policy.load(str(result.folder)), lnt.make(task)
+        batch = np.stack([env.reset(seed=seed)[0] for seed in range(5)])
+        actions = policy.act(batch)
+        assert len(actions) == 5
+        for row, action in zip(batch, actions):
+            assert np.array_equal(np.asarray(policy.act(row)), np.asarray(action))
+    with pytest.raises(ValueError, match="2-d"):
+        policy.act(np.zeros((2, 2, 3), dtype=np.float32))
+
+
 def test_a_bad_override_raises_the_message_lnt_prints(tmp_path):
     with pytest.raises(lnt.UserError) as caught:
         lnt.train(GRID, ["lnt.abort_rule=sometimes"], run_dir=tmp_path / "bad")
