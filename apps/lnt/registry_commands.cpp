@@ -1,8 +1,10 @@
 // `lnt envs`, `lnt keys` (of configs and of experiment files) and `lnt check-env`: what is registered, and whether
 // an environment conforms.
 #include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include <CLI/CLI.hpp>
 
@@ -118,6 +120,27 @@ void print_plain(const std::vector<KeyDoc>& keys) {
 
 }  // namespace
 
+namespace {
+
+// "env.length = 8 (an integer in [4, 64]): cells of the corridor": a parameter an environment declares.
+std::string parameter_line(const EnvParameter& p) {
+  std::ostringstream o;
+  o << "env." << p.name << " = ";
+  if (p.type == EnvParameter::Type::boolean)
+    o << (p.value != 0.0 ? "true" : "false") << " (a boolean)";
+  else {
+    o << p.value << (p.type == EnvParameter::Type::integer ? " (an integer" : " (a number");
+    if (std::isfinite(p.range.min) || std::isfinite(p.range.max))
+      o << " in " << (p.range.open_min ? "(" : "[") << p.range.min << ", " << p.range.max
+        << (p.range.open_max ? ")" : "]");
+    o << ")";
+  }
+  o << ": " << p.doc;
+  return o.str();
+}
+
+}  // namespace
+
 int run_envs() {
   size_t tags_width = 6;
   for (const EnvSpec& spec : EnvRegistry::global().all())
@@ -131,6 +154,7 @@ int run_envs() {
     std::cout << std::setw(26) << spec.name << std::setw(10) << env->observation_space().describe() << std::setw(14)
               << env->action_space().describe() << std::setw(9) << spec.default_horizon << std::setw(tw)
               << joined_tags(spec) << spec.description << "\n";
+    for (const EnvParameter& p : spec.parameters) std::cout << "    " << parameter_line(p) << "\n";
   }
   return 0;
 }

@@ -51,6 +51,18 @@ env -u LNT_PLOT_SCRIPT \
   || { cat "$work/sweep.log"; exit 1; }
 grep -q "^corridor-lnt  *2 " "$work/sweep/table.txt" || { cat "$work/sweep/table.txt"; exit 1; }
 "$cli" eval "$work/sweep/corridor-lnt-seed1" --episodes 2
+# the corridor's own parameter, swept: two lengths, each run's resolved config holding its own
+"$cli" sweep "$here/corridor-lnt.toml" --seeds 1 --jobs 2 --set run.total_steps=400 --grid env.length=6,12 \
+  --out "$work/lengths" > "$work/lengths.log" 2>&1 || { cat "$work/lengths.log"; exit 1; }
+grep -qx "length = 6" "$work/lengths/corridor-lnt-length=6-seed0/config.toml"
+grep -qx "length = 12" "$work/lengths/corridor-lnt-length=12-seed0/config.toml"
+grep -q "^corridor-lnt length=12  *1 " "$work/lengths/table.txt" || { cat "$work/lengths/table.txt"; exit 1; }
+set +e
+"$cli" train "$here/corridor-lnt.toml" env.length=2 > "$work/short.txt" 2>&1
+short=$?
+set -e
+cat "$work/short.txt"
+[ "$short" -eq 2 ] && grep -q "env.length" "$work/short.txt"
 "$cli" sweep --status "$work/sweep" | grep -q "2 runs: 2 finished"
 # the trained policy and its abort test, exported and used outside training
 "$cli" export "$work/runs/corridor-lnt-seed0" --out "$work/export"

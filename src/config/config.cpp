@@ -39,6 +39,7 @@ void resolve_config(ExperimentConfig& c) {
         to_string(c.lnt.mode) + "\")");
   if (c.resolved) return;
   if (c.env.horizon == 0) c.env.horizon = spec.default_horizon;
+  for (const EnvParameter& p : spec.parameters) c.env.parameters.emplace(p.name, p.value);  // the defaults
   if (c.env.reset_reward.empty() && !spec.reset_rewards.empty()) c.env.reset_reward = spec.reset_rewards.front().name;
   if (!is_set(c.lnt.q_min))
     c.lnt.q_min = c.lnt.protocol == Protocol::paper ? discounted_q_min(c.lnt.safety, c.env.horizon, discount(c.reset),

@@ -67,6 +67,59 @@ void read_section(const toml::table& root, const std::string& name, S& section) 
   s.finish();
 }
 
+// [env]: its own keys, then the parameters its environment declares (EnvSpec::parameters), read
+// and checked as keys of the same section. Of an environment not registered, only its own keys
+// are read: the unknown name is the message, given when the config is resolved.
+EnvConfig read_env(const toml::table& root) {
+  EnvConfig env;
+  toml_fields::Reader s(section_table(root, "env"), "env");
+  env.fields(s);
+  const EnvSpec* spec = EnvRegistry::global().find(env.name);
+  if (!spec) return env;
+  for (const EnvParameter& p : spec->parameters) {
+    const char* key = p.name.c_str();
+    if (!s.has(p.name)) {
+      s.also(key);  // allowed, and named in the list of allowed keys
+      continue;
+    }
+    double value = p.value;
+    if (p.type == EnvParameter::Type::boolean) {
+      bool b = value != 0.0;
+      s.boolean(key, b, nullptr);
+      value = b ? 1.0 : 0.0;
+    } else if (p.type == EnvParameter::Type::integer) {
+      int64_t i = static_cast<int64_t>(value);
+      s.integer(key, i,
+                IntRange{static_cast<int64_t>(std::ceil(p.range.min)), static_cast<int64_t>(std::floor(p.range.max))},
+                nullptr);
+      value = static_cast<double>(i);
+    } else {
+      s.number(key, value, p.range, nullptr);
+    }
+    env.parameters[p.name] = value;
+  }
+  s.finish();
+  return env;
+}
+
+// [env] as written to config.toml: its own keys and every parameter's value.
+toml::table env_table(const EnvConfig& env) {
+  toml_fields::Writer w;
+  EnvConfig copy = env;
+  copy.fields(w);
+  const EnvSpec* spec = EnvRegistry::global().find(env.name);
+  for (const auto& [key, value] : env.parameters) {
+    const EnvParameter* p = spec ? spec->parameter(key) : nullptr;
+    if (p && p->type == EnvParameter::Type::boolean)
+      w.table.insert(key, value != 0.0);
+    else if (p && p->type == EnvParameter::Type::integer)
+      w.table.insert(key, static_cast<int64_t>(value));
+    else
+      w.table.insert(key, value);
+  }
+  return std::move(w.table);
+}
+
 template <class S>
 toml::table section_toml(S section) {
   toml_fields::Writer w;
@@ -82,7 +135,7 @@ ExperimentConfig from_table(const toml::table& root) {
   }
   ExperimentConfig c;
   read_section(root, "run", c.run);
-  read_section(root, "env", c.env);
+  c.env = read_env(root);
   read_section(root, "lnt", c.lnt);
   c.forward = read_agent(section_table(root, "forward"), "forward", AgentRole::forward);
   c.reset = read_agent(section_table(root, "reset"), "reset", AgentRole::reset);
@@ -220,7 +273,7 @@ ExperimentConfig load_config(const std::string& path, const std::vector<std::str
 std::string to_toml(const ExperimentConfig& config) {
   ExperimentConfig c = config;
   resolve_config(c);
-  const toml::table root{{"run", section_toml(c.run)},    {"env", section_toml(c.env)},
+  const toml::table root{{"run", section_toml(c.run)},    {"env", env_table(c.env)},
                          {"lnt", section_toml(c.lnt)},    {"forward", agent_table(c.forward)},
                          {"reset", agent_table(c.reset)}, {"failure", section_toml(c.failure)}};
   std::ostringstream out;

@@ -149,6 +149,8 @@ class Reader : public FieldVisitor {
 
   // A key of the section that is read outside the field list (a nested table, say).
   void also(const char* key) { asked_.insert(key); }
+  // Whether the section sets `key`.
+  bool has(const std::string& key) const { return table_ && table_->get(key); }
 
   // Report keys of the section that no reader asked for.
   // `hint`, if given, says more of an unknown key (whose it is), or nothing. The message starts

@@ -3,6 +3,7 @@
 #include "lnt/envs/registry.hpp"
 
 #include <algorithm>
+#include <set>
 #include <stdexcept>
 
 #include "lnt/core/error.hpp"
@@ -53,6 +54,48 @@ const ResetRewardSpec& EnvSpec::reset_reward(const std::string& wanted) const {
                     allowed);
 }
 
+const EnvParameter* EnvSpec::parameter(const std::string& wanted) const {
+  for (const EnvParameter& p : parameters)
+    if (p.name == wanted) return &p;
+  return nullptr;
+}
+
+double EnvConfig::parameter(const std::string& key) const {
+  if (const auto set = parameters.find(key); set != parameters.end()) return set->second;
+  const EnvParameter* declared = EnvRegistry::global().get(name).parameter(key);
+  if (!declared) throw std::invalid_argument("environment '" + name + "' declares no parameter '" + key + "'");
+  return declared->value;
+}
+
+namespace {
+
+// The keys of a field list, in order.
+class KeyNames : public FieldVisitor {
+ public:
+  std::vector<std::string> keys;
+  void integer(const char* k, int64_t&, IntRange, const char*) override { keys.push_back(k); }
+  void number(const char* k, double&, RealRange, const char*) override { keys.push_back(k); }
+  void optional_number(const char* k, double&, const char*) override { keys.push_back(k); }
+  void boolean(const char* k, bool&, const char*) override { keys.push_back(k); }
+  void string(const char* k, std::string&, bool, const char*) override { keys.push_back(k); }
+  void integer_list(const char* k, std::vector<int64_t>&, IntRange, const char*) override { keys.push_back(k); }
+  void string_list(const char* k, std::vector<std::string>&, const char*) override { keys.push_back(k); }
+  void choice_index(const char* k, size_t&, const std::vector<std::string>&, const char*) override {
+    keys.push_back(k);
+  }
+  void require(bool, const char*, const std::string&) override {}
+};
+
+// [env]'s own keys, which no parameter may take.
+std::vector<std::string> env_section_keys() {
+  KeyNames names;
+  EnvConfig config;
+  config.fields(names);
+  return names.keys;
+}
+
+}  // namespace
+
 EnvRegistry& EnvRegistry::global() {
   static EnvRegistry* registry = [] {
     auto* r = new EnvRegistry;
@@ -66,6 +109,17 @@ void EnvRegistry::add(EnvSpec spec) {
   if (!spec.make) throw std::invalid_argument("the environment '" + spec.name + "' has no factory");
   if (spec.reset_rewards.empty())
     throw std::invalid_argument("the environment '" + spec.name + "' has no reset reward");
+  const std::vector<std::string> own = env_section_keys();
+  std::set<std::string> seen;
+  for (const EnvParameter& p : spec.parameters) {
+    const std::string what = "the environment '" + spec.name + "': parameter '" + p.name + "' ";
+    if (p.name.empty() || std::find(own.begin(), own.end(), p.name) != own.end())
+      throw std::invalid_argument(what + "takes a key of [env] itself");
+    if (!seen.insert(p.name).second) throw std::invalid_argument(what + "is declared twice");
+    const RealRange& r = p.range;
+    if (p.value < r.min || p.value > r.max || (r.open_min && p.value <= r.min) || (r.open_max && p.value >= r.max))
+      throw std::invalid_argument(what + "has its default out of its range");
+  }
   Registry::add(std::move(spec));
 }
 
@@ -75,6 +129,9 @@ const EnvSpec& check_env_config(const EnvConfig& config) {
   if (config.terminate_on_fall && !spec.has_tag("fall-ends-episode"))
     throw ConfigError("env.terminate_on_fall: environment '" + spec.name +
                       "' has no fall that can end an episode (only tasks tagged 'fall-ends-episode' do)");
+  for (const auto& [key, value] : config.parameters)
+    if (!spec.parameter(key))
+      throw ConfigError("env." + key + ": environment '" + spec.name + "' has no parameter of that name");
   if (spec.check_config)
     spec.check_config(config);
   else if (!config.map.empty())

@@ -298,3 +298,65 @@ TEST(ConfigKeys, AgentDefaultsAreThoseOfTheirRole) {
 
 }  // namespace
 }  // namespace lnt
+
+namespace lnt {
+namespace {
+
+// A gridworld with two parameters of its own, for the tests of [env]'s declared keys.
+const std::string& parametrised_gridworld() {
+  static const std::string name = [] {
+    EnvSpec spec = EnvRegistry::global().get("gridworld-4x4");
+    spec.name = "test-parametrised-gridworld";
+    spec.parameters = {{.name = "drop_at", .value = 2.0, .range = {.min = 0.0, .max = 10.0}, .doc = "a number"},
+                       {.name = "rows",
+                        .value = 4,
+                        .type = EnvParameter::Type::integer,
+                        .range = {.min = 2, .max = 9},
+                        .doc = "an integer"}};
+    EnvRegistry::global().add(spec);
+    return spec.name;
+  }();
+  return name;
+}
+
+TEST(EnvParameters, AreKeysOfEnvCheckedAndResolvedLikeEveryOther) {
+  const std::string head = "[env]\nname = \"" + parametrised_gridworld() + "\"\n";
+  const ExperimentConfig defaults = parse_config(head);
+  EXPECT_EQ(defaults.env.parameter("drop_at"), 2.0);  // the declared defaults, once resolved
+  EXPECT_EQ(defaults.env.parameters.at("rows"), 4.0);
+  const ExperimentConfig set = parse_config(head + "drop_at = 3.5\n", {"env.rows=7"});
+  EXPECT_EQ(set.env.parameter("drop_at"), 3.5);
+  EXPECT_EQ(set.env.parameter("rows"), 7.0);
+  EXPECT_THROW(set.env.parameter("nothing"), std::invalid_argument);
+  // the resolved config holds them, and reads back the same
+  const std::string toml = to_toml(set);
+  EXPECT_NE(toml.find("drop_at = 3.5"), std::string::npos) << toml;
+  EXPECT_NE(toml.find("rows = 7"), std::string::npos) << toml;
+  EXPECT_EQ(to_toml(parse_config(toml)), toml);
+  // out of range, of the wrong type, or not declared: one message naming the key
+  EXPECT_NE(error_of(head + "drop_at = 11.0\n").find("env.drop_at = 11 is out of range"), std::string::npos)
+      << error_of(head + "drop_at = 11.0\n");
+  EXPECT_NE(error_of(head, {"env.rows=2.5"}).find("env.rows"), std::string::npos);
+  const std::string unknown = error_of(head, {"env.drop=1"});
+  EXPECT_NE(unknown.find("env.drop: unknown key"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("drop_at"), std::string::npos) << unknown;  // named among the allowed keys
+  // another environment's parameter is not this one's
+  EXPECT_NE(error_of("[env]\nname = \"gridworld-4x4\"\ndrop_at = 1.0\n").find("env.drop_at: unknown key"),
+            std::string::npos);
+}
+
+TEST(EnvParameters, ARegistrationRefusesAKeyOfEnvItselfATwinOrADefaultOutOfRange) {
+  EnvRegistry registry;
+  EnvSpec spec = EnvRegistry::global().get("gridworld-4x4");
+  spec.parameters = {{.name = "horizon", .value = 1}};
+  EXPECT_THROW(registry.add(spec), std::invalid_argument);
+  spec.parameters = {{.name = "a", .value = 1}, {.name = "a", .value = 2}};
+  EXPECT_THROW(registry.add(spec), std::invalid_argument);
+  spec.parameters = {{.name = "a", .value = 5, .range = {.min = 0, .max = 1}}};
+  EXPECT_THROW(registry.add(spec), std::invalid_argument);
+  spec.parameters = {{.name = "a", .value = 0.5, .range = {.min = 0, .max = 1}}};
+  EXPECT_NO_THROW(registry.add(spec));
+}
+
+}  // namespace
+}  // namespace lnt

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,6 +25,13 @@ struct EnvConfig {
   std::vector<std::string> map;
   std::string reset_reward;
   bool terminate_on_fall = false;
+  // The environment's own parameters (EnvSpec::parameters), as [env] gives them: env.drop_at = 2.0.
+  // A parameter the config does not set is absent here and takes its declared default.
+  std::map<std::string, double> parameters;
+
+  // The value of the environment's parameter `key`: the config's, else the one its spec declares.
+  // Throws std::invalid_argument when the environment declares no such parameter.
+  double parameter(const std::string& key) const;
 
   void fields(FieldVisitor& v) {
     v.string("name", name, false, "Registered environment name (lnt envs lists them).");
@@ -36,6 +44,18 @@ struct EnvConfig {
               "Tasks tagged 'fall-ends-episode' (hopper): a fall is a terminal state, as in plain RL (Gymnasium); "
               "false: the body lies where it fell and the phase goes on, as in the paper's code.");
   }
+};
+
+// A parameter an environment declares: a key of [env] of its own, read, checked, documented and
+// swept (--grid env.KEY=...) like every other key. Its value reaches `make` through
+// EnvConfig::parameter.
+struct EnvParameter {
+  enum class Type { number, integer, boolean };
+  std::string name;    // The key in [env]; not one of [env]'s own keys.
+  double value = 0.0;  // Its default (0 or 1 for a boolean).
+  Type type = Type::number;
+  RealRange range;  // For numbers and integers.
+  std::string doc;  // One line, for `lnt envs` and messages.
 };
 
 // One reset reward an environment offers.
@@ -70,6 +90,8 @@ struct EnvSpec {
   // returns that step; empty when none is scripted. That state must not be in
   // the reset set, and must pay more forward reward than idling at the start.
   std::function<StepResult(Environment&)> scripted_goal;
+  // Its own keys of [env], with their defaults and ranges.
+  std::vector<EnvParameter> parameters;
   // Checks the task's own settings in [env] (a gridworld's map, say); throws
   // ConfigError. Empty: env.map must not be given.
   std::function<void(const EnvConfig&)> check_config;
@@ -82,6 +104,8 @@ struct EnvSpec {
   const ResetRewardSpec& reset_reward(const std::string& name) const;
   // The lowest reset reward per step of the named reset reward (empty: the default).
   double lowest_reset_reward(const std::string& name) const { return reset_reward(name).lowest; }
+  // The parameter of that name; nullptr if it declares none.
+  const EnvParameter* parameter(const std::string& name) const;
 };
 
 class EnvRegistry : public Registry<EnvSpec> {
@@ -89,7 +113,8 @@ class EnvRegistry : public Registry<EnvSpec> {
   EnvRegistry() : Registry("environment", "env.name") {}
   // The process-wide registry, with the built-in environments.
   static EnvRegistry& global();
-  // Register an environment; throws std::invalid_argument on a duplicate name, no factory or no reset reward.
+  // Register an environment; throws std::invalid_argument on a duplicate name, no factory, no reset
+  // reward, or a parameter named as one of [env]'s own keys, twice, or with its default out of range.
   void add(EnvSpec spec);
 };
 
