@@ -239,7 +239,7 @@ class StopOnReturn(Callback):
 def train(config, overrides: Sequence[str] = (), env: Optional[str] = None,
           run_dir=None, progress: bool = True, plots: bool = True, overwrite: bool = False,
           callbacks: Sequence[Any] = ()) -> RunResult:
-    """Train from a TOML config file (or a dict of its sections: {"env": {"name": "gridworld4x4"}, ...})
+    """Train from a TOML config file (or a dict of its sections: {"env": {"name": "gridworld-4x4"}, ...})
     with key=value overrides, as `lnt train`, which it
     follows in its defaults too: progress lines on stderr (`progress`) and the run's plots
     (`plots`); lnt.configs() is the folder of the bundled configs. `env` sets
