@@ -14,18 +14,13 @@
 #include <nlohmann/json.hpp>
 
 #include "lnt/sweep/sweep_collect.hpp"
+#include "support/files.hpp"
 
 namespace lnt {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string whole_file(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing::read_file;
 
 TEST(SweepArchive, KeepsTheCompactFilesAndRebuildsTheSameTable) {
   const fs::path scratch = fs::temp_directory_path() / ("lnt-archive-" + std::to_string(::getpid()));
@@ -54,7 +49,7 @@ TEST(SweepArchive, KeepsTheCompactFilesAndRebuildsTheSameTable) {
   std::ostringstream out, err;
   const CollectResult result = collect_sweep(dest, out, err);
   EXPECT_FALSE(result.complete());
-  EXPECT_EQ(whole_file(dest / "table.txt"), whole_file(fs::path(LNT_SOURCE_DIR) / "results/pendulum/table.txt"));
+  EXPECT_EQ(read_file(dest / "table.txt"), read_file(fs::path(LNT_SOURCE_DIR) / "results/pendulum/table.txt"));
   fs::remove_all(scratch);
 }
 

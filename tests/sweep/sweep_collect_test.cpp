@@ -12,18 +12,13 @@
 #include <string>
 
 #include "lnt/sweep/sweep_collect.hpp"
+#include "support/files.hpp"
 
 namespace lnt {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string text_of(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing::read_file;
 
 // results/pendulum copied to a folder of this test's own.
 fs::path copy_of_pendulum_results(const std::string& name) {
@@ -36,7 +31,7 @@ fs::path copy_of_pendulum_results(const std::string& name) {
 
 TEST(SweepCollect, RebuildsTheTableOfAResultsFolderToTheStreamItIsGiven) {
   const fs::path out = copy_of_pendulum_results("whole");
-  const std::string kept = text_of(out / "table.txt");
+  const std::string kept = read_file(out / "table.txt");
   fs::remove(out / "table.txt");
   fs::remove(out / "experiment.csv");
   std::ostringstream printed, errors;
@@ -45,8 +40,8 @@ TEST(SweepCollect, RebuildsTheTableOfAResultsFolderToTheStreamItIsGiven) {
   EXPECT_EQ(::testing::internal::GetCapturedStdout(), "");
   EXPECT_TRUE(result.complete());
   EXPECT_TRUE(result.partial.empty());
-  EXPECT_EQ(text_of(out / "table.txt"), kept);
-  EXPECT_EQ(text_of(out / "experiment.csv"), text_of(fs::path(LNT_SOURCE_DIR) / "results/pendulum/experiment.csv"));
+  EXPECT_EQ(read_file(out / "table.txt"), kept);
+  EXPECT_EQ(read_file(out / "experiment.csv"), read_file(fs::path(LNT_SOURCE_DIR) / "results/pendulum/experiment.csv"));
   EXPECT_NE(printed.str().find(kept), std::string::npos) << printed.str();
   EXPECT_EQ(errors.str(), "");
   for (const auto& entry : fs::directory_iterator(out))  // every file written whole: no staging file left
@@ -56,16 +51,16 @@ TEST(SweepCollect, RebuildsTheTableOfAResultsFolderToTheStreamItIsGiven) {
 
 TEST(SweepCollect, ARunNoLongerFinishedKeepsTheTableOfEveryRun) {
   const fs::path out = copy_of_pendulum_results("partial");
-  const std::string kept = text_of(out / "table.txt");
+  const std::string kept = read_file(out / "table.txt");
   fs::remove(out / "pendulum-td3-seed2" / "summary.json");
   std::ostringstream printed, errors;
   const CollectResult result = collect_sweep(out, printed, errors);
   ASSERT_EQ(result.not_finished.size(), 1u);
   EXPECT_EQ(result.not_finished.front(), "pendulum-td3-seed2 (interrupted)");
   EXPECT_EQ(result.partial, out / "partial");
-  EXPECT_EQ(text_of(out / "table.txt"), kept);
+  EXPECT_EQ(read_file(out / "table.txt"), kept);
   EXPECT_TRUE(fs::exists(out / "partial" / "table.txt"));
-  EXPECT_NE(text_of(out / "partial" / "table.txt"), kept);
+  EXPECT_NE(read_file(out / "partial" / "table.txt"), kept);
   EXPECT_NE(errors.str().find("1 of 6 runs are not finished: pendulum-td3-seed2 (interrupted)"), std::string::npos)
       << errors.str();
   fs::remove_all(out);
