@@ -124,7 +124,7 @@ int run_mujoco_bench(const BenchOptions& o) {
   const auto dir = std::filesystem::temp_directory_path();
   for (const EnvSpec& spec : EnvRegistry::global().all()) {
     if (!spec.has_tag("mujoco")) continue;
-    auto env = spec.make(EnvConfig{spec.name, 0, {}, {}});
+    auto env = spec.make(EnvConfig::named(spec.name));
     auto& task = dynamic_cast<MujocoTask&>(*env);
     double contacts = 0.0, random_contacts = 0.0, reference_contacts = -1.0;
     const double env_rate = env_steps_per_second(task, noise, o.seconds, contacts);

@@ -150,7 +150,7 @@ int run_envs() {
             << std::setw(9) << "horizon" << std::setw(tw) << "tags"
             << "description\n";
   for (const EnvSpec& spec : EnvRegistry::global().all()) {
-    auto env = spec.make(EnvConfig{spec.name, 0, {}, {}});
+    auto env = spec.make(EnvConfig::named(spec.name));
     std::cout << std::setw(26) << spec.name << std::setw(10) << env->observation_space().describe() << std::setw(14)
               << env->action_space().describe() << std::setw(9) << spec.default_horizon << std::setw(tw)
               << joined_tags(spec) << spec.description << "\n";

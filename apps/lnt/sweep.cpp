@@ -96,8 +96,10 @@ int run_local(Sweep& sweep, const SweepOptions& options) {
             << std::flush;
   const std::vector<int> exit_codes = run_pool(jobs, options.jobs, SweepFolder(sweep.out).logs(), &started_now);
   const double total = record_sitting(sweep.out, seconds_since(started), started_now, jobs.size());
-  const std::vector<std::string> missing =
-      report_sweep(sweep, std::cout, {.exit_codes = &exit_codes, .wall_seconds = total});
+  ReportOptions report;
+  report.exit_codes = &exit_codes;
+  report.wall_seconds = total;
+  const std::vector<std::string> missing = report_sweep(sweep, std::cout, report);
   if (sweep.from_file)
     std::cout << "wall time of this tier over all sittings: " << std::fixed << std::setprecision(0) << total << " s ("
               << SweepFolder(sweep.out).sittings().string() << ")\n";

@@ -37,7 +37,7 @@ except ImportError as _error:
 _lnt.set_share_dir(str(pathlib.Path(__file__).resolve().parent / "share"))
 
 __all__ = ["AbortMonitor", "Box", "Callback", "Discrete", "Env", "EnvironmentError", "Policy", "RunContext",
-           "RunResult", "StopOnReturn", "UserError", "check_environment", "configs", "envs", "make", "register_env", "resume",
+           "RunResult", "SafetyWrapper", "StopOnReturn", "UserError", "check_environment", "configs", "envs", "make", "register_env", "resume",
            "train"]
 
 
@@ -265,6 +265,87 @@ def train(config, overrides: Sequence[str] = (), env: Optional[str] = None,
         extra += [f"run.output_dir={run_dir.parent}", f"run.name={run_dir.name}"]
     folder, summary, _ = _lnt.train(str(config), extra, progress, plots, overwrite, list(callbacks), text)
     return _result(folder, summary)
+
+
+def _config_source(config, overrides: Sequence[str], run_dir) -> tuple:
+    """(file, TOML text, overrides) of a config file or dict, run_dir as run.output_dir and run.name."""
+    extra, text = list(overrides), ""
+    if isinstance(config, Mapping):
+        text, config = _toml_text(config), "the config dict"
+    if run_dir is not None:
+        run_dir = pathlib.Path(run_dir).absolute()
+        extra += [f"run.output_dir={run_dir.parent}", f"run.name={run_dir.name}"]
+    return str(config), text, extra
+
+
+class SafetyWrapper(_EnvBase):
+    """Leave No Trace around your own forward learner (the paper's SafetyWrapper), with the Gymnasium API.
+
+    The config (a TOML file or a dict, as lnt.train takes) names the environment and lnt's reset agent
+    ([reset], [lnt]); its [agent] is not used. Each step() proposes your learner's action: the reset
+    agent's critics veto it under the abort rule (an early abort), the wrapper runs the reset phase and
+    its learning, counts reset attempts and calls hard resets, and returns what your learner should see:
+
+    - an action taken: (obs, reward, terminated, truncated, info), truncated at the horizon;
+    - an early abort under lnt.protocol = "lnt": truncated at the observation where it was vetoed, with
+      reward 0; info["executed"] is False and the step should not be stored (it was never taken);
+    - an early abort under lnt.protocol = "paper": the paper's transition, where the reset phase (or a hard
+      reset) left the system, with its last step's reward, not done (info["teleported"]): go on stepping.
+
+    info also holds "early_abort", "reset_steps" (of this step), "hard_reset", and the step's
+    reset_reward, reset_done, irreversible, cost and success. reset() gives where the next episode
+    starts (the reset phase ran already); the wrapper ends episodes itself, so reset() inside one is an
+    error. It is an lnt run: its folder (run_dir, or the config's run.output_dir and run.name) gets
+    config.toml, progress.csv, phases.csv, the reset agent's checkpoints and, at close(), summary.json;
+    `policy` (observation -> action, your learner's greedy one) is evaluated every run.eval_every_steps
+    as lnt train evaluates its own. The run ends at run.total_steps (`ended`) or at close();
+    `resume=run_dir` goes on from its last checkpoint (restore your own learner yourself)."""
+
+    metadata: dict = {"render_modes": []}
+
+    def __init__(self, config, overrides: Sequence[str] = (), *, env: Optional[str] = None,
+                 policy: Optional[Callable[[Any], Any]] = None, run_dir=None, overwrite: bool = False,
+                 resume=None, callbacks: Sequence[Any] = ()):
+        file, text, extra = _config_source(config, overrides, run_dir)
+        if env is not None:
+            extra.append(f"env.name={env}")
+        self._wrapper = _lnt.SafetyWrapper(file, text, extra, policy, overwrite,
+                                           "" if resume is None else str(resume), list(callbacks))
+        self.observation_space = _space(self._wrapper.observation_space())
+        self.action_space = _space(self._wrapper.action_space())
+        self.result: Optional[RunResult] = None
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        """Where the next forward episode starts, and {} (`seed` is not used: the run draws its starts)."""
+        return self._wrapper.reset(), {}
+
+    def step(self, action):
+        return self._wrapper.step(action)
+
+    @property
+    def counters(self) -> dict:
+        """The run's counters now: env_steps (both phases), early_aborts, reset_steps, hard_resets, ..."""
+        return json.loads(self._wrapper.counters())
+
+    @property
+    def ended(self) -> bool:
+        """Whether the run has ended, or ends at this episode's end (run.total_steps reached)."""
+        return self._wrapper.ended()
+
+    @property
+    def folder(self) -> pathlib.Path:
+        return pathlib.Path(self._wrapper.folder())
+
+    def close(self) -> RunResult:
+        """End the run and write its summary (at an episode's end with a checkpoint to resume from; inside
+        one, the last periodic checkpoint is kept); returns it, again at later calls."""
+        if self.result is None:
+            folder, summary, _ = self._wrapper.close()
+            self.result = _result(folder, summary)
+        return self.result
+
+    def __repr__(self) -> str:
+        return f"lnt.SafetyWrapper({str(self.folder)!r})"
 
 
 def _toml_value(value, where: str) -> str:

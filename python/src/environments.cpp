@@ -9,19 +9,6 @@ namespace lnt::python {
 
 namespace {
 
-py::dict space_dict(const Space& s) {
-  py::dict d;
-  if (s.is_discrete()) {
-    d["kind"] = "discrete";
-    d["n"] = s.n;
-  } else {
-    d["kind"] = "box";
-    d["low"] = float_array(s.low);
-    d["high"] = float_array(s.high);
-  }
-  return d;
-}
-
 // One of lnt's registered environments, stepped from Python.
 class LntEnv {
  public:
@@ -154,6 +141,19 @@ class PythonEnv : public Environment {
 };
 
 }  // namespace
+
+py::dict space_dict(const Space& s) {
+  py::dict d;
+  if (s.is_discrete()) {
+    d["kind"] = "discrete";
+    d["n"] = s.n;
+  } else {
+    d["kind"] = "box";
+    d["low"] = float_array(s.low);
+    d["high"] = float_array(s.high);
+  }
+  return d;
+}
 
 py::dict info_dict(const StepResult& r) {
   py::dict info;

@@ -35,4 +35,5 @@ PYBIND11_MODULE(_lnt, m) {
   bind_callbacks(m);
   bind_training(m);
   bind_policies(m);
+  bind_safety_wrapper(m);
 }

@@ -50,6 +50,9 @@ inline py::object action_object(const Action& action) {
 // A step's info dict, as Env.step gives it: reset_reward, reset_done, irreversible, cost, success
 // (and simulation_failure, when the step failed).
 py::dict info_dict(const StepResult& r);
+// An lnt::Space as the dict lnt/__init__.py makes a space of: {"kind": "discrete", "n"} or {"kind": "box", "low",
+// "high"}.
+py::dict space_dict(const Space& s);
 // A Gymnasium space (Discrete: n; Box: low and high) as an lnt::Space.
 Space space_from_python(const py::handle& space, const std::string& what);
 // A Python action (an integer, or an array of the box's size) into `action`; ValueError otherwise.
@@ -62,5 +65,6 @@ void bind_environments(py::module_& m);
 void bind_training(py::module_& m);
 void bind_callbacks(py::module_& m);
 void bind_policies(py::module_& m);
+void bind_safety_wrapper(py::module_& m);
 
 }  // namespace lnt::python

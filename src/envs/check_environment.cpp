@@ -81,7 +81,8 @@ bool same_outcome(const StepResult& a, const StepResult& b) {
 void check_rollout(const EnvSpec& spec, const ResetRewardSpec& reward, const CheckOptions& options,
                    Failures& failures) {
   const std::string which = reward.name.empty() ? "the reset reward" : "reset reward '" + reward.name + "'";
-  EnvConfig config{spec.name, 0, {}, reward.name};
+  EnvConfig config = EnvConfig::named(spec.name);
+  config.reset_reward = reward.name;
   auto a = spec.make(config), b = spec.make(config);
   const Space& obs_space = a->observation_space();
   const Space& act_space = a->action_space();
@@ -140,7 +141,7 @@ void check_rollout(const EnvSpec& spec, const ResetRewardSpec& reward, const Che
 
 // Save at some step, go on; a second instance restored from the save must go on alike.
 void check_save_load(const EnvSpec& spec, const CheckOptions& options, Failures& failures) {
-  EnvConfig config{spec.name, 0, {}, {}};
+  EnvConfig config = EnvConfig::named(spec.name);
   auto a = spec.make(config), b = spec.make(config);
   const Space& act_space = a->action_space();
   ObservationBuffer oa(a->observation_space().flat_size()), ob(a->observation_space().flat_size());
@@ -170,7 +171,7 @@ void check_save_load(const EnvSpec& spec, const CheckOptions& options, Failures&
 
 // The forward reward of the first idle step from the start (seed 0).
 double idle_start_reward(const EnvSpec& spec) {
-  auto env = spec.make(EnvConfig{spec.name, 0, {}, {}});
+  auto env = spec.make(EnvConfig::named(spec.name));
   std::vector<float> obs(static_cast<size_t>(env->observation_space().flat_size()));
   env->reset(0, obs);
   return env->step(Action::for_space(env->action_space()), obs).reward;
@@ -182,7 +183,7 @@ constexpr int kStepsAfterFall = 100;
 
 void check_scripted_fall(const EnvSpec& spec, const CheckOptions& options, Failures& failures) {
   if (!spec.scripted_fall) return;
-  auto env = spec.make(EnvConfig{spec.name, 0, {}, {}});
+  auto env = spec.make(EnvConfig::named(spec.name));
   const StepResult last = spec.scripted_fall(*env);
   if (last.failure)
     failures.add("fall", "the scripted fall fails to simulate (" + std::string(last.failure) + ")");
@@ -215,7 +216,7 @@ void check_scripted_fall(const EnvSpec& spec, const CheckOptions& options, Failu
 
 void check_scripted_goal(const EnvSpec& spec, Failures& failures) {
   if (!spec.scripted_goal) return;
-  auto env = spec.make(EnvConfig{spec.name, 0, {}, {}});
+  auto env = spec.make(EnvConfig::named(spec.name));
   const StepResult goal = spec.scripted_goal(*env);
   if (goal.failure) {
     failures.add("goal", "the scripted goal fails to simulate (" + std::string(goal.failure) + ")");

@@ -147,9 +147,9 @@ struct RunClock {
 // A deployed evaluation every run.eval_every_steps: every callback hears of it before the episode's call.
 class PeriodicEvaluation : public Callback {
  public:
-  PeriodicEvaluation(Session& session, uint64_t seed, std::optional<EvalResult>& last)
+  PeriodicEvaluation(Session& session, uint64_t seed, std::optional<EvalResult>& last, bool enabled)
       : session_(session), seed_(seed), last_(last) {
-    next_ = next_multiple(session.trainer->counters().env_steps, session.config.run.eval_every_steps);
+    if (enabled) next_ = next_multiple(session.trainer->counters().env_steps, session.config.run.eval_every_steps);
   }
   void attach(CallbackList& all) { all_ = &all; }
   std::string name() const override { return "evaluation"; }
@@ -243,8 +243,9 @@ class RunLoop {
         eval_seed_(evaluation_seed(config_.run.seed)),
         context_(session.config, session.trainer->counters(), session.forward.get(), folder, resumed),
         user_(std::make_shared<CallbackList>(options.callbacks)),
-        evaluation_(std::make_shared<PeriodicEvaluation>(session, eval_seed_, last_eval_)) {
+        evaluation_(std::make_shared<PeriodicEvaluation>(session, eval_seed_, last_eval_, options.evaluate)) {
     const TrainerCounters& c = session_.trainer->counters();
+    context_.observe_from(&session_.trainer->observation());
     checkpoint_steps_ = resumed ? c.env_steps : -1;
     evaluation_->attach(all_);
     all_.add(evaluation_);
@@ -282,6 +283,13 @@ class RunLoop {
       stop_on_failure("", e, "fix the callback");
     } catch (const IoError& e) {
       stop_on_write_failure(e);
+    } catch (const RunAbandoned& e) {
+      abandoned_ = true;
+      status_ = RunStatus::stopped;
+      message_ = std::string(e.what()) + " at step " + std::to_string(counters().env_steps) + "; " +
+                 (checkpoint_steps_ < 0 ? "no checkpoint was written yet"
+                                        : "the checkpoint of step " + std::to_string(checkpoint_steps_) + " is kept");
+      log_ << message_ << "\n";
     }
     finish();
     if (options_.progress) print_progress();
@@ -328,10 +336,11 @@ class RunLoop {
   // After the loop: the final deployed evaluation and the last checkpoint, whatever happened in it
   // (once the environment or a callback failed, no more steps are taken and no checkpoint of a state
   // nobody can trust is written: the summary keeps the last evaluation).
+  // A run abandoned inside an episode evaluates the idle policy only and writes no checkpoint.
   void finish() {
     if (!broken_) {
       try {
-        last_eval_ = evaluation_->evaluate_policy();
+        if (options_.evaluate && !abandoned_) last_eval_ = evaluation_->evaluate_policy();
         idle_eval_ = idle_evaluation(*session_.eval_env, session_.trainer_config.horizon,
                                      std::max<int64_t>(config_.run.eval_episodes, 1), eval_seed_);
       } catch (const EnvironmentError& e) {
@@ -339,7 +348,7 @@ class RunLoop {
       }
     }
     if (!last_eval_) last_eval_ = EvalResult{};
-    if (status_ != RunStatus::failed && !write_failed_ && !broken_) {
+    if (status_ != RunStatus::failed && !write_failed_ && !broken_ && !abandoned_) {
       try {
         save_checkpoint();
       } catch (const IoError& e) {
@@ -359,8 +368,8 @@ class RunLoop {
         std::string(e.what()) +
         (checkpoint_steps_ < 0 ? std::string("; no checkpoint was written yet: make room, then start the run again")
                                : "; the checkpoint of step " + std::to_string(checkpoint_steps_) +
-                                     " and the rows before it are kept: make room, then lnt train --resume " +
-                                     folder_.string() + " continues the run");
+                                     " and the rows before it are kept: make room, then " + options_.resume_command +
+                                     " " + folder_.string() + " continues the run");
     log_ << "error: " << message_ << "\n";
   }
 
@@ -377,11 +386,11 @@ class RunLoop {
       failure_ = std::current_exception();  // its own exception, as it was
     }
     status_ = RunStatus::failed;
-    message_ =
-        who + e.what() + "; " +
-        (checkpoint_steps_ < 0 ? "no checkpoint was written yet: " + fix + ", then start the run again"
-                               : "the checkpoint of step " + std::to_string(checkpoint_steps_) + " is kept: " + fix +
-                                     ", then lnt train --resume " + folder_.string() + " continues from it");
+    message_ = who + e.what() + "; " +
+               (checkpoint_steps_ < 0
+                    ? "no checkpoint was written yet: " + fix + ", then start the run again"
+                    : "the checkpoint of step " + std::to_string(checkpoint_steps_) + " is kept: " + fix + ", then " +
+                          options_.resume_command + " " + folder_.string() + " continues from it");
     log_ << "error: " << message_ << "\n";
   }
 
@@ -408,14 +417,16 @@ class RunLoop {
     if (context_.stop_requested() && within_budget()) {  // at its budget, a run is complete whatever was asked
       status_ = RunStatus::stopped;
       message_ = "stopped by " + context_.stopped_by() + " at step " + std::to_string(counters().env_steps) + " of " +
-                 std::to_string(config_.run.total_steps) + "; lnt train --resume " + folder_.string() + " goes on";
+                 std::to_string(config_.run.total_steps) + "; " + options_.resume_command + " " + folder_.string() +
+                 " goes on";
       log_ << message_ << "\n";
       return true;
     }
     if (const int signal = stop_signal()) {
       status_ = RunStatus::interrupted;
       message_ = "stopped by signal " + std::to_string(signal) + " (" + strsignal(signal) + ") at step " +
-                 std::to_string(counters().env_steps) + "; lnt train --resume " + folder_.string() + " continues it";
+                 std::to_string(counters().env_steps) + "; " + options_.resume_command + " " + folder_.string() +
+                 " continues it";
     } else if (options_.should_stop && options_.should_stop()) {
       status_ = RunStatus::interrupted;
       message_ = "stopped by the caller at step " + std::to_string(counters().env_steps) + "; resuming " +
@@ -498,6 +509,7 @@ class RunLoop {
   int64_t checkpoint_steps_ = -1;  // Env steps of the last checkpoint written or resumed from; -1: none.
   bool write_failed_ = false;
   bool broken_ = false;           // The environment or a callback failed: no more steps, no checkpoint.
+  bool abandoned_ = false;        // The caller ended the run inside an episode (RunAbandoned).
   bool callback_failed_ = false;  // ... and it was a callback.
   std::exception_ptr failure_;    // Its own exception.
   RunStatus status_ = RunStatus::completed;
@@ -535,7 +547,7 @@ RunResult train(Session& session, const std::filesystem::path& folder, bool resu
 RunResult train_run(const ExperimentConfig& config, const RunOptions& options) {
   std::ostream& log = options.log ? *options.log : std::cerr;
   if (const std::string warning = configure_runtime(); !warning.empty()) log << warning << "\n";
-  Session session(config);
+  Session session(config, options.forward_agent);
   if (session.config.run.check_env) check_before_training(session.config.env);
   const std::filesystem::path folder = std::filesystem::path(session.config.run.output_dir) / session.config.run.name;
   const FolderLock lock(folder, "lnt train");  // before anything in the folder is looked at
@@ -581,7 +593,7 @@ RunResult resume_run(const std::filesystem::path& folder, const std::vector<std:
         "run.checkpoint_every_steps and run.progress_every_seconds");
 
   if (const std::string warning = configure_runtime(); !warning.empty()) log << warning << "\n";
-  Session session(config);
+  Session session(config, options.forward_agent);
   const double wall = session.load_checkpoint(folder, from);
   const TrainerCounters& done = session.trainer->counters();
   // a run whose summary says completed has nothing left to do without a new budget (its last episode may

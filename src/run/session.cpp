@@ -16,14 +16,16 @@
 
 namespace lnt {
 
-Session::Session(const ExperimentConfig& c) : config(c) {
+Session::Session(const ExperimentConfig& c, const ForwardAgentFactory& forward_agent) : config(c) {
   resolve_config(config);
   trainer_config = config.trainer_config();
+  trainer_config.forward_learns_reset_steps = !forward_agent;  // the caller's learns from its own steps
   env = make_environment(config.env);
   eval_env = make_environment(config.env);
   const int64_t seed = config.run.seed;
-  forward = make_agent(config.forward, env->observation_space(), env->action_space(),
-                       derived_seed(seed, SeedUse::forward_agent), "forward");
+  forward = forward_agent ? forward_agent(*env)
+                          : make_agent(config.forward, env->observation_space(), env->action_space(),
+                                       derived_seed(seed, SeedUse::forward_agent), "forward");
   if (config.lnt.mode == Mode::lnt)
     reset = make_agent(config.reset, env->observation_space(), env->action_space(),
                        derived_seed(seed, SeedUse::reset_agent), "reset");

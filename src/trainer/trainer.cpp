@@ -101,7 +101,10 @@ void Trainer::note_failure(EpisodeRecord& record, const StepResult& result) {
 
 UpdateStats Trainer::learn_from_step(Agent& mine, const Action& action, const StepResult& result) {
   // with shared experience, the agent not in control learns from the step too, relabelled for its task
-  Agent* other = config_.share_experience ? (&mine == &forward_ ? reset_ : &forward_) : nullptr;
+  Agent* other = !config_.share_experience            ? nullptr
+                 : &mine == &forward_                 ? reset_
+                 : config_.forward_learns_reset_steps ? &forward_
+                                                      : nullptr;
   for (Agent* agent : {&mine, other}) {
     if (agent == &forward_)  // the forward agent bootstraps through truncations, not through terminals
       forward_.observe({observation_, action, result.reward, next_observation_, result.terminated});

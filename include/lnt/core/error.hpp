@@ -44,6 +44,14 @@ class CallbackError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The caller ended a run in the middle of an episode (a safety wrapper closed between two steps): the run
+// stops there, status "stopped", without an evaluation or a checkpoint of a state inside an episode; the last
+// checkpoint is kept.
+class RunAbandoned : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // A file that could not be written or renamed; the message names it and says why.
 class IoError : public std::runtime_error {
  public:

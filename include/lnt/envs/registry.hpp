@@ -29,6 +29,13 @@ struct EnvConfig {
   // A parameter the config does not set is absent here and takes its declared default.
   std::map<std::string, double> parameters;
 
+  // The config of environment `name`, every other field at its default.
+  static EnvConfig named(std::string name) {
+    EnvConfig config;
+    config.name = std::move(name);
+    return config;
+  }
+
   // The value of the environment's parameter `key`: the config's, else the one its spec declares.
   // Throws std::invalid_argument when the environment declares no such parameter.
   double parameter(const std::string& key) const;

@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,11 @@ class RunContext {
   // episodes (on_evaluation, on_episode, on_checkpoint, on_run_end) no update runs and it may act;
   // in on_step an update of it may be running on the other thread.
   Agent& forward_agent() const { return *forward_; }
+  // The observation of the run's current state: between episodes, where the next forward episode starts
+  // (after the reset phase or the hard reset); zeros before a fresh run's first episode.
+  std::span<const float> observation() const {
+    return observation_ ? std::span<const float>(*observation_) : std::span<const float>();
+  }
   // The deployed evaluation of the episode being reported, if one ran after it (set before on_evaluation).
   const std::optional<EvalResult>& evaluation() const { return evaluation_; }
 
@@ -63,6 +69,8 @@ class RunContext {
   void request_checkpoint() { checkpoint_requested_ = true; }
 
   // --- for the run that owns the context
+  // Where observation() reads (the trainer's).
+  void observe_from(const std::vector<float>* observation) { observation_ = observation; }
   // A deployed evaluation has run: it is the episode's, and every callback of `callbacks` hears of it.
   void publish_evaluation(const EvalResult& result, CallbackList& callbacks);
   // A new episode is being reported: it has no evaluation yet, no checkpoint asked for.
@@ -81,6 +89,7 @@ class RunContext {
   const ExperimentConfig& config_;
   const TrainerCounters& counters_;
   Agent* forward_;
+  const std::vector<float>* observation_ = nullptr;
   std::filesystem::path folder_;
   bool resumed_;
   bool checkpoint_requested_ = false;

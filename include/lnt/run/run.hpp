@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "lnt/config/config.hpp"
+#include "lnt/core/agent.hpp"
+#include "lnt/core/environment.hpp"
 #include "lnt/run/callbacks.hpp"
 #include "lnt/run/checkpoint_store.hpp"
 #include "lnt/run/run_summary.hpp"
@@ -30,6 +32,14 @@ struct RunOptions {
   // Called on every step, evaluation, episode and checkpoint (run/callbacks.hpp), in this order;
   // any may stop the run. A resume given the same callbacks gives them back their state.
   std::vector<std::shared_ptr<Callback>> callbacks;
+  // The caller's forward learner in place of the one the config's [agent] builds, made for the run's
+  // environment (the safety wrapper's stand-in for a learner outside lnt); empty: the config's.
+  std::function<std::unique_ptr<Agent>(const Environment& env)> forward_agent;
+  // Deployed evaluations of the forward agent (every run.eval_every_steps and the final one). Off, the
+  // summary's final evaluation has 0 episodes; the idle policy is still evaluated.
+  bool evaluate = true;
+  // What continues the run, in its messages ("... then lnt train --resume FOLDER continues it").
+  std::string resume_command = "lnt train --resume";
 };
 
 // The outcome of a run.

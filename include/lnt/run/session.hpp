@@ -7,6 +7,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 
 #include "lnt/config/config.hpp"
@@ -32,8 +33,12 @@ struct Session {
   // load_checkpoint (null: none).
   nlohmann::json callback_state;
 
-  // Build it all; throws ConfigError for a config the environment or agents reject.
-  explicit Session(const ExperimentConfig& config);
+  // The caller's forward agent, made for the session's environment (RunOptions::forward_agent).
+  using ForwardAgentFactory = std::function<std::unique_ptr<Agent>(const Environment& env)>;
+
+  // Build it all; throws ConfigError for a config the environment or agents reject. With
+  // `forward_agent`, the forward agent is the one it makes, not the config's [agent].
+  explicit Session(const ExperimentConfig& config, const ForwardAgentFactory& forward_agent = {});
   ~Session();  // Where FailureCritic is complete.
 
   // Write a new checkpoint generation of `folder` (checkpoint_store.hpp).

@@ -47,6 +47,9 @@ class Trainer {
   EpisodeRecord run_episode();
 
   const TrainerCounters& counters() const { return counters_; }
+  // The observation of the current state: between episodes, where the next forward episode starts (after
+  // the reset phase or the hard reset). The vector stays the same object for the trainer's life.
+  const std::vector<float>& observation() const { return observation_; }
   const TrainerConfig& config() const { return config_; }
   // True once stall_limit episodes in a row took no env step (every first
   // forward action vetoed) at the start itself, right after a hard reset:

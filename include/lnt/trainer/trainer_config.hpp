@@ -134,6 +134,9 @@ struct TrainerConfig : LntConfig {
   double reset_discount = 0.99;  // The reset agent's gamma: the phase records' discounted reset return.
   NonFinitePolicy non_finite = NonFinitePolicy::stop;  // [run] non_finite: a step with a value that is not finite.
   FailureAbortConfig failure;                          // Read when the trainer is given a failure estimator.
+  // With share_experience: the forward agent learns from the reset agent's steps too. Off for a forward
+  // learner outside lnt (a safety wrapper's caller), which learns from its own steps only.
+  bool forward_learns_reset_steps = true;
 };
 
 }  // namespace lnt
