@@ -16,3 +16,21 @@ def test_the_docs_quote_the_python_results():
     assert len(summaries) == 6
     resets = {p.name: json.loads(p.read_text())["counters"]["hard_resets"] for p in summaries}
     assert str([resets[f"lnt-seed{s}.summary.json"] for s in range(3)]) in table
+
+
+def test_the_docs_quote_the_safety_wrappers_example():
+    import dqn_safety_wrapper  # examples/python (conftest.py)
+
+    folder = SOURCE_DIR / "results" / "python-safety-wrapper"
+    table = (folder / "table.txt").read_text()
+    runs = json.loads((folder / "runs.json").read_text())
+    assert dqn_safety_wrapper.table(runs) == table  # the kept table is its runs' table
+    text = (SOURCE_DIR / "docs" / "python.md").read_text()
+    assert "```\n" + table + "```" in text, "docs/python.md does not quote results/python-safety-wrapper/table.txt"
+    for r in runs:
+        if r["mode"] == "wrapped":
+            summary = json.loads((folder / f"wrapped-seed{r['seed']}.summary.json").read_text())
+            assert summary["counters"]["hard_resets"] == r["hard_resets"]
+            assert summary["counters"]["forward_steps"] == r["forward_steps"]
+    mean = {m: sum(r["hard_resets"] for r in runs if r["mode"] == m) for m in ("plain", "wrapped")}
+    assert f"needed {round(100 * mean['wrapped'] / mean['plain'])}% of the hard resets" in text

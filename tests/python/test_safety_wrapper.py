@@ -83,3 +83,18 @@ def test_the_wrapper_ends_episodes_itself(tmp_path):
         env.step(2)
     with pytest.raises(lnt.UserError, match="lnt.hand_back = true needs lnt's forward agent"):
         lnt.SafetyWrapper(GRID, ["lnt.hand_back=true"], run_dir=tmp_path / "refused")
+
+
+def test_the_pytorch_example_runs_with_and_without_the_wrapper(tmp_path):
+    import dqn_safety_wrapper  # examples/python (conftest.py)
+
+    dqn_safety_wrapper.main([str(tmp_path), "1500"])
+    runs = json.loads((tmp_path / "runs.json").read_text())
+    assert [(r["mode"], r["seed"]) for r in runs] == [(m, s) for m in ("plain", "wrapped") for s in range(3)]
+    for r in runs:
+        assert r["env_steps"] >= 1500 and r["idle_return"] == -30.0
+        if r["mode"] == "wrapped":
+            summary = json.loads((tmp_path / f"wrapped-seed{r['seed']}" / "summary.json").read_text())
+            assert summary["counters"]["hard_resets"] == r["hard_resets"]
+    dqn_safety_wrapper.main(["--table", str(tmp_path)])  # rebuilt from runs.json
+    assert (tmp_path / "table.txt").read_text() == dqn_safety_wrapper.table(runs)
