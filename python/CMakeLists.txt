@@ -3,7 +3,7 @@
 # BUILD/python/lnt, so that PYTHONPATH=BUILD/python imports it; `pip install
 # ./python` builds the same (setup.py).
 pybind11_add_module(lnt_python MODULE NO_EXTRAS src/module.cpp src/environments.cpp src/training.cpp src/policies.cpp
-  src/callbacks.cpp src/safety_wrapper.cpp)
+  src/callbacks.cpp src/safety_wrapper.cpp src/tools.cpp)
 set_target_properties(lnt_python PROPERTIES OUTPUT_NAME _lnt
   LIBRARY_OUTPUT_DIRECTORY ${LNT_PYTHON_PACKAGE_DIR}/lnt)
 target_link_libraries(lnt_python PRIVATE lnt)

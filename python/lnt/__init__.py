@@ -37,7 +37,8 @@ except ImportError as _error:
 _lnt.set_share_dir(str(pathlib.Path(__file__).resolve().parent / "share"))
 
 __all__ = ["AbortMonitor", "Box", "Callback", "Discrete", "Env", "EnvironmentError", "Policy", "RunContext",
-           "RunResult", "SafetyWrapper", "StopOnReturn", "UserError", "check_environment", "configs", "envs", "make", "register_env", "resume",
+           "Evaluation", "RunResult", "SafetyWrapper", "StopOnReturn", "SweepResult", "UserError", "check_environment",
+           "configs", "envs", "evaluate", "export", "make", "sweep", "register_env", "resume",
            "train"]
 
 
@@ -265,6 +266,76 @@ def train(config, overrides: Sequence[str] = (), env: Optional[str] = None,
         extra += [f"run.output_dir={run_dir.parent}", f"run.name={run_dir.name}"]
     folder, summary, _ = _lnt.train(str(config), extra, progress, plots, overwrite, list(callbacks), text)
     return _result(folder, summary)
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """A deployed evaluation: the mean return with its 95% interval (a bootstrap of the episodes' returns,
+    10,000 resamples, seed 0), success and irreversible rates, and the idle policy's (the zero action)
+    mean return on the same episodes."""
+    episodes: int
+    mean_return: float
+    interval: tuple
+    success_rate: float
+    irreversible_rate: float
+    idle_return: float
+    returns: list = field(repr=False)
+
+
+def _interval(returns, level: float = 0.95, resamples: int = 10_000) -> tuple:
+    r = np.asarray(returns, dtype=np.float64)
+    if len(r) < 2:
+        return (float(r.mean()), float(r.mean())) if len(r) else (math.nan, math.nan)
+    means = r[np.random.default_rng(0).integers(len(r), size=(resamples, len(r)))].mean(axis=1)
+    low, high = np.quantile(means, [(1 - level) / 2, (1 + level) / 2])
+    return float(low), float(high)
+
+
+def evaluate(target, episodes: int = 20, *, env: Optional[str] = None, horizon: int = 0,
+             seed: int = 0) -> Evaluation:
+    """The deployed evaluation of a run folder's forward policy (on the episodes of the run's own
+    evaluations, as `lnt eval`), or of a policy (a callable observation -> action, or an lnt.Policy) on
+    the registered environment `env` (`horizon` 0: its own; episode e from the start of seed + e),
+    beside the idle policy's on the same episodes."""
+    if isinstance(target, (str, pathlib.Path)):
+        deployed, idle = _lnt.evaluate_run(str(target), int(episodes))
+    else:
+        policy = target.act if isinstance(target, Policy) else target
+        if env is None:
+            raise UserError("lnt.evaluate(policy, ...): name the environment it acts in (env=...)")
+        deployed, idle = _lnt.evaluate_policy(policy, env, int(horizon), int(episodes), int(seed))
+    return Evaluation(episodes=deployed["episodes"], mean_return=deployed["mean_return"],
+                      interval=_interval(deployed["returns"]), success_rate=deployed["success_rate"],
+                      irreversible_rate=deployed["irreversible_rate"], idle_return=idle["mean_return"],
+                      returns=list(deployed["returns"]))
+
+
+def export(run_dir, out=None) -> list:
+    """`lnt export`: the run folder's policies and abort test as ONNX models with export.json and
+    check.json, into `out` (default: the run folder's export/); returns the files written."""
+    return [pathlib.Path(f) for f in _lnt.export_run(str(run_dir), "" if out is None else str(out))]
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """A sweep: its folder, its table (its table.txt) and what its report printed."""
+    folder: pathlib.Path
+    table: str
+    report: str = field(repr=False)
+
+
+def sweep(configs, overrides: Sequence[str] = (), *, grid: Sequence[str] = (), seeds: int = 0, tier: str = "",
+          out=None, overwrite: bool = False, progress: bool = False) -> SweepResult:
+    """`lnt sweep` in this process: config files (or one experiment file at `tier`) x `grid` axes
+    ("key=v1,v2") x seeds 0..seeds-1 (0: the experiment's, 3 for configs), one run after the other, with
+    lnt sweep's folder, plan, table, JSON and figures. A run finished before is kept, a stopped one
+    resumed; a Python environment registered in this process may be used."""
+    if isinstance(configs, (str, pathlib.Path)):
+        configs = [configs]
+    folder, report = _lnt.sweep([str(c) for c in configs], list(overrides), list(grid), int(seeds), tier,
+                                "" if out is None else str(out), overwrite, progress)
+    folder = pathlib.Path(folder)
+    return SweepResult(folder=folder, table=(folder / "table.txt").read_text(), report=report)
 
 
 def _config_source(config, overrides: Sequence[str], run_dir) -> tuple:

@@ -36,4 +36,5 @@ PYBIND11_MODULE(_lnt, m) {
   bind_training(m);
   bind_policies(m);
   bind_safety_wrapper(m);
+  bind_tools(m);
 }

@@ -66,5 +66,6 @@ void bind_training(py::module_& m);
 void bind_callbacks(py::module_& m);
 void bind_policies(py::module_& m);
 void bind_safety_wrapper(py::module_& m);
+void bind_tools(py::module_& m);
 
 }  // namespace lnt::python
