@@ -79,6 +79,9 @@ set_source_files_properties(src/agents/ensemble_pass.cpp src/agents/fused_adam.c
 # LibTorch's headers dominate the build: parse them once per target.
 target_precompile_headers(lnt PRIVATE <torch/torch.h>)
 set_target_properties(lnt PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# A program linked with lnt exports lnt's symbols, as the lnt binary does: a plugin (built against
+# lnt::plugin, with no copy of lnt) that it loads resolves its calls into the program's one copy.
+target_link_options(lnt INTERFACE "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:LINKER:--export-dynamic>")
 
 # The plot script ships with the library; the binary finds it beside itself
 # (build tree) or under share/lnt (install tree).

@@ -55,6 +55,10 @@ set_tests_properties(SlurmCluster.Stop PROPERTIES FIXTURES_CLEANUP slurm LABELS 
 # A plugin that marks its loading, for the tests of what loads a folder's recorded plugins.
 add_library(lnt_test_marker_plugin MODULE ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/plugins/marker_plugin.cpp)
 target_include_directories(lnt_test_marker_plugin PRIVATE ${PROJECT_SOURCE_DIR}/include)
+# A plugin that registers an environment (the 4x4 gridworld, as "plugin-gridworld"): the tests of a
+# plugin's run folder loaded by a program linked with lnt and by Python.
+add_library(lnt_test_grid_plugin MODULE ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/plugins/grid_plugin.cpp)
+target_link_libraries(lnt_test_grid_plugin PRIVATE lnt::plugin)
 
 foreach(label unit learning cli slurm)
   string(TOUPPER ${label} upper)
@@ -66,8 +70,9 @@ foreach(label unit learning cli slurm)
     LNT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LNT_BINARY="$<TARGET_FILE:lnt_cli>")
   if(NOT label STREQUAL unit)
-    add_dependencies(${target} lnt_cli lnt_test_marker_plugin)  # they run the binary
-    target_compile_definitions(${target} PRIVATE LNT_MARKER_PLUGIN="$<TARGET_FILE:lnt_test_marker_plugin>")
+    add_dependencies(${target} lnt_cli lnt_test_marker_plugin lnt_test_grid_plugin)  # they run the binary
+    target_compile_definitions(${target} PRIVATE LNT_MARKER_PLUGIN="$<TARGET_FILE:lnt_test_marker_plugin>"
+                                                 LNT_GRID_PLUGIN="$<TARGET_FILE:lnt_test_grid_plugin>")
   endif()
   if(label STREQUAL unit)
     foreach(file ${LNT_UNIT_TESTS})
@@ -107,7 +112,8 @@ if(LNT_PYTHON)
   add_test(NAME Python.PytestSuite
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(Python.PytestSuite PROPERTIES LABELS python ENVIRONMENT
-    "PYTHONPATH=${LNT_PYTHON_PACKAGE_DIR};PYTHONDONTWRITEBYTECODE=1;LNT_SOURCE_DIR=${PROJECT_SOURCE_DIR};LNT_BINARY=$<TARGET_FILE:lnt_cli>")
+    "PYTHONPATH=${LNT_PYTHON_PACKAGE_DIR};PYTHONDONTWRITEBYTECODE=1;LNT_SOURCE_DIR=${PROJECT_SOURCE_DIR};LNT_BINARY=$<TARGET_FILE:lnt_cli>;LNT_GRID_PLUGIN=$<TARGET_FILE:lnt_test_grid_plugin>")
+  add_dependencies(lnt_python lnt_test_grid_plugin)  # the suite loads it
   add_test(NAME Python.PipInstallsThePackageIntoAVenv
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/pip_install.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
             ${PROJECT_BINARY_DIR}/pip_check)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import pathlib
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping, Optional, Sequence
@@ -24,7 +25,14 @@ __version__ = _build.VERSION
 try:
     import numpy as np
 
-    from . import _lnt
+    # lnt's symbols are the process's: a plugin (built against lnt::plugin, with no copy of lnt) that
+    # lnt loads resolves its calls into this module's copy, the one copy of lnt in the process
+    _dlopen_flags = sys.getdlopenflags()
+    sys.setdlopenflags(_dlopen_flags | os.RTLD_GLOBAL)
+    try:
+        from . import _lnt
+    finally:
+        sys.setdlopenflags(_dlopen_flags)
     from ._lnt import AbortMonitor, EnvironmentError, Policy, RunContext, UserError
 except ImportError as _error:
     _running = f"{sys.version_info.major}.{sys.version_info.minor}"
@@ -35,10 +43,23 @@ except ImportError as _error:
 
 # the package's own copy of the plot script, for plots=True
 _lnt.set_share_dir(str(pathlib.Path(__file__).resolve().parent / "share"))
+# the plugins LNT_PLUGINS lists (A.so:B.so), as the lnt binary loads them
+_lnt.load_plugins_from_environment()
+
+
+def load_plugin(path) -> None:
+    """Load an lnt plugin (a shared library defining LNT_PLUGIN: its environments and algorithms), as
+    `lnt --plugin PATH`; once per file. A run folder of its environment then loads (lnt.Policy.load)."""
+    _lnt.load_plugin(str(path))
+
+
+def trust_plugins(trust: bool = True) -> None:
+    """Let the plugins a run folder records (plugins.txt) load without being named (`--trust-plugins`)."""
+    _lnt.trust_recorded_plugins(bool(trust))
 
 __all__ = ["AbortMonitor", "Box", "Callback", "Discrete", "Env", "EnvironmentError", "Policy", "RunContext",
            "Evaluation", "RunResult", "SafetyWrapper", "StopOnReturn", "SweepResult", "UserError", "check_environment",
-           "configs", "envs", "evaluate", "export", "make", "sweep", "register_env", "resume",
+           "configs", "envs", "evaluate", "export", "load_plugin", "make", "sweep", "trust_plugins", "register_env", "resume",
            "train"]
 
 

@@ -77,6 +77,9 @@ void bind_training(py::module_& m) {
          const py::list& callbacks) { return run({}, overrides, run_dir, progress, plots, false, callbacks); },
       py::arg("run_dir"), py::arg("overrides"), py::arg("progress"), py::arg("plots"),
       py::arg("callbacks") = py::list());
+  m.def("load_plugin", &load_plugin, py::arg("path"));
+  m.def("load_plugins_from_environment", &load_plugins_from_environment);
+  m.def("trust_recorded_plugins", &trust_recorded_plugins, py::arg("trust"));
   m.def(
       "set_share_dir", [](const std::string& dir) { set_package_share_dir(dir); }, py::arg("dir"),
       "Where the plot script lnt_plot.py is (the package's own copy).");
