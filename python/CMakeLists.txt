@@ -2,8 +2,8 @@
 # beside lnt/__init__.py and the plot script (lnt/share), assembled in
 # BUILD/python/lnt, so that PYTHONPATH=BUILD/python imports it; `pip install
 # ./python` builds the same (setup.py).
-pybind11_add_module(lnt_python MODULE NO_EXTRAS src/module.cpp src/environments.cpp src/training.cpp src/policies.cpp
-  src/callbacks.cpp src/safety_wrapper.cpp src/tools.cpp)
+pybind11_add_module(lnt_python MODULE NO_EXTRAS src/module.cpp src/environments.cpp src/python_env.cpp src/training.cpp
+  src/policies.cpp src/callbacks.cpp src/safety_wrapper.cpp src/tools.cpp)
 set_target_properties(lnt_python PROPERTIES OUTPUT_NAME _lnt
   LIBRARY_OUTPUT_DIRECTORY ${LNT_PYTHON_PACKAGE_DIR}/lnt)
 target_link_libraries(lnt_python PRIVATE lnt)
@@ -26,3 +26,11 @@ add_custom_command(OUTPUT ${package}/__init__.py ${package}/share/lnt_plot.py
   COMMENT "Assembling the Python package lnt in ${LNT_PYTHON_PACKAGE_DIR}")
 add_custom_target(lnt_python_files ALL DEPENDS ${package}/__init__.py ${package}/share/lnt_plot.py)
 add_dependencies(lnt_python lnt_python_files)
+
+# The lnt binary's Python (a config's env.python): the same adapter, in an interpreter the binary embeds
+add_library(lnt_python_embed STATIC src/python_env.cpp src/embedded.cpp)
+target_link_libraries(lnt_python_embed PUBLIC lnt pybind11::embed)
+target_include_directories(lnt_python_embed PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(lnt_python_embed PRIVATE -Wall -Wextra)
+target_link_libraries(lnt_cli PRIVATE lnt_python_embed)
+target_compile_definitions(lnt_cli PRIVATE LNT_EMBEDDED_PYTHON)

@@ -13,6 +13,7 @@
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/envs/check_environment.hpp"
+#include "lnt/envs/python_envs.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/sweep/experiment_plan.hpp"
 #include "lnt/sweep/run_metrics.hpp"
@@ -195,7 +196,10 @@ int run_metrics_list(bool markdown) {
 
 int run_check_env(const std::vector<std::string>& names, int64_t steps) {
   std::vector<const EnvSpec*> specs;
-  for (const auto& name : names) specs.push_back(&EnvRegistry::global().get(name));
+  // "package.module:Factory" is a Python environment by import path, named here by the user
+  for (const auto& name : names)
+    specs.push_back(&EnvRegistry::global().get(
+        name.find(':') == std::string::npos ? name : require_python_env(name, /*from_run_folder=*/false)));
   if (names.empty())
     for (const EnvSpec& spec : EnvRegistry::global().all()) specs.push_back(&spec);
   CheckOptions options;
@@ -255,7 +259,7 @@ class CheckEnvCommand : public Subcommand {
  public:
   explicit CheckEnvCommand(CLI::App& app)
       : Subcommand(app.add_subcommand("check-env", "run the conformance checks on registered environments")) {
-    command_->add_option("names", names_, "environments (default: all)");
+    command_->add_option("names", names_, "environments (default: all); package.module:Factory imports a Python one");
     command_->add_option("--steps", steps_, "random steps per reset reward")
         ->check(CLI::Range(int64_t{1}, int64_t{10000000}));
   }

@@ -43,6 +43,7 @@
 #include "lnt/envs/grid_cells.hpp"
 #include "lnt/envs/gridworld.hpp"
 #include "lnt/envs/pendulum.hpp"
+#include "lnt/envs/python_envs.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/envs/rewards.hpp"
 #include "lnt/render/view.hpp"

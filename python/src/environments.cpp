@@ -66,80 +66,6 @@ class LntEnv {
   std::mt19937_64 rng_;
 };
 
-// A Python object with the Gymnasium API, as an lnt::Environment. Every call takes the GIL;
-// a Python exception is kept (python_error()) and stops the run.
-class PythonEnv : public Environment {
- public:
-  PythonEnv(std::string name, py::object env) : name_(std::move(name)), env_(std::move(env)) {
-    observation_space_ = space_from_python(env_.attr("observation_space"), name_ + ".observation_space");
-    action_space_ = space_from_python(env_.attr("action_space"), name_ + ".action_space");
-  }
-  ~PythonEnv() override {
-    py::gil_scoped_acquire gil;
-    env_ = py::object();
-  }
-
-  const Space& observation_space() const override { return observation_space_; }
-  const Space& action_space() const override { return action_space_; }
-
-  void reset(uint64_t seed, std::span<float> observation) override {
-    py::gil_scoped_acquire gil;
-    guarded([&] {
-      py::object result = env_.attr("reset")(py::arg("seed") = seed);
-      copy_observation(py::tuple(result)[0], observation);
-    });
-  }
-
-  StepResult step(const Action& action, std::span<float> observation) override {
-    py::gil_scoped_acquire gil;
-    StepResult r;
-    guarded([&] {
-      py::tuple out(env_.attr("step")(action_object(action)));
-      if (out.size() != 5)
-        throw UserError(name_ + ".step must return (observation, reward, terminated, truncated, info)");
-      copy_observation(out[0], observation);
-      r.reward = out[1].cast<double>();
-      r.terminated = out[2].cast<bool>();
-      py::dict info = out[4].cast<py::dict>();
-      if (!info.contains("reset_reward"))
-        throw UserError("environment '" + name_ + "': the info of step() has no 'reset_reward'");
-      r.reset_reward = info["reset_reward"].cast<double>();
-      if (info.contains("reset_done")) r.reset_done = info["reset_done"].cast<bool>();
-      if (info.contains("irreversible")) r.irreversible = info["irreversible"].cast<bool>();
-      if (info.contains("cost")) r.cost = info["cost"].cast<double>();
-      if (info.contains("success")) r.success = info["success"].cast<bool>();
-    });
-    return r;
-  }
-
-  std::vector<double> save_state() const override {
-    py::gil_scoped_acquire gil;
-    if (!py::hasattr(env_, "get_state")) return {};
-    std::vector<double> state;
-    guarded([&] { state = env_.attr("get_state")().cast<std::vector<double>>(); });
-    return state;
-  }
-  void load_state(const std::vector<double>& state) override {
-    py::gil_scoped_acquire gil;
-    if (!py::hasattr(env_, "set_state")) return;
-    guarded([&] { env_.attr("set_state")(state); });
-  }
-
- private:
-  void copy_observation(const py::handle& value, std::span<float> observation) const {
-    auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(value);
-    if (!a) PyErr_Clear();  // not numbers: said below, in lnt's words
-    if (!a || a.size() != static_cast<py::ssize_t>(observation.size()))
-      throw UserError("environment '" + name_ + "': an observation must have " + std::to_string(observation.size()) +
-                      " numbers");
-    std::copy_n(a.data(), observation.size(), observation.begin());
-  }
-
-  std::string name_;
-  py::object env_;
-  Space observation_space_, action_space_;
-};
-
 }  // namespace
 
 py::dict space_dict(const Space& s) {
@@ -166,16 +92,6 @@ py::dict info_dict(const StepResult& r) {
   return info;
 }
 
-Space space_from_python(const py::handle& space, const std::string& what) {
-  if (py::hasattr(space, "n")) return Space::discrete(space.attr("n").cast<int64_t>());
-  if (!py::hasattr(space, "low") || !py::hasattr(space, "high"))
-    throw UserError(what + " is neither Discrete (n) nor Box (low, high)");
-  auto flat = [](const py::handle& v) {
-    return py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(v).cast<std::vector<float>>();
-  };
-  return Space::box(flat(space.attr("low").attr("flatten")()), flat(space.attr("high").attr("flatten")()));
-}
-
 void read_action(const Space& space, const py::handle& value, Action& action) {
   if (space.is_discrete()) {
     // an integer (Python's or numpy's): PyNumber_Index refuses 1.7 and "3"
@@ -195,33 +111,6 @@ void read_action(const Space& space, const py::handle& value, Action& action) {
   if (!a || a.ndim() != 1 || a.size() != space.flat_size())
     throw py::value_error("the action must have shape (" + std::to_string(space.flat_size()) + ",)");
   std::copy_n(a.data(), a.size(), action.values.begin());
-}
-
-void register_env(const std::string& name, py::object factory, int64_t horizon, py::list reset_rewards,
-                  const std::string& description, bool starts_in_reset_set) {
-  EnvSpec spec;
-  spec.name = name;
-  spec.description = description.empty() ? "a Python environment" : description;
-  spec.tags = {"python"};
-  spec.default_horizon = horizon;
-  spec.starts_in_reset_set = starts_in_reset_set;
-  if (!reset_rewards.empty()) {
-    spec.reset_rewards.clear();
-    for (const auto& r : reset_rewards) {
-      py::tuple t = r.cast<py::tuple>();
-      spec.reset_rewards.push_back({t[0].cast<std::string>(), t[1].cast<double>(), t[2].cast<double>()});
-    }
-  }
-  // kept for the life of the process: the registry outlives the interpreter, and must not
-  // release a Python object after it
-  PyObject* made = factory.release().ptr();
-  spec.make = [name, made](const EnvConfig&) -> std::unique_ptr<Environment> {
-    py::gil_scoped_acquire gil;
-    py::object env;
-    guarded([&] { env = py::reinterpret_borrow<py::object>(made)(); });
-    return std::make_unique<PythonEnv>(name, env);
-  };
-  EnvRegistry::global().add(std::move(spec));
 }
 
 // The C++ loop's trajectory of `name` from reset(seed) under `actions` (one row each):
@@ -268,8 +157,14 @@ void bind_environments(py::module_& m) {
       .def("reset", &LntEnv::reset, py::arg("seed") = py::none())
       .def("step", &LntEnv::step, py::arg("action"))
       .def("step_into", &LntEnv::step_into, py::arg("action"), py::arg("out"));
-  m.def("register_env", &register_env, py::arg("name"), py::arg("factory"), py::arg("horizon"),
-        py::arg("reset_rewards"), py::arg("description"), py::arg("starts_in_reset_set"));
+  m.def(
+      "register_env",
+      [](const std::string& name, py::object factory, int64_t horizon, py::list reset_rewards,
+         const std::string& description, bool starts_in_reset_set) {
+        register_env(name, std::move(factory), horizon, std::move(reset_rewards), description, starts_in_reset_set);
+      },
+      py::arg("name"), py::arg("factory"), py::arg("horizon"), py::arg("reset_rewards"), py::arg("description"),
+      py::arg("starts_in_reset_set"));
   m.def("env_names", [] { return EnvRegistry::global().names(); });
 }
 

@@ -2,18 +2,10 @@
 // released, lnt's environments, Python environments, trained policies.
 #include "module.hpp"
 
-namespace lnt::python {
-
-std::optional<py::error_already_set>& kept_python_error() {
-  // never destroyed: it must not release a Python object after the interpreter is gone
-  static auto* kept = new std::optional<py::error_already_set>();
-  return *kept;
-}
-
-}  // namespace lnt::python
-
 PYBIND11_MODULE(_lnt, m) {
   using namespace lnt::python;
+  // a config's env.python ("package.module:Factory") is imported by this interpreter
+  lnt::set_python_env_importer(import_python_env);
   m.doc() = "lnt's C++ core: Leave No Trace training, environments and trained policies";
   py::register_exception<lnt::UserError>(m, "UserError", PyExc_ValueError);
   py::register_exception<lnt::EnvironmentError>(m, "EnvironmentError", PyExc_RuntimeError);

@@ -58,8 +58,12 @@ Space space_from_python(const py::handle& space, const std::string& what);
 // A Python action (an integer, or an array of the box's size) into `action`; ValueError otherwise.
 void read_action(const Space& space, const py::handle& value, Action& action);
 // Add a Python environment factory to lnt's registry.
+// (`parameters`: the factory's keyword arguments, given from [env]; python_env.cpp.)
 void register_env(const std::string& name, py::object factory, int64_t horizon, py::list reset_rewards,
-                  const std::string& description, bool starts_in_reset_set);
+                  const std::string& description, bool starts_in_reset_set, std::vector<EnvParameter> parameters = {});
+// Import env.python's "package.module:Factory" and register it under that name: its attributes horizon
+// (required), reset_rewards, description and starts_in_reset_set, its keyword arguments the parameters.
+void import_python_env(const std::string& path);
 
 void bind_environments(py::module_& m);
 void bind_training(py::module_& m);

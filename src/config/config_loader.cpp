@@ -12,6 +12,7 @@
 
 #include "config/toml_fields.hpp"
 #include "lnt/core/error.hpp"
+#include "lnt/envs/python_envs.hpp"
 
 namespace lnt {
 namespace {
@@ -74,6 +75,7 @@ EnvConfig read_env(const toml::table& root) {
   EnvConfig env;
   toml_fields::Reader s(section_table(root, "env"), "env");
   env.fields(s);
+  if (!env.python.empty()) env.name = require_python_env(env.python, ReadingRunFolder::active());
   const EnvSpec* spec = EnvRegistry::global().find(env.name);
   if (!spec) return env;
   for (const EnvParameter& p : spec->parameters) {

@@ -19,6 +19,7 @@
 #include "lnt/core/error.hpp"
 #include "lnt/core/plugins.hpp"
 #include "lnt/envs/check_environment.hpp"
+#include "lnt/envs/python_envs.hpp"
 #include "lnt/run/baseline.hpp"
 #include "lnt/run/build_info.hpp"
 #include "lnt/run/callbacks.hpp"
@@ -578,6 +579,7 @@ RunResult resume_run(const std::filesystem::path& folder, const std::vector<std:
   if (!std::filesystem::exists(config_path))
     throw UserError("'" + folder.string() + "' is not a run folder (no config.toml)");
   const FolderLock lock(folder, "lnt train --resume");
+  const ReadingRunFolder record;  // its env.python is imported only when named or trusted
   const ExperimentConfig saved = load_config(config_path.string());
   const ExperimentConfig config = load_config(config_path.string(), overrides);
   // only the budget and the bookkeeping may change: anything else would not be the same run

@@ -7,6 +7,7 @@
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/core/plugins.hpp"
+#include "lnt/envs/python_envs.hpp"
 #include "lnt/envs/registry.hpp"
 #include "lnt/run/checkpoint_store.hpp"
 #include "lnt/run/folders.hpp"
@@ -20,6 +21,7 @@ namespace {
 // The run's config with the agents' replay buffers at one transition: loading
 // only the networks needs none. A config whose agents have no such keys is read as it is.
 ExperimentConfig config_without_buffers(const fs::path& config_file) {
+  const ReadingRunFolder record;  // its env.python is imported only when named or trusted
   const std::vector<std::string> overrides{"forward.buffer_size=1", "forward.learning_starts=0", "reset.buffer_size=1",
                                            "reset.learning_starts=0"};
   try {

@@ -6,6 +6,7 @@
 
 #include "lnt/config/config_loader.hpp"
 #include "lnt/core/error.hpp"
+#include "lnt/envs/python_envs.hpp"
 #include "lnt/run/folders.hpp"
 #include "lnt/run/run_folder.hpp"
 #include "lnt/run/run_summary.hpp"
@@ -53,6 +54,7 @@ RunJob plan_job(PlannedRun run, const fs::path& out, bool overwrite) {
     const std::string planned = resolved(load_config(run.config, run.overrides));
     std::string saved;
     try {
+      const ReadingRunFolder record;
       saved = resolved(load_config(RunFolder(folder).config().string()));
     } catch (const ConfigError& e) {
       throw UserError("run folder '" + folder.string() + "' holds a config lnt cannot read (" + e.what() +

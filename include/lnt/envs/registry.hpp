@@ -21,6 +21,7 @@ namespace lnt {
 // Settings of the [env] section.
 struct EnvConfig {
   std::string name = "gridworld-4x4";
+  std::string python;  // An environment written in Python, by import path (envs/python_envs.hpp).
   int64_t horizon = 0;
   std::vector<std::string> map;
   std::string reset_reward;
@@ -42,6 +43,9 @@ struct EnvConfig {
 
   void fields(FieldVisitor& v) {
     v.string("name", name, false, "Registered environment name (lnt envs lists them).");
+    v.string("python", python, true,
+             "An environment written in Python, by import path: \"package.module:Factory\" (then also its "
+             "name); its keyword arguments are keys of [env]. Empty: none.");
     v.integer("horizon", horizon, {0, 1000000},
               "T: most steps of a forward and of a reset phase; 0: the environment's default.");
     v.string_list("map", map, "Gridworlds only: rows of S/F/H/G/A replacing the default map.");
