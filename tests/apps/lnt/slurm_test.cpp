@@ -181,6 +181,27 @@ TEST(Slurm, ASweepSurvivesRequeueTimeLimitAndKillAndCollectsTheLocalTable) {
   fs::remove_all(dir);
 }
 
+// A config that names a Python environment by import path (env.python): the Slurm tasks import it, in
+// the lnt binary's own Python, as lnt train does.
+TEST(Slurm, TasksImportThePythonEnvironmentTheConfigNames) {
+  const fs::path dir = temp_dir("slurm_python");
+  const fs::path out = dir / "ledge";
+  const Output submit = shell("PYTHONPATH=" LNT_SOURCE_DIR "/examples/python " LNT_BINARY " sweep " LNT_SOURCE_DIR
+                              "/examples/python/ledge-lnt.toml --seeds 2 --set run.total_steps=300 --backend slurm "
+                              "--slurm-cpus-per-task 1 --out " +
+                              out.string());
+  ASSERT_EQ(submit.code, 0) << submit.text;
+  const auto summary = [&](int seed) { return out / ("ledge-lnt-seed" + std::to_string(seed)) / "summary.json"; };
+  ASSERT_TRUE(wait_until([&] { return fs::exists(summary(0)) && fs::exists(summary(1)); }, 600))
+      << read_file(out / "logs" / "ledge-lnt-seed0.log");
+  for (int seed : {0, 1}) {
+    const std::string s = read_file(summary(seed));
+    EXPECT_NE(s.find("\"status\": \"completed\""), std::string::npos) << s;
+    EXPECT_NE(s.find("\"env\": \"ledge:Ledge\""), std::string::npos) << s;
+  }
+  fs::remove_all(dir);
+}
+
 TEST(Slurm, BadInputIsRefusedBeforeAnythingIsSubmitted) {
   const fs::path dir = temp_dir("slurm_bad");
   const std::string config = LNT_SOURCE_DIR "/configs/gridworld4x4-lnt.toml --seeds 1 --backend slurm";
