@@ -276,16 +276,10 @@ def train(config, overrides: Sequence[str] = (), env: Optional[str] = None,
     that already holds a run (`lnt train --overwrite`). `callbacks`: objects called on each step,
     evaluation, episode and checkpoint (see lnt.Callback); with none, the run never takes the GIL
     for them."""
-    extra = list(overrides)
-    text = ""
-    if isinstance(config, Mapping):
-        text, config = _toml_text(config), "the config dict"
+    file, text, extra = _config_source(config, overrides, run_dir)
     if env is not None:
         extra.append(f"env.name={env}")
-    if run_dir is not None:
-        run_dir = pathlib.Path(run_dir).absolute()
-        extra += [f"run.output_dir={run_dir.parent}", f"run.name={run_dir.name}"]
-    folder, summary, _ = _lnt.train(str(config), extra, progress, plots, overwrite, list(callbacks), text)
+    folder, summary, _ = _lnt.train(file, extra, progress, plots, overwrite, list(callbacks), text)
     return _result(folder, summary)
 
 
