@@ -32,12 +32,10 @@ py::dict evaluation_dict(const EvalResult& r, const std::vector<double>& returns
 // The deployed evaluation of `policy` on `env` and the idle policy's on the same episodes.
 py::tuple evaluate_both(Environment& env, const PolicyFunction& policy, int64_t horizon, int64_t episodes,
                         uint64_t seed) {
-  std::vector<double> returns, idle_returns;
+  std::vector<double> returns;
   const EvalResult deployed = evaluate(env, policy, horizon, episodes, seed, &returns);
-  const Action zero = Action::for_space(env.action_space());
-  const EvalResult idle = evaluate(
-      env, [&zero](std::span<const float>, Action& a) { a = zero; }, horizon, episodes, seed, &idle_returns);
-  return py::make_tuple(evaluation_dict(deployed, returns), evaluation_dict(idle, idle_returns));
+  const EvalResult idle = idle_evaluation(env, horizon, episodes, seed);
+  return py::make_tuple(evaluation_dict(deployed, returns), evaluation_dict(idle, {}));
 }
 
 // A run folder's forward policy, on the episodes of the run's own deployed evaluations.

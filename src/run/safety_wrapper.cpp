@@ -29,9 +29,9 @@ struct SafetyWrapper::Impl {
     episode_end,  // An episode ended: its progress.csv row is written; the next starts from observation().
     ended,        // The run ended (summary.json written, or it failed before it began).
   };
-  // A forward transition the run handed its forward agent.
+  // What the caller is handed of a forward transition the run gave its forward agent.
   struct ForwardTransition {
-    std::vector<float> observation, next_observation;
+    std::vector<float> next_observation;
     double reward = 0.0;
     bool terminal = false;
   };
@@ -54,14 +54,17 @@ struct SafetyWrapper::Impl {
   TrainerCounters final_counters;  // Once it ended.
   std::filesystem::path folder;
   // From the run to the caller.
-  std::vector<float> taken_at;          // The observation where the caller's latest action was proposed.
-  std::vector<ForwardTransition> seen;  // Forward transitions since the caller's latest action was taken.
-  TrainerCounters at_action;            // The counters when it was taken.
-  int64_t phase_episode = 0;            // The episode whose forward phase phase_steps counts.
-  int64_t phase_steps = 0;              // Its forward steps so far.
-  StepResult forward_result;            // The environment's answer to the latest forward step.
-  std::optional<RunResult> result;      // Once the run ended.
-  std::exception_ptr error;             // What train_run/resume_run threw, if it threw.
+  std::vector<float> taken_at;  // The observation where the caller's latest action was proposed.
+  // The forward transitions since the caller's latest action was taken: the first seen_count of `seen`,
+  // whose buffers are kept from step to step.
+  std::vector<ForwardTransition> seen;
+  size_t seen_count = 0;
+  TrainerCounters at_action;        // The counters when it was taken.
+  int64_t phase_episode = 0;        // The episode whose forward phase phase_steps counts.
+  int64_t phase_steps = 0;          // Its forward steps so far.
+  StepResult forward_result;        // The environment's answer to the latest forward step.
+  std::optional<RunResult> result;  // Once the run ended.
+  std::exception_ptr error;         // What train_run/resume_run threw, if it threw.
   // From the caller to the run.
   Action action;
   bool action_queued = false;  // The caller's action, for the run's next proposal.
@@ -109,9 +112,11 @@ class CallerAgent : public Agent {
   explicit CallerAgent(SafetyWrapper::Impl& wrapper) : wrapper_(wrapper) {}
   void act(std::span<const float> observation, bool explore, Action& action) override;
   void observe(const Transition& t) override {
-    wrapper_.seen.push_back({std::vector<float>(t.observation.begin(), t.observation.end()),
-                             std::vector<float>(t.next_observation.begin(), t.next_observation.end()), t.reward,
-                             t.terminal});
+    if (wrapper_.seen_count == wrapper_.seen.size()) wrapper_.seen.emplace_back();
+    SafetyWrapper::Impl::ForwardTransition& seen = wrapper_.seen[wrapper_.seen_count++];
+    seen.next_observation.assign(t.next_observation.begin(), t.next_observation.end());
+    seen.reward = t.reward;
+    seen.terminal = t.terminal;
     ++wrapper_.phase_steps;
   }
   // The caller learns from the step now, in its own time: the run waits.
@@ -148,7 +153,7 @@ void CallerAgent::act(std::span<const float> observation, bool explore, Action& 
                        std::to_string(w.run->counters().episodes));
   w.action_queued = false;
   w.taken_at.assign(observation.begin(), observation.end());
-  w.seen.clear();
+  w.seen_count = 0;
   w.at_action = w.run->counters();
   action = w.action;
 }
@@ -324,8 +329,8 @@ void SafetyWrapper::Impl::read_step(std::span<float> observation, StepResult& ou
     last.terminated = t.terminal;
     last.truncated = !t.terminal && phase_steps >= horizon;
     std::copy(t.next_observation.begin(), t.next_observation.end(), observation.begin());
-  } else if (last.early_abort && !seen.empty()) {  // the paper's transition: the episode goes on from there
-    const ForwardTransition& t = seen.back();
+  } else if (last.early_abort && seen_count > 0) {  // the paper's transition: the episode goes on from there
+    const ForwardTransition& t = seen[seen_count - 1];
     last.teleported = true;
     out.reward = t.reward;
     std::copy(t.next_observation.begin(), t.next_observation.end(), observation.begin());

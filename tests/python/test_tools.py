@@ -56,5 +56,7 @@ def test_sweep_runs_two_seeds_in_this_process_and_gives_its_table(tmp_path):
     runs = sorted(p.parent.name for p in result.folder.glob("*/summary.json"))
     assert runs == ["gridworld4x4-lnt-seed0", "gridworld4x4-lnt-seed1"]
     assert result.table == (result.folder / "table.txt").read_text() and "gridworld4x4-lnt" in result.table
+    written = {p: p.stat().st_mtime_ns for p in result.folder.glob("*/summary.json")}
     again = lnt.sweep(GRID, ["run.total_steps=600", "run.eval_every_steps=0"], seeds=2, out=tmp_path / "sweep")
-    assert again.table == result.table  # both runs finished before: kept
+    assert again.table == result.table
+    assert {p: p.stat().st_mtime_ns for p in written} == written  # both runs finished before: kept, not run again
