@@ -173,6 +173,10 @@ int run_loop_bench(const BenchOptions& o) {
   std::ostream& out = bench_text_stream(o);
   if (const std::string warning = configure_runtime(); !warning.empty()) std::cerr << warning << "\n";
   ExperimentConfig config = load_config(o.loop, o.overrides);
+  if (config.lnt.real_time_hz > 0.0)  // its steps wait for the clock, not for the updates it times
+    throw ConfigError(
+        "bench --loop times the synchronous loop; the real-time loop (lnt.real_time_hz) runs at its control "
+        "rate: lnt train writes its latencies and updates per env step into summary.json's real_time");
   Session session(config);
   LoopRun run;
   run.env = config.env.name;

@@ -54,7 +54,26 @@ void ActorCriticAgent::to_unit(std::span<const float> env_action, float* unit) c
     unit[i] = std::clamp((env_action[i] - low[i]) / scale[i] - 1.0f, -1.0f, 1.0f);
 }
 
-bool ActorCriticAgent::warming_up() const { return buffer_.size() < config_.replay.learning_starts; }
+bool ActorCriticAgent::warming_up() const {
+  return acting_copy_ ? published_warming_up_ : buffer_.size() < config_.replay.learning_starts;
+}
+
+std::unique_ptr<Agent> ActorCriticAgent::acting_copy(uint64_t seed) const {
+  std::unique_ptr<ActorCriticAgent> copy = unbuffered_twin(seed);
+  copy->acting_copy_ = true;
+  publish(*copy);
+  return copy;
+}
+
+void ActorCriticAgent::publish(Agent& to) const {
+  auto* copy = dynamic_cast<ActorCriticAgent*>(&to);
+  if (!copy || !copy->acting_copy_) throw std::invalid_argument("ActorCriticAgent::publish: not an acting copy");
+  copy->critics_->copy_parameters_from(*critics_);
+  copy->target_critics_->copy_parameters_from(*target_critics_);
+  // the copy is not const: its policy network is only reached through the const accessor
+  const_cast<EnsembleMlpImpl&>(copy->policy_network()).copy_parameters_from(policy_network());
+  copy->published_warming_up_ = warming_up();
+}
 
 void ActorCriticAgent::act(std::span<const float> observation, bool explore, Action& action) {
   float* unit = unit_action_.values.data();

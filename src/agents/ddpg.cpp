@@ -78,4 +78,11 @@ void DdpgAgent::algorithm_parts(Self& self, Archive& a) {
 void DdpgAgent::save_algorithm(archive::Writer& archive) const { algorithm_parts(*this, archive); }
 void DdpgAgent::load_algorithm(archive::Reader& archive) { algorithm_parts(*this, archive); }
 
+std::unique_ptr<ActorCriticAgent> DdpgAgent::unbuffered_twin(uint64_t seed) const {
+  DdpgConfig settings = ddpg_;
+  settings.base.replay.buffer_size = 1;
+  settings.base.replay.learning_starts = 1;
+  return std::make_unique<DdpgAgent>(settings, observation_space_, action_space_, seed, name_);
+}
+
 }  // namespace lnt

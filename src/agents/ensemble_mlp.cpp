@@ -68,7 +68,7 @@ torch::Tensor EnsembleMlpImpl::forward_members(const torch::Tensor& x, int64_t f
   return h;
 }
 
-void EnsembleMlpImpl::copy_parameters_from(EnsembleMlpImpl& other) {
+void EnsembleMlpImpl::copy_parameters_from(const EnsembleMlpImpl& other) {
   torch::NoGradGuard no_grad;
   auto mine = parameters();
   auto theirs = other.parameters();

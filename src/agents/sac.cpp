@@ -184,4 +184,11 @@ void SacAgent::algorithm_parts(Self& self, Archive& a) {
 void SacAgent::save_algorithm(archive::Writer& archive) const { algorithm_parts(*this, archive); }
 void SacAgent::load_algorithm(archive::Reader& archive) { algorithm_parts(*this, archive); }
 
+std::unique_ptr<ActorCriticAgent> SacAgent::unbuffered_twin(uint64_t seed) const {
+  SacConfig settings = sac_;
+  settings.base.replay.buffer_size = 1;
+  settings.base.replay.learning_starts = 1;
+  return std::make_unique<SacAgent>(settings, observation_space_, action_space_, seed, name_);
+}
+
 }  // namespace lnt

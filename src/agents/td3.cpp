@@ -75,4 +75,11 @@ void Td3Agent::algorithm_parts(Self& self, Archive& a) {
 void Td3Agent::save_algorithm(archive::Writer& archive) const { algorithm_parts(*this, archive); }
 void Td3Agent::load_algorithm(archive::Reader& archive) { algorithm_parts(*this, archive); }
 
+std::unique_ptr<ActorCriticAgent> Td3Agent::unbuffered_twin(uint64_t seed) const {
+  Td3Config settings = td3_;
+  settings.base.replay.buffer_size = 1;
+  settings.base.replay.learning_starts = 1;
+  return std::make_unique<Td3Agent>(settings, observation_space_, action_space_, seed, name_);
+}
+
 }  // namespace lnt

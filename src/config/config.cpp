@@ -37,6 +37,10 @@ void resolve_config(ExperimentConfig& c) {
         "failure.enabled: the failure critic vetoes forward actions, which only lnt.mode = \"lnt\" "
         "does (this config has lnt.mode = \"" +
         to_string(c.lnt.mode) + "\")");
+  if (c.failure.enabled && c.lnt.real_time_hz > 0.0)
+    throw ConfigError(
+        "lnt.real_time_hz: the real-time loop does not run the failure critic yet (its veto learns from every "
+        "step on the actor's thread); set failure.enabled = false or lnt.real_time_hz = 0");
   if (c.resolved) return;
   if (c.env.horizon == 0) c.env.horizon = spec.default_horizon;
   for (const EnvParameter& p : spec.parameters) c.env.parameters.emplace(p.name, p.value);  // the defaults

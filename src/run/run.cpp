@@ -157,12 +157,14 @@ class PeriodicEvaluation : public Callback {
   bool on_episode(RunContext& run, const EpisodeRecord&) override {
     if (next_ <= 0 || run.counters().env_steps < next_) return true;
     last_ = evaluate_policy();
+    // the real-time loop: the system was held still while the evaluation ran on its own environment
+    if (ControlClock* clock = session_.trainer->control_clock()) clock->hold();
     next_ = next_multiple(run.counters().env_steps, session_.config.run.eval_every_steps);
     run.publish_evaluation(*last_, *all_);
     return true;
   }
   EvalResult evaluate_policy() const {
-    return evaluate(*session_.eval_env, *session_.forward, session_.trainer_config.horizon,
+    return evaluate(*session_.eval_env, session_.acting_forward(), session_.trainer_config.horizon,
                     std::max<int64_t>(session_.config.run.eval_episodes, 1), seed_);
   }
 
@@ -242,7 +244,7 @@ class RunLoop {
         csv_(RunFolder(folder).progress(), /*append=*/resumed),
         phases_(RunFolder(folder).phases(), state_variable_names(*session.env), /*append=*/resumed),
         eval_seed_(evaluation_seed(config_.run.seed)),
-        context_(session.config, session.trainer->counters(), session.forward.get(), folder, resumed),
+        context_(session.config, session.trainer->counters(), &session.acting_forward(), folder, resumed),
         user_(std::make_shared<CallbackList>(options.callbacks)),
         evaluation_(std::make_shared<PeriodicEvaluation>(session, eval_seed_, last_eval_, options.evaluate)) {
     const TrainerCounters& c = session_.trainer->counters();
@@ -330,6 +332,7 @@ class RunLoop {
   void save_checkpoint() {
     session_.callback_state = options_.callbacks.empty() ? nlohmann::json() : user_->state();
     session_.save_checkpoint(folder_, clock_.seconds());
+    if (ControlClock* clock = session_.trainer->control_clock()) clock->hold();  // held still while it wrote
     checkpoint_steps_ = counters().env_steps;
     all_.on_checkpoint(context_);
   }
@@ -489,6 +492,11 @@ class RunLoop {
       log_ << "warning: " << e.what() << "; the summary has no phase figures\n";
     }
     s.build = build_info();
+    if (const ControlClock* clock = session_.trainer->control_clock()) {
+      nlohmann::json real_time = clock->summary();
+      if (session_.real_time) real_time["learner"] = session_.real_time->summary(c.env_steps);
+      s.real_time = real_time;
+    }
     return s;
   }
 
@@ -529,6 +537,8 @@ RunResult train(Session& session, const std::filesystem::path& folder, bool resu
   result.environment_failure = loop.environment_failure();
   result.callback_failure = loop.callback_failure();
   try {
+    if (const ControlClock* clock = session.trainer->control_clock())
+      write_file_atomically(RunFolder(folder).control(), clock->histogram_csv());
     write_file_atomically(RunFolder(folder).summary(), nlohmann::json(result.summary).dump(2) + "\n");
   } catch (const IoError& e) {
     log << "error: " << e.what() << "\n";

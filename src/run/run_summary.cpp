@@ -62,6 +62,7 @@ void to_json(nlohmann::json& j, const RunSummary& s) {
   if (s.protocol) j["protocol"] = to_string(*s.protocol);
   if (s.phases) j["phases"] = *s.phases;
   if (s.build) j["build"] = *s.build;
+  if (s.real_time) j["real_time"] = *s.real_time;
 }
 
 void from_json(const nlohmann::json& j, RunSummary& s) {
@@ -96,6 +97,8 @@ void from_json(const nlohmann::json& j, RunSummary& s) {
   if (j.contains("phases")) s.phases = j.at("phases").get<PhaseSummary>();
   s.build.reset();
   if (j.contains("build")) s.build = j.at("build");
+  s.real_time.reset();
+  if (j.contains("real_time")) s.real_time = j.at("real_time");
 }
 
 namespace {

@@ -3,6 +3,7 @@
 
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -32,8 +33,17 @@ Session::Session(const ExperimentConfig& c, const ForwardAgentFactory& forward_a
   if (config.failure.enabled)
     failure = std::make_unique<FailureCritic>(config.failure.critic, env->observation_space(), env->action_space(),
                                               derived_seed(seed, SeedUse::failure_critic));
-  trainer = std::make_unique<Trainer>(trainer_config, *env, *forward, reset.get(), derived_seed(seed, SeedUse::trainer),
-                                      failure.get());
+  Agent* trainer_forward = forward.get();
+  Agent* trainer_reset = reset.get();
+  if (trainer_config.real_time_hz > 0.0) {  // the trainer acts with stand-ins; the learner thread updates the agents
+    real_time = std::make_unique<RealTimeLearner>(*forward, reset.get(), env->observation_space().flat_size(),
+                                                  env->action_space(), derived_seed(seed, SeedUse::acting_copies));
+    trainer_forward = &real_time->forward();
+    trainer_reset = real_time->reset();
+    trainer_config.parallel_updates = false;  // the learner thread has the second core
+  }
+  trainer = std::make_unique<Trainer>(trainer_config, *env, *trainer_forward, trainer_reset,
+                                      derived_seed(seed, SeedUse::trainer), failure.get());
   abort_map = std::make_unique<AbortMap>(*env);
   abort_map->attach(*trainer);
 }
@@ -84,6 +94,8 @@ int64_t checkpoint_steps(const std::filesystem::path& dir) {
 }  // namespace
 
 void Session::save_checkpoint(const std::filesystem::path& folder, double wall_seconds) const {
+  std::optional<RealTimeLearner::Hold> hold;  // the learner waits; its agents hold every step sent
+  if (real_time) hold.emplace(*real_time);
   const std::filesystem::path staging = begin_checkpoint(folder);
   try {
     save_agent(*forward, staging / "forward.pt");
@@ -95,6 +107,7 @@ void Session::save_checkpoint(const std::filesystem::path& folder, double wall_s
                          {"wall_seconds", wall_seconds}};
     if (abort_map->active()) state["aborts_by_cell"] = abort_map->state();
     if (!callback_state.is_null()) state["callbacks"] = callback_state;
+    if (real_time) state["real_time_learner"] = real_time->state();
     write_file_atomically(RunFolder::trainer_state(staging), state.dump(1) + "\n");
     commit_checkpoint(folder);
   } catch (const IoError&) {
@@ -132,12 +145,16 @@ double Session::load_checkpoint(const std::filesystem::path& folder, CheckpointG
   if (state["env_state"].is_null())
     throw UserError("environment '" + config.env.name +
                     "' does not save its state (Environment::save_state), so this run cannot be resumed");
+  std::optional<RealTimeLearner::Hold> hold;
+  if (real_time) hold.emplace(*real_time);
   load_agent(*forward, dir / "forward.pt");
   if (reset) load_agent(*reset, dir / "reset.pt");
+  if (real_time) real_time->publish_all();
   if (failure) load_agent(*failure, dir / "failure.pt");
   trainer->load_state(state["trainer"]);
   abort_map->load_state(state);
   env->load_state(state["env_state"].get<std::vector<double>>());
+  if (real_time && state.contains("real_time_learner")) real_time->load_state(state["real_time_learner"]);
   callback_state = state.contains("callbacks") ? state["callbacks"] : nlohmann::json();
   return state.value("wall_seconds", 0.0);
 }

@@ -67,7 +67,8 @@ int archive_sweep(const fs::path& folder, const fs::path& dest) {
     for (const auto& [file, into] : {std::pair{source.summary(), copy.summary()},
                                      {source.config(), copy.config()},
                                      {source.progress(), copy.progress()},
-                                     {source.phases(), copy.phases()}})
+                                     {source.phases(), copy.phases()},
+                                     {source.control(), copy.control()}})
       if (fs::exists(file, ec)) copy_into(file, into);
     ++copied;
   }

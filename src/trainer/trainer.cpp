@@ -49,6 +49,7 @@ Trainer::Trainer(const TrainerConfig& config, Environment& env, Agent& forward_a
           "and this reset agent has none (TargetCritics)");
   }
   if (failure) failure_.emplace(config_.failure, *failure, env_.action_space());
+  if (config_.real_time_hz > 0.0) clock_.emplace(config_.real_time_hz);
 }
 
 Trainer::~Trainer() = default;
@@ -72,6 +73,7 @@ void Trainer::hard_reset() {
   if (const std::optional<NonFiniteValue> bad = non_finite_value(StepResult{}, observation_))
     throw EnvironmentError("hard reset after env step " + std::to_string(counters_.env_steps) + ": reset() returned " +
                            bad->describe());
+  if (clock_) clock_->hold();  // a person puts the system back: the next step starts a new tick
   at_reset_state_ = true;
   in_irreversible_ = false;
   fresh_start_ = true;

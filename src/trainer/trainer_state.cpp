@@ -68,6 +68,7 @@ nlohmann::json Trainer::state() const {
     state["forward_action"] = forward_action_.values;
     state["forward_action_index"] = forward_action_.index;
   }
+  if (clock_) state["control_clock"] = clock_->state();
   return state;
 }
 
@@ -88,6 +89,7 @@ void Trainer::load_state(const nlohmann::json& state) {
     read_member("forward_action", state.at("forward_action"), forward_action_.values);
     forward_action_.index = state.at("forward_action_index").get<int64_t>();
   }
+  if (clock_ && state.contains("control_clock")) clock_->load_state(state.at("control_clock"));
 }
 
 }  // namespace lnt

@@ -18,12 +18,14 @@ std::string Trainer::step_context() const {
 StepResult Trainer::step_environment(const Action& action) {
   StepResult result;
   {
+    if (clock_) clock_->before_step();  // the real-time loop: the step waits for its tick
     Stopwatch time(timing(&TrainerProfile::env));
     try {
       result = env_.step(action, next_observation_);
     } catch (const std::exception& e) {  // the environment's own exception goes on nested in it
       std::throw_with_nested(EnvironmentError(step_context() + ": step() threw: " + e.what()));
     }
+    if (clock_) clock_->after_step();
   }
   if (!result.failure) {
     if (const std::optional<NonFiniteValue> bad = non_finite_value(result, next_observation_)) {

@@ -15,6 +15,7 @@
 #include "lnt/agents/td3.hpp"
 #include "lnt/core/error.hpp"
 #include "lnt/trainer/update_worker.hpp"
+#include "support/actor_critics.hpp"
 #include "support/scripted.hpp"
 #include "support/work_shares.hpp"
 
@@ -72,23 +73,9 @@ TEST(ActorCritic, TargetsFollowTau) {
   EXPECT_TRUE(torch::allclose(target->weight, online->weight));
 }
 
-// The shared settings of whichever actor-critic `c` holds.
-ActorCriticConfig& base_of(AgentConfig& c) {
-  if (c.algo == "sac") return c.settings_as<SacConfig>().base;
-  if (c.algo == "td3") return c.settings_as<Td3Config>().base;
-  return c.settings_as<DdpgConfig>().base;
-}
+using testing::base_of;
 
-AgentConfig config_for(const std::string& algo, int64_t k) {
-  AgentConfig c = AgentConfig::of(algo, AgentRole::forward);
-  ActorCriticConfig& b = base_of(c);
-  b.hidden = {16, 16};
-  b.replay.batch_size = 8;
-  b.replay.buffer_size = 500;
-  b.replay.learning_starts = 20;
-  b.replay.ensemble_size = k;
-  return c;
-}
+AgentConfig config_for(const std::string& algo, int64_t k) { return testing::small_actor_critic(algo, k); }
 
 // The mean critic value after SAC learns from transitions that all pay 0.
 double sac_value_of_nothing(bool backup_entropy) {

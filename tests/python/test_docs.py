@@ -34,3 +34,16 @@ def test_the_docs_quote_the_safety_wrappers_example():
             assert summary["counters"]["forward_steps"] == r["forward_steps"]
     mean = {m: sum(r["hard_resets"] for r in runs if r["mode"] == m) for m in ("plain", "wrapped")}
     assert f"needed {round(100 * mean['wrapped'] / mean['plain'])}% of the hard resets" in text
+
+
+def test_the_docs_quote_the_real_time_loops_runs():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("real_time_table", SOURCE_DIR / "bench" / "real_time_table.py")
+    real_time_table = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(real_time_table)
+    folder = SOURCE_DIR / "results" / "real-time-cheetah"
+    table = (folder / "real_time.md").read_text()
+    assert real_time_table.table(folder) == table  # the kept table is its summaries' table
+    text = (SOURCE_DIR / "docs" / "performance.md").read_text()
+    assert table in text, "docs/performance.md does not quote results/real-time-cheetah/real_time.md"

@@ -50,7 +50,8 @@ class ActorCriticAgent : public Agent,
                          public BatchedPolicy,
                          public NetworkAccess,
                          public WorkSharing,
-                         public UpdateCost {
+                         public UpdateCost,
+                         public ActingCopies {
  public:
   void act(std::span<const float> observation, bool explore, Action& action) final;
   bool act_batch(std::span<const float> observations, std::span<float> actions) final;  // One policy pass.
@@ -66,6 +67,10 @@ class ActorCriticAgent : public Agent,
   void load(const std::string& path) final;
   std::optional<AgentNetworks> networks() const final;  // The deterministic policy and the K critics.
   bool load_networks(const std::string& path) final;    // The actor and the online critics alone.
+  // A copy built with a replay buffer of one transition; publish() copies the actor, both critic
+  // ensembles and the warm-up's state.
+  std::unique_ptr<Agent> acting_copy(uint64_t seed) const final;
+  void publish(Agent& copy) const final;
 
   int64_t updates() const { return updates_; }
 
@@ -87,6 +92,9 @@ class ActorCriticAgent : public Agent,
   virtual void act_unit(const float* observation, bool explore, float* unit);
   // The network whose first A outputs are the deterministic policy's unit action before tanh.
   virtual const EnsembleMlpImpl& policy_network() const = 0;
+  // A new agent of this algorithm with this one's settings but a replay buffer of one transition
+  // (acting_copy() makes it an acting copy).
+  virtual std::unique_ptr<ActorCriticAgent> unbuffered_twin(uint64_t seed) const = 0;
   // One learning step on a batch; returns the mean critic loss.
   virtual double learn(const ReplayBatch& batch) = 0;
   // The algorithm's own state (actor, its optimiser, noise...), for checkpoints.
@@ -146,6 +154,9 @@ class ActorCriticAgent : public Agent,
   Action unit_action_;   // Scratch: an action in [-1, 1].
   int64_t observed_ = 0;
   int64_t updates_ = 0;
+  // An acting copy: whether it warms up is what publish() last said, not its own buffer's count.
+  bool acting_copy_ = false;
+  bool published_warming_up_ = true;
 };
 
 }  // namespace lnt

@@ -48,7 +48,7 @@ class EnsembleMlpImpl : public torch::nn::Module {
   void define_weight_grads();
 
   // Copy all parameters from another ensemble of the same shape.
-  void copy_parameters_from(EnsembleMlpImpl& other);
+  void copy_parameters_from(const EnsembleMlpImpl& other);
 
   // The layers' parameters, for the passes written by hand (EnsemblePass):
   // weights [K, in, out] and biases [K, 1, out], contiguous floats.

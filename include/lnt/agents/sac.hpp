@@ -72,6 +72,7 @@ class SacAgent : public ActorCriticAgent {
   torch::Tensor policy(const torch::Tensor& observations, bool explore) override;
   void act_unit(const float* observation, bool explore, float* unit) override;  // By hand.
   double learn(const ReplayBatch& batch) override;
+  std::unique_ptr<ActorCriticAgent> unbuffered_twin(uint64_t seed) const override;
   const EnsembleMlpImpl& policy_network() const override { return *actor_; }
   void save_algorithm(archive::Writer& archive) const override;
   void load_algorithm(archive::Reader& archive) override;

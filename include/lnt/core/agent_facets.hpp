@@ -10,9 +10,11 @@
 //                  checkpoint (exports, lnt::Policy, lnt eval)
 //   WorkSharing    a thread that may take on parts of its update
 //   UpdateCost     the FLOPs of one update, for the benchmarks
+//   ActingCopies   copies that act while it learns on another thread (the real-time loop)
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -79,6 +81,19 @@ class UpdateCost {
   // FLOPs of one update() that takes a gradient step (two per multiply-add; a backward pass
   // costs two forward ones).
   virtual double update_flops() const = 0;
+};
+
+// Copies of an agent that act (and give its critic values) while the agent learns on another thread:
+// the real-time loop's actor thread acts with one while the learner thread brings the other up to date.
+class ActingCopies {
+ public:
+  virtual ~ActingCopies() = default;
+  // A new agent that acts and gives critic values as this one does now, its exploration drawn from
+  // `seed`. It keeps no replay buffer and never learns: publish() brings it up to date.
+  virtual std::unique_ptr<Agent> acting_copy(uint64_t seed) const = 0;
+  // Copy into `copy` (made by acting_copy()) what act() and the critic values read now: the
+  // networks, and whether act() still answers with the warm-up's random actions.
+  virtual void publish(Agent& copy) const = 0;
 };
 
 // The FLOPs of one of the agent's updates (UpdateCost), 0 when it does not say.

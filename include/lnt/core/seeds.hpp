@@ -14,6 +14,7 @@ enum class SeedUse : uint64_t {
   reset_agent = 2,     // The reset agent's.
   trainer = 3,         // The trainer: hard-reset placements and stabilising candidates.
   evaluation = 4,      // Deployed evaluations: episode e (from 0) of each takes this seed + e.
+  acting_copies = 5,   // The real-time loop's acting copies: this seed + 0, 1 (forward), + 2, 3 (reset); 6-8 taken.
 };
 
 inline uint64_t derived_seed(int64_t run_seed, SeedUse use) {

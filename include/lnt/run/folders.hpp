@@ -30,6 +30,7 @@ class RunFolder {
   std::filesystem::path summary() const { return root_ / "summary.json"; }     // Status, counters, evaluations.
   std::filesystem::path progress() const { return root_ / "progress.csv"; }    // A row per forward episode.
   std::filesystem::path phases() const { return root_ / "phases.csv"; }        // A row per phase.
+  std::filesystem::path control() const { return root_ / "control.csv"; }      // The real-time loop's latencies.
   std::filesystem::path checkpoints() const { return root_ / "checkpoints"; }  // The latest checkpoint.
   std::filesystem::path previous_checkpoints() const { return root_ / "checkpoints.previous"; }  // The one before.
   std::filesystem::path damaged_checkpoints() const { return root_ / "checkpoints.damaged"; }    // Kept, not read.

@@ -84,6 +84,10 @@ struct RunSummary {
   std::optional<PhaseSummary> phases;
   // The build that wrote it: commit, build type, compiler (absent in older summaries).
   std::optional<nlohmann::json> build;
+  // The real-time loop's control clock and learner (lnt.real_time_hz > 0): ticks, missed ticks, holds,
+  // the latency from observation to action and the control period in ms (p50 ... max), and the
+  // updates per env step the learner achieved. Absent for the synchronous loop.
+  std::optional<nlohmann::json> real_time;
 
   // Hard resets per forward episode (status quo: 1).
   // Episodes that took at least one env step (an older summary, which did not count the empty ones: all).

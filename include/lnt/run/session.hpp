@@ -15,6 +15,7 @@
 #include "lnt/core/environment.hpp"
 #include "lnt/run/abort_map.hpp"
 #include "lnt/run/checkpoint_store.hpp"
+#include "lnt/trainer/real_time_learner.hpp"
 #include "lnt/trainer/trainer.hpp"
 
 namespace lnt {
@@ -27,6 +28,8 @@ struct Session {
   std::unique_ptr<Environment> env, eval_env;
   std::unique_ptr<Agent> forward, reset;   // reset: lnt mode only.
   std::unique_ptr<FailureCritic> failure;  // With [failure] enabled only.
+  // The real-time loop's learner thread (lnt.real_time_hz > 0): the trainer holds its stand-ins.
+  std::unique_ptr<RealTimeLearner> real_time;
   std::unique_ptr<Trainer> trainer;
   std::unique_ptr<AbortMap> abort_map;
   // The run's callbacks' states (run/callbacks.hpp), kept in each checkpoint and read back by
@@ -40,6 +43,10 @@ struct Session {
   // `forward_agent`, the forward agent is the one it makes, not the config's [agent].
   explicit Session(const ExperimentConfig& config, const ForwardAgentFactory& forward_agent = {});
   ~Session();  // Where FailureCritic is complete.
+
+  // The forward agent the trainer acts with: `forward`, or in the real-time loop its stand-in
+  // (what evaluations and callbacks may use while the learner thread updates `forward`).
+  Agent& acting_forward() const { return real_time ? real_time->forward() : *forward; }
 
   // Write a new checkpoint generation of `folder` (checkpoint_store.hpp).
   // Throws IoError naming the file that could not be written; the generations

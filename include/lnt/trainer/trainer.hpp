@@ -19,6 +19,7 @@
 #include "lnt/core/failure_estimator.hpp"
 #include "lnt/core/state_variables.hpp"
 #include "lnt/core/target_critics.hpp"
+#include "lnt/trainer/control_clock.hpp"
 #include "lnt/trainer/episode_record.hpp"
 #include "lnt/trainer/failure_veto.hpp"
 #include "lnt/trainer/reset_attempts.hpp"
@@ -56,6 +57,10 @@ class Trainer {
   // training cannot make progress. Away from the start, such a stall is
   // answered with a hard reset instead.
   bool stalled() const { return counters_.stalled_episodes_in_a_row >= config_.stall_limit; }
+
+  // The real-time loop's control clock (lnt.real_time_hz > 0), or nullptr.
+  ControlClock* control_clock() { return clock_ ? &*clock_ : nullptr; }
+  const ControlClock* control_clock() const { return clock_ ? &*clock_ : nullptr; }
 
   // Add the loop's timings to `profile` from now on (nullptr: stop); it must outlive the trainer's use of it.
   void profile(TrainerProfile* profile);
@@ -170,6 +175,7 @@ class Trainer {
   std::function<void(const Environment&)> on_early_abort_;
   std::function<void(const StepEvent&)> on_step_;
   TrainerProfile* profile_ = nullptr;
+  std::optional<ControlClock> clock_;  // With lnt.real_time_hz > 0.
 };
 
 }  // namespace lnt

@@ -46,6 +46,7 @@ struct LntConfig {
   AbortRule abort_rule = AbortRule::realistic;
   bool share_experience = false;
   bool parallel_updates = true;
+  double real_time_hz = 0.0;
   bool update_when_idle = false;
   bool explore_in_reset = true;
   bool abort_only_if_recoverable = false;
@@ -73,6 +74,11 @@ struct LntConfig {
     v.boolean("parallel_updates", parallel_updates,
               "Update on two threads: both agents at once with shared experience; a lone agent's critic members "
               "split across the two.");
+    v.number("real_time_hz", real_time_hz, {0.0, 100000.0},
+             "0: the synchronous loop (each env step waits for its updates). Above 0: the real-time loop: an "
+             "actor thread steps the environment at this control rate (sleeping to each tick) with acting copies "
+             "of the agents, and a learner thread updates them beside it and publishes their weights between "
+             "ticks (sac, td3 and ddpg agents; not with the failure critic; not reproducible step for step).");
     // Otherwise a reset critic that vetoes the first step from the start cannot change its mind.
     v.boolean("update_when_idle", update_when_idle,
               "After a forward episode vetoed before its first step, the reset agent still makes one update.");

@@ -180,6 +180,60 @@ TEST(Cli, ParallelUpdatesEqualSequentialOnes) {
   fs::remove_all(dir);
 }
 
+// lnt.real_time_hz: the steps go at the control rate, the learner updates beside them, and the run
+// folder records the clock and the learner; it resumes with both; what it cannot run is refused.
+TEST(Cli, TheRealTimeLoopPacesTheStepsLearnsBesideThemAndResumes) {
+  const fs::path dir = temp_dir("real-time");
+  const std::string common =
+      "train " LNT_SOURCE_DIR
+      "/configs/cliff-cheetah-lnt.toml env.horizon=100 forward.hidden=[32,32] reset.hidden=[32,32] "
+      "forward.batch_size=16 reset.batch_size=16 reset.learning_starts=100 forward.learning_starts=100 "
+      "run.eval_every_steps=300 run.eval_episodes=1 run.checkpoint_every_steps=300 lnt.real_time_hz=500 "
+      "--no-plots --no-progress run.name=rt run.output_dir=" +
+      dir.string();
+  const Output out = lnt(common + " run.total_steps=600");
+  ASSERT_EQ(out.code, 0) << out.text;
+  const fs::path run = dir / "rt";
+  auto summary = [&] {
+    std::ifstream in(run / "summary.json");
+    return nlohmann::json::parse(in);
+  };
+  const nlohmann::json s = summary();
+  const nlohmann::json& rt = s["real_time"];
+  const int64_t steps = s["counters"]["env_steps"].get<int64_t>();
+  EXPECT_EQ(rt["control_hz"], 500.0);
+  EXPECT_EQ(rt["ticks"].get<int64_t>(), steps);  // every env step on the clock
+  // each step has a latency but the first and those after a hold (hard resets, evaluations, checkpoints)
+  EXPECT_EQ(rt["latency_ms"]["count"].get<int64_t>(), steps - 1 - rt["holds"].get<int64_t>());
+  EXPECT_GE(rt["holds"].get<int64_t>(), 1);  // the evaluation and checkpoint at step 300
+  EXPECT_GT(rt["learner"]["agents"]["forward"]["updates"].get<int64_t>(), 0);
+  EXPECT_GT(rt["learner"]["agents"]["reset"]["updates"].get<int64_t>(), 0);
+  EXPECT_GT(rt["learner"]["updates_per_env_step"].get<double>(), 0.0);
+  EXPECT_GE(csv_rows(run / "control.csv"), 1);
+  EXPECT_EQ(csv_rows(run / "progress.csv"), s["counters"]["episodes"].get<int64_t>());
+
+  const Output resumed = lnt("train --resume " + run.string() + " run.total_steps=900 --no-plots --no-progress");
+  ASSERT_EQ(resumed.code, 0) << resumed.text;
+  const nlohmann::json r = summary();
+  EXPECT_TRUE(r["resumed"].get<bool>());
+  EXPECT_EQ(r["real_time"]["ticks"].get<int64_t>(), r["counters"]["env_steps"].get<int64_t>());
+  EXPECT_GE(r["real_time"]["learner"]["agents"]["forward"]["updates"].get<int64_t>(),
+            rt["learner"]["agents"]["forward"]["updates"].get<int64_t>());
+
+  const Output failure = lnt(common + " run.total_steps=600 --overwrite failure.enabled=true");
+  EXPECT_EQ(failure.code, 2);
+  EXPECT_NE(failure.text.find("lnt.real_time_hz: the real-time loop does not run the failure critic"),
+            std::string::npos)
+      << failure.text;
+  const Output ddqn = lnt("train " LNT_SOURCE_DIR
+                          "/configs/gridworld4x4-lnt.toml lnt.real_time_hz=50 --overwrite "
+                          "--no-plots run.name=g run.output_dir=" +
+                          dir.string());
+  EXPECT_EQ(ddqn.code, 2);
+  EXPECT_NE(ddqn.text.find("makes none (ActingCopies"), std::string::npos) << ddqn.text;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace lnt
 
