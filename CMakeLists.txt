@@ -73,9 +73,10 @@ target_link_libraries(lnt PUBLIC torch nlohmann_json::nlohmann_json mujoco::mujo
                           PRIVATE tomlplusplus::tomlplusplus OpenGL::EGL box2d::box2d ZLIB::ZLIB BLAS::BLAS onnx_proto
                                   ${CMAKE_DL_LIBS})
 target_compile_options(lnt PRIVATE -Wall -Wextra)
-# The updates' elementwise loops: vectorised (their square roots need no errno), outside the unity units.
+# The updates' elementwise loops: vectorised (their square roots need no errno), outside the unity units;
+# no fused multiply-adds, so that their AVX-512 clones give the numbers the plain ones give.
 set_source_files_properties(src/agents/ensemble_pass.cpp src/agents/fused_adam.cpp PROPERTIES
-  COMPILE_OPTIONS "-O3;-fno-math-errno" SKIP_UNITY_BUILD_INCLUSION ON SKIP_PRECOMPILE_HEADERS ON)
+  COMPILE_OPTIONS "-O3;-fno-math-errno;-ffp-contract=off" SKIP_UNITY_BUILD_INCLUSION ON SKIP_PRECOMPILE_HEADERS ON)
 # LibTorch's headers dominate the build: parse them once per target.
 target_precompile_headers(lnt PRIVATE <torch/torch.h>)
 set_target_properties(lnt PROPERTIES POSITION_INDEPENDENT_CODE ON)

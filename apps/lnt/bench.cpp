@@ -147,7 +147,7 @@ int run_bench(const BenchOptions& o) {
   out << std::fixed << std::setprecision(1) << "lnt bench: obs " << o.observations << ", act " << o.actions
       << ", hidden";
   for (auto h : o.hidden) out << " " << h;
-  out << ", one intra-op thread, BLAS " << blas_backend() << ", " << o.seconds << " s per figure\n\n";
+  out << ", one intra-op thread, BLAS " << describe_blas() << ", " << o.seconds << " s per figure\n\n";
 
   // the single-thread matrix-multiply ceiling, measured as the update is: through libtorch
   const double gemm_per_s = gemm_rate(o.seconds);

@@ -68,7 +68,7 @@ void describe_loop(std::ostream& out, const BenchOptions& o, const ExperimentCon
   if (session.reset) out << ", reset " << describe_agent(config.reset.algo, *session.reset);
   if (session.failure)
     out << ", " << describe_learner("failure critic", session.failure->ensemble_size(), run.failure_flops);
-  out << ", " << run.threads << (run.threads == 1 ? " thread" : " threads") << ", BLAS " << blas_backend() << "\n";
+  out << ", " << run.threads << (run.threads == 1 ? " thread" : " threads") << ", BLAS " << describe_blas() << "\n";
   run.gemm = gemm_rate(std::min(o.seconds, 3.0));
   out << "GEMM 256x256x256: " << run.gemm / 1e9 << " GFLOP/s per thread\n";
 }

@@ -283,14 +283,29 @@ void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double
   }
 }
 
+void polyak_average(EnsembleMlpImpl& target, const EnsembleMlpImpl& online, double tau) {
+  const float keep = static_cast<float>(1.0 - tau), take = static_cast<float>(tau);
+  const auto average = [&](const std::vector<torch::Tensor>& to, const std::vector<torch::Tensor>& from) {
+    if (to.size() != from.size()) throw std::invalid_argument("polyak_average: the networks' shapes differ");
+    for (size_t i = 0; i < to.size(); ++i) {
+      if (to[i].numel() != from[i].numel()) throw std::invalid_argument("polyak_average: the networks' shapes differ");
+      float* t = to[i].data_ptr<float>();
+      const float* o = from[i].data_ptr<float>();
+      for (int64_t j = 0, n = to[i].numel(); j < n; ++j) t[j] = t[j] * keep + take * o[j];
+    }
+  };
+  average(target.layer_weights(), online.layer_weights());
+  average(target.layer_biases(), online.layer_biases());
+}
+
 UpdateStats ActorCriticAgent::update() {
   UpdateStats stats;
   if (buffer_.size() < std::max(config_.replay.learning_starts, int64_t{1}) ||
       observed_ % config_.replay.train_every != 0)
     return stats;
-  const ReplayBatch batch = buffer_.sample(rng_, config_.replay.ensemble_size, config_.replay.batch_size,
-                                           config_.replay.ensemble_batches == EnsembleBatches::independent);
-  stats.loss = learn(batch);
+  buffer_.sample_into(rng_, config_.replay.ensemble_size, config_.replay.batch_size,
+                      config_.replay.ensemble_batches == EnsembleBatches::independent, batch_);
+  stats.loss = learn(batch_);
   stats.updated = true;
   ++updates_;
   if (!std::isfinite(stats.loss))

@@ -131,9 +131,9 @@ UpdateStats DdqnAgent::update() {
       observed_ % config_.replay.train_every != 0)
     return stats;
 
-  const ReplayBatch batch = buffer_.sample(rng_, config_.replay.ensemble_size, config_.replay.batch_size,
-                                           config_.replay.ensemble_batches == EnsembleBatches::independent);
-  const double loss = learn(batch);
+  buffer_.sample_into(rng_, config_.replay.ensemble_size, config_.replay.batch_size,
+                      config_.replay.ensemble_batches == EnsembleBatches::independent, batch_);
+  const double loss = learn(batch_);
   ++updates_;
 
   stats.updated = true;

@@ -53,8 +53,10 @@ torch::Tensor member_view(const torch::Tensor& parameter, int64_t first, int64_t
 }  // namespace
 
 void EnsembleMlpImpl::define_weight_grads() {
-  for (auto& p : parameters())
-    if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
+  // the layers' own lists, not parameters(): that builds a new list (names and all) at every call
+  for (auto* layer : {&weights_, &biases_})
+    for (auto& p : *layer)
+      if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
 }
 
 torch::Tensor EnsembleMlpImpl::forward_members(const torch::Tensor& x, int64_t first, int64_t count, WeightGrad grad) {

@@ -9,17 +9,23 @@
 
 namespace lnt {
 
-// The elementwise loops, vectorised for AVX2 where the CPU has it (chosen when the program loads).
+// The elementwise loops, vectorised for AVX-512 or AVX2 where the CPU has it (chosen when the program loads).
 namespace {
-#define LNT_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#define LNT_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 
-LNT_VECTOR_CLONES void fill_rows(float* out, const float* row, int64_t rows, int64_t width) {
+// out + bias in every row, in one pass over out (the product went in with beta 0)
+LNT_VECTOR_CLONES void add_bias(float* out, const float* bias, int64_t rows, int64_t width) {
   for (int64_t r = 0; r < rows; ++r)
-    for (int64_t j = 0; j < width; ++j) out[r * width + j] = row[j];
+    for (int64_t j = 0; j < width; ++j) out[r * width + j] = bias[j] + out[r * width + j];
 }
 
-LNT_VECTOR_CLONES void relu(float* x, int64_t n) {
-  for (int64_t i = 0; i < n; ++i) x[i] = x[i] > 0.0f ? x[i] : 0.0f;
+// the same, then the ReLU, in the same pass
+LNT_VECTOR_CLONES void add_bias_relu(float* out, const float* bias, int64_t rows, int64_t width) {
+  for (int64_t r = 0; r < rows; ++r)
+    for (int64_t j = 0; j < width; ++j) {
+      const float z = bias[j] + out[r * width + j];
+      out[r * width + j] = z > 0.0f ? z : 0.0f;
+    }
 }
 
 // grad where the ReLU's output was positive, 0 elsewhere
@@ -75,11 +81,13 @@ void EnsemblePass::forward(const float* input, int64_t input_stride, int64_t fir
                                   : outputs_.data() + m * rows_ * fan_out;
       const float* w = weights[static_cast<size_t>(l)].data_ptr<float>() + m * fan_in * fan_out;
       const float* b = biases[static_cast<size_t>(l)].data_ptr<float>() + m * fan_out;
-      fill_rows(out, b, rows_, fan_out);
       cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, n, static_cast<int>(fan_out), static_cast<int>(fan_in),
-                  1.0f, in, static_cast<int>(fan_in), w, static_cast<int>(fan_out), 1.0f, out,
+                  1.0f, in, static_cast<int>(fan_in), w, static_cast<int>(fan_out), 0.0f, out,
                   static_cast<int>(fan_out));
-      if (l + 1 < layers) relu(out, rows_ * fan_out);
+      if (l + 1 < layers)
+        add_bias_relu(out, b, rows_, fan_out);
+      else
+        add_bias(out, b, rows_, fan_out);
       in = out;
     }
   }

@@ -4,20 +4,32 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <unordered_map>
 
 namespace lnt {
 
 namespace {
-// One parameter tensor's step, vectorised for AVX2 where the CPU has it (chosen when the program loads).
-__attribute__((target_clones("avx2", "default"))) void adam_update(float* w, const float* g, float* m, float* v,
-                                                                   int64_t n, float b1, float b2, float one_minus_b1,
-                                                                   float one_minus_b2, float root_correction2,
-                                                                   float eps, float step_size) {
+// One parameter tensor's step, vectorised for AVX-512 or AVX2 where the CPU has it (chosen when the program loads).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void adam_update(float* w, const float* g, float* m,
+                                                                              float* v, int64_t n, float b1, float b2,
+                                                                              float one_minus_b1, float one_minus_b2,
+                                                                              float root_correction2, float eps,
+                                                                              float step_size) {
   for (int64_t i = 0; i < n; ++i) {
     m[i] = m[i] * b1 + one_minus_b1 * g[i];
     v[i] = v[i] * b2 + one_minus_b2 * g[i] * g[i];
     w[i] -= step_size * m[i] / (std::sqrt(v[i]) / root_correction2 + eps);
   }
+}
+// The optimiser's key for a parameter's state, LibTorch's own (the address of its TensorImpl as
+// text), remembered per address: making it anew takes a string stream at every step.
+const std::string& state_key(const torch::Tensor& p) {
+  thread_local std::unordered_map<const void*, std::string> keys;
+  const void* impl = p.unsafeGetTensorImpl();
+  auto [it, added] = keys.try_emplace(impl);
+  if (added) it->second = c10::guts::to_string(impl);
+  return it->second;
 }
 }  // namespace
 
@@ -30,7 +42,7 @@ void fused_adam_step(torch::optim::Adam& optimizer) {
     const double beta1 = std::get<0>(options.betas()), beta2 = std::get<1>(options.betas());
     for (auto& p : group.params()) {
       if (!p.grad().defined()) continue;
-      auto& slot = optimizer.state()[c10::guts::to_string(p.unsafeGetTensorImpl())];
+      auto& slot = optimizer.state()[state_key(p)];
       if (!slot) {  // as LibTorch's Adam creates it at a parameter's first step
         auto state = std::make_unique<torch::optim::AdamParamState>();
         state->step(0);

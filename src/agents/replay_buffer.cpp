@@ -53,26 +53,66 @@ void ReplayBuffer::add(std::span<const float> observation, const Action& action,
   size_ = std::min(size_ + 1, capacity_);
 }
 
-ReplayBatch ReplayBuffer::sample(std::mt19937_64& rng, int64_t members, int64_t batch, bool independent) {
-  if (size_ == 0) throw std::logic_error("ReplayBuffer::sample: the buffer is empty");
-  const int64_t drawn = independent ? members * batch : batch;
-  if (!indices_.defined() || indices_.numel() != drawn) indices_ = torch::empty({drawn}, torch::kLong);
-  std::uniform_int_distribution<int64_t> pick(0, size_ - 1);
-  int64_t* idx = indices_.data_ptr<int64_t>();
-  for (int64_t i = 0; i < drawn; ++i) idx[i] = pick(rng);
+namespace {
 
-  auto take = [&](const torch::Tensor& t) {
-    torch::Tensor rows = t.index_select(0, indices_);
-    std::vector<int64_t> shape{independent ? members : 1, batch};
-    for (int64_t d = 1; d < t.dim(); ++d) shape.push_back(t.size(d));
-    rows = rows.view(shape);
-    if (!independent) {
-      shape[0] = members;
-      rows = rows.expand(shape);
-    }
-    return rows;
+// A [members, batch, width...] tensor: contiguous per member, or one [batch, width...]
+// block that every member reads (stride 0).
+torch::Tensor batch_tensor(int64_t members, int64_t batch, int64_t width, bool vector_rows, bool independent) {
+  std::vector<int64_t> shape{independent ? members : 1, batch};
+  if (vector_rows) shape.push_back(width);
+  torch::Tensor t = torch::empty(shape);
+  if (independent) return t;
+  shape[0] = members;
+  return t.expand(shape);
+}
+
+bool has_layout(const torch::Tensor& t, int64_t members, int64_t batch, int64_t width, bool vector_rows,
+                bool independent) {
+  if (!t.defined() || t.dim() != (vector_rows ? 3 : 2) || t.size(0) != members || t.size(1) != batch) return false;
+  if (vector_rows && t.size(2) != width) return false;
+  const int64_t row = vector_rows ? width : 1;
+  if (vector_rows && t.stride(2) != 1) return false;
+  return t.stride(1) == row && t.stride(0) == (independent ? batch * row : 0);
+}
+
+// rows idx[0..n) of `source` ([capacity, width] or [capacity]) into `to`'s memory, row after row
+void gather_rows(const torch::Tensor& source, const int64_t* idx, int64_t n, int64_t width, torch::Tensor& to) {
+  const float* from = source.data_ptr<float>();
+  float* row = to.data_ptr<float>();
+  if (width == 1) {
+    for (int64_t i = 0; i < n; ++i) row[i] = from[idx[i]];
+    return;
+  }
+  for (int64_t i = 0; i < n; ++i, row += width) std::copy_n(from + idx[i] * width, width, row);
+}
+
+}  // namespace
+
+ReplayBatch ReplayBuffer::sample(std::mt19937_64& rng, int64_t members, int64_t batch, bool independent) {
+  ReplayBatch out;
+  sample_into(rng, members, batch, independent, out);
+  return out;
+}
+
+void ReplayBuffer::sample_into(std::mt19937_64& rng, int64_t members, int64_t batch, bool independent,
+                               ReplayBatch& out) {
+  if (size_ == 0) throw std::logic_error("ReplayBuffer::sample: the buffer is empty");
+  if (members < 1 || batch < 1) throw std::invalid_argument("ReplayBuffer::sample: members and batch must be >= 1");
+  const int64_t drawn = independent ? members * batch : batch;
+  if (indices_.size() != static_cast<size_t>(drawn)) indices_.resize(static_cast<size_t>(drawn));
+  std::uniform_int_distribution<int64_t> pick(0, size_ - 1);
+  for (int64_t& i : indices_) i = pick(rng);
+
+  const auto fill = [&](torch::Tensor& to, const torch::Tensor& source, int64_t width, bool vector_rows) {
+    if (!has_layout(to, members, batch, width, vector_rows, independent))
+      to = batch_tensor(members, batch, width, vector_rows, independent);
+    gather_rows(source, indices_.data(), drawn, width, to);
   };
-  return {take(observations_), take(actions_), take(rewards_), take(next_observations_), take(terminals_)};
+  fill(out.observations, observations_, observation_size_, true);
+  fill(out.actions, actions_, action_size_, true);
+  fill(out.rewards, rewards_, 1, false);
+  fill(out.next_observations, next_observations_, observation_size_, true);
+  fill(out.terminals, terminals_, 1, false);
 }
 
 void ReplayBuffer::save(torch::serialize::OutputArchive& archive) const {

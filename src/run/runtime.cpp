@@ -1,4 +1,4 @@
-// One intra-op thread, malloc settings, the BLAS check, and the stop signals.
+// One intra-op thread, malloc settings, the BLAS check and its kernels, and the stop signals.
 #include "lnt/run/runtime.hpp"
 
 #include <dlfcn.h>
@@ -86,6 +86,19 @@ std::string blas_backend() {
 int openblas_threads() {
   if (auto get = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"))) return get();
   return -1;
+}
+
+std::string blas_kernel() {
+  if (auto name = reinterpret_cast<char* (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_corename"))) return name();
+  return {};
+}
+
+std::string describe_blas() {
+  const std::string kernel = blas_kernel();
+  if (kernel.empty()) return blas_backend();
+  // the environment may choose them (OPENBLAS_CORETYPE), and older ones than the CPU has
+  const bool chosen = std::getenv("OPENBLAS_CORETYPE") != nullptr;
+  return blas_backend() + ", " + kernel + " kernels" + (chosen ? " (as OPENBLAS_CORETYPE says)" : "");
 }
 
 std::string configure_runtime() {

@@ -100,7 +100,6 @@ RealTimeLearner::RealTimeLearner(Agent& forward, Agent* reset, int64_t observati
                                  uint64_t seed)
     : observation_size_(observation_size),
       action_width_(action_space.is_discrete() ? 0 : action_space.flat_size()),
-      action_space_(action_space),
       action_(Action::for_space(action_space)) {
   int n = 0;
   for (Agent* agent : {&forward, reset}) {
@@ -181,11 +180,11 @@ void RealTimeLearner::take_incoming() {
 void RealTimeLearner::apply(const std::vector<Message>& messages, const std::vector<float>& floats) {
   const auto obs = static_cast<size_t>(observation_size_), width = static_cast<size_t>(action_width_);
   size_t offset = 0;
+  due_now_.assign(slots_.size(), 0);
   for (const Message& m : messages) {
     Slot& slot = *slots_[static_cast<size_t>(m.slot)];
-    if (m.update) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      ++slot.due;
+    if (m.update) {  // counted here, added under one lock below
+      ++due_now_[static_cast<size_t>(m.slot)];
       continue;
     }
     const std::span<const float> observation(floats.data() + offset, obs);
@@ -194,6 +193,10 @@ void RealTimeLearner::apply(const std::vector<Message>& messages, const std::vec
     const std::span<const float> next(floats.data() + offset + obs + width, obs);
     offset += 2 * obs + width;
     slot.agent->observe({observation, action_, m.reward, next, m.terminal});
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (size_t k = 0; k < slots_.size(); ++k) slots_[k]->due += due_now_[k];
   }
   for (size_t k = 0; k < slots_.size(); ++k)  // the copies leave the warm-up when their agent does
     if (slots_[k]->agent->warming_up() != slots_[k]->published_warming_up) publish(static_cast<int>(k));

@@ -73,6 +73,20 @@ TEST(ActorCritic, TargetsFollowTau) {
   EXPECT_TRUE(torch::allclose(target->weight, online->weight));
 }
 
+TEST(ActorCritic, EnsemblesAverageAsTheirParametersDo) {
+  // the ensembles' own overload gives what the parameter-by-parameter one gives, to the last bit
+  const EnsembleMlpOptions shape{2, 3, 1, {4, 4}, 1};
+  EnsembleMlp online(shape), target(EnsembleMlpOptions{2, 3, 1, {4, 4}, 2}),
+      reference(EnsembleMlpOptions{2, 3, 1, {4, 4}, 2});
+  polyak_average(*target, *online, 0.3);
+  polyak_average(static_cast<torch::nn::Module&>(*reference), static_cast<torch::nn::Module&>(*online), 0.3);
+  const auto mine = target->parameters(), theirs = reference->parameters();
+  ASSERT_EQ(mine.size(), theirs.size());
+  for (size_t i = 0; i < mine.size(); ++i) EXPECT_TRUE(torch::equal(mine[i], theirs[i]));
+  EXPECT_FALSE(torch::equal(mine[0], online->parameters()[0]));
+  EXPECT_THROW(polyak_average(*target, *EnsembleMlp(EnsembleMlpOptions{2, 3, 1, {4}, 1}), 0.3), std::invalid_argument);
+}
+
 using testing::base_of;
 
 AgentConfig config_for(const std::string& algo, int64_t k) { return testing::small_actor_critic(algo, k); }

@@ -42,6 +42,49 @@ TEST(ReplayBuffer, SampledRowsStayConsistent) {
   EXPECT_TRUE(torch::equal(shared.observations[0], shared.observations[2]));
 }
 
+TEST(ReplayBuffer, SamplingIntoABatchDrawsWhatSampleDrawsInTheSameMemory) {
+  ReplayBuffer b(10, 2, 1);
+  for (int i = 0; i < 10; ++i) add(b, static_cast<float>(i), i % 3 == 0);
+  for (bool independent : {true, false}) {
+    std::mt19937_64 fresh(7), reused(7);
+    ReplayBatch into;
+    b.sample_into(reused, 3, 16, independent, into);
+    const float* memory = into.observations.data_ptr<float>();
+    for (int draw = 0; draw < 3; ++draw) {
+      if (draw > 0) b.sample_into(reused, 3, 16, independent, into);
+      const ReplayBatch expected = b.sample(fresh, 3, 16, independent);
+      EXPECT_TRUE(torch::equal(into.observations, expected.observations));
+      EXPECT_TRUE(torch::equal(into.actions, expected.actions));
+      EXPECT_TRUE(torch::equal(into.rewards, expected.rewards));
+      EXPECT_TRUE(torch::equal(into.next_observations, expected.next_observations));
+      EXPECT_TRUE(torch::equal(into.terminals, expected.terminals));
+      EXPECT_EQ(into.observations.data_ptr<float>(), memory);  // no new tensors for the same sizes
+    }
+    EXPECT_EQ(into.observations.sizes(), (std::vector<int64_t>{3, 16, 2}));
+    // a shared batch is one block of rows that every member reads
+    EXPECT_EQ(into.observations.stride(0), independent ? 32 : 0);
+    EXPECT_EQ(fresh(), reused());  // both drew the same numbers
+  }
+  // other sizes: new tensors of those sizes, and rows still consistent
+  std::mt19937_64 rng(3);
+  ReplayBatch into;
+  b.sample_into(rng, 2, 4, true, into);
+  b.sample_into(rng, 1, 8, true, into);
+  EXPECT_EQ(into.rewards.sizes(), (std::vector<int64_t>{1, 8}));
+  EXPECT_TRUE(torch::equal(into.rewards, -into.observations.select(2, 0)));
+  EXPECT_TRUE(torch::equal(into.next_observations, into.observations + 1));
+  // a batch of the right shape but another layout (a user's) is replaced, not written through
+  ReplayBatch strided;
+  strided.observations = torch::zeros({1, 8, 4}).narrow(2, 0, 2);
+  const torch::Tensor base = strided.observations;
+  b.sample_into(rng, 1, 8, true, strided);
+  EXPECT_TRUE(strided.observations.is_contiguous());
+  EXPECT_TRUE(torch::equal(base, torch::zeros({1, 8, 2})));
+  ReplayBuffer empty(4, 2, 1);
+  EXPECT_THROW(empty.sample_into(rng, 1, 2, true, into), std::logic_error);
+  EXPECT_THROW(b.sample_into(rng, 0, 2, true, into), std::invalid_argument);
+}
+
 TEST(ReplayBuffer, SaveAndLoadRestoreContentsAndPosition) {
   ReplayBuffer a(4, 2, 1), b(4, 2, 1);
   for (int i = 0; i < 6; ++i) add(a, static_cast<float>(i));

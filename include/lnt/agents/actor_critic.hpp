@@ -43,6 +43,8 @@ struct ActorCriticConfig {
 
 // target <- tau * online + (1 - tau) * target, parameter by parameter.
 void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double tau);
+// The same for two ensembles of one shape, through their layers' own lists (allocates nothing).
+void polyak_average(EnsembleMlpImpl& target, const EnsembleMlpImpl& online, double tau);
 
 class ActorCriticAgent : public Agent,
                          public TargetCritics,
@@ -114,7 +116,7 @@ class ActorCriticAgent : public Agent,
   // A gradient step of the critics towards `target` [K, B]; returns the mean loss per member.
   double step_critics(const ReplayBatch& batch, const torch::Tensor& target);
   // target <- tau * online + (1 - tau) * target, with this agent's tau.
-  void soft_update(torch::nn::Module& target, torch::nn::Module& online) const {
+  void soft_update(EnsembleMlpImpl& target, const EnsembleMlpImpl& online) const {
     polyak_average(target, online, config_.tau);
   }
   // The batch's observations as [N, obs] (member 0 for shared batches, all members otherwise).
@@ -150,6 +152,7 @@ class ActorCriticAgent : public Agent,
 
   torch::Tensor action_low_, action_scale_;  // env action = low + (unit + 1) * scale
   ReplayBuffer buffer_;
+  ReplayBatch batch_;    // The update's batch, sampled into the same memory each time.
   torch::Tensor input_;  // [1, obs] scratch for acting.
   Action unit_action_;   // Scratch: an action in [-1, 1].
   int64_t observed_ = 0;

@@ -101,6 +101,7 @@ class DdqnAgent : public Agent,
   EnsembleMlp target_;
   std::unique_ptr<torch::optim::Adam> optimizer_;
   ReplayBuffer buffer_;
+  ReplayBatch batch_;  // The update's batch, sampled into the same memory each time.
   std::mt19937_64 rng_;
   torch::Tensor input_;  // [1, obs] scratch for acting.
   WorkShare* work_ = nullptr;

@@ -6,6 +6,7 @@
 #include <random>
 #include <span>
 #include <string>
+#include <vector>
 
 #include <torch/torch.h>
 
@@ -40,6 +41,12 @@ class ReplayBuffer {
   // Sample `batch` transitions uniformly for each of `members` members:
   // independently per member (`independent`) or one batch shared by all.
   ReplayBatch sample(std::mt19937_64& rng, int64_t members, int64_t batch, bool independent);
+  // The same draw as sample() (the same numbers from `rng`), gathered into `out`: its
+  // tensors are kept when they already have this draw's shapes, so that a learner
+  // sampling the same sizes at every update allocates nothing. `out`'s tensors own
+  // their memory (none is shared with the buffer); a shared batch is one block of
+  // rows seen by every member through a stride of 0, as sample() gives it.
+  void sample_into(std::mt19937_64& rng, int64_t members, int64_t batch, bool independent, ReplayBatch& out);
 
   // Store and restore contents and position.
   void save(torch::serialize::OutputArchive& archive) const;
@@ -52,7 +59,7 @@ class ReplayBuffer {
   int64_t size_ = 0;
   int64_t next_ = 0;
   torch::Tensor observations_, actions_, rewards_, next_observations_, terminals_;
-  torch::Tensor indices_;  // Scratch for sampled indices.
+  std::vector<int64_t> indices_;  // scratch for the sampled rows
 };
 
 }  // namespace lnt

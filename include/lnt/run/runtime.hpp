@@ -21,6 +21,11 @@ std::string configure_runtime();
 std::string blas_backend();
 // OpenBLAS's own thread count, or -1 when the BLAS is another one.
 int openblas_threads();
+// The kernels OpenBLAS runs ("SkylakeX", "Haswell", ...), or empty when the BLAS is another one.
+std::string blas_kernel();
+// The BLAS and its kernels, for a report: "openblas, SkylakeX kernels", and
+// "(as OPENBLAS_CORETYPE says)" when the environment chose them.
+std::string describe_blas();
 
 // Let SIGTERM, and SIGINT unless the process was started ignoring it (a
 // background job), ask a running experiment to stop after the current

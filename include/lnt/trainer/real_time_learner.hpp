@@ -81,7 +81,7 @@ class RealTimeLearner {
   void take_incoming();  // Under mutex_: incoming into draining.
 
   int64_t observation_size_, action_width_;
-  Space action_space_;
+  std::vector<int64_t> due_now_;  // Scratch of apply(): the updates that fell due, per slot.
   std::vector<std::unique_ptr<Slot>> slots_;
 
   mutable std::mutex mutex_;  // Guards everything below but the drained buffers and the thread.
