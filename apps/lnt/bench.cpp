@@ -157,6 +157,7 @@ int run_bench(const BenchOptions& o) {
                         {"actions", o.actions},
                         {"hidden", o.hidden},
                         {"threads", 1},
+                        {"blas", describe_blas()},
                         {"seconds_per_figure", o.seconds},
                         {"gemm_flops_per_second", gemm_per_s},
                         {"batches", nlohmann::json::array()}};

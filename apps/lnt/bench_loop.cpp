@@ -141,6 +141,7 @@ nlohmann::json loop_report(const BenchOptions& o, const LoopRun& run) {
           {"env", run.env},
           {"mode", to_string(run.mode)},
           {"threads", run.threads},
+          {"blas", describe_blas()},
           {"gemm_flops_per_second", run.gemm},
           {"env_steps", run.steps},
           {"wall_seconds", run.wall},

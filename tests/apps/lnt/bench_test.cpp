@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lnt/run/runtime.hpp"
 #include "support/cli.hpp"
 
 namespace lnt {
@@ -41,6 +42,8 @@ TEST(Cli, BenchPrintsItsFiguresAsJson) {
   EXPECT_EQ(report["actions"], 2);
   EXPECT_EQ(report["hidden"], nlohmann::json::array({8, 8}));
   EXPECT_EQ(report["threads"], 1);
+  // the BLAS and, for OpenBLAS, its kernels ("openblas, Haswell kernels")
+  EXPECT_EQ(report["blas"].get<std::string>().rfind(blas_backend(), 0), 0u) << report["blas"];
   ASSERT_EQ(report["batches"].size(), 2u);
   for (const auto& row : report["batches"]) {
     EXPECT_GT(row["sac_updates_per_second"].get<double>(), 0.0);
