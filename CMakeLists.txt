@@ -75,8 +75,23 @@ target_link_libraries(lnt PUBLIC torch nlohmann_json::nlohmann_json mujoco::mujo
 target_compile_options(lnt PRIVATE -Wall -Wextra)
 # The updates' elementwise loops: vectorised (their square roots need no errno), outside the unity units;
 # no fused multiply-adds, so that their AVX-512 clones give the numbers the plain ones give.
-set_source_files_properties(src/agents/ensemble_pass.cpp src/agents/fused_adam.cpp PROPERTIES
-  COMPILE_OPTIONS "-O3;-fno-math-errno;-ffp-contract=off" SKIP_UNITY_BUILD_INCLUSION ON SKIP_PRECOMPILE_HEADERS ON)
+set_source_files_properties(src/agents/ensemble_pass.cpp src/agents/fused_adam.cpp src/agents/squashed_gaussian.cpp
+  PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-ffp-contract=off" SKIP_UNITY_BUILD_INCLUSION ON
+  SKIP_PRECOMPILE_HEADERS ON)
+# glibc's vector maths (libmvec, x86-64, glibc 2.35 or later): SAC's squashed Gaussian calls its
+# tanh, exp and log1p on 4, 8 or 16 values at a time; without it, the scalar functions
+find_library(LNT_LIBMVEC mvec)
+if(LNT_LIBMVEC AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_LIBRARIES ${LNT_LIBMVEC})
+  check_cxx_source_compiles("extern \"C\" void _ZGVdN8v_tanhf();
+int main() { void (*f)() = &_ZGVdN8v_tanhf; return f ? 0 : 1; }" LNT_LIBMVEC_HAS_TANHF)
+  unset(CMAKE_REQUIRED_LIBRARIES)
+endif()
+if(LNT_LIBMVEC_HAS_TANHF)
+  set_property(SOURCE src/agents/squashed_gaussian.cpp APPEND PROPERTY COMPILE_DEFINITIONS LNT_HAVE_LIBMVEC)
+  target_link_libraries(lnt PRIVATE ${LNT_LIBMVEC})
+endif()
 # LibTorch's headers dominate the build: parse them once per target.
 target_precompile_headers(lnt PRIVATE <torch/torch.h>)
 set_target_properties(lnt PROPERTIES POSITION_INDEPENDENT_CODE ON)

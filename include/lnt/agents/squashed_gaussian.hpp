@@ -29,7 +29,9 @@ class SquashedGaussian {
  private:
   int64_t a_, n_ = 0;
   std::vector<float> action_, log_prob_;
-  std::vector<float> u_, std_, z_, noise_, pre_tanh_;  // [n, A]: what backward() reads
+  std::vector<float> u_, std_, z_, noise_, pre_tanh_;    // [n, A]: what backward() reads
+  std::vector<float> mean_, pre_, term_;                 // [n, A]: scratch of sample()
+  mutable std::vector<float> spread_, grad_a_, grad_b_;  // [n, A]: scratch of backward()
 };
 
 }  // namespace lnt
