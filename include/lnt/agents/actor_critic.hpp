@@ -119,6 +119,10 @@ class ActorCriticAgent : public Agent,
   void soft_update(EnsembleMlpImpl& target, const EnsembleMlpImpl& online) const {
     polyak_average(target, online, config_.tau);
   }
+  // The same for any two modules of one shape (a subclass's own networks), parameter by parameter.
+  void soft_update(torch::nn::Module& target, torch::nn::Module& online) const {
+    polyak_average(target, online, config_.tau);
+  }
   // The batch's observations as [N, obs] (member 0 for shared batches, all members otherwise).
   torch::Tensor flat(const torch::Tensor& per_member) const;
 
