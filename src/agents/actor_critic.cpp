@@ -271,31 +271,30 @@ double ActorCriticAgent::step_critics(const ReplayBatch& batch, const torch::Ten
   return sum / static_cast<double>(k);
 }
 
-void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double tau) {
-  torch::NoGradGuard no_grad;
-  auto t = target.parameters();
-  auto o = online.parameters();
+namespace {
+
+// to <- tau * from + (1 - tau) * to, tensor by tensor, for two lists of one shape
+void polyak_lists(const std::vector<torch::Tensor>& to, const std::vector<torch::Tensor>& from, double tau) {
   const float keep = static_cast<float>(1.0 - tau), take = static_cast<float>(tau);
-  for (size_t i = 0; i < t.size(); ++i) {
-    float* to = t[i].data_ptr<float>();
-    const float* from = o[i].data_ptr<float>();
-    for (int64_t j = 0, n = t[i].numel(); j < n; ++j) to[j] = to[j] * keep + take * from[j];
+  if (to.size() != from.size()) throw std::invalid_argument("polyak_average: the networks' shapes differ");
+  for (size_t i = 0; i < to.size(); ++i) {
+    if (to[i].numel() != from[i].numel()) throw std::invalid_argument("polyak_average: the networks' shapes differ");
+    float* t = to[i].data_ptr<float>();
+    const float* o = from[i].data_ptr<float>();
+    for (int64_t j = 0, n = to[i].numel(); j < n; ++j) t[j] = t[j] * keep + take * o[j];
   }
 }
 
+}  // namespace
+
+void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double tau) {
+  torch::NoGradGuard no_grad;
+  polyak_lists(target.parameters(), online.parameters(), tau);
+}
+
 void polyak_average(EnsembleMlpImpl& target, const EnsembleMlpImpl& online, double tau) {
-  const float keep = static_cast<float>(1.0 - tau), take = static_cast<float>(tau);
-  const auto average = [&](const std::vector<torch::Tensor>& to, const std::vector<torch::Tensor>& from) {
-    if (to.size() != from.size()) throw std::invalid_argument("polyak_average: the networks' shapes differ");
-    for (size_t i = 0; i < to.size(); ++i) {
-      if (to[i].numel() != from[i].numel()) throw std::invalid_argument("polyak_average: the networks' shapes differ");
-      float* t = to[i].data_ptr<float>();
-      const float* o = from[i].data_ptr<float>();
-      for (int64_t j = 0, n = to[i].numel(); j < n; ++j) t[j] = t[j] * keep + take * o[j];
-    }
-  };
-  average(target.layer_weights(), online.layer_weights());
-  average(target.layer_biases(), online.layer_biases());
+  polyak_lists(target.layer_weights(), online.layer_weights(), tau);
+  polyak_lists(target.layer_biases(), online.layer_biases(), tau);
 }
 
 UpdateStats ActorCriticAgent::update() {
