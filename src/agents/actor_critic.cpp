@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "element_pieces.hpp"
 #include "lnt/agents/archive.hpp"
 #include "lnt/agents/fused_adam.hpp"
 #include "lnt/core/error.hpp"
@@ -265,7 +266,7 @@ double ActorCriticAgent::step_critics(const ReplayBatch& batch, const torch::Ten
     }
     critics.backward(first, count, /*weight_grads=*/true);
   });
-  fused_adam_step(*critic_optimizer_);
+  fused_adam_step(*critic_optimizer_, work_);
   double sum = 0.0;
   for (double loss : member_losses_) sum += loss;
   return sum / static_cast<double>(k);
@@ -293,8 +294,49 @@ void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double
 }
 
 void polyak_average(EnsembleMlpImpl& target, const EnsembleMlpImpl& online, double tau) {
-  polyak_lists(target.layer_weights(), online.layer_weights(), tau);
-  polyak_lists(target.layer_biases(), online.layer_biases(), tau);
+  polyak_average(target, online, tau, 0, 1);
+}
+
+int64_t polyak_pieces(const EnsembleMlpImpl& net) {
+  int64_t total = 0;
+  for (const auto* layer : {&net.layer_weights(), &net.layer_biases()})
+    for (const auto& p : *layer) total += p.numel();
+  return element_pieces(total);
+}
+
+void polyak_average(EnsembleMlpImpl& target, const EnsembleMlpImpl& online, double tau, int64_t piece, int64_t pieces) {
+  // the weights, then the biases, end to end
+  const auto& to_w = target.layer_weights();
+  const auto& to_b = target.layer_biases();
+  const auto& from_w = online.layer_weights();
+  const auto& from_b = online.layer_biases();
+  if (to_w.size() != from_w.size() || to_b.size() != from_b.size())
+    throw std::invalid_argument("polyak_average: the networks' shapes differ");
+  const size_t layers = to_w.size(), count = layers + to_b.size();
+  auto tensor = [&](const std::vector<torch::Tensor>& w, const std::vector<torch::Tensor>& b,
+                    size_t i) -> const torch::Tensor& { return i < layers ? w[i] : b[i - layers]; };
+  int64_t total = 0;
+  for (size_t i = 0; i < count; ++i) {
+    if (tensor(to_w, to_b, i).numel() != tensor(from_w, from_b, i).numel())
+      throw std::invalid_argument("polyak_average: the networks' shapes differ");
+    total += tensor(to_w, to_b, i).numel();
+  }
+  const float keep = static_cast<float>(1.0 - tau), take = static_cast<float>(tau);
+  for_piece_spans(
+      count, [&](size_t i) { return tensor(to_w, to_b, i).numel(); }, total, piece, pieces,
+      [&](size_t i, int64_t begin, int64_t end) {
+        float* t = tensor(to_w, to_b, i).data_ptr<float>();
+        const float* o = tensor(from_w, from_b, i).data_ptr<float>();
+        for (int64_t j = begin; j < end; ++j) t[j] = t[j] * keep + take * o[j];
+      });
+}
+
+void ActorCriticAgent::soft_update(EnsembleMlpImpl& target, const EnsembleMlpImpl& online) const {
+  const int64_t pieces = polyak_pieces(online);
+  for_ranges(work_, pieces, [&](int64_t first, int64_t count) {
+    for (int64_t piece = first; piece < first + count; ++piece)
+      polyak_average(target, online, config_.tau, piece, pieces);
+  });
 }
 
 UpdateStats ActorCriticAgent::update() {

@@ -1,4 +1,4 @@
-// Adam, one loop per parameter tensor.
+// Adam, one loop per parameter tensor, or per piece of them that two threads share.
 #include "lnt/agents/fused_adam.hpp"
 
 #include <algorithm>
@@ -6,6 +6,9 @@
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
+#include <vector>
+
+#include "element_pieces.hpp"
 
 namespace lnt {
 
@@ -33,8 +36,19 @@ const std::string& state_key(const torch::Tensor& p) {
 }
 }  // namespace
 
-void fused_adam_step(torch::optim::Adam& optimizer) {
+void fused_adam_step(torch::optim::Adam& optimizer, WorkShare* work) {
   torch::NoGradGuard no_grad;
+  // one parameter tensor's memory and the constants of its step
+  struct Span {
+    float *w, *m, *v;
+    const float* g;
+    int64_t n;
+    float b1, b2, one_minus_b1, one_minus_b2, root_correction2, eps, step_size;
+  };
+  thread_local std::vector<Span> this_threads_spans;  // kept between steps: no allocation once grown
+  std::vector<Span>* spans = &this_threads_spans;     // the ranges below may run on another thread
+  spans->clear();
+  int64_t total = 0;
   for (auto& group : optimizer.param_groups()) {
     const auto& options = static_cast<const torch::optim::AdamOptions&>(group.options());
     if (options.weight_decay() != 0.0 || options.amsgrad())
@@ -54,18 +68,28 @@ void fused_adam_step(torch::optim::Adam& optimizer) {
       state.step(state.step() + 1);
       const double correction1 = 1.0 - std::pow(beta1, static_cast<double>(state.step()));
       const double correction2 = 1.0 - std::pow(beta2, static_cast<double>(state.step()));
-      const float b1 = static_cast<float>(beta1), b2 = static_cast<float>(beta2);
-      const float one_minus_b1 = static_cast<float>(1.0 - beta1), one_minus_b2 = static_cast<float>(1.0 - beta2);
-      const float root_correction2 = static_cast<float>(std::sqrt(correction2));
-      const float eps = static_cast<float>(options.eps());
-      const float step_size = static_cast<float>(options.lr() / correction1);
       if (!p.is_contiguous() || !p.grad().is_contiguous())
         throw std::logic_error("fused_adam_step: parameters and gradients must be contiguous");
-      adam_update(p.data_ptr<float>(), p.grad().data_ptr<float>(), state.exp_avg().data_ptr<float>(),
-                  state.exp_avg_sq().data_ptr<float>(), p.numel(), b1, b2, one_minus_b1, one_minus_b2, root_correction2,
-                  eps, step_size);
+      spans->push_back({p.data_ptr<float>(), state.exp_avg().data_ptr<float>(), state.exp_avg_sq().data_ptr<float>(),
+                        p.grad().data_ptr<float>(), p.numel(), static_cast<float>(beta1), static_cast<float>(beta2),
+                        static_cast<float>(1.0 - beta1), static_cast<float>(1.0 - beta2),
+                        static_cast<float>(std::sqrt(correction2)), static_cast<float>(options.eps()),
+                        static_cast<float>(options.lr() / correction1)});
+      total += p.numel();
     }
   }
+  // elementwise: the same bits however the pieces fall on the threads
+  const int64_t pieces = work ? element_pieces(total) : 1;
+  for_ranges(work, pieces, [spans, total, pieces](int64_t first, int64_t count) {
+    for (int64_t piece = first; piece < first + count; ++piece)
+      for_piece_spans(
+          spans->size(), [spans](size_t i) { return (*spans)[i].n; }, total, piece, pieces,
+          [spans](size_t i, int64_t begin, int64_t end) {
+            const Span& s = (*spans)[i];
+            adam_update(s.w + begin, s.g + begin, s.m + begin, s.v + begin, end - begin, s.b1, s.b2, s.one_minus_b1,
+                        s.one_minus_b2, s.root_correction2, s.eps, s.step_size);
+          });
+  });
 }
 
 void zero_gradients(torch::optim::Optimizer& optimizer) {

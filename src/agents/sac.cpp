@@ -149,15 +149,17 @@ void SacAgent::step_actor(const torch::Tensor& obs, float alpha) {
   log_prob_grad_.assign(static_cast<size_t>(n), alpha * share);
   now_sample_.backward(action_grad, log_prob_grad_.data(), actor.output_grad(0));
   actor_->define_weight_grads();
-  // the actor's step and the critics' target averaging touch different parameters: two threads may run them
-  for_ranges(work_, 2, [&](int64_t first, int64_t count) {
+  // the actor's step and the critics' target averaging touch different parameters: two threads may run
+  // them, piece 0 the actor's step and the others the average's pieces
+  const int64_t averages = polyak_pieces(*critics_);
+  for_ranges(work_, 1 + averages, [&](int64_t first, int64_t count) {
     for (int64_t i = first; i < first + count; ++i) {
       if (i == 0) {
         zero_gradients(*actor_optimizer_);
         actor.backward(0, 1, /*weight_grads=*/true);
         fused_adam_step(*actor_optimizer_);
       } else {
-        soft_update(*target_critics_, *critics_);
+        polyak_average(*target_critics_, *critics_, config_.tau, i - 1, averages);
       }
     }
   });

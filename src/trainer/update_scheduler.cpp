@@ -72,7 +72,7 @@ UpdateStats UpdateScheduler::update(Agent& mine, Agent* other, bool failure_too)
     return stats;
   }
   if (other) return update_both(mine, *other, with_failure);
-  // one agent: the worker takes half of the critic members it shares
+  // one agent: the worker takes pieces of what it shares (critic members, Adam's pieces)
   const double helping_before = worker_->times(1).helping;
   UpdateStats stats;
   worker_->assisted([&] {

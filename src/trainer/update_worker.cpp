@@ -57,13 +57,12 @@ UpdateStats UpdateWorker::wait() {
   return result_;
 }
 
-std::optional<RangeTask> UpdateWorker::claim(Job& job, bool halve, int64_t& first, int64_t& count) {
+std::optional<RangeTask> UpdateWorker::claim(Job& job, int64_t& first, int64_t& count) {
   std::lock_guard<std::mutex> lock(job.mutex);
   if (!job.task || job.next >= job.size) return std::nullopt;
-  const int64_t left = job.size - job.next;
   first = job.next;
-  count = halve ? (left + 1) / 2 : left;
-  job.next += count;
+  count = 1;
+  ++job.next;
   return job.task;
 }
 
@@ -92,7 +91,7 @@ void UpdateWorker::help(int me, Stop stop, bool timed) {
     const uint32_t seen = events_.load(std::memory_order_acquire);
     if (stop()) return;
     int64_t first = 0, count = 0;
-    if (const auto task = claim(other, /*halve=*/true, first, count)) {
+    if (const auto task = claim(other, first, count)) {
       run(other, *task, first, count, &times_[me].helping);
       continue;
     }
@@ -116,13 +115,12 @@ void UpdateWorker::for_ranges(int64_t n, RangeTask task) {
     job.done.store(0, std::memory_order_release);
   }
   signal();
-  // halves while the other thread helps, whole ranges otherwise: a cut costs a pass's fixed overhead
-  // (measured on the cheetah: cutting while the other thread still ran its own update, into halves or
-  // into single members, cost more than it saved, most at batch 64)
+  // one piece at a time, so that the other thread, once it is free, takes what is left: on the
+  // cheetah (lnt bench --loop) this beat taking the whole range while the other thread was busy and
+  // halves while it helped, 2.0-3.4% more steps/s at batch 256 and 0.5-2.7% at 64 (docs/performance.md)
   int64_t first = 0, count = 0;
   for (;;) {
-    const bool other_helps = helping_[1 - me].load(std::memory_order_acquire);
-    if (!claim(job, other_helps, first, count)) break;
+    if (!claim(job, first, count)) break;
     run(job, task, first, count);
   }
   if (job.done.load(std::memory_order_acquire) < n) {  // the other thread still runs a range of this job

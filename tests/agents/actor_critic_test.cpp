@@ -87,6 +87,23 @@ TEST(ActorCritic, EnsemblesAverageAsTheirParametersDo) {
   EXPECT_THROW(polyak_average(*target, *EnsembleMlp(EnsembleMlpOptions{2, 3, 1, {4}, 1}), 0.3), std::invalid_argument);
 }
 
+TEST(ActorCritic, AnAveragesPiecesInAnyOrderAreTheWholeAverage) {
+  const EnsembleMlpOptions shape{5, 23, 1, {128, 128}, 1};
+  EnsembleMlp online(shape), whole(EnsembleMlpOptions{5, 23, 1, {128, 128}, 2}),
+      cut(EnsembleMlpOptions{5, 23, 1, {128, 128}, 2});
+  const int64_t pieces = polyak_pieces(*online);
+  ASSERT_GT(pieces, 2);
+  polyak_average(*whole, *online, 0.3);
+  for (int64_t piece = pieces - 1; piece >= 0; --piece) polyak_average(*cut, *online, 0.3, piece, pieces);
+  const auto mine = cut->parameters(), theirs = whole->parameters();
+  for (size_t i = 0; i < mine.size(); ++i) EXPECT_TRUE(torch::equal(mine[i], theirs[i])) << "tensor " << i;
+  // one piece alone leaves the rest as it was
+  EnsembleMlp once(EnsembleMlpOptions{5, 23, 1, {128, 128}, 2}), untouched(EnsembleMlpOptions{5, 23, 1, {128, 128}, 2});
+  polyak_average(*once, *online, 0.3, 0, pieces);
+  EXPECT_FALSE(torch::equal(once->parameters()[0], untouched->parameters()[0]));
+  EXPECT_TRUE(torch::equal(once->parameters().back(), untouched->parameters().back()));
+}
+
 using testing::base_of;
 
 AgentConfig config_for(const std::string& algo, int64_t k) { return testing::small_actor_critic(algo, k); }
@@ -250,12 +267,17 @@ TEST_P(EveryAlgorithm, SaveLoadContinueIsBitIdentical) {
 }
 
 // The critics' passes shared member range by member range, on one thread or two, give the
-// numbers of the whole ensemble on one thread, bit for bit, with shared and independent batches.
+// numbers of the whole ensemble on one thread, bit for bit, with shared and independent batches;
+// at width 96 the critics' Adam step and target average are cut into pieces that the threads share.
 TEST_P(EveryAlgorithm, SharedCriticWorkGivesTheNumbersOfOneThread) {
   torch::set_num_threads(1);
-  for (const EnsembleBatches batches : {EnsembleBatches::shared, EnsembleBatches::independent}) {
+  for (const auto& [batches, width] :
+       {std::pair{EnsembleBatches::shared, int64_t{16}}, std::pair{EnsembleBatches::independent, int64_t{16}},
+        std::pair{EnsembleBatches::shared, int64_t{96}}}) {
     AgentConfig config = config_for(GetParam(), 5);
     base_of(config).replay.ensemble_batches = batches;
+    base_of(config).hidden = {width, width};
+    if (width == 96) ASSERT_GT(polyak_pieces(*EnsembleMlp(EnsembleMlpOptions{5, 3 + 2, 1, {96, 96}, 0})), 1);
     auto whole = make_actor_critic(config, kObs, kAct, 5, "forward");
     auto cut = make_actor_critic(config, kObs, kAct, 5, "forward");
     auto concurrent = make_actor_critic(config, kObs, kAct, 5, "forward");
@@ -287,7 +309,7 @@ TEST_P(EveryAlgorithm, SharedCriticWorkGivesTheNumbersOfOneThread) {
       ASSERT_EQ(cut->update().loss, expected.loss) << "step " << i;
       ASSERT_EQ(concurrent->update().loss, expected.loss) << "step " << i;
       worker.start(idle);
-      while (!worker.helping(1)) std::this_thread::yield();  // ranges are cut only for a thread that helps
+      while (!worker.helping(1)) std::this_thread::yield();  // the worker helps from the first piece on
       const UpdateStats helped_stats = helped->update();
       worker.wait();
       ASSERT_EQ(helped_stats.loss, expected.loss) << "step " << i;

@@ -1,9 +1,14 @@
 // The hand-written passes and Adam against LibTorch: forward values, weight and
-// input gradients from autograd, member ranges, and torch::optim::Adam's steps.
+// input gradients from autograd, member ranges, and torch::optim::Adam's steps,
+// on one thread or shared between two.
 #include "lnt/agents/ensemble_pass.hpp"
 #include "lnt/agents/fused_adam.hpp"
 
 #include <gtest/gtest.h>
+
+#include <vector>
+
+#include "support/work_shares.hpp"
 
 namespace lnt {
 namespace {
@@ -95,6 +100,37 @@ TEST(FusedAdam, FollowsLibTorchsAdam) {
 
   torch::optim::Adam with_decay({b}, torch::optim::AdamOptions(0.01).weight_decay(0.1));
   EXPECT_THROW(fused_adam_step(with_decay), std::invalid_argument);
+}
+
+// Adam's step cut into pieces, half of them on another thread, moves every parameter and
+// moment as the step on one thread does, to the last bit, tensor boundaries inside pieces and all.
+TEST(FusedAdam, AStepSharedBetweenThreadsIsTheStepOnOne) {
+  torch::manual_seed(6);
+  std::vector<torch::Tensor> alone, shared;
+  for (int64_t n : {100000, 37, 50001}) {
+    const torch::Tensor start = torch::randn({n});
+    alone.push_back(start.clone().set_requires_grad(true));
+    shared.push_back(start.clone().set_requires_grad(true));
+  }
+  torch::optim::Adam one(alone, torch::optim::AdamOptions(0.01)), two(shared, torch::optim::AdamOptions(0.01));
+  testing::OddMembersElsewhere odd_pieces_elsewhere;
+  for (int step = 0; step < 3; ++step) {
+    for (size_t i = 0; i < alone.size(); ++i) {
+      const torch::Tensor grad = torch::randn_like(alone[i]);
+      alone[i].mutable_grad() = grad.clone();
+      shared[i].mutable_grad() = grad.clone();
+    }
+    fused_adam_step(one);
+    fused_adam_step(two, &odd_pieces_elsewhere);
+  }
+  for (size_t i = 0; i < alone.size(); ++i) {
+    EXPECT_TRUE(torch::equal(alone[i], shared[i])) << "tensor " << i;
+    auto moments = [](torch::optim::Adam& o, const torch::Tensor& p) -> torch::optim::AdamParamState& {
+      return static_cast<torch::optim::AdamParamState&>(*o.state().at(c10::guts::to_string(p.unsafeGetTensorImpl())));
+    };
+    EXPECT_TRUE(torch::equal(moments(one, alone[i]).exp_avg_sq(), moments(two, shared[i]).exp_avg_sq()));
+    EXPECT_EQ(moments(two, shared[i]).step(), 3);
+  }
 }
 
 }  // namespace

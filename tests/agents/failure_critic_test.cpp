@@ -156,7 +156,7 @@ TEST(FailureCritic, SharedHeadWorkGivesTheNumbersOfOneThread) {
     ASSERT_EQ(cut.update(always_right).loss, expected) << i;
     ASSERT_EQ(concurrent.update(always_right).loss, expected) << i;
     worker.start(idle);
-    while (!worker.helping(1)) std::this_thread::yield();  // ranges are cut only for a thread that helps
+    while (!worker.helping(1)) std::this_thread::yield();  // the worker helps from the first piece on
     const double helped_loss = helped.update(always_right).loss;
     worker.wait();
     ASSERT_EQ(helped_loss, expected) << i;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <thread>
@@ -20,12 +21,14 @@ class ThreadRecordingAgent : public testing::ScriptedAgent {
   ThreadRecordingAgent() : ScriptedAgent([](float) { return int64_t{0}; }) {}
   UpdateStats update() override {
     thread = std::this_thread::get_id();
+    std::this_thread::sleep_for(sleep);
     ++updates;
     if (fail) throw std::runtime_error("update " + std::to_string(updates) + " failed");
     return {true, static_cast<double>(updates)};
   }
   std::thread::id thread;
   bool fail = false;
+  std::chrono::milliseconds sleep{0};  // How long an update takes.
 };
 
 TEST(UpdateWorker, RunsTheUpdateOnItsOwnThreadAndReturnsItsStats) {
@@ -65,7 +68,7 @@ class SharingAgent : public testing::ScriptedAgent {
     const auto owner = std::this_thread::get_id();
     taken.assign(static_cast<size_t>(n_), 0);
     threads.assign(static_cast<size_t>(n_), std::thread::id());
-    work_.for_ranges(n_, [&](int64_t first, int64_t count) {
+    auto piece = [&](int64_t first, int64_t count) {
       for (int64_t i = first; i < first + count; ++i) {
         ++taken[i];
         threads[i] = std::this_thread::get_id();
@@ -73,9 +76,12 @@ class SharingAgent : public testing::ScriptedAgent {
         if (fail_elsewhere && std::this_thread::get_id() != owner)
           throw std::runtime_error("piece " + std::to_string(i) + " failed");
       }
-    });
+    };
+    work_.for_ranges(n_, piece);
     return {true, 0.0};
   }
+  // How many pieces ran on the thread `id`.
+  int pieces_on(std::thread::id id) const { return static_cast<int>(std::count(threads.begin(), threads.end(), id)); }
   std::vector<int> taken;
   std::vector<std::thread::id> threads;
   bool fail_elsewhere = false;  // Pieces throw on the other thread.
@@ -90,12 +96,11 @@ TEST(UpdateWorker, SharesRangesEachPieceOnceAndTheIdleThreadHelps) {
   SharingAgent sharing(worker, 16);
   ThreadRecordingAgent quick;
   worker.start(quick);
-  while (!worker.helping(1)) std::this_thread::yield();  // ranges are cut only for a thread that helps
+  while (!worker.helping(1)) std::this_thread::yield();  // the worker helps from the first piece on
   sharing.update();
   worker.wait();
   EXPECT_EQ(sharing.taken, std::vector<int>(16, 1));
-  int on_worker = 0;
-  for (const auto& id : sharing.threads) on_worker += id == quick.thread;
+  const int on_worker = sharing.pieces_on(quick.thread);
   EXPECT_GT(on_worker, 0) << "the worker, idle, took no piece";
   EXPECT_LT(on_worker, 16) << "the calling thread took no piece";
   EXPECT_GT(worker.times(1).helping, 0.0);
@@ -123,12 +128,11 @@ TEST(UpdateWorker, ALoneUpdateIsAssistedByTheWorker) {
   UpdateWorker worker;
   SharingAgent sharing(worker, 16);
   worker.assisted([&] {
-    while (!worker.helping(1)) std::this_thread::yield();  // ranges are cut only for a thread that helps
+    while (!worker.helping(1)) std::this_thread::yield();  // the worker helps from the first piece on
     sharing.update();
   });
   EXPECT_EQ(sharing.taken, std::vector<int>(16, 1));
-  int on_caller = 0;
-  for (const auto& id : sharing.threads) on_caller += id == std::this_thread::get_id();
+  const int on_caller = sharing.pieces_on(std::this_thread::get_id());
   EXPECT_GT(on_caller, 0) << "the calling thread took no piece";
   EXPECT_LT(on_caller, 16) << "the worker took no piece";
   EXPECT_FALSE(worker.helping(0));
@@ -136,6 +140,22 @@ TEST(UpdateWorker, ALoneUpdateIsAssistedByTheWorker) {
   worker.start(agent);
   EXPECT_TRUE(worker.wait().updated);
   EXPECT_NE(agent.thread, std::this_thread::get_id());
+}
+
+// Pieces go one at a time: the worker, busy with its own update when they are put up, still
+// takes some once it is done.
+TEST(UpdateWorker, PiecesGoOneAtATimeSoALateHelperTakesSome) {
+  UpdateWorker worker;
+  SharingAgent sharing(worker, 16);
+  ThreadRecordingAgent slow;
+  slow.sleep = std::chrono::milliseconds(6);
+  worker.start(slow);
+  sharing.update();  // 16 pieces of 2 ms each
+  worker.wait();
+  EXPECT_EQ(sharing.taken, std::vector<int>(16, 1));
+  const int on_worker = sharing.pieces_on(slow.thread);
+  EXPECT_GT(on_worker, 0) << "the worker, done with its update, took no piece";
+  EXPECT_LT(on_worker, 16) << "the calling thread took no piece";
 }
 
 // A head start of helping ends by the clock even when no work comes to take.

@@ -45,6 +45,11 @@ struct ActorCriticConfig {
 void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double tau);
 // The same for two ensembles of one shape, through their layers' own lists (allocates nothing).
 void polyak_average(EnsembleMlpImpl& target, const EnsembleMlpImpl& online, double tau);
+// Piece `piece` of `pieces` of that average (its weights and biases end to end, cut evenly): the
+// pieces of one average may run on different threads, with the same result.
+void polyak_average(EnsembleMlpImpl& target, const EnsembleMlpImpl& online, double tau, int64_t piece, int64_t pieces);
+// The pieces the average of this network is cut into when threads share it.
+int64_t polyak_pieces(const EnsembleMlpImpl& net);
 
 class ActorCriticAgent : public Agent,
                          public TargetCritics,
@@ -115,10 +120,9 @@ class ActorCriticAgent : public Agent,
   const torch::Tensor& bootstrap_target(const ReplayBatch& batch, const float* next_values);
   // A gradient step of the critics towards `target` [K, B]; returns the mean loss per member.
   double step_critics(const ReplayBatch& batch, const torch::Tensor& target);
-  // target <- tau * online + (1 - tau) * target, with this agent's tau.
-  void soft_update(EnsembleMlpImpl& target, const EnsembleMlpImpl& online) const {
-    polyak_average(target, online, config_.tau);
-  }
+  // target <- tau * online + (1 - tau) * target, with this agent's tau, its pieces shared
+  // through the work share (not from within one of its ranges).
+  void soft_update(EnsembleMlpImpl& target, const EnsembleMlpImpl& online) const;
   // The same for any two modules of one shape (a subclass's own networks), parameter by parameter.
   void soft_update(torch::nn::Module& target, torch::nn::Module& online) const {
     polyak_average(target, online, config_.tau);

@@ -7,10 +7,14 @@
 
 #include <torch/torch.h>
 
+#include "lnt/core/work_share.hpp"
+
 namespace lnt {
 
-// One Adam step over the parameters that have a gradient.
-void fused_adam_step(torch::optim::Adam& optimizer);
+// One Adam step over the parameters that have a gradient; with `work`, its elements cut into
+// pieces that another thread may share (the same numbers either way). Not from within a range
+// of the same work share.
+void fused_adam_step(torch::optim::Adam& optimizer, WorkShare* work = nullptr);
 // Every defined gradient of the optimiser's parameters set to zero in place.
 void zero_gradients(torch::optim::Optimizer& optimizer);
 

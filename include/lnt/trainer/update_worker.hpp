@@ -1,10 +1,11 @@
 // A worker thread that runs one agent's update while the calling thread runs
 // the other's: the two agents of Leave No Trace learn at once on two cores.
 // Whichever thread finishes first helps the other with the work its agent
-// shares (WorkShare): the members of a critic ensemble, cut into ranges; a
-// thread may also help for a while before it starts its own update. With one
+// shares (WorkShare): the members of a critic ensemble, the pieces of an Adam
+// step, taken one at a time by each thread; a thread may also help for a while
+// before it starts its own update. With one
 // agent to update, the worker only helps: the calling thread runs the update
-// and the worker takes half of each range it shares.
+// and the worker takes pieces of each range it shares.
 // Hand-offs by atomics (C++20 wait/notify); no allocation per step.
 #pragma once
 
@@ -79,8 +80,8 @@ class UpdateWorker final : public WorkShare {
   void end_assisting();
   void loop();
   int slot_of_this_thread() const;
-  // Take what is left of `job`, or its first half (rounded up); nothing when nothing is left.
-  static std::optional<RangeTask> claim(Job& job, bool halve, int64_t& first, int64_t& count);
+  // Take the next piece of `job` (a range of one); nothing when nothing is left.
+  static std::optional<RangeTask> claim(Job& job, int64_t& first, int64_t& count);
   void run(Job& job, RangeTask task, int64_t first, int64_t count, double* seconds = nullptr);
   // Run ranges of the other thread's job until stop() holds; `timed`: stop() turns true by
   // the clock alone, with no event to wake on, so look again instead of sleeping.
