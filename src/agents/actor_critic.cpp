@@ -274,23 +274,35 @@ double ActorCriticAgent::step_critics(const ReplayBatch& batch, const torch::Ten
 
 namespace {
 
-// to <- tau * from + (1 - tau) * to, tensor by tensor, for two lists of one shape
-void polyak_lists(const std::vector<torch::Tensor>& to, const std::vector<torch::Tensor>& from, double tau) {
-  const float keep = static_cast<float>(1.0 - tau), take = static_cast<float>(tau);
-  if (to.size() != from.size()) throw std::invalid_argument("polyak_average: the networks' shapes differ");
-  for (size_t i = 0; i < to.size(); ++i) {
-    if (to[i].numel() != from[i].numel()) throw std::invalid_argument("polyak_average: the networks' shapes differ");
-    float* t = to[i].data_ptr<float>();
-    const float* o = from[i].data_ptr<float>();
-    for (int64_t j = 0, n = to[i].numel(); j < n; ++j) t[j] = t[j] * keep + take * o[j];
+// to <- tau * from + (1 - tau) * to over piece `piece` of `pieces` of `count` tensors end to end,
+// to_at(i) and from_at(i) the i-th tensor of each network (of one shape, or it throws)
+template <class To, class From>
+void polyak_piece(size_t count, To to_at, From from_at, double tau, int64_t piece, int64_t pieces) {
+  int64_t total = 0;
+  for (size_t i = 0; i < count; ++i) {
+    if (to_at(i).numel() != from_at(i).numel())
+      throw std::invalid_argument("polyak_average: the networks' shapes differ");
+    total += to_at(i).numel();
   }
+  const float keep = static_cast<float>(1.0 - tau), take = static_cast<float>(tau);
+  for_piece_spans(
+      count, [&](size_t i) { return to_at(i).numel(); }, total, piece, pieces,
+      [&](size_t i, int64_t begin, int64_t end) {
+        float* t = to_at(i).template data_ptr<float>();
+        const float* o = from_at(i).template data_ptr<float>();
+        for (int64_t j = begin; j < end; ++j) t[j] = t[j] * keep + take * o[j];
+      });
 }
 
 }  // namespace
 
 void polyak_average(torch::nn::Module& target, torch::nn::Module& online, double tau) {
   torch::NoGradGuard no_grad;
-  polyak_lists(target.parameters(), online.parameters(), tau);
+  const auto to = target.parameters(), from = online.parameters();
+  if (to.size() != from.size()) throw std::invalid_argument("polyak_average: the networks' shapes differ");
+  polyak_piece(
+      to.size(), [&](size_t i) -> const torch::Tensor& { return to[i]; },
+      [&](size_t i) -> const torch::Tensor& { return from[i]; }, tau, 0, 1);
 }
 
 void polyak_average(EnsembleMlpImpl& target, const EnsembleMlpImpl& online, double tau) {
@@ -306,29 +318,15 @@ int64_t polyak_pieces(const EnsembleMlpImpl& net) {
 
 void polyak_average(EnsembleMlpImpl& target, const EnsembleMlpImpl& online, double tau, int64_t piece, int64_t pieces) {
   // the weights, then the biases, end to end
-  const auto& to_w = target.layer_weights();
-  const auto& to_b = target.layer_biases();
-  const auto& from_w = online.layer_weights();
-  const auto& from_b = online.layer_biases();
+  const auto &to_w = target.layer_weights(), &to_b = target.layer_biases();
+  const auto &from_w = online.layer_weights(), &from_b = online.layer_biases();
   if (to_w.size() != from_w.size() || to_b.size() != from_b.size())
     throw std::invalid_argument("polyak_average: the networks' shapes differ");
-  const size_t layers = to_w.size(), count = layers + to_b.size();
-  auto tensor = [&](const std::vector<torch::Tensor>& w, const std::vector<torch::Tensor>& b,
-                    size_t i) -> const torch::Tensor& { return i < layers ? w[i] : b[i - layers]; };
-  int64_t total = 0;
-  for (size_t i = 0; i < count; ++i) {
-    if (tensor(to_w, to_b, i).numel() != tensor(from_w, from_b, i).numel())
-      throw std::invalid_argument("polyak_average: the networks' shapes differ");
-    total += tensor(to_w, to_b, i).numel();
-  }
-  const float keep = static_cast<float>(1.0 - tau), take = static_cast<float>(tau);
-  for_piece_spans(
-      count, [&](size_t i) { return tensor(to_w, to_b, i).numel(); }, total, piece, pieces,
-      [&](size_t i, int64_t begin, int64_t end) {
-        float* t = tensor(to_w, to_b, i).data_ptr<float>();
-        const float* o = tensor(from_w, from_b, i).data_ptr<float>();
-        for (int64_t j = begin; j < end; ++j) t[j] = t[j] * keep + take * o[j];
-      });
+  const size_t layers = to_w.size();
+  polyak_piece(
+      layers + to_b.size(), [&](size_t i) -> const torch::Tensor& { return i < layers ? to_w[i] : to_b[i - layers]; },
+      [&](size_t i) -> const torch::Tensor& { return i < layers ? from_w[i] : from_b[i - layers]; }, tau, piece,
+      pieces);
 }
 
 void ActorCriticAgent::soft_update(EnsembleMlpImpl& target, const EnsembleMlpImpl& online) const {
